@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------
+# Options
+# ---------------------------------------------------------------------------
+# TUMBLER_CHARGE_ONLY: build only the particle library, its tests and its
+#   benchmark. Needs nothing but a C++17 compiler, OpenMP and (optionally)
+#   CUDA; this is the configuration used on the GPU machine, which has no
+#   deal.II, VTK or parallel HDF5.
+# TUMBLER_CUDA: AUTO uses the CUDA toolkit when CMake finds nvcc, ON requires
+#   it, OFF builds the CPU backend only.
+# TUMBLER_PRECISION: floating-point type of the charge solver (double|single).
+#   Every published figure names the precision it was measured with.
+# TUMBLER_SANITIZE: build everything with AddressSanitizer and
+#   UndefinedBehaviorSanitizer (host code only).
+option(TUMBLER_CHARGE_ONLY "Build only the charge library, its tests and benchmark" OFF)
+set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
+set_property(CACHE TUMBLER_CUDA PROPERTY STRINGS AUTO ON OFF)
+set(TUMBLER_PRECISION "double" CACHE STRING "Charge solver precision: double or single")
+set_property(CACHE TUMBLER_PRECISION PROPERTY STRINGS double single)
+option(TUMBLER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TUMBLER_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TUMBLER_BUILD_BENCHMARKS "Build the benchmarks in validation/perf" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# ---------------------------------------------------------------------------
+# CUDA
+# ---------------------------------------------------------------------------
+set(TUMBLER_HAVE_CUDA OFF)
+if(NOT TUMBLER_CUDA STREQUAL "OFF")
+  if(NOT CMAKE_CUDA_COMPILER AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      # Hopper (H100/H200) is the GPU machine; override for other cards.
+      set(CMAKE_CUDA_ARCHITECTURES 90)
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    find_package(CUDAToolkit REQUIRED)
+    set(TUMBLER_HAVE_CUDA ON)
+  elseif(TUMBLER_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "TUMBLER_CUDA=ON but no CUDA compiler was found")
+  endif()
+endif()
+message(STATUS "Tumbler: CUDA backend ${TUMBLER_HAVE_CUDA}, precision ${TUMBLER_PRECISION}")
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+if(TUMBLER_SANITIZE)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=undefined>)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+
+# ---------------------------------------------------------------------------
+# Parts
+# ---------------------------------------------------------------------------
+add_subdirectory(charge)
+if(NOT TUMBLER_CHARGE_ONLY)
+  add_subdirectory(meshes)
+  add_subdirectory(coupling)
+endif()
+
+if(TUMBLER_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(TUMBLER_BUILD_BENCHMARKS)
+  add_subdirectory(validation)
+endif()

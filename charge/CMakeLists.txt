@@ -1,0 +1,20 @@
+# The charge library: DEM on CPU (OpenMP) and CUDA. Needs no deal.II, HDF5 or VTK.
+add_library(tumbler_charge STATIC
+  src/charge_solver.cc
+  src/contact_calibration.cc
+  src/cpu/cpu_backend.cc
+)
+target_include_directories(tumbler_charge PUBLIC include PRIVATE src)
+target_link_libraries(tumbler_charge PUBLIC OpenMP::OpenMP_CXX)
+if(TUMBLER_PRECISION STREQUAL "single")
+  target_compile_definitions(tumbler_charge PUBLIC TUMBLER_PRECISION_SINGLE)
+endif()
+
+if(TUMBLER_HAVE_CUDA)
+  target_sources(tumbler_charge PRIVATE src/cuda/cuda_backend.cu)
+  target_compile_definitions(tumbler_charge PUBLIC TUMBLER_HAVE_CUDA)
+  target_link_libraries(tumbler_charge PUBLIC CUDA::cudart)
+  target_compile_options(tumbler_charge PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --expt-relaxed-constexpr -Xcompiler=-fopenmp>)
+  set_target_properties(tumbler_charge PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
+endif()

@@ -1,0 +1,434 @@
+#pragma once
+/// @file particle_step.h
+/// The per-particle work of a DEM step: building the Verlet lists, the contact forces,
+/// the collision bookkeeping and the leapfrog update. Each function does the work of one
+/// particle slot i; the CPU backend calls it in an OpenMP loop, the CUDA backend from one
+/// thread per particle. No backend restates any of it.
+
+#include <cmath>
+
+#include "tumbler/charge/contact_force.h"
+#include "tumbler/charge/step_view.h"
+#include "tumbler/charge/triangle_contact.h"
+
+#if !defined(__CUDA_ARCH__)
+#include <omp.h>
+#endif
+
+namespace tumbler::charge {
+
+/// Most triangles one particle's wall list may hold; more is reported as an overflow.
+inline constexpr int max_wall_entries = 64;
+/// Most simultaneous triangle contacts of one particle before the smooth-wall rule.
+inline constexpr int max_wall_contacts = 16;
+
+// ---------------------------------------------------------------------------
+// Small helpers
+// ---------------------------------------------------------------------------
+
+TUMBLER_HD_INLINE void atomic_add(double* target, double value) {
+#if defined(__CUDA_ARCH__)
+  atomicAdd(target, value);
+#else
+#pragma omp atomic
+  *target += value;
+#endif
+}
+
+TUMBLER_HD_INLINE void atomic_add(unsigned long long* target, unsigned long long value) {
+#if defined(__CUDA_ARCH__)
+  atomicAdd(target, value);
+#else
+#pragma omp atomic
+  *target += value;
+#endif
+}
+
+TUMBLER_HD_INLINE void atomic_add(float* target, float value) {
+#if defined(__CUDA_ARCH__)
+  atomicAdd(target, value);
+#else
+#pragma omp atomic
+  *target += value;
+#endif
+}
+
+TUMBLER_HD_INLINE void atomic_max(int* target, int value) {
+#if defined(__CUDA_ARCH__)
+  atomicMax(target, value);
+#else
+#pragma omp critical(tumbler_atomic_max)
+  if (*target < value) *target = value;
+#endif
+}
+
+TUMBLER_HD_INLINE int clamp_int(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+/// Shortest periodic image of a z difference.
+TUMBLER_HD_INLINE real periodic_delta(real d, int periodic, real period) {
+  if (!periodic) return d;
+  if (d > real(0.5) * period) return d - period;
+  if (d < real(-0.5) * period) return d + period;
+  return d;
+}
+
+/// Cell coordinates of a point in the particle grid (clamped to the grid; z wrapped if periodic).
+TUMBLER_HD_INLINE void cell_coordinates(const CellGridView& g, Vec3 p, int& cx, int& cy, int& cz) {
+  cx = clamp_int(static_cast<int>(std::floor((p.x - g.origin.x) / g.cell_size)), 0, g.cells_x - 1);
+  cy = clamp_int(static_cast<int>(std::floor((p.y - g.origin.y) / g.cell_size)), 0, g.cells_y - 1);
+  if (g.periodic_z) {
+    cz = clamp_int(static_cast<int>(std::floor(p.z * g.cells_z / g.period_z)), 0, g.cells_z - 1);
+  } else {
+    cz = clamp_int(static_cast<int>(std::floor((p.z - g.origin.z) / g.cell_size)), 0, g.cells_z - 1);
+  }
+}
+
+TUMBLER_HD_INLINE int cell_index(const CellGridView& g, Vec3 p) {
+  int cx, cy, cz;
+  cell_coordinates(g, p, cx, cy, cz);
+  return (cz * g.cells_y + cy) * g.cells_x + cx;
+}
+
+/// Position of a particle in the frame turning with the shell.
+TUMBLER_HD_INLINE Vec3 to_shell_frame(const StepParameters& s, Vec3 p) {
+  return rotate_z(p, s.shell_cos, -s.shell_sin);
+}
+
+/// Adds one finished collision to the spectra (normal and shear energy binned separately;
+/// a zero energy is not binned).
+TUMBLER_HD_INLINE void record_collision(const CollisionSpectrumView& sp, int pair_type,
+                                        real normal_energy, real shear_energy) {
+  if (sp.energy == nullptr) return;
+  const real e[2] = {normal_energy, shear_energy};
+  for (int kind = 0; kind < 2; ++kind) {
+    if (!(e[kind] > real(0))) continue;
+    int bin = static_cast<int>(std::floor((std::log10(double(e[kind])) - sp.log10_min_energy) *
+                                          sp.bins_per_decade));
+    bin = clamp_int(bin, 0, sp.bins - 1);
+    const int at = (pair_type * 2 + kind) * sp.bins + bin;
+    atomic_add(&sp.energy[at], double(e[kind]));
+    atomic_add(&sp.count[at], 1ull);
+  }
+  if (normal_energy >= sp.useful_threshold) {
+    atomic_add(&sp.useful_energy[pair_type], double(normal_energy));
+    atomic_add(&sp.useful_count[pair_type], 1ull);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Verlet lists
+// ---------------------------------------------------------------------------
+
+/// History of the pair (old_i, old_j) in the previous lists, or null if it had none.
+TUMBLER_HD_INLINE const ContactHistory* find_history(const NeighbourListView& old, int old_i,
+                                                     int old_partner) {
+  if (old.offset == nullptr) return nullptr;
+  for (int e = old.offset[old_i]; e < old.offset[old_i + 1]; ++e)
+    if (old.partner[e] == old_partner) return &old.history[e];
+  return nullptr;
+}
+
+/// Counts (write = false) or writes (write = true) the particle-list entries of slot i:
+/// every j != i whose surface is within `skin` of i's. Entries are written from
+/// list.offset[i]; their history is carried over from the previous lists, where
+/// old_slot maps a new slot to the slot it had when `old` was built.
+TUMBLER_HD_INLINE int build_particle_list(int i, const ParticleView& p, const CellGridView& g,
+                                          const StepParameters& s, bool write,
+                                          const NeighbourListView& list,
+                                          const NeighbourListView& old, const int* old_slot) {
+  const Vec3 xi = p.position[i];
+  const real ri = p.radius[i];
+  int cx, cy, cz;
+  cell_coordinates(g, xi, cx, cy, cz);
+  int n = 0;
+  int at = write ? list.offset[i] : 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    int z = cz + dz;
+    if (g.periodic_z) {
+      z = (z + g.cells_z) % g.cells_z;
+    } else if (z < 0 || z >= g.cells_z) {
+      continue;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = cy + dy;
+      if (y < 0 || y >= g.cells_y) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = cx + dx;
+        if (x < 0 || x >= g.cells_x) continue;
+        const int c = (z * g.cells_y + y) * g.cells_x + x;
+        const int start = g.cell_start[c];
+        if (start < 0) continue;
+        for (int j = start; j < g.cell_end[c]; ++j) {
+          if (j == i) continue;
+          Vec3 r = p.position[j] - xi;
+          r.z = periodic_delta(r.z, g.periodic_z, g.period_z);
+          const real reach = ri + p.radius[j] + s.skin;
+          if (norm2(r) >= reach * reach) continue;
+          if (write) {
+            list.partner[at] = j;
+            const ContactHistory* h =
+                old_slot ? find_history(old, old_slot[i], old_slot[j]) : nullptr;
+            if (h) {
+              list.history[at] = *h;
+            } else {
+              list.history[at] = ContactHistory{};
+            }
+            ++at;
+          }
+          ++n;
+        }
+      }
+    }
+  }
+  return n;
+}
+
+/// Counts or writes the wall-list entries of slot i: triangles within `skin` of its surface.
+/// Returns -1 when more than max_wall_entries triangles are near (the caller reports it).
+TUMBLER_HD_INLINE int build_wall_list(int i, const ParticleView& p, const TriangleWallView& w,
+                                      const StepParameters& s, bool write,
+                                      const NeighbourListView& list,
+                                      const NeighbourListView& old, const int* old_slot) {
+  if (w.triangle_count == 0) return 0;
+  const Vec3 q = to_shell_frame(s, p.position[i]);
+  const real reach = p.radius[i] + s.skin;
+  const int x0 = clamp_int(int(std::floor((q.x - reach - w.bin_origin.x) / w.bin_size)), 0, w.bins_x - 1);
+  const int x1 = clamp_int(int(std::floor((q.x + reach - w.bin_origin.x) / w.bin_size)), 0, w.bins_x - 1);
+  const int y0 = clamp_int(int(std::floor((q.y - reach - w.bin_origin.y) / w.bin_size)), 0, w.bins_y - 1);
+  const int y1 = clamp_int(int(std::floor((q.y + reach - w.bin_origin.y) / w.bin_size)), 0, w.bins_y - 1);
+  const int z0 = clamp_int(int(std::floor((q.z - reach - w.bin_origin.z) / w.bin_size)), 0, w.bins_z - 1);
+  const int z1 = clamp_int(int(std::floor((q.z + reach - w.bin_origin.z) / w.bin_size)), 0, w.bins_z - 1);
+  int found[max_wall_entries];
+  int n = 0;
+  for (int z = z0; z <= z1; ++z)
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const int b = (z * w.bins_y + y) * w.bins_x + x;
+        for (int k = w.bin_offset[b]; k < w.bin_offset[b + 1]; ++k) {
+          const int t = w.bin_triangle[k];
+          bool seen = false;
+          for (int m = 0; m < n && !seen; ++m) seen = found[m] == t;
+          if (seen) continue;
+          const int* v = &w.triangle[3 * t];
+          const TriangleClosestPoint cp =
+              closest_point_on_triangle(q, w.vertex[v[0]], w.vertex[v[1]], w.vertex[v[2]]);
+          if (norm2(cp.point - q) >= reach * reach) continue;
+          if (n == max_wall_entries) return -1;
+          found[n++] = t;
+        }
+      }
+  if (write) {
+    const int at = list.offset[i];
+    for (int m = 0; m < n; ++m) {
+      list.partner[at + m] = found[m];
+      const ContactHistory* h = old_slot ? find_history(old, old_slot[i], found[m]) : nullptr;
+      if (h) {
+        list.history[at + m] = *h;
+      } else {
+        list.history[at + m] = ContactHistory{};
+      }
+    }
+  }
+  return n;
+}
+
+/// Largest distance slot i moved, in either frame, since its lists were built.
+TUMBLER_HD_INLINE real displacement_since_build(int i, const ParticleView& p, const StepParameters& s,
+                                                int periodic_z, real period_z) {
+  Vec3 d = p.position[i] - p.position_at_build[i];
+  d.z = periodic_delta(d.z, periodic_z, period_z);
+  Vec3 e = to_shell_frame(s, p.position[i]) - p.shell_position_at_build[i];
+  e.z = periodic_delta(e.z, periodic_z, period_z);
+  const real a = norm2(d), b = norm2(e);
+  return std::sqrt(a > b ? a : b);
+}
+
+// ---------------------------------------------------------------------------
+// Forces
+// ---------------------------------------------------------------------------
+
+/// Gravity and all particle-particle contact forces on slot i. Pairs are evaluated once
+/// from each side with exactly mirrored arithmetic, so the two forces are exact negatives
+/// and no atomics are needed.
+TUMBLER_HD_INLINE void particle_particle_forces(int i, const ParticleView& p, const CellGridView& g,
+                                                const StepParameters& s,
+                                                const NeighbourListView& list,
+                                                const CollisionSpectrumView& spectrum,
+                                                Vec3& force, Vec3& torque) {
+  const Vec3 xi = p.position[i];
+  const Vec3 vi = p.velocity[i];
+  const Vec3 wi = p.spin[i];
+  const real ri = p.radius[i];
+  const real mi = p.mass[i];
+  const int mat_i = p.material[i];
+  for (int e = list.offset[i]; e < list.offset[i + 1]; ++e) {
+    const int j = list.partner[e];
+    ContactHistory& h = list.history[e];
+    Vec3 r = p.position[j] - xi;
+    r.z = periodic_delta(r.z, g.periodic_z, g.period_z);
+    const real rj = p.radius[j];
+    const real d2 = norm2(r);
+    const real reach = ri + rj;
+    if (d2 >= reach * reach) {
+      if (h.active) {
+        if (i < j)
+          record_collision(spectrum, pair_type_index(mat_i, p.material[j], s.material_count),
+                           h.normal_dissipation, h.shear_dissipation);
+        h.active = 0;
+      }
+      continue;
+    }
+    const real d = std::sqrt(d2);
+    ContactKinematics k;
+    k.normal = (real(1) / d) * r;
+    k.overlap = reach - d;
+    // Levers to the contact point in the middle of the overlap: they add up to d, so the
+    // pair's forces and torques conserve angular momentum exactly.
+    const real li = ri - real(0.5) * k.overlap, lj = rj - real(0.5) * k.overlap;
+    k.relative_velocity = (vi - p.velocity[j]) + cross(li * wi + lj * p.spin[j], k.normal);
+    k.relative_spin = wi - p.spin[j];
+    k.effective_radius = ri * rj / (ri + rj);
+    const real mj = p.mass[j];
+    k.effective_mass = mi * mj / (mi + mj);
+    const int mat_j = p.material[j];
+    const ContactForce f =
+        contact_force(s.model, s.pair[mat_i * s.material_count + mat_j], k, s.dt, h);
+    force += f.force;
+    torque += li * cross(k.normal, f.tangential) + f.rolling_torque;
+  }
+}
+
+/// All triangle-wall contact forces on slot i, with the smooth-wall rule, the hand-over of
+/// a contact's history from one triangle to the next, the mill torque and (when asked) the
+/// impulse on the triangle vertices.
+TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const TriangleWallView& w,
+                                            const StepParameters& s, const NeighbourListView& list,
+                                            const CollisionSpectrumView& spectrum, Vec3& force,
+                                            Vec3& torque) {
+  const int first = list.offset[i], last = list.offset[i + 1];
+  if (first == last) return;
+  const Vec3 xi = p.position[i];
+  const Vec3 q = to_shell_frame(s, xi);
+  const real ri = p.radius[i];
+  const int mat_i = p.material[i];
+
+  TriangleContactCandidate c[max_wall_contacts];
+  int nc = 0;
+  for (int e = first; e < last && nc < max_wall_contacts; ++e) {
+    const int t = list.partner[e];
+    const int* v = &w.triangle[3 * t];
+    const TriangleClosestPoint cp =
+        closest_point_on_triangle(q, w.vertex[v[0]], w.vertex[v[1]], w.vertex[v[2]]);
+    const Vec3 r = cp.point - q;
+    const real d2 = norm2(r);
+    if (d2 >= ri * ri || d2 == real(0)) continue;
+    const real d = std::sqrt(d2);
+    c[nc].closest = cp;
+    c[nc].normal = (real(1) / d) * r;
+    c[nc].distance = d;
+    c[nc].entry = e;
+    c[nc].accepted = 0;
+    ++nc;
+  }
+  select_smooth_wall_contacts(c, nc, s.contact_tolerance);
+
+  // A contact that is new on this triangle takes over the history of one that just ended
+  // on another triangle: the same collision gliding across a shared edge.
+  for (int a = 0; a < nc; ++a) {
+    if (!c[a].accepted || list.history[c[a].entry].active) continue;
+    for (int e = first; e < last; ++e) {
+      if (!list.history[e].active) continue;
+      bool still = false;
+      for (int b = 0; b < nc && !still; ++b) still = c[b].accepted && c[b].entry == e;
+      if (still) continue;
+      list.history[c[a].entry] = list.history[e];
+      list.history[e].active = 0;
+      break;
+    }
+  }
+  // Collisions that ended.
+  for (int e = first; e < last; ++e) {
+    if (!list.history[e].active) continue;
+    bool still = false;
+    for (int b = 0; b < nc && !still; ++b) still = c[b].accepted && c[b].entry == e;
+    if (still) continue;
+    ContactHistory& h = list.history[e];
+    record_collision(spectrum,
+                     pair_type_index(mat_i, w.triangle_material[list.partner[e]], s.material_count),
+                     h.normal_dissipation, h.shear_dissipation);
+    h.active = 0;
+  }
+
+  const Vec3 vi = p.velocity[i];
+  const Vec3 wi = p.spin[i];
+  for (int a = 0; a < nc; ++a) {
+    if (!c[a].accepted) continue;
+    const int t = list.partner[c[a].entry];
+    const int* v = &w.triangle[3 * t];
+    const TriangleClosestPoint& cp = c[a].closest;
+    // Contact point and normal in the inertial frame; wall velocity there.
+    const Vec3 point = rotate_z(cp.point, s.shell_cos, s.shell_sin);
+    const Vec3 normal = rotate_z(c[a].normal, s.shell_cos, s.shell_sin);
+    const Vec3 deformation = cp.w0 * w.vertex_velocity[v[0]] + cp.w1 * w.vertex_velocity[v[1]] +
+                             cp.w2 * w.vertex_velocity[v[2]];
+    const Vec3 wall_velocity = Vec3{-s.shell_omega * point.y, s.shell_omega * point.x, 0} +
+                               rotate_z(deformation, s.shell_cos, s.shell_sin);
+    ContactKinematics k;
+    k.normal = normal;
+    k.overlap = ri - c[a].distance;
+    // The lever is the distance to the contact point on the wall surface.
+    const real lever = c[a].distance;
+    k.relative_velocity = vi + cross(lever * wi, normal) - wall_velocity;
+    k.relative_spin = wi;
+    k.effective_radius = ri;
+    k.effective_mass = p.mass[i];
+    const int mat_w = w.triangle_material[t];
+    const ContactForce f = contact_force(s.model, s.pair[mat_i * s.material_count + mat_w], k,
+                                         s.dt, list.history[c[a].entry]);
+    force += f.force;
+    torque += lever * cross(normal, f.tangential) + f.rolling_torque;
+    // The wall receives -f at `point`: its torque about the mill axis.
+    p.wall_torque[i] += -(point.x * f.force.y - point.y * f.force.x);
+    if (w.vertex_impulse) {
+      const Vec3 j_shell = rotate_z(-s.dt * f.force, s.shell_cos, -s.shell_sin);
+      const real wt[3] = {cp.w0, cp.w1, cp.w2};
+      for (int m = 0; m < 3; ++m) {
+        atomic_add(&w.vertex_impulse[v[m]].x, wt[m] * j_shell.x);
+        atomic_add(&w.vertex_impulse[v[m]].y, wt[m] * j_shell.y);
+        atomic_add(&w.vertex_impulse[v[m]].z, wt[m] * j_shell.z);
+      }
+    }
+  }
+}
+
+/// Gravity plus every contact on slot i; stores the totals in force[i], torque[i].
+TUMBLER_HD_INLINE void compute_particle_forces(int i, const ParticleView& p, const CellGridView& g,
+                                               const TriangleWallView& w, const StepParameters& s,
+                                               const NeighbourListView& particle_list,
+                                               const NeighbourListView& wall_list,
+                                               const CollisionSpectrumView& spectrum) {
+  Vec3 force = p.mass[i] * s.gravity;
+  Vec3 torque{0, 0, 0};
+  particle_particle_forces(i, p, g, s, particle_list, spectrum, force, torque);
+  particle_wall_forces(i, p, w, s, wall_list, spectrum, force, torque);
+  p.force[i] = force;
+  p.torque[i] = torque;
+}
+
+/// Leapfrog (symplectic Euler) update of slot i:
+/// v(t+dt/2) = v(t-dt/2) + dt F(t)/m, x(t+dt) = x(t) + dt v(t+dt/2); the same for spin.
+TUMBLER_HD_INLINE void integrate_particle(int i, const ParticleView& p, const StepParameters& s,
+                                          int periodic_z, real period_z) {
+  const Vec3 v = p.velocity[i] + (s.dt / p.mass[i]) * p.force[i];
+  const Vec3 w = p.spin[i] + (s.dt / p.inertia[i]) * p.torque[i];
+  Vec3 x = p.position[i] + s.dt * v;
+  if (periodic_z) {
+    if (x.z >= period_z) x.z -= period_z;
+    if (x.z < real(0)) x.z += period_z;
+  }
+  p.velocity[i] = v;
+  p.spin[i] = w;
+  p.position[i] = x;
+}
+
+}  // namespace tumbler::charge

@@ -1,0 +1,93 @@
+#pragma once
+/// @file cpu_execution.h
+/// Execution policy of the CPU backend: host buffers and OpenMP loops.
+
+#include <omp.h>
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include "tumbler/charge/charge_solver.h"
+
+namespace tumbler::charge::detail {
+
+/// A host array with the interface the solver core expects of any backend's buffer.
+template <class T>
+class HostBuffer {
+public:
+  HostBuffer() = default;
+  HostBuffer(const HostBuffer&) = delete;
+  HostBuffer& operator=(const HostBuffer&) = delete;
+  HostBuffer(HostBuffer&&) noexcept = default;
+  HostBuffer& operator=(HostBuffer&&) noexcept = default;
+
+  void resize(std::size_t n) { data_.resize(n); }
+  void upload(const std::vector<T>& v) { data_ = v; }
+  void download(std::vector<T>& v) const { v = data_; }
+  T* data() { return data_.data(); }
+  const T* data() const { return data_.data(); }
+  std::size_t size() const { return data_.size(); }
+  void swap(HostBuffer& o) { data_.swap(o.data_); }
+
+private:
+  std::vector<T> data_;
+};
+
+struct CpuExecution {
+  static constexpr Backend backend = Backend::cpu;
+  template <class T>
+  using Buffer = HostBuffer<T>;
+
+  template <class F>
+  static void for_each(int n, F f) {
+    // Static schedule: particles are sorted by cell, so neighbouring slots cost about the same.
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) f(i);
+  }
+
+  template <class F>
+  static double sum_of(int n, F f) {
+    double s = 0;
+#pragma omp parallel for reduction(+ : s) schedule(static)
+    for (int i = 0; i < n; ++i) s += f(i);
+    return s;
+  }
+
+  /// offsets[0] = 0, offsets[i+1] = offsets[i] + counts[i]; returns the total.
+  static int exclusive_scan(const int* counts, int* offsets, int n) {
+    long long total = 0;
+    for (int i = 0; i < n; ++i) {
+      offsets[i] = int(total);
+      total += counts[i];
+    }
+    offsets[n] = int(total);
+    return int(total);
+  }
+
+  /// Stable counting sort of (key, value) pairs with keys in [0, key_range).
+  static void sort_by_key(int* keys, int* values, int n, int key_range) {
+    std::vector<int> start(std::size_t(key_range) + 1, 0);
+    for (int i = 0; i < n; ++i) ++start[keys[i] + 1];
+    for (int c = 0; c < key_range; ++c) start[c + 1] += start[c];
+    std::vector<int> k(n), v(n);
+    for (int i = 0; i < n; ++i) {
+      const int at = start[keys[i]]++;
+      k[at] = keys[i];
+      v[at] = values[i];
+    }
+    std::copy(k.begin(), k.end(), keys);
+    std::copy(v.begin(), v.end(), values);
+  }
+
+  template <class T>
+  static T read(const T* p) {
+    return *p;
+  }
+  template <class T>
+  static void write(T* p, T v) {
+    *p = v;
+  }
+};
+
+}  // namespace tumbler::charge::detail

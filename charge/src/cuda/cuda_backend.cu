@@ -1,0 +1,28 @@
+/// @file cuda_backend.cu
+/// The CUDA backend: the solver core over kernel launches.
+
+#include "cuda/cuda_execution.cuh"
+#include "solver_core.h"
+
+namespace tumbler::charge::detail {
+
+std::unique_ptr<ChargeSolver> make_cuda_charge_solver(const ChargeSetup& setup) {
+  return std::make_unique<SolverCore<CudaExecution>>(setup);
+}
+
+bool cuda_device_present() {
+  int count = 0;
+  if (cudaGetDeviceCount(&count) != cudaSuccess) {
+    cudaGetLastError();  // clear the sticky error of a machine without a driver
+    return false;
+  }
+  return count > 0;
+}
+
+std::string cuda_device_description() {
+  cudaDeviceProp prop{};
+  TUMBLER_CUDA_CHECK(cudaGetDeviceProperties(&prop, 0));
+  return prop.name;
+}
+
+}  // namespace tumbler::charge::detail

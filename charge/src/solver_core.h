@@ -1,0 +1,536 @@
+#pragma once
+/// @file solver_core.h
+/// The DEM time loop, written once over an execution policy `Exec` that provides buffers
+/// and a handful of parallel primitives (for_each, scan, sort, reductions). The CPU
+/// backend instantiates it with OpenMP primitives (cpu_execution.h), the CUDA backend with
+/// kernel launches and thrust (cuda_execution.cuh). All physics is in particle_step.h.
+///
+/// Extended-lambda rules of nvcc shape this file: lambdas capture only local copies of
+/// views (never `this`), and every member that defines one is public.
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "tumbler/charge/charge_solver.h"
+#include "tumbler/charge/particle_step.h"
+
+#if defined(__CUDACC__)
+#define TUMBLER_LAMBDA __host__ __device__
+#else
+#define TUMBLER_LAMBDA
+#endif
+
+namespace tumbler::charge::detail {
+
+template <class Exec>
+struct ParticleBuffers {
+  template <class T>
+  using Buffer = typename Exec::template Buffer<T>;
+  Buffer<Vec3> position, velocity, spin, force, torque, position_at_build, shell_position_at_build;
+  Buffer<real> radius, mass, inertia, wall_torque;
+  Buffer<int> material, id;
+
+  void resize(int n) {
+    for (auto* b : {&position, &velocity, &spin, &force, &torque, &position_at_build,
+                    &shell_position_at_build})
+      b->resize(n);
+    for (auto* b : {&radius, &mass, &inertia, &wall_torque}) b->resize(n);
+    material.resize(n);
+    id.resize(n);
+  }
+  ParticleView view(int n) {
+    return ParticleView{position.data(), velocity.data(), spin.data(), force.data(),
+                        torque.data(), radius.data(), mass.data(), inertia.data(),
+                        material.data(), id.data(), position_at_build.data(),
+                        shell_position_at_build.data(), wall_torque.data(), n};
+  }
+};
+
+template <class Exec>
+struct ListBuffers {
+  typename Exec::template Buffer<int> offset, partner;
+  typename Exec::template Buffer<ContactHistory> history;
+  NeighbourListView view() { return {offset.data(), partner.data(), history.data()}; }
+  void swap(ListBuffers& o) {
+    offset.swap(o.offset);
+    partner.swap(o.partner);
+    history.swap(o.history);
+  }
+};
+
+template <class Exec>
+class SolverCore final : public ChargeSolver {
+public:
+  template <class T>
+  using Buffer = typename Exec::template Buffer<T>;
+
+  explicit SolverCore(const ChargeSetup& setup) : setup_(setup) {
+    validate(setup);
+    n_ = static_cast<int>(setup.position.size());
+    upload_particles(setup);
+    upload_walls(setup);
+    setup_grid(setup);
+    setup_spectrum(setup);
+    step_.model = setup.model;
+    pair_.upload(setup.pair);
+    step_.pair = pair_.data();
+    step_.material_count = setup.material_count;
+    step_.gravity = setup.gravity;
+    step_.dt = real(setup.time_step);
+    step_.skin = real(setup.skin);
+    step_.contact_tolerance = real(setup.contact_tolerance);
+    set_angle(0.0);
+    step_.shell_omega = 0;
+    flag_.resize(1);
+    rebuild_lists();
+    compute_forces();
+  }
+
+  // ---------------------------------------------------------------- ChargeSolver
+  void advance(int steps) override {
+    for (int s = 0; s < steps; ++s) {
+      integrate();
+      time_ += setup_.time_step;
+      set_angle(angle_ + omega_ * setup_.time_step);
+      ++stats_.steps;
+      ++steps_since_torque_;
+      if (lists_stale_ || lists_need_rebuild()) rebuild_lists();
+      compute_forces();
+    }
+  }
+  void set_shell_omega(double omega) override {
+    omega_ = omega;
+    step_.shell_omega = real(omega);
+  }
+  double shell_angle() const override { return angle_; }
+  double shell_omega() const override { return omega_; }
+  double time() const override { return time_; }
+  double time_step() const override { return setup_.time_step; }
+  Backend backend() const override { return Exec::backend; }
+  ChargeStatistics statistics() const override { return stats_; }
+
+  ParticleSnapshot snapshot() const override {
+    std::vector<Vec3> x, v, w, f, t;
+    std::vector<real> r, m, inertia;
+    std::vector<int> mat, id;
+    p_.position.download(x);
+    p_.velocity.download(v);
+    p_.spin.download(w);
+    p_.force.download(f);
+    p_.torque.download(t);
+    p_.radius.download(r);
+    p_.mass.download(m);
+    p_.inertia.download(inertia);
+    p_.material.download(mat);
+    p_.id.download(id);
+    ParticleSnapshot out;
+    out.position.resize(n_);
+    out.velocity.resize(n_);
+    out.spin.resize(n_);
+    out.force.resize(n_);
+    out.radius.resize(n_);
+    out.mass.resize(n_);
+    out.material.resize(n_);
+    out.velocity_now.resize(n_);
+    out.spin_now.resize(n_);
+    const real half = real(0.5 * setup_.time_step);
+    for (int s = 0; s < n_; ++s) {
+      const int k = id[s];
+      out.position[k] = x[s];
+      out.velocity[k] = v[s];
+      out.spin[k] = w[s];
+      out.force[k] = f[s];
+      out.radius[k] = r[s];
+      out.mass[k] = m[s];
+      out.material[k] = mat[s];
+      // v(t) = v(t - dt/2) + (dt/2) F(t)/m: forces are always those of the current positions.
+      out.velocity_now[k] = v[s] + (half / m[s]) * f[s];
+      out.spin_now[k] = w[s] + (half / inertia[s]) * t[s];
+    }
+    return out;
+  }
+
+  double take_mean_wall_torque(std::int64_t* steps_covered) override {
+    real* torque = p_.wall_torque.data();
+    const double sum = Exec::sum_of(n_, [=] TUMBLER_LAMBDA(int i) { return double(torque[i]); });
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { torque[i] = 0; });
+    const std::int64_t steps = steps_since_torque_;
+    steps_since_torque_ = 0;
+    if (steps_covered) *steps_covered = steps;
+    return steps > 0 ? sum / double(steps) : 0.0;
+  }
+
+  std::vector<Vec3> take_vertex_impulse() override {
+    std::vector<Vec3> out;
+    if (!setup_.record_vertex_impulse) return std::vector<Vec3>(wall_vertex_count_, Vec3{0, 0, 0});
+    vertex_impulse_.download(out);
+    Vec3* j = vertex_impulse_.data();
+    Exec::for_each(wall_vertex_count_, [=] TUMBLER_LAMBDA(int i) { j[i] = Vec3{0, 0, 0}; });
+    return out;
+  }
+
+  void set_wall_vertices(const std::vector<Vec3>& position,
+                         const std::vector<Vec3>& velocity) override {
+    if (static_cast<int>(position.size()) != wall_vertex_count_ ||
+        static_cast<int>(velocity.size()) != wall_vertex_count_)
+      throw std::invalid_argument("set_wall_vertices: vertex count differs from the walls'");
+    host_vertex_ = position;
+    vertex_.upload(position);
+    vertex_velocity_.upload(velocity);
+    build_wall_bins();
+    lists_stale_ = true;
+  }
+
+  CollisionSpectrum spectrum() const override {
+    CollisionSpectrum s;
+    spectrum_energy_.download(s.energy);
+    spectrum_count_.download(s.count);
+    useful_energy_.download(s.useful_energy);
+    useful_count_.download(s.useful_count);
+    s.bins = spectrum_.bins;
+    s.pair_types = setup_.material_count * (setup_.material_count + 1) / 2;
+    s.log10_min_energy = spectrum_.log10_min_energy;
+    s.bins_per_decade = spectrum_.bins_per_decade;
+    s.useful_threshold = spectrum_.useful_threshold;
+    return s;
+  }
+
+  // ---------------------------------------------------------------- setup
+  static void validate(const ChargeSetup& s) {
+    const std::size_t n = s.position.size();
+    if (s.velocity.size() != n || s.spin.size() != n || s.radius.size() != n ||
+        s.density.size() != n || s.material.size() != n)
+      throw std::invalid_argument("ChargeSetup: particle arrays differ in length");
+    if (s.material_count <= 0 ||
+        s.pair.size() != std::size_t(s.material_count) * std::size_t(s.material_count))
+      throw std::invalid_argument("ChargeSetup: pair table does not match material_count");
+    if (!(s.time_step > 0)) throw std::invalid_argument("ChargeSetup: time_step must be > 0");
+    if (!(s.skin > 0)) throw std::invalid_argument("ChargeSetup: skin must be > 0");
+    if (s.wall_triangle.size() % 3 != 0 || s.wall_triangle.size() / 3 != s.wall_triangle_material.size())
+      throw std::invalid_argument("ChargeSetup: wall triangles and materials differ");
+    for (int v : s.wall_triangle)
+      if (v < 0 || std::size_t(v) >= s.wall_vertex.size())
+        throw std::invalid_argument("ChargeSetup: wall triangle refers to a missing vertex");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(s.radius[i] > 0) || !(s.density[i] > 0))
+        throw std::invalid_argument("ChargeSetup: particle radius and density must be > 0");
+      if (s.material[i] < 0 || s.material[i] >= s.material_count)
+        throw std::invalid_argument("ChargeSetup: particle material out of range");
+    }
+    for (int m : s.wall_triangle_material)
+      if (m < 0 || m >= s.material_count)
+        throw std::invalid_argument("ChargeSetup: wall material out of range");
+    if (s.periodic_z && s.domain_min.z != real(0))
+      throw std::invalid_argument("ChargeSetup: a periodic z domain starts at z = 0");
+  }
+
+  void upload_particles(const ChargeSetup& s) {
+    std::vector<real> mass(n_), inertia(n_), zero(n_, real(0));
+    std::vector<int> id(n_);
+    max_radius_ = 0;
+    for (int i = 0; i < n_; ++i) {
+      const real r = s.radius[i];
+      mass[i] = real(4.0 / 3.0 * M_PI) * r * r * r * s.density[i];
+      inertia[i] = real(0.4) * mass[i] * r * r;
+      id[i] = i;
+      max_radius_ = std::max(max_radius_, double(r));
+    }
+    p_.resize(n_);
+    scratch_.resize(n_);
+    p_.position.upload(s.position);
+    p_.velocity.upload(s.velocity);
+    p_.spin.upload(s.spin);
+    p_.radius.upload(s.radius);
+    p_.mass.upload(mass);
+    p_.inertia.upload(inertia);
+    p_.material.upload(s.material);
+    p_.id.upload(id);
+    p_.wall_torque.upload(zero);
+    keys_.resize(n_);
+    slots_.resize(n_);
+    counts_.resize(n_ + 1);
+  }
+
+  void upload_walls(const ChargeSetup& s) {
+    wall_vertex_count_ = static_cast<int>(s.wall_vertex.size());
+    wall_triangle_count_ = static_cast<int>(s.wall_triangle_material.size());
+    host_vertex_ = s.wall_vertex;
+    host_triangle_ = s.wall_triangle;
+    vertex_.upload(s.wall_vertex);
+    vertex_velocity_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
+    triangle_.upload(s.wall_triangle);
+    triangle_material_.upload(s.wall_triangle_material);
+    if (s.record_vertex_impulse)
+      vertex_impulse_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
+    build_wall_bins();
+  }
+
+  /// Uniform bins over the triangles' bounding box (shell frame); a triangle is listed in
+  /// every bin its bounding box overlaps.
+  void build_wall_bins() {
+    TriangleWallView& w = walls_;
+    w.triangle_count = wall_triangle_count_;
+    w.vertex_count = wall_vertex_count_;
+    if (wall_triangle_count_ == 0) {
+      bin_offset_.upload(std::vector<int>{0, 0});
+      w.bins_x = w.bins_y = w.bins_z = 1;
+      w.bin_size = 1;
+      w.bin_origin = Vec3{0, 0, 0};
+    } else {
+      Vec3 lo = host_vertex_[0], hi = host_vertex_[0];
+      for (const Vec3& v : host_vertex_) {
+        lo = Vec3{std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
+        hi = Vec3{std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+      }
+      const double size = std::max(2.0 * max_radius_ + setup_.skin, 1e-6);
+      auto bins = [&](real a, real b) { return std::max(1, int(std::ceil((b - a) / size)) + 1); };
+      w.bin_origin = lo;
+      w.bin_size = real(size);
+      w.bins_x = bins(lo.x, hi.x);
+      w.bins_y = bins(lo.y, hi.y);
+      w.bins_z = bins(lo.z, hi.z);
+      const long long total = (long long)w.bins_x * w.bins_y * w.bins_z;
+      if (total > 50'000'000) throw std::invalid_argument("walls: too many triangle bins");
+      std::vector<std::vector<int>> members(total);
+      for (int t = 0; t < wall_triangle_count_; ++t) {
+        Vec3 a = host_vertex_[host_triangle_[3 * t]], b = a;
+        for (int k = 1; k < 3; ++k) {
+          const Vec3 v = host_vertex_[host_triangle_[3 * t + k]];
+          a = Vec3{std::min(a.x, v.x), std::min(a.y, v.y), std::min(a.z, v.z)};
+          b = Vec3{std::max(b.x, v.x), std::max(b.y, v.y), std::max(b.z, v.z)};
+        }
+        auto cell = [&](real v, real o, int nb) { return clamp_int(int(std::floor((v - o) / size)), 0, nb - 1); };
+        for (int z = cell(a.z, lo.z, w.bins_z); z <= cell(b.z, lo.z, w.bins_z); ++z)
+          for (int y = cell(a.y, lo.y, w.bins_y); y <= cell(b.y, lo.y, w.bins_y); ++y)
+            for (int x = cell(a.x, lo.x, w.bins_x); x <= cell(b.x, lo.x, w.bins_x); ++x)
+              members[(std::size_t(z) * w.bins_y + y) * w.bins_x + x].push_back(t);
+      }
+      std::vector<int> offset(total + 1, 0), list;
+      for (long long b = 0; b < total; ++b) {
+        offset[b + 1] = offset[b] + int(members[b].size());
+        list.insert(list.end(), members[b].begin(), members[b].end());
+      }
+      bin_offset_.upload(offset);
+      bin_triangle_.upload(list);
+    }
+    w.vertex = vertex_.data();
+    w.vertex_velocity = vertex_velocity_.data();
+    w.triangle = triangle_.data();
+    w.triangle_material = triangle_material_.data();
+    w.vertex_impulse = setup_.record_vertex_impulse ? vertex_impulse_.data() : nullptr;
+    w.bin_offset = bin_offset_.data();
+    w.bin_triangle = bin_triangle_.data();
+  }
+
+  void setup_grid(const ChargeSetup& s) {
+    CellGridView& g = grid_;
+    const double size = 2.0 * max_radius_ + s.skin;
+    g.cell_size = real(size);
+    g.origin = s.domain_min;
+    auto cells = [&](real a, real b) { return std::max(1, int(std::floor((b - a) / size))); };
+    g.cells_x = cells(s.domain_min.x, s.domain_max.x);
+    g.cells_y = cells(s.domain_min.y, s.domain_max.y);
+    g.cells_z = cells(s.domain_min.z, s.domain_max.z);
+    g.periodic_z = s.periodic_z ? 1 : 0;
+    g.period_z = s.domain_max.z;
+    if (s.periodic_z && g.cells_z < 3)
+      throw std::invalid_argument(
+          "periodic length " + std::to_string(double(s.domain_max.z)) +
+          " m is shorter than three cells of the largest diameter plus skin (" +
+          std::to_string(3 * size) + " m): the slice must be at least that long");
+    const long long total = (long long)g.cells_x * g.cells_y * g.cells_z;
+    if (total > 200'000'000) throw std::invalid_argument("particle grid: too many cells");
+    cell_count_ = int(total);
+    cell_start_.resize(cell_count_);
+    cell_end_.resize(cell_count_);
+    g.cell_start = cell_start_.data();
+    g.cell_end = cell_end_.data();
+  }
+
+  void setup_spectrum(const ChargeSetup& s) {
+    const int types = s.material_count * (s.material_count + 1) / 2;
+    spectrum_energy_.upload(std::vector<double>(std::size_t(types) * 2 * s.spectrum_bins, 0.0));
+    spectrum_count_.upload(std::vector<unsigned long long>(std::size_t(types) * 2 * s.spectrum_bins, 0));
+    useful_energy_.upload(std::vector<double>(types, 0.0));
+    useful_count_.upload(std::vector<unsigned long long>(types, 0));
+    spectrum_ = CollisionSpectrumView{spectrum_energy_.data(), spectrum_count_.data(),
+                                      useful_energy_.data(), useful_count_.data(),
+                                      std::log10(s.spectrum_min_energy), s.spectrum_bins_per_decade,
+                                      s.spectrum_bins, s.material_count, s.useful_impact_energy};
+  }
+
+  void set_angle(double a) {
+    angle_ = a;
+    step_.shell_cos = real(std::cos(a));
+    step_.shell_sin = real(std::sin(a));
+  }
+
+  // ---------------------------------------------------------------- the step
+  void compute_forces() {
+    const ParticleView p = p_.view(n_);
+    const CellGridView g = grid_;
+    const TriangleWallView w = walls_;
+    const StepParameters s = step_;
+    const NeighbourListView pl = particle_list_.view(), wl = wall_list_.view();
+    const CollisionSpectrumView sp = spectrum_;
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, wl, sp); });
+  }
+
+  void integrate() {
+    const ParticleView p = p_.view(n_);
+    const StepParameters s = step_;
+    const int periodic = grid_.periodic_z;
+    const real period = grid_.period_z;
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { integrate_particle(i, p, s, periodic, period); });
+  }
+
+  bool lists_need_rebuild() {
+    const ParticleView p = p_.view(n_);
+    const StepParameters s = step_;
+    const int periodic = grid_.periodic_z;
+    const real period = grid_.period_z;
+    const real half_skin = real(0.5) * step_.skin;
+    int* flag = flag_.data();
+    Exec::write(flag, 0);
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+      if (displacement_since_build(i, p, s, periodic, period) > half_skin) *flag = 1;
+    });
+    return Exec::read(flag) != 0;
+  }
+
+  /// Sorts the slots by cell, rebuilds the cell grid and both Verlet lists, and carries
+  /// every contact's history over to the new lists.
+  void rebuild_lists() {
+    const bool first = stats_.list_builds == 0;
+    int* keys = keys_.data();
+    int* slots = slots_.data();
+    {
+      const ParticleView p = p_.view(n_);
+      const CellGridView g = grid_;
+      Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+        keys[i] = cell_index(g, p.position[i]);
+        slots[i] = i;
+      });
+    }
+    Exec::sort_by_key(keys, slots, n_, cell_count_);
+    reorder(slots);
+    {
+      int* start = cell_start_.data();
+      int* end = cell_end_.data();
+      const int n = n_;
+      Exec::for_each(cell_count_, [=] TUMBLER_LAMBDA(int c) {
+        start[c] = -1;
+        end[c] = -1;
+      });
+      Exec::for_each(n_, [=] TUMBLER_LAMBDA(int k) {
+        if (k == 0 || keys[k] != keys[k - 1]) start[keys[k]] = k;
+        if (k == n - 1 || keys[k] != keys[k + 1]) end[keys[k]] = k + 1;
+      });
+    }
+    const int* old_slot = first ? nullptr : slots;
+    old_particle_list_.swap(particle_list_);
+    old_wall_list_.swap(wall_list_);
+    stats_.particle_list_entries = build_list(particle_list_, old_particle_list_, old_slot, false);
+    stats_.wall_list_entries = build_list(wall_list_, old_wall_list_, old_slot, true);
+    {
+      const ParticleView p = p_.view(n_);
+      const StepParameters s = step_;
+      Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+        p.position_at_build[i] = p.position[i];
+        p.shell_position_at_build[i] = to_shell_frame(s, p.position[i]);
+      });
+    }
+    lists_stale_ = false;
+    ++stats_.list_builds;
+  }
+
+  /// Count, scan, write: one list in compressed rows.
+  std::int64_t build_list(ListBuffers<Exec>& list, ListBuffers<Exec>& old, const int* old_slot,
+                          bool walls) {
+    list.offset.resize(n_ + 1);
+    const ParticleView p = p_.view(n_);
+    const CellGridView g = grid_;
+    const TriangleWallView w = walls_;
+    const StepParameters s = step_;
+    const NeighbourListView none{nullptr, nullptr, nullptr};
+    const NeighbourListView previous = old_slot ? old.view() : none;
+    int* counts = counts_.data();
+    int* overflow = flag_.data();
+    Exec::write(overflow, 0);
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+      const int c = walls ? build_wall_list(i, p, w, s, false, none, none, nullptr)
+                          : build_particle_list(i, p, g, s, false, none, none, nullptr);
+      if (c < 0) *overflow = 1;
+      counts[i] = c < 0 ? 0 : c;
+    });
+    if (Exec::read(overflow))
+      throw std::runtime_error("a particle is near more than " + std::to_string(max_wall_entries) +
+                               " wall triangles: refine the particle size or coarsen the wall mesh");
+    const int total = Exec::exclusive_scan(counts, list.offset.data(), n_);
+    list.partner.resize(std::max(total, 1));
+    list.history.resize(std::max(total, 1));
+    const NeighbourListView out = list.view();
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+      if (walls) {
+        build_wall_list(i, p, w, s, true, out, previous, old_slot);
+      } else {
+        build_particle_list(i, p, g, s, true, out, previous, old_slot);
+      }
+    });
+    return total;
+  }
+
+  /// Moves every per-slot field to the order `slots` (new slot k takes old slot slots[k]).
+  void reorder(const int* slots) {
+    const ParticleView a = p_.view(n_);
+    const ParticleView b = scratch_.view(n_);
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int k) {
+      const int o = slots[k];
+      b.position[k] = a.position[o];
+      b.velocity[k] = a.velocity[o];
+      b.spin[k] = a.spin[o];
+      b.force[k] = a.force[o];
+      b.torque[k] = a.torque[o];
+      b.radius[k] = a.radius[o];
+      b.mass[k] = a.mass[o];
+      b.inertia[k] = a.inertia[o];
+      b.material[k] = a.material[o];
+      b.id[k] = a.id[o];
+      b.wall_torque[k] = a.wall_torque[o];
+    });
+    std::swap(p_, scratch_);
+  }
+
+  // ---------------------------------------------------------------- state
+  ChargeSetup setup_;
+  int n_ = 0;
+  double max_radius_ = 0;
+  ParticleBuffers<Exec> p_, scratch_;
+  ListBuffers<Exec> particle_list_, old_particle_list_, wall_list_, old_wall_list_;
+  Buffer<int> keys_, slots_, counts_, flag_, cell_start_, cell_end_;
+  int cell_count_ = 0;
+  CellGridView grid_{};
+  // walls
+  int wall_vertex_count_ = 0, wall_triangle_count_ = 0;
+  std::vector<Vec3> host_vertex_;
+  std::vector<int> host_triangle_;
+  Buffer<Vec3> vertex_, vertex_velocity_, vertex_impulse_;
+  Buffer<int> triangle_, triangle_material_, bin_offset_, bin_triangle_;
+  TriangleWallView walls_{};
+  // spectra
+  Buffer<double> spectrum_energy_, useful_energy_;
+  Buffer<unsigned long long> spectrum_count_, useful_count_;
+  CollisionSpectrumView spectrum_{};
+  Buffer<ContactPairParameters> pair_;
+  StepParameters step_{};
+  double angle_ = 0, omega_ = 0, time_ = 0;
+  std::int64_t steps_since_torque_ = 0;
+  bool lists_stale_ = false;
+  ChargeStatistics stats_;
+};
+
+}  // namespace tumbler::charge::detail

@@ -1,0 +1,84 @@
+// The CPU and CUDA backends run the same functions (particle_step.h); this checks they
+// give the same trajectories. A heap of 2000 mixed-size balls falls into a turning
+// drum of triangles with friction and rolling resistance; after 3000 steps (many
+// collisions each) positions agree within 1e-6 of the smallest radius, and the mill
+// torque and collision counts within 1e-6 relative. Differences come only from the
+// order of floating-point sums and nvcc's fused multiply-adds, amplified by the
+// chaos of a granular flow, hence the short run. Skips where no GPU exists.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "charge_test_support.h"
+
+namespace tumbler::charge::test {
+namespace {
+
+ChargeSetup drum_case() {
+  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5, 1e8, 1e5, 0.05,
+                                     RollingResistanceModel::constant_torque);
+  const double R = 0.15, L = 0.06;
+  s.time_step = 2e-5;
+  s.skin = 0.001;
+  s.periodic_z = true;
+  s.domain_min = Vec3{real(-R), real(-R), 0};
+  s.domain_max = Vec3{real(R), real(R), real(L)};
+  // A 48-sided drum extruded over the periodic length.
+  const int sides = 48;
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2 * M_PI * k / sides;
+    for (double z : {0.0, L}) s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
+  }
+  for (int k = 0; k < sides; ++k) {
+    const int a0 = 2 * k, a1 = 2 * k + 1, b0 = 2 * ((k + 1) % sides), b1 = b0 + 1;
+    for (int v : {a0, b0, b1, a0, b1, a1}) s.wall_triangle.push_back(v);
+    s.wall_triangle_material.push_back(1);
+    s.wall_triangle_material.push_back(1);
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  int placed = 0;
+  for (int k = 0; placed < 2000 && k < 100000; ++k) {
+    const double x = -0.12 + 0.24 * u(rng), y = -0.12 + 0.24 * u(rng), z = L * u(rng);
+    if (x * x + y * y > 0.12 * 0.12) continue;
+    bool clash = false;
+    for (int j = 0; j < placed && !clash; ++j) {
+      Vec3 d = s.position[j] - Vec3{real(x), real(y), real(z)};
+      if (d.z > L / 2) d.z -= L;
+      if (d.z < -L / 2) d.z += L;
+      clash = norm(d) < 0.0085;
+    }
+    if (clash) continue;
+    add_particle(s, Vec3{real(x), real(y), real(z)}, Vec3{0, 0, 0}, real(0.0025 + 0.0015 * u(rng)));
+    ++placed;
+  }
+  return s;
+}
+
+TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
+  if (!cuda_device_available()) GTEST_SKIP() << "no CUDA device: the parity test runs on the GPU machine";
+  const ChargeSetup s = drum_case();
+  auto cpu = make_charge_solver(s, Backend::cpu);
+  auto gpu = make_charge_solver(s, Backend::cuda);
+  for (auto* solver : {cpu.get(), gpu.get()}) solver->set_shell_omega(3.0);
+  cpu->advance(3000);
+  gpu->advance(3000);
+  const ParticleSnapshot a = cpu->snapshot(), b = gpu->snapshot();
+  double worst = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) worst = std::max(worst, double(norm(a.position[i] - b.position[i])));
+  EXPECT_LT(worst, 1e-6 * 0.0025);
+  const double ta = cpu->take_mean_wall_torque(), tb = gpu->take_mean_wall_torque();
+  EXPECT_NEAR(ta, tb, 1e-6 * std::abs(ta));
+  const CollisionSpectrum sa = cpu->spectrum(), sb = gpu->spectrum();
+  unsigned long long ca = 0, cb = 0;
+  for (auto c : sa.count) ca += c;
+  for (auto c : sb.count) cb += c;
+  EXPECT_GT(ca, 1000u);
+  EXPECT_NEAR(double(ca), double(cb), 1e-6 * double(ca) + 2);
+  EXPECT_EQ(cpu->statistics().list_builds, gpu->statistics().list_builds);
+}
+
+}  // namespace
+}  // namespace tumbler::charge::test
