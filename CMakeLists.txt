@@ -72,11 +72,12 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-
 # ---------------------------------------------------------------------------
 # Parts
 # ---------------------------------------------------------------------------
+# charge, meshes and the mill case need nothing but the compiler (and CUDA): they build
+# in the charge-only configuration too. The program, its output and the structure need
+# deal.II, HDF5 and VTK.
 add_subdirectory(charge)
-if(NOT TUMBLER_CHARGE_ONLY)
-  add_subdirectory(meshes)
-  add_subdirectory(coupling)
-endif()
+add_subdirectory(meshes)
+add_subdirectory(coupling)
 
 if(TUMBLER_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -3,6 +3,7 @@ add_library(tumbler_charge STATIC
   src/charge_solver.cc
   src/contact_calibration.cc
   src/cpu/cpu_backend.cc
+  src/lattice_fill.cc
 )
 target_include_directories(tumbler_charge PUBLIC include PRIVATE src)
 target_link_libraries(tumbler_charge PUBLIC OpenMP::OpenMP_CXX)

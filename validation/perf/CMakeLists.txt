@@ -1,1 +1,3 @@
-
+# Benchmarks print rates as JSON lines; they are never timed tests.
+add_executable(charge_benchmark charge_benchmark.cc)
+target_link_libraries(charge_benchmark PRIVATE tumbler_mill)
