@@ -58,6 +58,9 @@ if(NOT TUMBLER_CUDA STREQUAL "OFF")
 endif()
 message(STATUS "Tumbler: CUDA backend ${TUMBLER_HAVE_CUDA}, precision ${TUMBLER_PRECISION}")
 
+if(NOT TUMBLER_CHARGE_ONLY)
+  enable_language(C)  # the MPI C bindings that parallel HDF5 needs
+endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 if(TUMBLER_SANITIZE)

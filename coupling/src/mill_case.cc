@@ -85,10 +85,10 @@ void check_case(const MillCase& c) {
     throw CaseError("Charge/Size classes",
                     "the largest ball (" + fmt_double(d_max) + " m) does not fit the " +
                         fmt_double(gap) + " m gap between lifters");
-  if (c.periodic && c.slice_length < 3 * d_max * (1 + c.skin_fraction))
+  if (c.periodic && c.slice_length < 3 * d_max * 1.05)
     throw CaseError("Mill/Length", "a periodic slice of " + fmt_double(c.slice_length) +
-                                       " m is shorter than three largest diameters plus skin (" +
-                                       fmt_double(3 * d_max * (1 + c.skin_fraction)) + " m)");
+                                       " m is shorter than three largest diameters plus a skin (" +
+                                       fmt_double(3 * d_max * 1.05) + " m)");
 }
 
 }  // namespace
@@ -235,7 +235,9 @@ MillModel build_mill_model(const MillCase& c) {
   }
 
   s.gravity = Vec3{0, real(-g), 0};
+  // The periodic grid needs three cells of (largest diameter + skin) along the slice.
   s.skin = c.skin_fraction * d_min;
+  if (c.periodic) s.skin = std::min(s.skin, 0.999 * L / 3 - d_max);
   s.contact_tolerance = 1e-9 * R;
   s.periodic_z = c.periodic;
   s.domain_min = Vec3{real(-r_shell), real(-r_shell), real(0)};

@@ -51,7 +51,8 @@ ChargeSetup drum_case() {
       clash = norm(d) < 0.0085;
     }
     if (clash) continue;
-    add_particle(s, Vec3{real(x), real(y), real(z)}, Vec3{0, 0, 0}, real(0.0025 + 0.0015 * u(rng)));
+    add_particle(s, Vec3{real(x), real(y), real(z)}, Vec3{real(u(rng) - 0.5), real(u(rng) - 0.5), real(u(rng) - 0.5)},
+                 real(0.0025 + 0.0015 * u(rng)));
     ++placed;
   }
   return s;

@@ -56,7 +56,7 @@ struct MillCase {
   double steps_per_contact = 20;      ///< automatic step = shortest contact time / this
   double min_steps_per_contact = 10;  ///< a user step giving fewer is an error
   double impact_speed = 0;            ///< for contact times; 0: 2 x shell speed + free fall over D
-  double skin_fraction = 0.1;         ///< Verlet skin / smallest diameter
+  double skin_fraction = 0.4;         ///< Verlet skin / smallest diameter (larger: fewer list builds, longer lists)
   unsigned seed = 1;
 };
 

@@ -1,0 +1,51 @@
+#pragma once
+/// @file case_parameters.h
+/// The case file: deal.II ParameterHandler subsections Mill, Liner, Charge, Output.
+/// No deal.II type appears here; the handler lives in case_parameters.cc.
+
+#include <string>
+
+#include "tumbler/coupling/mill_case.h"
+
+namespace tumbler::coupling {
+
+/// What a run does besides the physics.
+struct RunOptions {
+  std::string backend = "auto";       ///< cpu, cuda or auto (cuda when a device exists)
+  std::string output_directory = "tumbler-output";
+  double sample_interval = 0.01;      ///< torque/power sample [s]
+  double field_interval = 0.01;       ///< polar-grid sample [s]
+  double frame_interval = 0.1;        ///< ParaView frame [s]; 0: none
+  int radial_bins = 24, angular_bins = 72;
+  bool plots = true;
+  double useful_impact_energy = 2.5e-5;  ///< [J]
+};
+
+struct Case {
+  MillCase mill;
+  RunOptions run;
+  std::string text;    ///< the case file as read (or the embedded default)
+  std::string source;  ///< file name, or "embedded default"
+};
+
+/// Reads a case file, or the embedded default when `path` is empty. Every value is
+/// checked against its pattern and range; a bad one throws CaseInputError with the
+/// file, line, parameter and the allowed values.
+Case read_case(const std::string& path);
+
+/// Every parameter with its default, pattern and meaning, in case-file syntax.
+std::string describe_parameters();
+
+/// The embedded default case (the pilot mill, short and coarse).
+std::string default_case_text();
+
+/// A bad case: the message already names the file, line and parameter.
+class CaseInputError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Line of `set Name` inside `subsection` path "A/B/Name" in a case text, or 0.
+int find_parameter_line(const std::string& text, const std::string& parameter_path);
+
+}  // namespace tumbler::coupling

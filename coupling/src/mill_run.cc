@@ -1,0 +1,277 @@
+#include "tumbler/coupling/mill_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/core.h>
+
+#include "tumbler/coupling/case_error.h"
+#include "tumbler/coupling/charge_field_average.h"
+#include "tumbler/coupling/result_file.h"
+#include "tumbler/coupling/vtk_output.h"
+#include "tumbler/charge/step_view.h"
+
+#ifndef TUMBLER_PLOT_SCRIPT
+#define TUMBLER_PLOT_SCRIPT ""
+#endif
+#ifndef TUMBLER_VERSION
+#define TUMBLER_VERSION "0"
+#endif
+
+namespace tumbler::coupling {
+namespace {
+
+namespace fs = std::filesystem;
+
+MillModel checked_model(const Case& c) {
+  try {
+    return build_mill_model(c.mill);
+  } catch (const CaseError& e) {
+    const int line = find_parameter_line(c.text, e.parameter());
+    throw CaseInputError(c.source + (line ? ":" + std::to_string(line) : std::string()) + ": " +
+                         e.parameter() + ": " + e.what());
+  }
+}
+
+/// Progress on one terminal line: revolutions, simulated time, rate, time left.
+void draw_progress(double done_fraction, double revolutions, double t, double rate, double left_s) {
+  const int width = 30;
+  const int filled = int(done_fraction * width);
+  std::fprintf(stderr, "\r[%s%s] %5.1f%%  rev %5.2f  t %7.3f s  %.3g particle-steps/s  left %4.0f s ",
+               std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+               100 * done_fraction, revolutions, t, rate, left_s);
+  std::fflush(stderr);
+}
+
+std::string pair_name(const std::vector<std::string>& names, int a, int b) {
+  auto label = [](const std::string& n) { return n == "steel" ? std::string("ball") : n; };
+  return label(names[a]) + "-" + label(names[b]);
+}
+
+}  // namespace
+
+RunSummary run_mill(const Case& c, bool progress) {
+  MillModel m = checked_model(c);
+  m.setup.useful_impact_energy = c.run.useful_impact_energy;
+  charge::Backend backend = charge::Backend::cpu;
+  if (c.run.backend == "cuda" || (c.run.backend == "auto" && charge::cuda_device_available()))
+    backend = charge::Backend::cuda;
+
+  const double dt = m.setup.time_step;
+  const double R = c.mill.profile.liner_radius;
+  const std::size_t n = m.setup.position.size();
+  std::printf("Tumbler %s: %s\n", TUMBLER_VERSION, c.source.c_str());
+  std::printf("  mill: D = %.3f m, slice %.3f m of %.3f m, %u lifters, J = %.2f, %.0f%% of critical "
+              "(N_c = %.2f rpm, %.2f rpm, omega = %.3f rad/s)\n",
+              2 * R, c.mill.slice_length, c.mill.full_length, c.mill.profile.lifter_count,
+              c.mill.filling, 100 * c.mill.fraction_of_critical, m.critical_speed_rpm,
+              m.omega * 60 / (2 * M_PI), m.omega);
+  std::printf("  charge: %zu particles, %.2f kg in the slice; walls: %zu triangles\n", n,
+              m.charge_mass, m.walls.triangle_count());
+  std::printf("  time step %.3e s = shortest contact time %.3e s / %.1f (impact speed %.2f m/s); "
+              "stable limit %.3e s; Rayleigh step %.3e s (dt = %.2f of it)\n",
+              dt, m.shortest_contact_time, m.shortest_contact_time / dt, m.impact_speed,
+              m.stable_time_step, m.rayleigh_time_step, dt / m.rayleigh_time_step);
+  std::printf("  backend %s%s, precision %s\n", backend == charge::Backend::cuda ? "cuda " : "cpu",
+              backend == charge::Backend::cuda ? charge::cuda_device_name().c_str() : "",
+              charge::precision_name);
+
+  // Output only after every check passed.
+  const fs::path dir = c.run.output_directory;
+  fs::create_directories(dir);
+  ResultFile result((dir / "result.h5").string());
+  result.write_text("/case/parameters", c.text);
+  result.set_attribute("/case", "tumbler_version", std::string(TUMBLER_VERSION));
+  result.set_attribute("/case", "backend", std::string(backend == charge::Backend::cuda ? "cuda" : "cpu"));
+  result.set_attribute("/case", "precision", std::string(charge::precision_name));
+  result.set_attribute("/case", "device", backend == charge::Backend::cuda ? charge::cuda_device_name() : "cpu");
+  result.set_attribute("/case", "time_step_s", dt);
+  result.set_attribute("/case", "particles", double(n));
+
+  auto solver = charge::make_charge_solver(m.setup, backend);
+  const double ramp_start = c.mill.settling_time;
+  const double ramp_end = ramp_start + c.mill.spin_up_time;
+  const double end_angle_after_ramp = c.mill.revolutions * 2 * M_PI;
+  // The angle turned during the ramp is omega * spin_up / 2; the run ends at ramp_end plus
+  // the revolutions at full speed.
+  const double t_end = ramp_end + (m.omega > 0 ? end_angle_after_ramp / m.omega : 0.0);
+  const int sample_steps = std::max(1, int(std::lround(c.run.sample_interval / dt)));
+  const int field_every = std::max(1, int(std::lround(c.run.field_interval / c.run.sample_interval)));
+  const int frame_every = c.run.frame_interval > 0
+                              ? std::max(1, int(std::lround(c.run.frame_interval / c.run.sample_interval)))
+                              : 0;
+  const double scale = c.mill.full_length / c.mill.slice_length;
+
+  ChargeFieldAverage field(R, c.mill.slice_length, c.run.radial_bins, c.run.angular_bins);
+  std::vector<double> ts, revs, torque, power, power_full;
+  std::vector<double> revolution_mean;
+  double angle_at_ramp_end = 0, revolution_energy = 0, revolution_time = 0;
+  int revolution_index = 0;
+  std::vector<std::pair<double, std::string>> particle_frames, liner_frames;
+  std::vector<std::array<int, 3>> tris;
+  for (const auto& t : m.walls.triangles) tris.push_back({int(t[0]), int(t[1]), int(t[2])});
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  long long sample = 0;
+  while (solver->time() < t_end - 0.5 * dt) {
+    const double t = solver->time();
+    double omega = 0;
+    if (t >= ramp_end) omega = m.omega;
+    else if (t > ramp_start) omega = m.omega * (t - ramp_start) / std::max(c.mill.spin_up_time, 1e-12);
+    solver->set_shell_omega(omega);
+    const int steps = std::max(1, std::min(sample_steps, int(std::ceil((t_end - t) / dt - 0.5))));
+    solver->advance(steps);
+    ++sample;
+    const double T = solver->take_mean_wall_torque();
+    const double P = -T * omega;
+    ts.push_back(solver->time());
+    revs.push_back(solver->shell_angle() / (2 * M_PI));
+    torque.push_back(T);
+    power.push_back(P);
+    power_full.push_back(P * scale);
+    const bool full_speed = solver->time() > ramp_end;
+    if (full_speed) {
+      if (angle_at_ramp_end == 0) angle_at_ramp_end = solver->shell_angle();
+      revolution_energy += P * scale * steps * dt;
+      revolution_time += steps * dt;
+      const int rev = int((solver->shell_angle() - angle_at_ramp_end) / (2 * M_PI));
+      if (rev > revolution_index) {
+        revolution_mean.push_back(revolution_energy / revolution_time);
+        revolution_energy = revolution_time = 0;
+        revolution_index = rev;
+      }
+      if (sample % field_every == 0) field.add(solver->snapshot());
+    }
+    if (frame_every && sample % frame_every == 0) {
+      const charge::ParticleSnapshot p = solver->snapshot();
+      ParticleFrame f;
+      for (std::size_t k = 0; k < p.position.size(); ++k) {
+        f.position.push_back({p.position[k].x, p.position[k].y, p.position[k].z});
+        f.velocity.push_back({p.velocity_now[k].x, p.velocity_now[k].y, p.velocity_now[k].z});
+        f.radius.push_back(p.radius[k]);
+        f.material.push_back(p.material[k]);
+        f.id.push_back(int(k));
+      }
+      const std::string name = fmt::format("particles_{:05d}.vtp", particle_frames.size());
+      write_particles_vtp((dir / name).string(), f);
+      particle_frames.emplace_back(solver->time(), name);
+      const double a = solver->shell_angle();
+      std::vector<std::array<double, 3>> verts;
+      for (const auto& v : m.walls.vertices)
+        verts.push_back({std::cos(a) * v[0] - std::sin(a) * v[1], std::sin(a) * v[0] + std::cos(a) * v[1], v[2]});
+      const std::string liner_name = fmt::format("liner_{:05d}.vtp", liner_frames.size());
+      std::vector<double> tag(m.walls.triangle_tag.begin(), m.walls.triangle_tag.end());
+      write_surface_vtp((dir / liner_name).string(), verts, tris, {{"segment", tag}});
+      liner_frames.emplace_back(solver->time(), liner_name);
+    }
+    if (progress) {
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      const double rate = double(n) * solver->statistics().steps / std::max(seconds, 1e-9);
+      const double frac = solver->time() / t_end;
+      draw_progress(frac, solver->shell_angle() / (2 * M_PI), solver->time(), rate,
+                    seconds / std::max(frac, 1e-9) * (1 - frac));
+    }
+  }
+  if (progress) std::fprintf(stderr, "\n");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  RunSummary s;
+  s.particles = (long long)n;
+  s.particle_steps_per_second = double(n) * solver->statistics().steps / std::max(seconds, 1e-9);
+  if (revolution_time > 0.5 * 2 * M_PI / std::max(m.omega, 1e-12)) revolution_mean.push_back(revolution_energy / revolution_time);
+
+  // Mean power: from the 2nd revolution on, or everything at full speed if fewer.
+  double sum = 0, weight = 0;
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    if (ts[k] <= ramp_end) continue;
+    const double rev = (revs[k] * 2 * M_PI - angle_at_ramp_end) / (2 * M_PI);
+    if (revolution_mean.size() >= 2 && rev < 1.0) continue;
+    sum += power_full[k];
+    weight += 1;
+  }
+  s.mean_power_full_length_W = weight > 0 ? sum / weight : 0;
+
+  result.write_vector("/time_series/time", ts, "s");
+  result.write_vector("/time_series/revolutions", revs, "1");
+  result.write_vector("/time_series/torque", torque, "N m");
+  result.write_vector("/time_series/power", power, "W");
+  result.write_vector("/time_series/power_full_length", power_full, "W");
+  result.write_vector("/power/revolution_mean", revolution_mean, "W");
+  result.set_attribute("/power", "mean_net_power_W", s.mean_power_full_length_W);
+  result.set_attribute("/power", "slice_length_m", c.mill.slice_length);
+  result.set_attribute("/power", "full_length_m", c.mill.full_length);
+
+  // Spectra.
+  const charge::CollisionSpectrum sp = solver->spectrum();
+  std::vector<double> edges;
+  for (int b = 0; b <= sp.bins; ++b) edges.push_back(std::pow(10.0, sp.log10_min_energy + b / sp.bins_per_decade));
+  result.write_vector("/spectra/bin_edges", edges, "J");
+  result.set_attribute("/spectra", "useful_threshold_J", sp.useful_threshold);
+  const int nm = m.setup.material_count;
+  for (int a = 0; a < nm; ++a)
+    for (int b = a; b < nm; ++b) {
+      const int type = charge::pair_type_index(a, b, nm);
+      const std::string g = "/spectra/" + pair_name(m.material_names, a, b);
+      std::vector<double> counts[2], energy[2];
+      double total[2] = {0, 0};
+      for (int kind = 0; kind < 2; ++kind)
+        for (int bin = 0; bin < sp.bins; ++bin) {
+          const std::size_t at = (std::size_t(type) * 2 + kind) * sp.bins + bin;
+          counts[kind].push_back(double(sp.count[at]));
+          energy[kind].push_back(sp.energy[at]);
+          total[kind] += sp.energy[at];
+        }
+      result.write_vector(g + "/normal_count", counts[0], "1");
+      result.write_vector(g + "/normal_energy", energy[0], "J");
+      result.write_vector(g + "/shear_count", counts[1], "1");
+      result.write_vector(g + "/shear_energy", energy[1], "J");
+      result.set_attribute(g, "useful_share", total[0] > 0 ? sp.useful_energy[type] / total[0] : 0.0);
+      result.set_attribute(g, "useful_count", double(sp.useful_count[type]));
+      result.set_attribute(g, "total_normal_energy_J", total[0]);
+      result.set_attribute(g, "total_shear_energy_J", total[1]);
+    }
+
+  // Averaged charge field and toe/shoulder in the band just inside the lifter tips.
+  double d_mean = 0;
+  for (const auto& k : c.mill.classes) d_mean += k.mass_fraction * k.diameter;
+  const double tip = R - c.mill.profile.lifter_height;
+  const auto ts_angles = field.toe_and_shoulder(tip - 3 * d_mean, tip);
+  s.toe_deg = ts_angles.toe_deg;
+  s.shoulder_deg = ts_angles.shoulder_deg;
+  s.toe_found = ts_angles.found && field.samples() > 0;
+  result.write_vector("/charge_field/radius_edges", field.radius_edges(), "m");
+  result.write_vector("/charge_field/angle_edges_deg", field.angle_edges_deg(), "deg");
+  result.write_matrix("/charge_field/solid_fraction", c.run.radial_bins, c.run.angular_bins, field.solid_fraction(), "1");
+  result.write_matrix("/charge_field/velocity_radial", c.run.radial_bins, c.run.angular_bins, field.radial_velocity(), "m/s");
+  result.write_matrix("/charge_field/velocity_tangential", c.run.radial_bins, c.run.angular_bins, field.tangential_velocity(), "m/s");
+  result.set_attribute("/charge_field", "toe_angle_deg", s.toe_deg);
+  result.set_attribute("/charge_field", "shoulder_angle_deg", s.shoulder_deg);
+  result.set_attribute("/charge_field", "samples", double(field.samples()));
+  result.set_attribute("/charge_field", "angle_convention",
+                       std::string("sensor: 0 deg at 9 o'clock, growing with the counterclockwise rotation"));
+  result.set_attribute("/performance", "particle_steps_per_s", s.particle_steps_per_second);
+  result.set_attribute("/performance", "wall_seconds", seconds);
+  if (!particle_frames.empty()) {
+    write_pvd((dir / "particles.pvd").string(), particle_frames);
+    write_pvd((dir / "liner.pvd").string(), liner_frames);
+  }
+  s.result_file = result.finalize();
+
+  std::printf("  mean net power, full length: %.2f kW (slice %.3f kW)\n", s.mean_power_full_length_W / 1e3,
+              s.mean_power_full_length_W / scale / 1e3);
+  if (s.toe_found)
+    std::printf("  toe %.1f deg, shoulder %.1f deg (sensor convention: 0 at 9 o'clock, growing with rotation)\n",
+                s.toe_deg, s.shoulder_deg);
+  std::printf("  %.3g particle-steps/s over %.1f s wall time\n", s.particle_steps_per_second, seconds);
+  std::printf("  wrote %s\n", s.result_file.c_str());
+  if (c.run.plots && std::string(TUMBLER_PLOT_SCRIPT).size() && fs::exists("/usr/bin/python3")) {
+    const std::string cmd = "/usr/bin/python3 '" + std::string(TUMBLER_PLOT_SCRIPT) + "' '" + s.result_file +
+                            "' --out '" + dir.string() + "'";
+    if (std::system(cmd.c_str()) != 0) std::printf("  (plotting failed; the HDF5 result is complete)\n");
+  }
+  return s;
+}
+
+}  // namespace tumbler::coupling

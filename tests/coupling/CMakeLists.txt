@@ -1,0 +1,11 @@
+include(${CMAKE_CURRENT_SOURCE_DIR}/output_tests.cmake)
+
+# Case files and the tumbler program: bad input is rejected with the parameter and line.
+add_executable(test_case_input test_case_input.cc)
+target_link_libraries(test_case_input PRIVATE tumbler_case GTest::gtest_main)
+target_compile_definitions(test_case_input PRIVATE TUMBLER_EXECUTABLE="$<TARGET_FILE:tumbler>")
+gtest_discover_tests(test_case_input PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(test_mill_case test_mill_case.cc)
+target_link_libraries(test_mill_case PRIVATE tumbler_case GTest::gtest_main)
+gtest_discover_tests(test_mill_case PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
