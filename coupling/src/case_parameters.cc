@@ -295,7 +295,7 @@ Case read_case(const std::string& path) {
   }
   try {
     std::istringstream in(text);
-    prm.parse_input(in, source, "", true);
+    prm.parse_input(in, source, "", false);  // unknown entries are errors
   } catch (const dealii::ExceptionBase& e) {
     std::ostringstream msg;
     e.print_info(msg);

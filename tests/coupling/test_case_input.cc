@@ -52,7 +52,7 @@ TEST(CaseInput, OutOfRangeValueNamesTheRange) {
   const std::string e = error_of(f);
   EXPECT_NE(e.find("Filling"), std::string::npos) << e;
   EXPECT_NE(e.find("0.6"), std::string::npos) << e;  // the allowed upper bound
-  EXPECT_NE(e.find("line <2>"), std::string::npos) << e;
+  EXPECT_NE(e.find("Line <2>"), std::string::npos) << e;
 }
 
 TEST(CaseInput, OverlappingLiftersAreRejectedWithTheLine) {
@@ -79,7 +79,7 @@ TEST(CaseInput, BallsWiderThanTheGapAreRejected) {
 TEST(CaseInput, FillThatDoesNotFitIsRejected) {
   const std::string f = write_case("fill.prm",
                                    "subsection Charge\n  set Filling = 0.6\n  set Bed porosity = 0.2\n"
-                                   "  set Size classes = 0.06:1:steel\nend\n");
+                                   "  set Size classes = 0.03:1:steel\nend\n");
   const std::string e = error_of(f);
   EXPECT_NE(e.find("Charge/Filling"), std::string::npos) << e;
   EXPECT_NE(e.find("does not fit"), std::string::npos) << e;
