@@ -304,9 +304,9 @@ hid_t open_or_create(hid_t file, const std::string& object, bool present) {
 
 }  // namespace
 
-void ResultFile::set_attribute(const std::string& object_in, const std::string& name,
-                               double value) {
-  QuietErrors quiet;
+void ResultFile::write_scalar_attribute(const std::string& object_in, const std::string& name,
+                                        std::int64_t file_type, std::int64_t memory_type,
+                                        const void* value) {
   const std::string object = normalize(object_in);
   const std::string what = "attribute '" + name + "' of";
   require_open("set " + what + " '" + object + "'");
@@ -319,37 +319,25 @@ void ResultFile::set_attribute(const std::string& object_in, const std::string& 
   }
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   if (!space.ok()) fail("set " + what, object, hdf5_error());
-  Handle attr(H5Acreate2(obj.get(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                         H5P_DEFAULT),
+  Handle attr(H5Acreate2(obj.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
               H5Aclose);
-  if (!attr.ok() || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) {
+  if (!attr.ok() || H5Awrite(attr.get(), memory_type, value) < 0) {
     fail("set " + what, object, hdf5_error());
   }
 }
 
-void ResultFile::set_attribute(const std::string& object_in, const std::string& name,
+void ResultFile::set_attribute(const std::string& object, const std::string& name, double value) {
+  QuietErrors quiet;
+  write_scalar_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
+}
+
+void ResultFile::set_attribute(const std::string& object, const std::string& name,
                                const std::string& value) {
   QuietErrors quiet;
-  const std::string object = normalize(object_in);
-  const std::string what = "attribute '" + name + "' of";
-  require_open("set " + what + " '" + object + "'");
-  if (name.empty()) fail("set attribute of", object, "empty attribute name");
-  Handle obj(open_or_create(file_, object, exists(object)), H5Oclose);
-  if (!obj.ok()) fail("open or create", object, hdf5_error());
-  const htri_t had = H5Aexists(obj.get(), name.c_str());
-  if (had < 0 || (had > 0 && H5Adelete(obj.get(), name.c_str()) < 0)) {
-    fail("replace " + what, object, hdf5_error());
-  }
   Handle type(string_type(), H5Tclose);
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  if (!type.ok() || !space.ok()) fail("set " + what, object, hdf5_error());
-  Handle attr(H5Acreate2(obj.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                         H5P_DEFAULT),
-              H5Aclose);
+  if (!type.ok()) fail("set attribute '" + name + "' of", normalize(object), hdf5_error());
   const char* p = value.c_str();
-  if (!attr.ok() || H5Awrite(attr.get(), type.get(), &p) < 0) {
-    fail("set " + what, object, hdf5_error());
-  }
+  write_scalar_attribute(object, name, type.get(), type.get(), &p);
 }
 
 void ResultFile::append(const std::string& dataset_in, const std::vector<double>& values,

@@ -78,7 +78,11 @@ TEST(Conservation, ElasticBoxEnergyDriftBelowOneThousandth) {
     worst = std::max(worst, std::abs(total_energy(s, solver->snapshot(), L) / e0 - 1.0));
   }
   EXPECT_LT(worst, 1e-3);
-  EXPECT_GT(solver->spectrum().energy.size(), 0u);
+  // Elastic, frictionless collisions dissipate nothing: the spectra must hold no energy.
+  const CollisionSpectrum spectrum = solver->spectrum();
+  double dissipated = 0;
+  for (double e : spectrum.energy) dissipated += e;
+  EXPECT_EQ(dissipated, 0.0);
 }
 
 TEST(Conservation, FreeCollisionsConserveMomentumToRoundOff) {

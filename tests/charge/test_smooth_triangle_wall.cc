@@ -93,10 +93,10 @@ TEST(SmoothTriangleWall, RollingBallFeelsNoEdgeOrVertexSpike) {
 }
 
 TEST(SmoothTriangleWall, ConvexEdgeIsOneContact) {
-  // Two faces meeting at a right-angled ridge along z (the roof y = -|x|... here the
-  // planes y = 0 for x < 0 and x = 0 for y < 0 form a convex edge at the origin). A ball
-  // whose centre lies on the bisector touches only the edge, and the two triangles that
-  // share it must give one contact.
+  // The half-planes y = 0 (x < 0) and x = 0 (y < 0) bound a solid filling the quadrant
+  // x < 0, y < 0: a convex, right-angled edge along z at the origin. A ball in the opposite
+  // quadrant, its centre on the bisector, touches only that edge, and the two triangles
+  // sharing it must give one contact.
   TriangleContactCandidate c[2];
   const Vec3 centre{real(0.005), real(0.005), 0};
   const Vec3 a{0, 0, -1}, b{0, 0, 1}, top{-1, 0, 0}, side{0, -1, 0};

@@ -11,10 +11,6 @@
 #include "tumbler/charge/step_view.h"
 #include "tumbler/charge/triangle_contact.h"
 
-#if !defined(__CUDA_ARCH__)
-#include <omp.h>
-#endif
-
 namespace tumbler::charge {
 
 /// Most triangles one particle's wall list may hold; more is reported as an overflow.
@@ -50,15 +46,6 @@ TUMBLER_HD_INLINE void atomic_add(float* target, float value) {
 #else
 #pragma omp atomic
   *target += value;
-#endif
-}
-
-TUMBLER_HD_INLINE void atomic_max(int* target, int value) {
-#if defined(__CUDA_ARCH__)
-  atomicMax(target, value);
-#else
-#pragma omp critical(tumbler_atomic_max)
-  if (*target < value) *target = value;
 #endif
 }
 

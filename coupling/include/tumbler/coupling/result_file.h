@@ -92,6 +92,9 @@ class ResultFile {
   void write_array(const std::string& dataset, int rank, const unsigned long long* dims,
                    std::int64_t file_type, std::int64_t mem_type, const void* data,
                    const std::string& units);
+  /// Creates or replaces a scalar attribute of `object` (a group made if missing).
+  void write_scalar_attribute(const std::string& object, const std::string& name,
+                              std::int64_t file_type, std::int64_t memory_type, const void* value);
   void write_units(std::int64_t object_id, const std::string& dataset,
                    const std::string& units);
 
