@@ -1,1 +1,9 @@
 add_subdirectory(perf)
+
+# Long validation cases (label `validation`, never in CI's `unit|case|gpu`).
+if(NOT TUMBLER_CHARGE_ONLY AND TUMBLER_BUILD_TESTS)
+  add_test(NAME validation.pilot_mill_rigid
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pilot_mill_rigid/run.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_BINARY_DIR}/validation/pilot_mill_rigid)
+  set_tests_properties(validation.pilot_mill_rigid PROPERTIES LABELS validation TIMEOUT 14400)
+endif()

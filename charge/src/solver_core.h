@@ -85,7 +85,8 @@ public:
     step_.contact_tolerance = real(setup.contact_tolerance);
     set_angle(0.0);
     step_.shell_omega = 0;
-    flag_.resize(1);
+    flag_.upload(std::vector<int>{0});
+    overflow_.upload(std::vector<int>{0});
     rebuild_lists();
     compute_forces();
   }
@@ -93,12 +94,13 @@ public:
   // ---------------------------------------------------------------- ChargeSolver
   void advance(int steps) override {
     for (int s = 0; s < steps; ++s) {
-      integrate();
+      const double next_angle = angle_ + omega_ * setup_.time_step;
+      integrate(next_angle);
       time_ += setup_.time_step;
-      set_angle(angle_ + omega_ * setup_.time_step);
+      set_angle(next_angle);
       ++stats_.steps;
       ++steps_since_torque_;
-      if (lists_stale_ || lists_need_rebuild()) rebuild_lists();
+      if (lists_stale_ || Exec::read(flag_.data()) != 0) rebuild_lists();
       compute_forces();
     }
   }
@@ -380,26 +382,24 @@ public:
     Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, wl, sp); });
   }
 
-  void integrate() {
+  /// Leapfrog update of every slot, fused with the test of whether any slot moved more than
+  /// half the skin since the lists were built (in either frame, the shell at `next_angle`):
+  /// one pass over the particles, and the flag is only ever raised here and cleared by
+  /// rebuild_lists(), so a step costs a single read of it.
+  void integrate(double next_angle) {
     const ParticleView p = p_.view(n_);
     const StepParameters s = step_;
-    const int periodic = grid_.periodic_z;
-    const real period = grid_.period_z;
-    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { integrate_particle(i, p, s, periodic, period); });
-  }
-
-  bool lists_need_rebuild() {
-    const ParticleView p = p_.view(n_);
-    const StepParameters s = step_;
+    StepParameters next = step_;
+    next.shell_cos = real(std::cos(next_angle));
+    next.shell_sin = real(std::sin(next_angle));
     const int periodic = grid_.periodic_z;
     const real period = grid_.period_z;
     const real half_skin = real(0.5) * step_.skin;
-    int* flag = flag_.data();
-    Exec::write(flag, 0);
+    int* moved = flag_.data();
     Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
-      if (displacement_since_build(i, p, s, periodic, period) > half_skin) *flag = 1;
+      integrate_particle(i, p, s, periodic, period);
+      if (displacement_since_build(i, p, next, periodic, period) > half_skin) *moved = 1;
     });
-    return Exec::read(flag) != 0;
   }
 
   /// Sorts the slots by cell, rebuilds the cell grid and both Verlet lists, and carries
@@ -444,6 +444,7 @@ public:
         p.shell_position_at_build[i] = to_shell_frame(s, p.position[i]);
       });
     }
+    Exec::write(flag_.data(), 0);
     lists_stale_ = false;
     ++stats_.list_builds;
   }
@@ -459,7 +460,7 @@ public:
     const NeighbourListView none{nullptr, nullptr, nullptr};
     const NeighbourListView previous = old_slot ? old.view() : none;
     int* counts = counts_.data();
-    int* overflow = flag_.data();
+    int* overflow = overflow_.data();
     Exec::write(overflow, 0);
     Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
       const int c = walls ? build_wall_list(i, p, w, s, false, none, none, nullptr)
@@ -511,7 +512,9 @@ public:
   double max_radius_ = 0;
   ParticleBuffers<Exec> p_, scratch_;
   ListBuffers<Exec> particle_list_, old_particle_list_, wall_list_, old_wall_list_;
-  Buffer<int> keys_, slots_, counts_, flag_, cell_start_, cell_end_;
+  Buffer<int> keys_, slots_, counts_, cell_start_, cell_end_;
+  Buffer<int> flag_;      ///< raised when a slot moved half the skin since the lists were built
+  Buffer<int> overflow_;  ///< raised when a wall list would overflow
   int cell_count_ = 0;
   CellGridView grid_{};
   // walls
