@@ -14,6 +14,7 @@ packages=(
   libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   numdiff
+  liggghts                  # the benchmark runs LIGGGHTS 3.8 beside Tumbler (validation/perf)
   python3-numpy python3-h5py python3-matplotlib
 )
 
