@@ -11,7 +11,7 @@
 #define TUMBLER_HD_INLINE __host__ __device__ __forceinline__
 #else
 #define TUMBLER_HD
-#define TUMBLER_HD_INLINE inline
+#define TUMBLER_HD_INLINE inline __attribute__((always_inline))
 #endif
 
 namespace tumbler::charge {
