@@ -76,10 +76,11 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-
 # Parts
 # ---------------------------------------------------------------------------
 # charge, meshes and the mill case need nothing but the compiler (and CUDA): they build
-# in the charge-only configuration too. The program, its output and the structure need
-# deal.II, HDF5 and VTK.
+# in the charge-only configuration too, as do the structure's material laws. The program, its
+# output and the structure's finite-element model need deal.II, HDF5 and VTK.
 add_subdirectory(charge)
 add_subdirectory(meshes)
+add_subdirectory(structure)
 add_subdirectory(coupling)
 
 if(TUMBLER_BUILD_TESTS)

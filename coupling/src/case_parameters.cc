@@ -113,6 +113,7 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Useful impact energy", str(r.useful_impact_energy), Double(0, 1e6), "[J]");
   prm.declare_entry("Plots", "true", Bool(), "PNG plots from the HDF5 file (needs /usr/bin/python3).");
   prm.leave_subsection();
+  declare_liner_structure(prm);
 }
 
 std::vector<ChargeSizeClass> parse_classes(const std::string& s) {
@@ -136,6 +137,39 @@ std::vector<ChargeSizeClass> parse_classes(const std::string& s) {
     }
   }
   return out;
+}
+
+/// Checks of the liner's structure parameters that need the profile.
+void check_liner_structure(const MillCase& c, const LinerStructureCase& s) {
+  const unsigned n = c.profile.lifter_count;
+  auto lifter_range = [&](const char* parameter, unsigned k) {
+    if (k >= n)
+      throw CaseError(parameter, "lifter " + std::to_string(k) + " does not exist: the liner has " +
+                                     std::to_string(n) + " lifters, numbered 0 to " + std::to_string(int(n) - 1));
+  };
+  if (n > 0) {
+    lifter_range("Sensors/Lifter", s.sensor_lifter);
+    lifter_range("Liner load/Lifter", s.load.lifter);
+  }
+  if (s.section_depth > c.profile.plate_thickness)
+    throw CaseError("Sensors/Section depth", str(s.section_depth) + " m is deeper than the plate (Liner/Plate "
+                                             "thickness = " + str(c.profile.plate_thickness) + " m); allowed [0, " +
+                                             str(c.profile.plate_thickness) + "]");
+  if (!s.gmsh_file.empty()) {
+    std::ifstream f(s.gmsh_file);
+    if (!f)
+      throw CaseError("Liner mesh/Gmsh file", "cannot open '" + s.gmsh_file + "'");
+    return;
+  }
+  try {
+    meshes::check_controls(c.profile, s.mesh);
+  } catch (const meshes::MeshError& e) {
+    const std::string where = e.parameter() == "Length" ? std::string(s.full_length ? "Mill/Full length" : "Mill/Length")
+                                                        : "Liner mesh/" + e.parameter();
+    throw CaseError(where, e.what());
+  } catch (const meshes::ProfileError& e) {
+    throw CaseError("Liner/" + e.parameter(), e.what());
+  }
 }
 
 Case parse(ParameterHandler& prm) {
@@ -220,6 +254,8 @@ Case parse(ParameterHandler& prm) {
   r.useful_impact_energy = prm.get_double("Useful impact energy");
   r.plots = prm.get_bool("Plots");
   prm.leave_subsection();
+  k.structure = parse_liner_structure(prm, c.slice_length, c.full_length);
+  check_liner_structure(c, k.structure);
   return k;
 }
 

@@ -2,15 +2,20 @@
 /// The `tumbler` program. Exit codes: 0 success; 1 the run failed; 2 bad case file or
 /// parameter (nothing written); CLI11's own codes (105-110) for bad command-line syntax.
 
+#include <deal.II/base/mpi.h>
+
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 
 #include "tumbler/coupling/case_parameters.h"
+#include "tumbler/coupling/liner_commands.h"
 #include "tumbler/coupling/mill_run.h"
 
 int main(int argc, char** argv) {
+  // MPI (and p4est) for the liner model; `mpirun -np N tumbler liner case.prm` splits the liner.
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   CLI::App app{"Tumbler: mill charge (DEM) and liner simulator"};
   app.require_subcommand(1);
   std::string case_file;
@@ -21,6 +26,13 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "No progress bar");
   auto* print = app.add_subcommand("print-parameters", "Print every parameter with its default, range and meaning");
   auto* show_default = app.add_subcommand("print-default-case", "Print the embedded default case file");
+  auto* mesh = app.add_subcommand(
+      "mesh", "Build the liner's hexahedral volume mesh; write it and its surface as VTU; print counts and quality");
+  mesh->add_option("case", case_file, "Case file (.prm); without one, the embedded default");
+  auto* liner = app.add_subcommand(
+      "liner", "Solve the rubber liner alone under the case's Liner load (static or dynamic, no particles)");
+  liner->add_option("case", case_file, "Case file (.prm); without one, the embedded default");
+  liner->add_flag("--quiet", quiet, "Print nothing");
   CLI11_PARSE(app, argc, argv);
 
   using namespace tumbler::coupling;
@@ -34,7 +46,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     const Case c = read_case(case_file);
-    run_mill(c, !quiet);
+    if (*mesh)
+      run_mesh_command(c, true);
+    else if (*liner)
+      run_liner(c, !quiet);
+    else
+      run_mill(c, !quiet);
     return 0;
   } catch (const CaseInputError& e) {
     std::fprintf(stderr, "tumbler: bad case: %s\n", e.what());

@@ -1,6 +1,8 @@
 # Unit tests of the liner geometry and wall meshes.
 include(GoogleTest)
 add_executable(test_meshes
+  test_gmsh.cc
+  test_hex_mesh.cc
   test_liner_profile.cc
   test_profile_outline.cc
   test_stl.cc

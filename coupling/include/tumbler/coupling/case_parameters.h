@@ -1,10 +1,12 @@
 #pragma once
 /// @file case_parameters.h
-/// The case file: deal.II ParameterHandler subsections Mill, Liner, Charge, Output.
+/// The case file: deal.II ParameterHandler subsections Mill, Liner, Charge, Output, and the
+/// deformable liner's Rubber, Insert, Liner mesh, Structure, Liner load, Sensors (liner_case.h).
 /// No deal.II type appears here; the handler lives in case_parameters.cc.
 
 #include <string>
 
+#include "tumbler/coupling/liner_case.h"
 #include "tumbler/coupling/mill_case.h"
 
 namespace tumbler::coupling {
@@ -24,6 +26,7 @@ struct RunOptions {
 struct Case {
   MillCase mill;
   RunOptions run;
+  LinerStructureCase structure;  ///< the deformable liner: Rubber, Insert, Liner mesh, Structure, ...
   std::string text;    ///< the case file as read (or the embedded default)
   std::string source;  ///< file name, or "embedded default"
 };

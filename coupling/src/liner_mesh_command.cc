@@ -1,0 +1,46 @@
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "tumbler/coupling/liner_commands.h"
+#include "tumbler/meshes/gmsh_io.h"
+#include "tumbler/meshes/hex_mesh_quality.h"
+#include "tumbler/meshes/hex_mesh_vtu.h"
+#include "tumbler/meshes/liner_hex_mesh.h"
+
+namespace tumbler::coupling {
+
+meshes::HexMesh build_liner_mesh(const Case& c) {
+  if (!c.structure.gmsh_file.empty())
+    return meshes::read_gmsh(c.structure.gmsh_file);
+  return meshes::make_liner_hex_mesh(c.mill.profile, c.structure.mesh);
+}
+
+std::string run_mesh_command(const Case& c, bool print) {
+  const meshes::HexMesh mesh = build_liner_mesh(c);
+  const meshes::HexMeshQuality q = meshes::measure_quality(mesh);
+  const std::string dir = c.run.output_directory;
+  std::filesystem::create_directories(dir);
+  const std::string volume = dir + "/liner_mesh.vtu", surface = dir + "/liner_surface.vtu";
+  meshes::write_hex_mesh_vtu(mesh, volume);
+  meshes::write_boundary_vtu(mesh, surface);
+  std::ostringstream out;
+  out << "liner mesh (" << (c.structure.gmsh_file.empty() ? "from the Liner profile" : c.structure.gmsh_file)
+      << "):\n"
+      << "  hexahedra      " << q.cells << "  (lifter " << q.cells_by_material[0] << ", plate "
+      << q.cells_by_material[1] << ", steel " << q.cells_by_material[2] << ")\n"
+      << "  vertices       " << q.vertices << "  (" << 3 * q.vertices << " DoFs with trilinear elements)\n"
+      << "  boundary faces " << q.boundary_faces << "  (bolted face " << q.faces_by_boundary[0]
+      << ", contact surface " << q.faces_by_boundary[1] << ", axial front " << q.faces_by_boundary[2]
+      << ", axial back " << q.faces_by_boundary[3] << ")\n"
+      << "  volume         " << q.volume << " m^3\n"
+      << "  edges          " << q.min_edge * 1e3 << " to " << q.max_edge * 1e3 << " mm\n"
+      << "  quality        minimum Jacobian " << q.min_jacobian << " m^3, minimum scaled Jacobian "
+      << q.min_scaled_jacobian << ", largest aspect ratio " << q.max_aspect_ratio << "\n"
+      << "  wrote " << volume << " and " << surface << "\n";
+  if (print)
+    std::fputs(out.str().c_str(), stdout);
+  return out.str();
+}
+
+}  // namespace tumbler::coupling

@@ -1,0 +1,271 @@
+#pragma once
+/// @file liner_model.h
+/// The finite-element model of the rubber liner (lifters and plates bolted inside a rigid shell):
+/// total-Lagrangian, trilinear hexahedra (deal.II FESystem(FE_Q(1), 3), 2x2x2 Gauss points), in
+/// the frame turning with the shell. It takes nodal forces on its contact surface and the motion
+/// of the frame, and advances by explicit central differences (lumped mass, Rayleigh damping) or
+/// solves for static equilibrium by Newton's method. No particle appears here; the coupler talks
+/// to it through ContactSurface and the surface force / position / velocity arrays.
+///
+/// Distributed from the start: the mesh is a parallel::distributed::Triangulation over the given
+/// communicator; every rank owns a part of the cells and DoFs. The arrays exchanged with the
+/// coupler (surface forces, positions, velocities, sensor readings) are whole and identical on
+/// every rank, so the caller need not know the partition. deal.II types stay inside the sources.
+///
+/// Frames. The shell frame turns counterclockwise about z by angle theta(t) (omega = dtheta/dt).
+/// A point x of the shell frame is R(theta) x in the inertial frame. The liner feels, per unit
+/// mass, the inertial gravity rotated into the shell frame, R(-theta) g, the centrifugal
+/// acceleration omega^2 (x, y, 0), the Coriolis acceleration -2 omega e_z x v and the Euler
+/// acceleration -domega/dt e_z x x, all evaluated with the lumped nodal masses at the current
+/// positions.
+
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tumbler/meshes/hex_mesh.h"
+#include "tumbler/meshes/liner_profile.h"
+#include "tumbler/structure/hyperelastic_material.h"
+
+namespace tumbler::structure {
+
+using Vector3 = std::array<double, 3>;
+
+/// How the axial faces of a slice are held.
+enum class AxialConstraint {
+  plane_strain,  ///< u_z = 0 on both axial faces: a slice of a liner that is long and loaded alike
+  free           ///< traction-free axial faces (a liner of exactly this length, open ends)
+};
+const char* to_string(AxialConstraint);
+
+/// How the explicit solver evaluates internal forces (both give the same numbers to round-off).
+enum class InternalForceMethod {
+  cell_loop,   ///< Tumbler's own loop over cells with reference shape gradients stored per cell
+  matrix_free  ///< deal.II MatrixFree / FEEvaluation (sum factorisation)
+};
+const char* to_string(InternalForceMethod);
+
+/// Linear solver of the Newton steps.
+enum class LinearSolverKind {
+  direct,  ///< Trilinos Amesos (KLU): exact, for meshes up to ~1e5 DoFs
+  cg_amg   ///< conjugate gradients with Trilinos ML algebraic multigrid (rigid-body modes given)
+};
+const char* to_string(LinearSolverKind);
+
+/// A fixed displacement component set on a boundary: component_mask bit c holds u_c = 0.
+struct DirichletCondition {
+  meshes::LinerBoundary boundary;
+  unsigned component_mask;  ///< bit 0: x, bit 1: y, bit 2: z
+};
+
+struct StructureOptions {
+  /// Fraction of the critical time step the explicit solver may use, in (0, 1].
+  double time_step_safety = 0.9;
+  /// Rayleigh damping C = alpha M + beta K (K the tangent at the current state) [1/s], [s].
+  double rayleigh_alpha = 0.0;
+  double rayleigh_beta = 0.0;
+  AxialConstraint axial = AxialConstraint::plane_strain;
+  InternalForceMethod internal_force = InternalForceMethod::cell_loop;
+  LinearSolverKind linear_solver = LinearSolverKind::direct;
+  /// Newton stops when |R| <= tolerance * max(|R_0|, |f_ext| + |f_body|) (l2 norms, free DoFs).
+  double newton_tolerance = 1e-10;
+  unsigned newton_max_iterations = 30;
+  /// Extra fixed components; when empty the defaults apply: the bolted face fully fixed and, for
+  /// plane strain, u_z = 0 on both axial faces.
+  std::vector<DirichletCondition> dirichlet;
+};
+
+/// Motion of the shell frame and gravity.
+struct FrameState {
+  double angle = 0.0;       ///< theta [rad], counterclockwise
+  double omega = 0.0;       ///< [rad/s]
+  double omega_dot = 0.0;   ///< [rad/s^2]
+  Vector3 gravity{0.0, -9.81, 0.0};  ///< in the inertial frame [m/s^2]
+};
+
+/// The charge-contact surface as the coupler sees it: the exposed faces of the mesh split into
+/// triangles whose vertices are mesh vertices. Identical on every rank.
+struct ContactSurface {
+  std::vector<std::uint32_t> mesh_vertex;         ///< per surface vertex: its HexMesh vertex
+  std::vector<Vector3> reference_position;        ///< per surface vertex, shell frame [m]
+  std::vector<std::array<std::uint64_t, 3>> dof;  ///< per surface vertex: global DoF of x, y, z
+  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< surface-vertex indices; normal into the mill
+  std::vector<std::uint32_t> triangle_face;       ///< per triangle: index into HexMesh::faces
+  std::size_t vertex_count() const { return mesh_vertex.size(); }
+};
+
+/// The sensor of one lifter (pilot_mill.md): two nodes, at the tip and the true base of the lifter,
+/// and a section through the liner behind it.
+struct LifterSensorDefinition {
+  unsigned lifter = 0;
+  Vector3 tip{}, base{};       ///< points in the shell frame; the nearest mesh vertices are used
+  Vector3 tangential{};        ///< unit vector along which the deflection is measured (e_t of the lifter)
+  Vector3 radial_inward{};     ///< unit vector along the lifter's centre line, toward the axis
+  /// Section plane behind the lifter: the mesh's node layer at this radius [m] under the lifter's
+  /// footprint; the force is what the rubber inside (radius < section radius) puts on the rest.
+  double section_radius = 0.0;
+  double footprint_half_angle = 0.0;  ///< [rad] half the angle the section spans about the lifter's centre line
+  double lifter_angle = 0.0;          ///< math angle of the lifter's centre line [rad]
+};
+
+struct LifterSensorReading {
+  double deflection = 0.0;             ///< (u_tip - u_base) . tangential [m]
+  Vector3 tip_displacement{}, base_displacement{};
+  Vector3 section_force{};             ///< shell frame [N]
+  double section_tangential = 0.0;     ///< section force along tangential [N]
+  double section_radial = 0.0;         ///< along radial_inward [N]
+  std::size_t section_nodes = 0;
+};
+
+struct StressSummary {
+  double max_von_mises = 0.0;          ///< largest cell-average Cauchy von Mises stress [Pa]
+  Vector3 max_von_mises_at{};          ///< reference centre of that cell [m]
+  double max_strain_energy_density = 0.0;  ///< [J/m^3]
+  double strain_energy = 0.0;          ///< [J]
+};
+
+/// Energies at the last completed integer step t_n = time() - time_step() (after a step the
+/// state holds u^{n+1} and v^{n+1/2}; both energies are evaluated at step n).
+struct EnergyReport {
+  double kinetic = 0.0;          ///< (1/2) v^T M v, v^n = (v^{n-1/2} + v^{n+1/2}) / 2 [J]
+  double strain = 0.0;           ///< integral of W [J]
+  double external_work = 0.0;    ///< work of the surface forces since the last reset [J]
+  double damping_dissipation = 0.0;  ///< work of the Rayleigh forces since the last reset [J]
+  double body_force_work = 0.0;  ///< work of the frame's body forces since the last reset [J]
+};
+
+struct StaticSolveReport {
+  unsigned iterations = 0;
+  double initial_residual = 0.0, final_residual = 0.0;
+  std::vector<double> residual_history;
+  bool converged = false;
+};
+
+/// A deformation the material cannot take (det F <= 0): where it happened.
+class InvertedElementError : public std::runtime_error {
+ public:
+  InvertedElementError(const std::string& message, Vector3 where)
+      : std::runtime_error(message), where_(where) {}
+  const Vector3& where() const noexcept { return where_; }
+
+ private:
+  Vector3 where_;
+};
+
+/// A time step above the stable one; the message gives the stable value.
+class TimeStepError : public std::invalid_argument {
+ public:
+  TimeStepError(const std::string& message, double stable) : std::invalid_argument(message), stable_(stable) {}
+  double stable() const noexcept { return stable_; }
+
+ private:
+  double stable_;
+};
+
+class LinerModel {
+ public:
+  /// @param materials   per LinerMaterial: lifter, plate, steel (index = material id - 1); each checked
+  ///                    with check_material first ("Rubber" for lifter and plate, "Insert" for steel)
+  LinerModel(const meshes::HexMesh& mesh,
+             const std::array<MaterialParameters, 3>& materials,
+             const StructureOptions& options,
+             MPI_Comm communicator = MPI_COMM_WORLD);
+  ~LinerModel();
+  LinerModel(const LinerModel&) = delete;
+  LinerModel& operator=(const LinerModel&) = delete;
+
+  std::uint64_t dof_count() const;
+  std::uint64_t cell_count() const;
+  std::uint64_t locally_owned_dof_count() const;
+  unsigned rank_count() const;
+
+  // ---- Time stepping --------------------------------------------------------------------------
+  /// Critical step of central differences, 2/omega_max (sqrt(1 + xi^2) - xi), xi = beta omega_max / 2,
+  /// with omega_max^2 bounded by the largest element eigenvalue of M_e^-1 K_e (Irons' bound, K at the
+  /// reference state) plus, when given, a contact stiffness added at every surface vertex [N/m].
+  double critical_time_step(double contact_stiffness_per_vertex = 0.0) const;
+  /// Sets the explicit step. Throws TimeStepError, naming the stable step
+  /// (time_step_safety * critical_time_step(contact_stiffness_per_vertex)), when dt exceeds it.
+  void set_time_step(double dt, double contact_stiffness_per_vertex = 0.0);
+  double time_step() const;
+  double time() const;
+  std::uint64_t step_count() const;
+
+  void set_frame(const FrameState& frame);
+  const FrameState& frame() const;
+
+  /// Forces on the surface vertices for the coming steps, shell frame, 3 per vertex (x, y, z)
+  /// [N]; held until set again.
+  void set_surface_forces(const std::vector<double>& forces);
+  const std::vector<double>& surface_forces() const;
+
+  /// One central-difference step: u^{n+1}, v^{n+1/2}, t += dt.
+  void step();
+
+  // ---- Statics --------------------------------------------------------------------------------
+  /// Static equilibrium under the current surface forces and frame (gravity at the frame's angle,
+  /// centrifugal and Euler terms; Coriolis vanishes at rest), Newton with the consistent tangent and
+  /// a backtracking line search, starting from the current displacement. Sets the velocity to zero.
+  /// Throws std::runtime_error when it does not converge, with the residual history.
+  StaticSolveReport solve_static();
+
+  // ---- State ----------------------------------------------------------------------------------
+  const ContactSurface& contact_surface() const;
+  /// Current positions X + u of the surface vertices, shell frame, 3 per vertex [m].
+  std::vector<double> surface_positions() const;
+  /// Velocities v^{n+1/2} of the surface vertices (those of the coming step), shell frame [m/s].
+  std::vector<double> surface_velocities() const;
+  /// Displacement of a mesh vertex [m].
+  Vector3 vertex_displacement(std::uint32_t mesh_vertex) const;
+  /// Sets u (and v) from fields of the reference position; constrained components are left zero.
+  void set_displacement(const std::function<Vector3(const Vector3&)>& u);
+  void set_velocity(const std::function<Vector3(const Vector3&)>& v);
+
+  // ---- Measures -------------------------------------------------------------------------------
+  /// Builds the sensor for a definition (nearest vertices, section nodes). Throws
+  /// std::invalid_argument if the tip or base is farther than a cell size from the rubber, or the
+  /// section catches no node.
+  unsigned add_lifter_sensor(const LifterSensorDefinition& definition);
+  LifterSensorReading read_lifter_sensor(unsigned sensor) const;
+  /// Sum over the bolted face of the force the rubber puts on the shell (shell frame) [N].
+  Vector3 bolted_face_reaction() const;
+  StressSummary stress_summary() const;
+  EnergyReport energies() const;
+  void reset_work_counters();
+
+  /// The internal force vector f_int(u) gathered whole (3 per mesh vertex, mesh vertex order), by
+  /// the given method, or (assembled = true) by a deal.II FEValues assembly of the Newton residual.
+  /// For tests and benchmarks.
+  std::vector<double> internal_force(InternalForceMethod method, bool assembled = false) const;
+  /// Evaluates the internal force `repetitions` times (the explicit step's hot part); for benchmarks.
+  void evaluate_internal_force(InternalForceMethod method, unsigned repetitions);
+
+  // ---- Output ---------------------------------------------------------------------------------
+  /// Writes the liner's current state as VTU (one piece per rank plus a .pvtu record when there
+  /// are several ranks): displacement and velocity (nodal), von Mises, pressure, strain energy
+  /// density, material and rank (per cell). Returns the file name to list in a .pvd record.
+  std::string write_vtu(const std::string& directory, const std::string& basename, unsigned frame) const;
+
+  class Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The sensor of lifter k of a profile-generated liner: tip and true base at axial position z, the
+/// lifter's tangential and radial directions, and the section at the node layer nearest to
+/// liner_radius + section_depth under the lifter's base.
+LifterSensorDefinition lifter_sensor_definition(const meshes::LinerProfile& profile, unsigned k, double z,
+                                                double section_depth);
+
+/// Writes a ParaView .pvd collection of (time, file) pairs; rank 0 writes, the others return.
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& frames,
+               MPI_Comm communicator = MPI_COMM_WORLD);
+
+}  // namespace tumbler::structure

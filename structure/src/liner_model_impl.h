@@ -1,0 +1,126 @@
+#pragma once
+/// @file liner_model_impl.h
+/// Internal: the state of LinerModel, shared by its source files (setup and explicit dynamics in
+/// liner_model.cc, Newton in static_solver.cc, the deal.II matrix-free operator in
+/// matrix_free_force.cc, output in liner_output.cc).
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/matrix_free/matrix_free.h>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "hex_cell_kernel.h"
+#include "tumbler/structure/liner_model.h"
+
+namespace tumbler::structure {
+
+using DistributedVector = dealii::LinearAlgebra::distributed::Vector<double>;
+using detail::kCellDofs;
+using detail::kGradientsPerCell;
+using detail::kNodes;
+using detail::kQuadPoints;
+
+/// A locally owned node: local indices of its three DoFs in the distributed vectors, its
+/// reference position, and its lumped mass.
+struct OwnedNode {
+  unsigned dof[3];
+  Vector3 X;
+  double mass;
+  bool fixed[3];
+};
+
+struct LifterSensor {
+  LifterSensorDefinition definition;
+  std::uint32_t tip_vertex = 0, base_vertex = 0;
+  std::vector<std::uint32_t> section_vertices;  ///< sorted mesh vertex indices of the section
+  std::vector<unsigned> inside_cells;           ///< indices into Impl's owned-cell arrays
+};
+
+class LinerModel::Impl {
+ public:
+  Impl(const meshes::HexMesh& mesh, const std::array<MaterialParameters, 3>& materials,
+       const StructureOptions& options, MPI_Comm communicator);
+
+  // --- setup
+  void build_triangulation(const meshes::HexMesh& mesh);
+  void distribute_dofs();
+  void build_cell_data();
+  void build_nodes_and_surface(const meshes::HexMesh& mesh);
+  void setup_matrix_free();
+  double element_eigenvalue_bound() const;
+
+  // --- evaluation
+  /// f = f_int(u) [+ beta K v] over the owned cells, then compress(add). u (and v) must have
+  /// their ghost values updated.
+  void cell_loop_force(const DistributedVector& u, const DistributedVector* v, double beta,
+                       DistributedVector& f) const;
+  void matrix_free_force(const DistributedVector& u, DistributedVector& f) const;
+  /// FEValues assembly of the raw internal force (all DoFs, no constraints), for the check.
+  void assembled_force(const DistributedVector& u, DistributedVector& f) const;
+  void internal_force(InternalForceMethod method, DistributedVector& f) const;
+  /// Strain energy of a displacement state [J].
+  double strain_energy_of(const DistributedVector& u) const;
+  /// Body acceleration of the frame at position x with velocity v (shell frame).
+  Vector3 body_acceleration(const Vector3& x, const Vector3& v) const;
+  [[noreturn]] void throw_inverted(unsigned owned_cell, int q) const;
+
+  /// Sums a per-mesh-vertex array (3 per vertex) filled for owned vertices over all ranks.
+  void sum_over_ranks(std::vector<double>& values) const;
+  double sum_over_ranks(double value) const;
+
+  MPI_Comm comm;
+  StructureOptions options;
+  std::array<MaterialConstants, 3> materials;
+
+  dealii::parallel::distributed::Triangulation<3> triangulation;
+  dealii::FESystem<3> fe;
+  dealii::DoFHandler<3> dof_handler;
+  dealii::MappingQ1<3> mapping;
+  dealii::IndexSet owned_dofs, relevant_dofs;
+  dealii::AffineConstraints<double> constraints;  ///< homogeneous Dirichlet conditions
+  std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partitioner;
+  std::unique_ptr<dealii::MatrixFree<3, double>> matrix_free;
+  std::vector<unsigned char> matrix_free_batch_material;  ///< material index per cell batch
+
+  // Owned cells, in the order of the cell loop.
+  std::vector<unsigned> cell_local_dofs;    ///< 24 per cell, local indices in the vectors
+  std::vector<dealii::types::global_dof_index> cell_global_dofs;  ///< 24 per cell
+  std::vector<double> cell_gradients;       ///< kGradientsPerCell per cell
+  std::vector<double> cell_jxw;             ///< 8 per cell
+  std::vector<unsigned char> cell_material; ///< index into materials
+  std::vector<Vector3> cell_center;         ///< reference centre
+  std::vector<double> cell_eigenvalue_bound;  ///< largest eigenvalue of M_e^-1 K_e at reference
+  std::vector<std::uint32_t> cell_vertices;  ///< 8 mesh vertex indices per cell
+
+  std::vector<OwnedNode> nodes;             ///< owned nodes
+  std::vector<std::int32_t> node_of_mesh_vertex;  ///< index into nodes, -1 when not owned here
+  std::uint32_t mesh_vertex_count = 0;
+  std::vector<Vector3> mesh_vertices;       ///< reference positions of all mesh vertices
+  std::vector<std::uint8_t> vertex_on_bolted_face;
+  double smallest_surface_vertex_mass = 0.0;
+
+  ContactSurface surface;
+  std::vector<int> surface_node;            ///< per surface vertex: index into nodes or -1
+  std::vector<double> surface_forces;
+
+  // Explicit state.
+  DistributedVector u, v, v_previous, f, f_external;
+  double dt = 0.0, t = 0.0;
+  std::uint64_t steps = 0;
+  bool started = false;  ///< false until the first step (which advances v by half a step)
+  FrameState frame;
+  EnergyReport work;
+  double strain_at_reset = 0.0;  ///< strain energy when the work counters were reset [J]
+
+  std::vector<LifterSensor> sensors;
+};
+
+}  // namespace tumbler::structure

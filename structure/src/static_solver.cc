@@ -1,0 +1,232 @@
+// LinerModel's static Newton solver: the residual and consistent tangent assembled with deal.II's
+// FEValues (an assembly independent of the explicit cell loop, so each checks the other), a
+// Trilinos matrix, a direct or AMG-preconditioned CG solve and a backtracking line search.
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "liner_model_impl.h"
+
+namespace tumbler::structure {
+
+using namespace dealii;
+
+namespace {
+
+/// Residual R = f_int(u) - f_ext - f_body(u) (and, when K is given, its tangent dR/du), with the
+/// Dirichlet conditions applied: constrained rows of R are zero. Without `constrained`, the raw
+/// internal force alone is assembled into every DoF (for the comparison with the cell loop).
+void assemble(const LinerModel::Impl& m, const DistributedVector& u, bool constrained, DistributedVector& R,
+              TrilinosWrappers::SparseMatrix* K) {
+  const QGauss<3> quadrature(2);
+  FEValues<3> fev(m.mapping, m.fe, quadrature, update_gradients | update_JxW_values);
+  const unsigned nq = quadrature.size(), nd = m.fe.n_dofs_per_cell();
+  std::vector<types::global_dof_index> dofs(nd);
+  Vector<double> Re(nd);
+  FullMatrix<double> Ke(nd, nd);
+  std::vector<Tensor<2, 3>> grad_u(nq);
+  const FEValuesExtractors::Vector displacement(0);
+  R = 0.0;
+  if (K != nullptr)
+    *K = 0.0;
+  std::size_t c = 0;
+  for (const auto& cell : m.dof_handler.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    fev.reinit(cell);
+    cell->get_dof_indices(dofs);
+    fev[displacement].get_function_gradients(u, grad_u);
+    const MaterialConstants& mat = m.materials[cell->material_id() - 1];
+    Re = 0.0;
+    Ke = 0.0;
+    for (unsigned q = 0; q < nq; ++q) {
+      Mat3 F;
+      for (unsigned i = 0; i < 3; ++i)
+        for (unsigned j = 0; j < 3; ++j)
+          F.m[3 * i + j] = (i == j ? 1.0 : 0.0) + grad_u[q][i][j];
+      Mat3 P;
+      double A[81];
+      if (!first_piola(mat, F, &P) || (K != nullptr && !tangent(mat, F, A)))
+        m.throw_inverted(static_cast<unsigned>(c), static_cast<int>(q));
+      const double jxw = fev.JxW(q);
+      for (unsigned i = 0; i < nd; ++i) {
+        const unsigned ci = m.fe.system_to_component_index(i).first;
+        const Tensor<1, 3> gi = fev.shape_grad_component(i, q, ci);
+        Re(i) += jxw * (P.m[3 * ci] * gi[0] + P.m[3 * ci + 1] * gi[1] + P.m[3 * ci + 2] * gi[2]);
+        if (K == nullptr)
+          continue;
+        for (unsigned j = 0; j < nd; ++j) {
+          const unsigned cj = m.fe.system_to_component_index(j).first;
+          const Tensor<1, 3> gj = fev.shape_grad_component(j, q, cj);
+          double s = 0.0;
+          for (unsigned J = 0; J < 3; ++J)
+            for (unsigned L = 0; L < 3; ++L)
+              s += gi[J] * A[9 * (3 * ci + J) + 3 * cj + L] * gj[L];
+          Ke(i, j) += jxw * s;
+        }
+      }
+    }
+    if (!constrained)
+      R.add(dofs, Re);
+    else if (K != nullptr)
+      m.constraints.distribute_local_to_global(Ke, Re, dofs, *K, R);
+    else
+      m.constraints.distribute_local_to_global(Re, dofs, R);
+    ++c;
+  }
+  if (constrained) {
+    // Surface and body forces of the lumped nodes; their tangent (centrifugal, Euler).
+    const double w2 = m.frame.omega * m.frame.omega, wd = m.frame.omega_dot;
+    for (const OwnedNode& node : m.nodes) {
+      Vector3 x;
+      for (unsigned d = 0; d < 3; ++d)
+        x[d] = node.X[d] + u.local_element(node.dof[d]);
+      const Vector3 b = m.body_acceleration(x, Vector3{0, 0, 0});
+      for (unsigned d = 0; d < 3; ++d)
+        if (!node.fixed[d])
+          R.local_element(node.dof[d]) -= m.f_external.local_element(node.dof[d]) + node.mass * b[d];
+      if (K != nullptr) {
+        const auto gx = m.partitioner->local_to_global(node.dof[0]);
+        const auto gy = m.partitioner->local_to_global(node.dof[1]);
+        // b_x = ... + w^2 x + wd y, b_y = ... + w^2 y - wd x, and R = ... - m b.
+        if (!node.fixed[0]) {
+          K->add(gx, gx, -node.mass * w2);
+          if (!node.fixed[1] && wd != 0.0)
+            K->add(gx, gy, -node.mass * wd);
+        }
+        if (!node.fixed[1]) {
+          K->add(gy, gy, -node.mass * w2);
+          if (!node.fixed[0] && wd != 0.0)
+            K->add(gy, gx, node.mass * wd);
+        }
+      }
+    }
+  }
+  R.compress(VectorOperation::add);
+  if (K != nullptr)
+    K->compress(VectorOperation::add);
+}
+
+/// l2 norm of the loads f_ext + f_body at u over the free DoFs: the scale of the residual.
+double load_norm(const LinerModel::Impl& m, const DistributedVector& u) {
+  double s = 0.0;
+  for (const OwnedNode& node : m.nodes) {
+    Vector3 x;
+    for (unsigned d = 0; d < 3; ++d)
+      x[d] = node.X[d] + u.local_element(node.dof[d]);
+    const Vector3 b = m.body_acceleration(x, Vector3{0, 0, 0});
+    for (unsigned d = 0; d < 3; ++d)
+      if (!node.fixed[d]) {
+        const double l = m.f_external.local_element(node.dof[d]) + node.mass * b[d];
+        s += l * l;
+      }
+  }
+  return std::sqrt(m.sum_over_ranks(s));
+}
+
+}  // namespace
+
+void LinerModel::Impl::assembled_force(const DistributedVector& uu, DistributedVector& out) const {
+  assemble(*this, uu, false, out, nullptr);
+}
+
+StaticSolveReport LinerModel::solve_static() {
+  Impl& m = *impl_;
+  DynamicSparsityPattern dsp(m.relevant_dofs);
+  DoFTools::make_sparsity_pattern(m.dof_handler, dsp, m.constraints, false);
+  SparsityTools::distribute_sparsity_pattern(dsp, m.owned_dofs, m.comm, m.relevant_dofs);
+  TrilinosWrappers::SparseMatrix K;
+  K.reinit(m.owned_dofs, m.owned_dofs, dsp, m.comm);
+
+  DistributedVector R(m.partitioner), delta(m.partitioner), rhs(m.partitioner), trial(m.partitioner);
+  StaticSolveReport report;
+  m.u.update_ghost_values();
+  assemble(m, m.u, true, R, &K);
+  double norm = R.l2_norm();
+  report.initial_residual = norm;
+  report.residual_history.push_back(norm);
+  const double scale = std::max(norm, load_norm(m, m.u));
+  const double goal = m.options.newton_tolerance * scale;
+
+  // Round-off floor: a residual below 1e-9 of the loads that Newton no longer halves is as
+  // converged as the arithmetic allows, even when a tolerance below it was asked for.
+  bool at_round_off = false;
+  while (norm > goal && !at_round_off && report.iterations < m.options.newton_max_iterations) {
+    const double previous = norm;
+    rhs = R;
+    rhs *= -1.0;
+    rhs.zero_out_ghost_values();
+    delta = 0.0;
+    if (m.options.linear_solver == LinearSolverKind::direct) {
+      SolverControl control(1, 0);
+      TrilinosWrappers::SolverDirect solver(control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Klu"));
+      solver.solve(K, delta, rhs);
+    } else {
+      TrilinosWrappers::PreconditionAMG amg;
+      TrilinosWrappers::PreconditionAMG::AdditionalData data;
+      data.elliptic = true;
+      data.smoother_sweeps = 2;
+      data.aggregation_threshold = 1e-3;
+      DoFTools::extract_constant_modes(m.dof_handler, ComponentMask(3, true), data.constant_modes);
+      amg.initialize(K, data);
+      SolverControl control(5000, 1e-3 * m.options.newton_tolerance * rhs.l2_norm());
+      SolverCG<DistributedVector> cg(control);
+      cg.solve(K, delta, rhs, amg);
+    }
+    m.constraints.set_zero(delta);
+
+    // Backtracking line search on the residual norm.
+    double step = 1.0, trial_norm = 0.0;
+    for (int halvings = 0;; ++halvings) {
+      trial = m.u;
+      trial.add(step, delta);
+      trial.update_ghost_values();
+      bool inverted = false;
+      try {
+        assemble(m, trial, true, R, nullptr);
+        trial_norm = R.l2_norm();
+      } catch (const InvertedElementError&) {
+        inverted = true;  // the full step inverts a cell: shorten it
+      }
+      if (!inverted && (trial_norm <= (1.0 - 1e-4 * step) * norm || halvings == 10))
+        break;
+      if (halvings == 10)
+        throw std::runtime_error("static solve: the line search found no step that keeps every cell valid");
+      step *= 0.5;
+    }
+    m.u = trial;
+    m.u.update_ghost_values();
+    ++report.iterations;
+    assemble(m, m.u, true, R, &K);
+    norm = R.l2_norm();
+    report.residual_history.push_back(norm);
+    at_round_off = norm < 1e-9 * scale && norm > 0.5 * previous;
+  }
+  report.final_residual = norm;
+  report.converged = norm <= goal || at_round_off;
+  if (!report.converged) {
+    std::ostringstream msg;
+    msg << "static solve did not converge in " << report.iterations << " Newton iterations: residual";
+    for (double r : report.residual_history)
+      msg << ' ' << r;
+    msg << " N, goal " << goal << " N (Structure/Newton tolerance " << m.options.newton_tolerance << ")";
+    throw std::runtime_error(msg.str());
+  }
+  m.v = 0.0;
+  m.v_previous = 0.0;
+  m.started = false;
+  return report;
+}
+
+}  // namespace tumbler::structure

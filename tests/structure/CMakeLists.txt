@@ -1,0 +1,37 @@
+# Tests of the liner's structure model.
+include(GoogleTest)
+add_executable(test_structure_material
+  test_material.cc
+)
+target_link_libraries(test_structure_material PRIVATE tumbler_structure_material GTest::gtest_main)
+gtest_discover_tests(test_structure_material PROPERTIES LABELS unit)
+
+# The finite-element model (deal.II, MPI).
+add_executable(test_liner_model
+  structure_test_main.cc
+  test_liner_model.cc
+)
+target_link_libraries(test_liner_model PRIVATE tumbler_structure GTest::gtest)
+gtest_discover_tests(test_liner_model PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# One rank against two: the liner on a parallel::distributed triangulation.
+add_executable(test_structure_mpi
+  structure_test_main.cc
+  test_structure_mpi.cc
+)
+target_link_libraries(test_structure_mpi PRIVATE tumbler_structure GTest::gtest)
+find_package(MPI REQUIRED COMPONENTS C)
+add_test(NAME structure.distributed_two_ranks
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
+                 $<TARGET_FILE:test_structure_mpi>)
+# OpenMPI refuses to start as root unless told (CI containers run as root).
+set_tests_properties(structure.distributed_two_ranks PROPERTIES LABELS unit TIMEOUT 300
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# The lifter cantilever against the linear-elastic reference, with refinement (about a minute).
+add_executable(test_liner_convergence
+  structure_test_main.cc
+  test_liner_convergence.cc
+)
+target_link_libraries(test_liner_convergence PRIVATE tumbler_structure GTest::gtest)
+gtest_discover_tests(test_liner_convergence PROPERTIES LABELS case TIMEOUT 600 DISCOVERY_TIMEOUT 60)

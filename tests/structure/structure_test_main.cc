@@ -1,0 +1,14 @@
+// GoogleTest main for the structure tests: deal.II's MPI (and p4est, PETSc) set-up around the run.
+#include <deal.II/base/mpi.h>
+#include <gtest/gtest.h>
+
+int main(int argc, char** argv) {
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  ::testing::InitGoogleTest(&argc, argv);
+  // Only rank 0 prints, so that a two-rank run reads like a one-rank run.
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0) {
+    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,364 @@
+// The finite-element liner model: homogeneous states against closed forms, the patch test, the
+// three internal-force evaluations against each other, explicit dynamics (energy, settling onto
+// the static answer, the turning frame, the critical step), sensors and reactions, bad input.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "block_mesh.h"
+#include "tumbler/meshes/liner_hex_mesh.h"
+#include "tumbler/meshes/profile_outline.h"
+#include "tumbler/structure/liner_model.h"
+#include "tumbler/structure/surface_load.h"
+
+namespace tumbler::structure {
+namespace {
+
+using meshes::LinerBoundary;
+using testing::block_mesh;
+
+std::array<MaterialParameters, 3> all(const MaterialParameters& p) { return {p, p, steel()}; }
+
+MaterialParameters rubber(double f, double nu) {
+  MaterialParameters p;
+  p.model = MaterialModel::blatz_ko;
+  p.shear_modulus = 1.5e6;
+  p.poisson_ratio = nu;
+  p.blatz_ko_f = f;
+  p.density = 1150;
+  return p;
+}
+
+/// Symmetry rollers on x = 0 (u_x), y = 0 (u_y), z = 0 (u_z): the block may stretch freely.
+StructureOptions roller_options() {
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  o.dirichlet = {{LinerBoundary::bolted_face, 1u}, {LinerBoundary::axial_front, 2u}, {LinerBoundary::axial_back, 4u}};
+  o.newton_tolerance = 1e-13;
+  return o;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v)
+    m = std::max(m, std::abs(x));
+  return m;
+}
+
+/// A coarse pilot-mill liner slice: 12 lifters, fast enough for dynamics in a unit test.
+meshes::HexMesh coarse_liner(double size = 0.03, double length = 0.05) {
+  meshes::LinerProfile p;
+  meshes::HexMeshControls c;
+  c.profile_element_size = size;
+  c.thickness_element_size = 0.02;
+  c.axial_element_size = length;
+  c.z0 = 0;
+  c.z1 = length;
+  return meshes::make_liner_hex_mesh(p, c);
+}
+
+// ---- Homogeneous uniaxial stress of a block (closed forms, closed_forms.md) -------------------
+
+class UniaxialBlock : public ::testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(UniaxialBlock, StretchAndLateralContractionMatchClosedForm) {
+  const auto [f, nu] = GetParam();
+  const double L = 1.0, W = 0.5, H = 0.4, mu = 1.5e6;
+  const meshes::HexMesh mesh = block_mesh(L, W, H, 3, 2, 2, 0.15);
+  LinerModel model(mesh, all(rubber(f, nu)), roller_options(), MPI_COMM_WORLD);
+  model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  for (double lambda : {1.3, 0.8}) {
+    // Nominal stress of uniaxial stress at stretch lambda; the lateral stretch is lambda^-nu.
+    const double t = std::pow(lambda, -nu);
+    const double P = mu * (f * (lambda - std::pow(lambda, -2 * nu - 1)) +
+                           (1 - f) * (std::pow(lambda, 2 * nu - 1) - std::pow(lambda, -3.0)));
+    const auto forces = traction_forces(
+        mesh, model.contact_surface(), [&](const meshes::BoundaryFace& face) {
+          return std::abs(mesh.vertices[face.vertices[0]][0] - L) < 1e-12 &&
+                 std::abs(mesh.vertices[face.vertices[3]][0] - L) < 1e-12;
+        },
+        [&](const Vector3&, const Vector3&) { return Vector3{P, 0, 0}; });
+    model.set_displacement([](const Vector3&) { return Vector3{0, 0, 0}; });
+    // Load in steps: Blatz-Ko rubber stiffens steeply in compression.
+    for (int s = 1; s <= 4; ++s) {
+      std::vector<double> part(forces);
+      for (double& x : part)
+        x *= s / 4.0;
+      model.set_surface_forces(part);
+      model.solve_static();
+    }
+    for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+      const auto& X = mesh.vertices[v];
+      const Vector3 u = model.vertex_displacement(v);
+      EXPECT_NEAR(u[0], (lambda - 1) * X[0], 1e-8 * L) << "lambda " << lambda << " vertex " << v;
+      EXPECT_NEAR(u[1], (t - 1) * X[1], 1e-8 * L);
+      EXPECT_NEAR(u[2], (t - 1) * X[2], 1e-8 * L);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BlatzKo, UniaxialBlock,
+                         ::testing::Values(std::make_pair(1.0, 0.463), std::make_pair(0.0, 0.25),
+                                           std::make_pair(0.4, 0.3)));
+
+// ---- Patch test: a linear displacement field on a distorted mesh --------------------------------
+
+TEST(PatchTest, HomogeneousDeformationLeavesInteriorNodesInEquilibrium) {
+  const meshes::HexMesh mesh = block_mesh(1.0, 0.7, 0.6, 4, 3, 3, 0.2);
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  o.dirichlet = {{LinerBoundary::bolted_face, 0u}};
+  LinerModel model(mesh, all(rubber(1.0, 0.463)), o, MPI_COMM_WORLD);
+  const double G[3][3] = {{0.05, 0.02, -0.01}, {0.01, -0.03, 0.02}, {0.015, 0.0, 0.04}};
+  model.set_displacement([&](const Vector3& X) {
+    Vector3 u{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        u[i] += G[i][j] * X[j];
+    return u;
+  });
+  const auto f = model.internal_force(InternalForceMethod::cell_loop);
+  const double scale = max_abs(f);
+  ASSERT_GT(scale, 0);
+  for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+    const auto& X = mesh.vertices[v];
+    const bool interior = X[0] > 1e-9 && X[0] < 1 - 1e-9 && X[1] > 1e-9 && X[1] < 0.7 - 1e-9 && X[2] > 1e-9 &&
+                          X[2] < 0.6 - 1e-9;
+    if (interior) {
+      for (int d = 0; d < 3; ++d)
+        EXPECT_NEAR(f[3 * v + d], 0.0, 1e-12 * scale) << "vertex " << v;
+    }
+  }
+  // The nodal forces sum to zero (the cell forces are self-equilibrated).
+  for (int d = 0; d < 3; ++d) {
+    double s = 0;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+      s += f[3 * v + d];
+    EXPECT_NEAR(s, 0.0, 1e-12 * scale * mesh.vertices.size());
+  }
+}
+
+// ---- Three evaluations of the internal force ----------------------------------------------------
+
+TEST(InternalForce, CellLoopMatrixFreeAndAssembledResidualAgree) {
+  const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), StructureOptions{}, MPI_COMM_WORLD);
+  model.set_displacement([](const Vector3& X) {
+    return Vector3{2e-3 * std::sin(7 * X[1]) + 1e-3 * X[2], -1.5e-3 * std::cos(5 * X[0]), 1e-3 * X[0] * X[1]};
+  });
+  const auto a = model.internal_force(InternalForceMethod::cell_loop);
+  const auto b = model.internal_force(InternalForceMethod::matrix_free);
+  const auto c = model.internal_force(InternalForceMethod::cell_loop, true);
+  const double scale = max_abs(c);
+  ASSERT_GT(scale, 0);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i], c[i], 1e-12 * scale) << i;
+    EXPECT_NEAR(b[i], c[i], 1e-12 * scale) << i;
+  }
+}
+
+TEST(InternalForce, InvertedCellIsAnErrorThatSaysWhere) {
+  const meshes::HexMesh mesh = block_mesh(1, 1, 1, 2, 2, 2);
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), roller_options(), MPI_COMM_WORLD);
+  // Fold the block through itself beyond x = 0.5.
+  model.set_displacement([](const Vector3& X) { return Vector3{X[0] > 0.6 ? -1.5 * X[0] : 0.0, 0, 0}; });
+  try {
+    model.internal_force(InternalForceMethod::cell_loop);
+    FAIL() << "no error for an inverted cell";
+  } catch (const InvertedElementError& e) {
+    EXPECT_NE(std::string(e.what()).find("det F <= 0"), std::string::npos) << e.what();
+    EXPECT_GT(e.where()[0], 0.5);
+  }
+}
+
+// ---- Explicit dynamics --------------------------------------------------------------------------
+
+TEST(ExplicitDynamics, UndampedEnergyDriftIsBelowHalfAPercentOver1e4Steps) {
+  const meshes::HexMesh mesh = block_mesh(0.1, 0.1, 0.2, 3, 3, 6);
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  o.dirichlet = {{LinerBoundary::axial_back, 7u}};  // clamped at z = 0
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  model.set_velocity([](const Vector3& X) { return Vector3{2.0 * X[2] / 0.2, 0.5 * X[2] / 0.2, 0}; });
+  model.set_time_step(0.9 * model.critical_time_step());
+  const double e0 = model.energies().kinetic;
+  ASSERT_GT(e0, 0);
+  double worst = 0;
+  for (int s = 1; s <= 10000; ++s) {
+    model.step();
+    if (s % 100 == 0) {
+      const EnergyReport e = model.energies();
+      worst = std::max(worst, std::abs(e.kinetic + e.strain - e0) / e0);
+    }
+  }
+  EXPECT_LT(worst, 5e-3);
+  RecordProperty("max_relative_energy_error", std::to_string(worst));
+}
+
+/// A rubber column clamped at z = 0 with a tangential load on its top, static and damped dynamic.
+struct Column {
+  meshes::HexMesh mesh = block_mesh(0.1, 0.1, 0.2, 3, 3, 6, 0.0,
+                                    testing::BlockBoundaries{LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                                                             LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                                                             LinerBoundary::bolted_face, LinerBoundary::contact_surface});
+  std::vector<double> top_load(const LinerModel& model, double fx) const {
+    return traction_forces(
+        mesh, model.contact_surface(),
+        [&](const meshes::BoundaryFace& f) {
+          return std::abs(mesh.vertices[f.vertices[0]][2] - 0.2) < 1e-12 && std::abs(mesh.vertices[f.vertices[3]][2] - 0.2) < 1e-12;
+        },
+        [&](const Vector3&, const Vector3&) { return Vector3{fx / 0.01, 0, 0}; });
+  }
+  std::uint32_t tip() const {
+    for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v)
+      if (std::abs(mesh.vertices[v][0] - 0.1) < 1e-12 && std::abs(mesh.vertices[v][1] - 0.1) < 1e-12 &&
+          std::abs(mesh.vertices[v][2] - 0.2) < 1e-12)
+        return v;
+    return 0;
+  }
+};
+
+TEST(ExplicitDynamics, DampedStepLoadSettlesOnTheStaticNewtonAnswer) {
+  Column col;
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  LinerModel statics(col.mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  statics.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  statics.set_surface_forces(col.top_load(statics, 200.0));
+  statics.solve_static();
+  const double reference = statics.vertex_displacement(col.tip())[0];
+  ASSERT_GT(reference, 1e-4);
+
+  o.rayleigh_alpha = 250.0;  // about critical for the first bending mode (about 150 rad/s)
+  LinerModel dynamics(col.mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  dynamics.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  dynamics.set_surface_forces(col.top_load(dynamics, 200.0));
+  dynamics.set_time_step(0.9 * dynamics.critical_time_step());
+  while (dynamics.time() < 0.25)
+    dynamics.step();
+  EXPECT_NEAR(dynamics.vertex_displacement(col.tip())[0], reference, 0.01 * reference);
+  // Energy balance of the damped run: work in = stored + kinetic + dissipated.
+  const EnergyReport e = dynamics.energies();
+  EXPECT_NEAR(e.external_work, e.strain + e.kinetic + e.damping_dissipation, 0.01 * e.external_work);
+}
+
+TEST(ExplicitDynamics, TurningFrameDeflectsAsTheStaticSolveWithTheSameBodyForces) {
+  const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
+  const FrameState spin{0.3, 20.0, 0.0, {0, 0, 0}};  // 20 rad/s, gravity off: a steady state
+  StructureOptions o;
+  LinerModel statics(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  statics.set_frame(spin);
+  statics.solve_static();
+
+  o.rayleigh_alpha = 400.0;
+  LinerModel dynamics(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  dynamics.set_frame(spin);
+  dynamics.set_time_step(0.9 * dynamics.critical_time_step());
+  while (dynamics.time() < 0.08)
+    dynamics.step();
+  double worst = 0, scale = 0;
+  for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vector3 a = statics.vertex_displacement(v), b = dynamics.vertex_displacement(v);
+    for (int d = 0; d < 3; ++d) {
+      worst = std::max(worst, std::abs(a[d] - b[d]));
+      scale = std::max(scale, std::abs(a[d]));
+    }
+  }
+  ASSERT_GT(scale, 1e-6);
+  EXPECT_LT(worst, 0.01 * scale);
+}
+
+TEST(ExplicitDynamics, TimeStepAboveTheStableOneIsAnErrorWithTheStableValue) {
+  Column col;
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  LinerModel model(col.mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  const double critical = model.critical_time_step();
+  try {
+    model.set_time_step(1.01 * o.time_step_safety * critical);
+    FAIL() << "no error";
+  } catch (const TimeStepError& e) {
+    EXPECT_NEAR(e.stable(), o.time_step_safety * critical, 1e-15);
+    EXPECT_NE(std::string(e.what()).find("stable step"), std::string::npos);
+  }
+  // Adding contact stiffness shortens the step.
+  EXPECT_LT(model.critical_time_step(1e8), critical);
+  // The bound is rigorous: at exactly the critical step (safety 1) a vibrating column stays bounded.
+  StructureOptions o1 = o;
+  o1.time_step_safety = 1.0;
+  LinerModel m(col.mesh, all(mat007_rubber(1.5e6)), o1, MPI_COMM_WORLD);
+  m.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  m.set_velocity([](const Vector3& X) { return Vector3{0.01 * std::sin(40 * X[0] + 17 * X[1]) * X[2], 0, 0}; });
+  m.set_time_step(critical);
+  const double e0 = m.energies().kinetic;
+  for (int s = 0; s < 3000; ++s)
+    m.step();
+  const EnergyReport e = m.energies();
+  EXPECT_LT(e.kinetic + e.strain, 1.1 * e0);
+}
+
+// ---- Sensors, section force, reaction -----------------------------------------------------------
+
+TEST(Measures, SectionForceAndBoltedReactionCarryTheLoadOnALifter) {
+  meshes::LinerProfile profile;
+  const meshes::HexMesh mesh = coarse_liner(0.02, 0.05);
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), StructureOptions{}, MPI_COMM_WORLD);
+  model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  const unsigned k = 3;
+  const unsigned sensor = model.add_lifter_sensor(lifter_sensor_definition(profile, k, 0.025, 0.02));
+  // A uniform pressure of 20 kPa on lifter k's leading faces (side and chamfer).
+  const auto forces = traction_forces(
+      mesh, model.contact_surface(),
+      [&](const meshes::BoundaryFace& f) {
+        return f.lifter == static_cast<int>(k) &&
+               (f.part == static_cast<int>(meshes::SurfacePart::leading_side) ||
+                f.part == static_cast<int>(meshes::SurfacePart::leading_chamfer));
+      },
+      [](const Vector3&, const Vector3& n) { return Vector3{-2e4 * n[0], -2e4 * n[1], -2e4 * n[2]}; });
+  const Vector3 load = total_force(forces);
+  ASSERT_GT(std::hypot(load[0], load[1]), 10.0);
+  model.set_surface_forces(forces);
+  model.solve_static();
+  const LifterSensorReading r = model.read_lifter_sensor(sensor);
+  const LifterSensorDefinition def = lifter_sensor_definition(profile, k, 0.025, 0.02);
+  // Pushed on its leading face, the lifter bends backwards (against the rotation).
+  EXPECT_LT(r.deflection, 0);
+  const double load_t = load[0] * def.tangential[0] + load[1] * def.tangential[1];
+  EXPECT_LT(load_t, 0);
+  // The section behind the lifter carries most of the tangential load; the rest goes sideways
+  // through the plate beside the footprint.
+  EXPECT_LT(r.section_tangential, 0);
+  EXPECT_GT(r.section_tangential / load_t, 0.3);
+  EXPECT_LT(r.section_tangential / load_t, 1.2);
+  // The bolted face carries all of it (plane strain holds u_z only).
+  const Vector3 reaction = model.bolted_face_reaction();
+  for (int d = 0; d < 2; ++d)
+    EXPECT_NEAR(reaction[d], load[d], 1e-6 * std::hypot(load[0], load[1]));
+}
+
+TEST(BadInput, MaterialAndMeshErrorsNameTheParameter) {
+  const meshes::HexMesh mesh = block_mesh(1, 1, 1, 1, 1, 1);
+  MaterialParameters bad = rubber(1.0, 0.5);
+  try {
+    LinerModel model(mesh, all(bad), StructureOptions{}, MPI_COMM_WORLD);
+    FAIL();
+  } catch (const MaterialError& e) {
+    EXPECT_EQ(e.parameter(), "Rubber/Poisson's ratio");
+  }
+  meshes::HexMesh wrong = mesh;
+  wrong.cell_material[0] = static_cast<meshes::LinerMaterial>(7);
+  EXPECT_THROW(LinerModel(wrong, all(rubber(1, 0.463)), StructureOptions{}, MPI_COMM_WORLD), std::invalid_argument);
+  StructureOptions o;
+  o.time_step_safety = 1.5;
+  EXPECT_THROW(LinerModel(mesh, all(rubber(1, 0.463)), o, MPI_COMM_WORLD), std::invalid_argument);
+  meshes::LinerProfile p;
+  EXPECT_THROW(lifter_sensor_definition(p, 12, 0, 0.02), std::invalid_argument);
+  EXPECT_THROW(lifter_sensor_definition(p, 0, 0, 0.5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tumbler::structure

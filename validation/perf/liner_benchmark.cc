@@ -1,0 +1,89 @@
+// Explicit-step throughput of the rubber liner: the internal force by Tumbler's cell loop and by
+// deal.II's matrix-free operator, and whole central-difference steps, as DoF-steps per second
+// (per core: one rank = one core, no threads). One JSON line per measurement on stdout.
+//
+//   liner_benchmark [--length 0.1] [--profile-size 0.015] [--thickness-size 0.015]
+//                   [--axial-size 0.0125] [--repetitions 50] [--machine NAME]
+//   mpirun -np 2 liner_benchmark ...   (rates are then per rank)
+
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "tumbler/meshes/liner_hex_mesh.h"
+#include "tumbler/structure/liner_model.h"
+
+using namespace tumbler;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  meshes::HexMeshControls c;
+  c.z1 = 0.1;
+  unsigned repetitions = 50;
+  std::string machine = "unnamed";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    const double v = std::atof(argv[i + 1]);
+    if (a == "--length") c.z1 = v;
+    else if (a == "--profile-size") c.profile_element_size = v;
+    else if (a == "--thickness-size") c.thickness_element_size = v;
+    else if (a == "--axial-size") c.axial_element_size = v;
+    else if (a == "--repetitions") repetitions = unsigned(v);
+    else if (a == "--machine") machine = argv[i + 1];
+    else {
+      std::fprintf(stderr, "liner_benchmark: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, c);
+  structure::StructureOptions o;
+  structure::LinerModel model(mesh, {structure::mat007_rubber(1.5e6), structure::mat007_rubber(1.5e6), structure::steel()},
+                              o, MPI_COMM_WORLD);
+  // A smooth deformation of a few millimetres, so the law works on a general F.
+  model.set_displacement([](const structure::Vector3& X) {
+    return structure::Vector3{2e-3 * std::sin(9 * X[1]), -2e-3 * std::cos(7 * X[0]), 1e-4 * std::sin(30 * X[2])};
+  });
+  const unsigned ranks = model.rank_count();
+  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  const double dofs = double(model.dof_count());
+  auto report = [&](const char* what, double seconds, unsigned reps) {
+    const double rate = dofs * reps / seconds;
+    if (root)
+      std::printf("{\"benchmark\": \"liner_explicit\", \"machine\": \"%s\", \"measure\": \"%s\", \"cells\": %llu, "
+                  "\"dofs\": %.0f, \"length_m\": %g, \"ranks\": %u, \"repetitions\": %u, \"seconds\": %.4f, "
+                  "\"dof_steps_per_s\": %.4e, \"dof_steps_per_s_per_core\": %.4e}\n",
+                  machine.c_str(), what, static_cast<unsigned long long>(model.cell_count()), dofs, c.z1, ranks, reps,
+                  seconds, rate, rate / ranks);
+  };
+  for (auto method : {structure::InternalForceMethod::cell_loop, structure::InternalForceMethod::matrix_free}) {
+    model.evaluate_internal_force(method, 2);  // warm up
+    MPI_Barrier(MPI_COMM_WORLD);
+    const auto t0 = std::chrono::steady_clock::now();
+    model.evaluate_internal_force(method, repetitions);
+    MPI_Barrier(MPI_COMM_WORLD);
+    report(method == structure::InternalForceMethod::cell_loop ? "internal force, cell loop"
+                                                               : "internal force, matrix-free",
+           seconds_since(t0), repetitions);
+  }
+  model.set_frame(structure::FrameState{0.0, 2.7, 0.0, {0.0, -9.81, 0.0}});
+  model.set_time_step(0.9 * model.critical_time_step());
+  MPI_Barrier(MPI_COMM_WORLD);
+  auto t0 = std::chrono::steady_clock::now();
+  for (unsigned s = 0; s < repetitions; ++s)
+    model.step();
+  MPI_Barrier(MPI_COMM_WORLD);
+  report("central-difference step (cell loop)", seconds_since(t0), repetitions);
+  return 0;
+}
