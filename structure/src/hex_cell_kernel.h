@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "tumbler/structure/dual_number.h"
 #include "tumbler/structure/hyperelastic_material.h"
 #include "tumbler/structure/mat3.h"
 
@@ -81,8 +82,9 @@ inline double cell_geometry(const double x[kNodes][3], double* G, double* jxw, d
 }
 
 /// Deformation gradient F = I + sum_a u_a (x) G_qa at Gauss point q.
-inline Mat3 deformation_gradient(const double* G, int q, const double* ue) {
-  Mat3 F = identity<double>();
+template <class T>
+inline Mat3T<T> deformation_gradient(const double* G, int q, const T* ue) {
+  Mat3T<T> F = identity<T>();
   const double* g = G + q * kNodes * 3;
   for (int a = 0; a < kNodes; ++a)
     for (int c = 0; c < 3; ++c)
@@ -92,7 +94,8 @@ inline Mat3 deformation_gradient(const double* G, int q, const double* ue) {
 }
 
 /// fe[3a + c] += sum_d P_cd G_qad * w  (the virtual work of P on the shape gradients).
-inline void add_stress_work(const double* G, int q, const Mat3& P, double w, double* fe) {
+template <class T>
+inline void add_stress_work(const double* G, int q, const Mat3T<T>& P, double w, T* fe) {
   const double* g = G + q * kNodes * 3;
   for (int a = 0; a < kNodes; ++a)
     for (int c = 0; c < 3; ++c)
@@ -100,69 +103,134 @@ inline void add_stress_work(const double* G, int q, const Mat3& P, double w, dou
           w * (P.m[3 * c] * g[3 * a] + P.m[3 * c + 1] * g[3 * a + 1] + P.m[3 * c + 2] * g[3 * a + 2]);
 }
 
-/// Internal force of one cell, fe = sum_q P(F_q) : grad N jxw_q (fe overwritten). With beta > 0
-/// and ve given, adds the stiffness-proportional Rayleigh force beta * K(u) ve, where K(u) ve is
-/// evaluated exactly as sum_q (dP/dF : grad ve) : grad N jxw_q. Returns -1, or the first Gauss
-/// point where det F <= 0.
-inline int cell_internal_force(const MaterialConstants& mat, const double* G, const double* jxw,
-                               const double* ue, const double* ve, double beta, double* fe) {
-  for (int i = 0; i < kCellDofs; ++i)
-    fe[i] = 0.0;
-  for (int q = 0; q < kQuadPoints; ++q) {
-    const Mat3 F = deformation_gradient(G, q, ue);
-    Mat3 P;
-    if (!first_piola(mat, F, &P))
-      return q;
-    if (ve != nullptr && beta > 0.0) {
-      Mat3 Hv = deformation_gradient(G, q, ve);
-      for (int k = 0; k < 3; ++k)
-        Hv.m[4 * k] -= 1.0;  // grad v, without the identity deformation_gradient adds
-      Mat3 dP;
-      if (!stress_derivative(mat, F, Hv, &dP))
+/// The deformation the law sees at each Gauss point, and the stress that does work on grad N.
+///
+/// Full integration: Fbar_q = F_q, and P_eff,q = P(F_q).
+///
+/// Mean dilatation (the finite-strain form of selective reduced integration of the volumetric
+/// part, Nagtegaal-Parks-Rice 1974 / de Souza Neto et al. 1996, which keeps trilinear hexahedra
+/// of nearly incompressible rubber from locking): the volume change is the cell's mean,
+///   Jbar = (1/V0) sum_q w_q J_q,   Fbar_q = (Jbar / J_q)^(1/3) F_q,
+/// and the internal force is the derivative of sum_q w_q W(Fbar_q). With a_q = (Jbar/J_q)^(1/3),
+/// Pbar_q = P(Fbar_q) and s_q = (Pbar_q : Fbar_q) / 3, differentiating gives
+///   P_eff,q = a_q Pbar_q - s_q F_q^-T + (S / (Jbar V0)) J_q F_q^-T,   S = sum_q w_q s_q,
+/// so that fe_a = sum_q w_q P_eff,q . G_qa. Under homogeneous deformation P_eff = P(F).
+/// The stresses P_eff,q that do work on grad N at the Gauss points, from the deformation gradients
+/// F_q and weights jxw_q of one cell. Returns -1, or the first Gauss point where a Jacobian is not
+/// positive. Shared by the cell loop and the matrix-free operator.
+template <class T>
+inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, const Mat3T<T>* F,
+                            const double* jxw, Mat3T<T>* Peff) {
+  if (!mean_dilatation) {
+    for (int q = 0; q < kQuadPoints; ++q)
+      if (!first_piola(mat, F[q], &Peff[q]))
         return q;
-      for (int k = 0; k < 9; ++k)
-        P.m[k] += beta * dP.m[k];
-    }
-    add_stress_work(G, q, P, jxw[q], fe);
+    return -1;
   }
+  using std::pow;
+  Mat3T<T> cof[kQuadPoints];
+  T J[kQuadPoints];
+  T Jbar(0.0);
+  double V0 = 0.0;
+  for (int q = 0; q < kQuadPoints; ++q) {
+    J[q] = determinant(F[q]);
+    if (!(J[q] > 0.0))
+      return q;
+    Jbar += jxw[q] * J[q];
+    V0 += jxw[q];
+  }
+  Jbar = Jbar * (1.0 / V0);
+  T S(0.0);
+  for (int q = 0; q < kQuadPoints; ++q) {
+    const T a = pow(Jbar / J[q], 1.0 / 3.0);
+    const Mat3T<T> Fbar = a * F[q];
+    Mat3T<T> Pbar;
+    if (!first_piola(mat, Fbar, &Pbar))
+      return q;
+    const T s = double_contraction(Pbar, Fbar) * (1.0 / 3.0);
+    cof[q] = cofactor(F[q]);  // J F^-T
+    const T s_over_J = s / J[q];
+    for (int k = 0; k < 9; ++k)
+      Peff[q].m[k] = a * Pbar.m[k] - s_over_J * cof[q].m[k];
+    S += jxw[q] * s;
+  }
+  const T k_vol = S / (Jbar * V0);
+  for (int q = 0; q < kQuadPoints; ++q)
+    for (int k = 0; k < 9; ++k)
+      Peff[q].m[k] += k_vol * cof[q].m[k];
   return -1;
 }
 
-/// Element tangent stiffness Ke[24 * i + j] = d fe_i / d ue_j at the state ue, and the internal
-/// force fe. Returns -1 or the failing Gauss point.
-inline int cell_stiffness(const MaterialConstants& mat, const double* G, const double* jxw,
-                          const double* ue, double* Ke, double* fe) {
+/// Internal force of one cell fe = d/due sum_q w_q W(Fbar_q) (overwritten), for T = double or
+/// Dual<double> (then fe.d is the tangent stiffness applied to ue.d). Returns -1, or the first
+/// Gauss point where a Jacobian is not positive.
+template <class T>
+inline int cell_force(const MaterialConstants& mat, bool mean_dilatation, const double* G, const double* jxw,
+                      const T* ue, T* fe) {
+  Mat3T<T> F[kQuadPoints], P[kQuadPoints];
+  for (int q = 0; q < kQuadPoints; ++q)
+    F[q] = deformation_gradient(G, q, ue);
+  const int bad = effective_stress(mat, mean_dilatation, F, jxw, P);
+  if (bad >= 0)
+    return bad;
   for (int i = 0; i < kCellDofs; ++i)
-    fe[i] = 0.0;
-  for (int i = 0; i < kCellDofs * kCellDofs; ++i)
-    Ke[i] = 0.0;
-  for (int q = 0; q < kQuadPoints; ++q) {
-    const Mat3 F = deformation_gradient(G, q, ue);
-    Mat3 P;
-    double A[81];
-    if (!first_piola(mat, F, &P) || !tangent(mat, F, A))
-      return q;
-    add_stress_work(G, q, P, jxw[q], fe);
-    const double* g = G + q * kNodes * 3;
-    // Ke[(a,c),(b,k)] = sum_{J,L} A[cJ kL] g_aJ g_bL jxw
-    for (int a = 0; a < kNodes; ++a)
-      for (int c = 0; c < 3; ++c) {
-        double t[3][3];  // t[k][L] = sum_J A[cJ kL] g_aJ
-        for (int k = 0; k < 3; ++k)
-          for (int L = 0; L < 3; ++L) {
-            double s = 0.0;
-            for (int J = 0; J < 3; ++J)
-              s += A[9 * (3 * c + J) + 3 * k + L] * g[3 * a + J];
-            t[k][L] = s;
-          }
-        double* row = Ke + kCellDofs * (3 * a + c);
-        for (int b = 0; b < kNodes; ++b)
-          for (int k = 0; k < 3; ++k)
-            row[3 * b + k] +=
-                jxw[q] * (t[k][0] * g[3 * b] + t[k][1] * g[3 * b + 1] + t[k][2] * g[3 * b + 2]);
-      }
-  }
+    fe[i] = T(0.0);
+  for (int q = 0; q < kQuadPoints; ++q)
+    add_stress_work(G, q, P[q], jxw[q], fe);
   return -1;
+}
+
+/// Internal force, plus (beta > 0, ve given) the stiffness-proportional Rayleigh force
+/// beta K(u) ve, K(u) ve evaluated exactly as the directional derivative of the cell force along
+/// ve (one dual-number pass).
+inline int cell_internal_force(const MaterialConstants& mat, bool mean_dilatation, const double* G,
+                               const double* jxw, const double* ue, const double* ve, double beta, double* fe) {
+  if (ve == nullptr || beta <= 0.0)
+    return cell_force(mat, mean_dilatation, G, jxw, ue, fe);
+  Dual<double> ud[kCellDofs], fd[kCellDofs];
+  for (int i = 0; i < kCellDofs; ++i)
+    ud[i] = Dual<double>(ue[i], ve[i]);
+  const int bad = cell_force(mat, mean_dilatation, G, jxw, ud, fd);
+  for (int i = 0; i < kCellDofs; ++i)
+    fe[i] = fd[i].v + beta * fd[i].d;
+  return bad;
+}
+
+/// Element tangent stiffness Ke[24 * i + j] = d fe_i / d ue_j at the state ue (exact: one dual
+/// pass per column), and the internal force fe. Returns -1 or the failing Gauss point.
+inline int cell_stiffness(const MaterialConstants& mat, bool mean_dilatation, const double* G,
+                          const double* jxw, const double* ue, double* Ke, double* fe) {
+  Dual<double> ud[kCellDofs], fd[kCellDofs];
+  for (int j = 0; j < kCellDofs; ++j) {
+    for (int i = 0; i < kCellDofs; ++i)
+      ud[i] = Dual<double>(ue[i], i == j ? 1.0 : 0.0);
+    const int bad = cell_force(mat, mean_dilatation, G, jxw, ud, fd);
+    if (bad >= 0)
+      return bad;
+    for (int i = 0; i < kCellDofs; ++i)
+      Ke[kCellDofs * i + j] = fd[i].d;
+  }
+  for (int i = 0; i < kCellDofs; ++i)
+    fe[i] = fd[i].v;
+  return -1;
+}
+
+/// The deformation gradients the law sees (Fbar) at the Gauss points; false if a J <= 0.
+inline bool cell_deformation(bool mean_dilatation, const double* G, const double* jxw, const double* ue,
+                             Mat3* Fbar) {
+  double J[kQuadPoints], Jbar = 0.0, V0 = 0.0;
+  for (int q = 0; q < kQuadPoints; ++q) {
+    Fbar[q] = deformation_gradient(G, q, ue);
+    J[q] = determinant(Fbar[q]);
+    if (!(J[q] > 0.0))
+      return false;
+    Jbar += jxw[q] * J[q];
+    V0 += jxw[q];
+  }
+  if (mean_dilatation)
+    for (int q = 0; q < kQuadPoints; ++q)
+      Fbar[q] = std::cbrt(Jbar / V0 / J[q]) * Fbar[q];
+  return true;
 }
 
 /// Cell averages of the Cauchy von Mises stress, the pressure -tr(sigma)/3, the strain energy
@@ -170,16 +238,18 @@ inline int cell_stiffness(const MaterialConstants& mat, const double* G, const d
 struct CellStress {
   double von_mises, pressure, energy_density, energy;
 };
-inline bool cell_stress(const MaterialConstants& mat, const double* G, const double* jxw,
-                        const double* ue, CellStress* out) {
+inline bool cell_stress(const MaterialConstants& mat, bool mean_dilatation, const double* G,
+                        const double* jxw, const double* ue, CellStress* out) {
+  Mat3 Fbar[kQuadPoints];
+  if (!cell_deformation(mean_dilatation, G, jxw, ue, Fbar))
+    return false;
   double vm = 0, p = 0, e = 0, vol = 0;
   for (int q = 0; q < kQuadPoints; ++q) {
-    const Mat3 F = deformation_gradient(G, q, ue);
     Mat3 P;
     double W;
-    if (!first_piola(mat, F, &P) || !strain_energy(mat, F, &W))
+    if (!first_piola(mat, Fbar[q], &P) || !strain_energy(mat, Fbar[q], &W))
       return false;
-    const Mat3 sigma = cauchy_stress(P, F);
+    const Mat3 sigma = cauchy_stress(P, Fbar[q]);
     vm += jxw[q] * von_mises(sigma);
     p -= jxw[q] * trace(sigma) / 3.0;
     e += jxw[q] * W;

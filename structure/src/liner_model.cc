@@ -28,6 +28,9 @@ const char* to_string(AxialConstraint a) {
 const char* to_string(InternalForceMethod m) {
   return m == InternalForceMethod::cell_loop ? "cell loop" : "matrix-free";
 }
+const char* to_string(ElementFormulation e) {
+  return e == ElementFormulation::mean_dilatation ? "mean dilatation" : "full integration";
+}
 const char* to_string(LinearSolverKind k) { return k == LinearSolverKind::direct ? "direct" : "cg-amg"; }
 
 namespace {
@@ -63,6 +66,7 @@ LinerModel::Impl::Impl(const meshes::HexMesh& mesh, const std::array<MaterialPar
       fe(FE_Q<3>(1), 3),
       dof_handler(triangulation) {
   check_options(options);
+  mean_dilatation = options.element == ElementFormulation::mean_dilatation;
   const char* subsection[3] = {"Rubber", "Rubber", "Insert"};
   for (int m = 0; m < 3; ++m) {
     check_material(mats[m], subsection[m]);
@@ -188,7 +192,7 @@ void LinerModel::Impl::build_cell_data() {
     // Irons' bound: the largest eigenvalue of M^-1 K is at most the largest over the cells of
     // M_e^-1 K_e (lumped M_e, K_e at the reference state).
     double ue[kCellDofs] = {}, fe_[kCellDofs], Ke[kCellDofs * kCellDofs];
-    detail::cell_stiffness(mat, &cell_gradients[c * kGradientsPerCell], &cell_jxw[c * kQuadPoints], ue,
+    detail::cell_stiffness(mat, mean_dilatation, &cell_gradients[c * kGradientsPerCell], &cell_jxw[c * kQuadPoints], ue,
                            Ke, fe_);
     Eigen::Matrix<double, kCellDofs, kCellDofs> S;
     for (int i = 0; i < kCellDofs; ++i)
@@ -313,7 +317,7 @@ void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const Distri
     if (vv != nullptr)
       for (int i = 0; i < kCellDofs; ++i)
         ve[i] = vv->local_element(idx[i]);
-    const int bad = detail::cell_internal_force(materials[cell_material[c]], &cell_gradients[c * kGradientsPerCell],
+    const int bad = detail::cell_internal_force(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
                                                 &cell_jxw[c * kQuadPoints], ue, vv ? ve : nullptr, beta, fe_);
     if (bad >= 0)
       throw_inverted(static_cast<unsigned>(c), bad);
@@ -646,7 +650,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
     const unsigned* idx = &m.cell_local_dofs[c * kCellDofs];
     for (int i = 0; i < kCellDofs; ++i)
       ue[i] = m.u.local_element(idx[i]);
-    const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], &m.cell_gradients[c * kGradientsPerCell],
+    const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
                                                 &m.cell_jxw[c * kQuadPoints], ue, nullptr, 0.0, fe_);
     if (bad >= 0)
       m.throw_inverted(c, bad);
@@ -699,7 +703,7 @@ StressSummary LinerModel::stress_summary() const {
     for (int i = 0; i < kCellDofs; ++i)
       ue[i] = m.u.local_element(idx[i]);
     detail::CellStress cs;
-    if (!detail::cell_stress(m.materials[m.cell_material[c]], &m.cell_gradients[c * kGradientsPerCell],
+    if (!detail::cell_stress(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
                              &m.cell_jxw[c * kQuadPoints], ue, &cs))
       m.throw_inverted(static_cast<unsigned>(c), 0);
     energy += cs.energy;
@@ -731,7 +735,7 @@ double LinerModel::Impl::strain_energy_of(const DistributedVector& uu) const {
     for (int i = 0; i < kCellDofs; ++i)
       ue[i] = uu.local_element(idx[i]);
     detail::CellStress cs;
-    if (!detail::cell_stress(materials[cell_material[c]], &cell_gradients[c * kGradientsPerCell],
+    if (!detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
                              &cell_jxw[c * kQuadPoints], ue, &cs))
       throw_inverted(static_cast<unsigned>(c), 0);
     energy += cs.energy;

@@ -78,6 +78,7 @@ class LinerModel::Impl {
 
   MPI_Comm comm;
   StructureOptions options;
+  bool mean_dilatation = true;  ///< options.element == mean_dilatation
   std::array<MaterialConstants, 3> materials;
 
   dealii::parallel::distributed::Triangulation<3> triangulation;

@@ -32,7 +32,7 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
     for (int i = 0; i < detail::kCellDofs; ++i)
       ue[i] = m.u.local_element(idx[i]);
     detail::CellStress cs{};
-    if (!detail::cell_stress(m.materials[m.cell_material[c]], &m.cell_gradients[c * detail::kGradientsPerCell],
+    if (!detail::cell_stress(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * detail::kGradientsPerCell],
                              &m.cell_jxw[c * detail::kQuadPoints], ue, &cs))
       m.throw_inverted(static_cast<unsigned>(c), 0);
     const auto k = cell->active_cell_index();

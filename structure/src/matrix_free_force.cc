@@ -27,29 +27,35 @@ struct MatrixFreeForce {
       phi.reinit(batch);
       phi.gather_evaluate(src, EvaluationFlags::gradients);
       const unsigned filled = mf.n_active_entries_per_cell_batch(batch);
+      Mat3 F[lanes][detail::kQuadPoints], P[lanes][detail::kQuadPoints];
+      double jxw[lanes][detail::kQuadPoints];
       for (unsigned q = 0; q < phi.n_q_points; ++q) {
         const auto grad = phi.get_gradient(q);  // grad[c][d] = du_c / dX_d
-        Tensor<1, 3, Tensor<1, 3, VectorizedArray<double>>> stress;
-        for (unsigned lane = 0; lane < lanes; ++lane) {
-          if (lane >= filled)
-            continue;
-          const auto cell = mf.get_cell_iterator(batch, lane);
-          const MaterialConstants& mat = model->materials[cell->material_id() - 1];
-          Mat3 F, P;
+        const auto w = phi.JxW(q);
+        for (unsigned lane = 0; lane < filled; ++lane) {
           for (unsigned c = 0; c < 3; ++c)
             for (unsigned d = 0; d < 3; ++d)
-              F.m[3 * c + d] = (c == d ? 1.0 : 0.0) + grad[c][d][lane];
-          if (!first_piola(mat, F, &P)) {
-            std::ostringstream msg;
-            const Point<3> x = cell->center();
-            msg << "liner: the deformation inverts the rubber (det F <= 0) in the cell centred at (" << x[0]
-                << ", " << x[1] << ", " << x[2] << ") m (reference position)";
-            throw InvertedElementError(msg.str(), Vector3{x[0], x[1], x[2]});
-          }
-          for (unsigned c = 0; c < 3; ++c)
-            for (unsigned d = 0; d < 3; ++d)
-              stress[c][d][lane] = P.m[3 * c + d];
+              F[lane][q].m[3 * c + d] = (c == d ? 1.0 : 0.0) + grad[c][d][lane];
+          jxw[lane][q] = w[lane];
         }
+      }
+      for (unsigned lane = 0; lane < filled; ++lane) {
+        const auto cell = mf.get_cell_iterator(batch, lane);
+        const MaterialConstants& mat = model->materials[cell->material_id() - 1];
+        if (detail::effective_stress(mat, model->mean_dilatation, F[lane], jxw[lane], P[lane]) >= 0) {
+          std::ostringstream msg;
+          const Point<3> x = cell->center();
+          msg << "liner: the deformation inverts the rubber (det F <= 0) in the cell centred at (" << x[0]
+              << ", " << x[1] << ", " << x[2] << ") m (reference position)";
+          throw InvertedElementError(msg.str(), Vector3{x[0], x[1], x[2]});
+        }
+      }
+      for (unsigned q = 0; q < phi.n_q_points; ++q) {
+        Tensor<1, 3, Tensor<1, 3, VectorizedArray<double>>> stress;
+        for (unsigned lane = 0; lane < filled; ++lane)
+          for (unsigned c = 0; c < 3; ++c)
+            for (unsigned d = 0; d < 3; ++d)
+              stress[c][d][lane] = P[lane][q].m[3 * c + d];
         phi.submit_gradient(stress, q);
       }
       phi.integrate_scatter(EvaluationFlags::gradients, dst);

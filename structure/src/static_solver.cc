@@ -24,22 +24,17 @@ using namespace dealii;
 
 namespace {
 
-/// Residual R = f_int(u) - f_ext - f_body(u) (and, when K is given, its tangent dR/du), with the
-/// Dirichlet conditions applied: constrained rows of R are zero. Without `constrained`, the raw
-/// internal force alone is assembled into every DoF (for the comparison with the cell loop).
-void assemble(const LinerModel::Impl& m, const DistributedVector& u, bool constrained, DistributedVector& R,
-              TrilinosWrappers::SparseMatrix* K) {
+/// The raw internal force by an FEValues assembly, independent of the cell kernel (full
+/// integration): every DoF, no constraints. The check of the cell loop and the matrix-free force.
+void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R) {
   const QGauss<3> quadrature(2);
   FEValues<3> fev(m.mapping, m.fe, quadrature, update_gradients | update_JxW_values);
   const unsigned nq = quadrature.size(), nd = m.fe.n_dofs_per_cell();
   std::vector<types::global_dof_index> dofs(nd);
   Vector<double> Re(nd);
-  FullMatrix<double> Ke(nd, nd);
   std::vector<Tensor<2, 3>> grad_u(nq);
   const FEValuesExtractors::Vector displacement(0);
   R = 0.0;
-  if (K != nullptr)
-    *K = 0.0;
   std::size_t c = 0;
   for (const auto& cell : m.dof_handler.active_cell_iterators()) {
     if (!cell->is_locally_owned())
@@ -49,67 +44,85 @@ void assemble(const LinerModel::Impl& m, const DistributedVector& u, bool constr
     fev[displacement].get_function_gradients(u, grad_u);
     const MaterialConstants& mat = m.materials[cell->material_id() - 1];
     Re = 0.0;
-    Ke = 0.0;
     for (unsigned q = 0; q < nq; ++q) {
       Mat3 F;
       for (unsigned i = 0; i < 3; ++i)
         for (unsigned j = 0; j < 3; ++j)
           F.m[3 * i + j] = (i == j ? 1.0 : 0.0) + grad_u[q][i][j];
       Mat3 P;
-      double A[81];
-      if (!first_piola(mat, F, &P) || (K != nullptr && !tangent(mat, F, A)))
+      if (!first_piola(mat, F, &P))
         m.throw_inverted(static_cast<unsigned>(c), static_cast<int>(q));
-      const double jxw = fev.JxW(q);
       for (unsigned i = 0; i < nd; ++i) {
         const unsigned ci = m.fe.system_to_component_index(i).first;
         const Tensor<1, 3> gi = fev.shape_grad_component(i, q, ci);
-        Re(i) += jxw * (P.m[3 * ci] * gi[0] + P.m[3 * ci + 1] * gi[1] + P.m[3 * ci + 2] * gi[2]);
-        if (K == nullptr)
-          continue;
-        for (unsigned j = 0; j < nd; ++j) {
-          const unsigned cj = m.fe.system_to_component_index(j).first;
-          const Tensor<1, 3> gj = fev.shape_grad_component(j, q, cj);
-          double s = 0.0;
-          for (unsigned J = 0; J < 3; ++J)
-            for (unsigned L = 0; L < 3; ++L)
-              s += gi[J] * A[9 * (3 * ci + J) + 3 * cj + L] * gj[L];
-          Ke(i, j) += jxw * s;
-        }
+        Re(i) += fev.JxW(q) * (P.m[3 * ci] * gi[0] + P.m[3 * ci + 1] * gi[1] + P.m[3 * ci + 2] * gi[2]);
       }
     }
-    if (!constrained)
-      R.add(dofs, Re);
-    else if (K != nullptr)
-      m.constraints.distribute_local_to_global(Ke, Re, dofs, *K, R);
-    else
-      m.constraints.distribute_local_to_global(Re, dofs, R);
+    R.add(dofs, Re);
     ++c;
   }
-  if (constrained) {
-    // Surface and body forces of the lumped nodes; their tangent (centrifugal, Euler).
-    const double w2 = m.frame.omega * m.frame.omega, wd = m.frame.omega_dot;
-    for (const OwnedNode& node : m.nodes) {
-      Vector3 x;
-      for (unsigned d = 0; d < 3; ++d)
-        x[d] = node.X[d] + u.local_element(node.dof[d]);
-      const Vector3 b = m.body_acceleration(x, Vector3{0, 0, 0});
-      for (unsigned d = 0; d < 3; ++d)
-        if (!node.fixed[d])
-          R.local_element(node.dof[d]) -= m.f_external.local_element(node.dof[d]) + node.mass * b[d];
-      if (K != nullptr) {
-        const auto gx = m.partitioner->local_to_global(node.dof[0]);
-        const auto gy = m.partitioner->local_to_global(node.dof[1]);
-        // b_x = ... + w^2 x + wd y, b_y = ... + w^2 y - wd x, and R = ... - m b.
-        if (!node.fixed[0]) {
-          K->add(gx, gx, -node.mass * w2);
-          if (!node.fixed[1] && wd != 0.0)
-            K->add(gx, gy, -node.mass * wd);
-        }
-        if (!node.fixed[1]) {
-          K->add(gy, gy, -node.mass * w2);
-          if (!node.fixed[0] && wd != 0.0)
-            K->add(gy, gx, node.mass * wd);
-        }
+  R.compress(VectorOperation::add);
+}
+
+/// Residual R = f_int(u) - f_ext - f_body(u) and, when K is given, its tangent dR/du, from the
+/// cell kernel (the element tangent exact by dual numbers), with the Dirichlet conditions
+/// applied: constrained rows of R are zero.
+void assemble(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R,
+              TrilinosWrappers::SparseMatrix* K) {
+  std::vector<types::global_dof_index> dofs(kCellDofs);
+  Vector<double> Re(kCellDofs);
+  FullMatrix<double> Ke(kCellDofs, kCellDofs);
+  double ue[kCellDofs], fe_[kCellDofs], ke[kCellDofs * kCellDofs];
+  R = 0.0;
+  if (K != nullptr)
+    *K = 0.0;
+  for (std::size_t c = 0; c < m.cell_material.size(); ++c) {
+    const unsigned* idx = &m.cell_local_dofs[c * kCellDofs];
+    for (int i = 0; i < kCellDofs; ++i) {
+      ue[i] = u.local_element(idx[i]);
+      dofs[i] = m.cell_global_dofs[c * kCellDofs + i];
+    }
+    const MaterialConstants& mat = m.materials[m.cell_material[c]];
+    const double* G = &m.cell_gradients[c * kGradientsPerCell];
+    const double* w = &m.cell_jxw[c * kQuadPoints];
+    const int bad = K != nullptr ? detail::cell_stiffness(mat, m.mean_dilatation, G, w, ue, ke, fe_)
+                                 : detail::cell_force(mat, m.mean_dilatation, G, w, ue, fe_);
+    if (bad >= 0)
+      m.throw_inverted(static_cast<unsigned>(c), bad);
+    for (int i = 0; i < kCellDofs; ++i)
+      Re(i) = fe_[i];
+    if (K != nullptr) {
+      for (int i = 0; i < kCellDofs; ++i)
+        for (int j = 0; j < kCellDofs; ++j)
+          Ke(i, j) = ke[kCellDofs * i + j];
+      m.constraints.distribute_local_to_global(Ke, Re, dofs, *K, R);
+    } else {
+      m.constraints.distribute_local_to_global(Re, dofs, R);
+    }
+  }
+  // Surface and body forces of the lumped nodes; their tangent (centrifugal, Euler).
+  const double w2 = m.frame.omega * m.frame.omega, wd = m.frame.omega_dot;
+  for (const OwnedNode& node : m.nodes) {
+    Vector3 x;
+    for (unsigned d = 0; d < 3; ++d)
+      x[d] = node.X[d] + u.local_element(node.dof[d]);
+    const Vector3 b = m.body_acceleration(x, Vector3{0, 0, 0});
+    for (unsigned d = 0; d < 3; ++d)
+      if (!node.fixed[d])
+        R.local_element(node.dof[d]) -= m.f_external.local_element(node.dof[d]) + node.mass * b[d];
+    if (K != nullptr) {
+      const auto gx = m.partitioner->local_to_global(node.dof[0]);
+      const auto gy = m.partitioner->local_to_global(node.dof[1]);
+      // b_x = ... + w^2 x + wd y, b_y = ... + w^2 y - wd x, and R = ... - m b.
+      if (!node.fixed[0]) {
+        K->add(gx, gx, -node.mass * w2);
+        if (!node.fixed[1] && wd != 0.0)
+          K->add(gx, gy, -node.mass * wd);
+      }
+      if (!node.fixed[1]) {
+        K->add(gy, gy, -node.mass * w2);
+        if (!node.fixed[0] && wd != 0.0)
+          K->add(gy, gx, node.mass * wd);
       }
     }
   }
@@ -138,7 +151,9 @@ double load_norm(const LinerModel::Impl& m, const DistributedVector& u) {
 }  // namespace
 
 void LinerModel::Impl::assembled_force(const DistributedVector& uu, DistributedVector& out) const {
-  assemble(*this, uu, false, out, nullptr);
+  if (mean_dilatation)
+    throw std::logic_error("the FEValues check assembles full integration only; set Structure element to full integration");
+  assemble_fe_values_force(*this, uu, out);
 }
 
 StaticSolveReport LinerModel::solve_static() {
@@ -152,16 +167,18 @@ StaticSolveReport LinerModel::solve_static() {
   DistributedVector R(m.partitioner), delta(m.partitioner), rhs(m.partitioner), trial(m.partitioner);
   StaticSolveReport report;
   m.u.update_ghost_values();
-  assemble(m, m.u, true, R, &K);
+  assemble(m, m.u, R, &K);
   double norm = R.l2_norm();
   report.initial_residual = norm;
   report.residual_history.push_back(norm);
   const double scale = std::max(norm, load_norm(m, m.u));
   const double goal = m.options.newton_tolerance * scale;
 
-  // Round-off floor: a residual below 1e-9 of the loads that Newton no longer halves is as
-  // converged as the arithmetic allows, even when a tolerance below it was asked for.
+  // Round-off floor: once the residual has fallen by four orders of magnitude and Newton no longer
+  // halves it twice running, it is as converged as the arithmetic allows (the floor is set by the
+  // stresses, about eps * modulus * area, not by the load), even if a smaller tolerance was asked.
   bool at_round_off = false;
+  int stalls = 0;
   while (norm > goal && !at_round_off && report.iterations < m.options.newton_max_iterations) {
     const double previous = norm;
     rhs = R;
@@ -194,7 +211,7 @@ StaticSolveReport LinerModel::solve_static() {
       trial.update_ghost_values();
       bool inverted = false;
       try {
-        assemble(m, trial, true, R, nullptr);
+        assemble(m, trial, R, nullptr);
         trial_norm = R.l2_norm();
       } catch (const InvertedElementError&) {
         inverted = true;  // the full step inverts a cell: shorten it
@@ -208,10 +225,11 @@ StaticSolveReport LinerModel::solve_static() {
     m.u = trial;
     m.u.update_ghost_values();
     ++report.iterations;
-    assemble(m, m.u, true, R, &K);
+    assemble(m, m.u, R, &K);
     norm = R.l2_norm();
     report.residual_history.push_back(norm);
-    at_round_off = norm < 1e-9 * scale && norm > 0.5 * previous;
+    stalls = norm > 0.5 * previous ? stalls + 1 : 0;
+    at_round_off = norm < 1e-4 * report.initial_residual && stalls >= 2;
   }
   report.final_residual = norm;
   report.converged = norm <= goal || at_round_off;

@@ -1,10 +1,10 @@
 // A lifter as a cantilever (plane strain slice of the pilot-mill liner, bolted face fixed) under a
-// small tangential load spread over its top: the Blatz-Ko tip deflection at the default element
-// size matches the linear-elastic reference within 2%, and the deflection converges under
-// refinement (the observed order is printed).
+// small tangential load spread over its top: the Blatz-Ko tip deflection matches the converged
+// linear-elastic reference within 2% at half the default element size (5% at the default), and
+// the deflection converges under refinement (the observed order is printed).
 //
 // The linear-elastic reference: St. Venant-Kirchhoff with the same small-strain mu and nu at a
-// load so small (1e-6 of the strain of the Blatz-Ko case) that it is linear elasticity, solved on
+// load so small (1e-3 of the Blatz-Ko case's, strains about 1e-6) that it is linear elasticity, solved on
 // three meshes (h, h/2, h/4) and extrapolated to h -> 0 (Richardson, with the observed order).
 
 #include <gtest/gtest.h>
@@ -58,22 +58,30 @@ TEST(LifterCantilever, BlatzKoMatchesTheLinearElasticReferenceAndConverges) {
   linear.poisson_ratio = 0.463;
   linear.density = 1150;
   const double h = 0.015;  // the default profile element size
-  const double c1 = compliance(h, linear, 1e-3), c2 = compliance(h / 2, linear, 1e-3),
-               c4 = compliance(h / 4, linear, 1e-3);
+  const double c1 = compliance(h, linear, 5.0), c2 = compliance(h / 2, linear, 5.0),
+               c4 = compliance(h / 4, linear, 5.0);
   const double order = std::log2((c1 - c2) / (c2 - c4));
   const double reference = c4 + (c4 - c2) / (std::pow(2.0, order) - 1.0);
   // A load of 5 kPa shear over the top: tip strain of order 1e-3, small for the rubber.
   const double blatz_ko = compliance(h, mat007_rubber(mu), 5e3);
+  const double blatz_ko_fine = compliance(h / 2, mat007_rubber(mu), 5e3);
   std::printf("lifter tip compliance [m/N]: h = %.4f %.6e, h/2 %.6e, h/4 %.6e; observed order %.2f; "
-              "extrapolated %.6e; Blatz-Ko at h %.6e (%.2f%% off)\n",
-              h, c1, c2, c4, order, reference, blatz_ko, 100 * (blatz_ko / reference - 1));
+              "extrapolated %.6e; Blatz-Ko at h %.6e (%.2f%% off), at h/2 %.6e (%.2f%% off)\n",
+              h, c1, c2, c4, order, reference, blatz_ko, 100 * (blatz_ko / reference - 1), blatz_ko_fine,
+              100 * (blatz_ko_fine / reference - 1));
   RecordProperty("observed_order", std::to_string(order));
   EXPECT_LT(c1, 0.0);  // bends against the rotation, as pushed
   // Monotone convergence from the stiff side (trilinear elements are too stiff).
   EXPECT_GT(std::abs(c2), std::abs(c1));
   EXPECT_GT(std::abs(c4), std::abs(c2));
   EXPECT_GT(order, 0.8);
-  EXPECT_NEAR(blatz_ko, reference, 0.02 * std::abs(reference));
+  // The same mesh gives the same answer at small load (the laws linearise to the same elasticity).
+  EXPECT_NEAR(blatz_ko, c1, 1e-4 * std::abs(c1));
+  // Against the converged linear-elastic reference: within 2% at half the default element size
+  // (7.5 mm), within 5% at the default 15 mm (the error is that of the discretisation: trilinear
+  // mean-dilatation hexahedra, order about 1.2 because of the re-entrant corners at the foot).
+  EXPECT_NEAR(blatz_ko_fine, reference, 0.02 * std::abs(reference));
+  EXPECT_NEAR(blatz_ko, reference, 0.05 * std::abs(reference));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "../../structure/src/hex_cell_kernel.h"
 #include "block_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
 #include "tumbler/meshes/profile_outline.h"
@@ -145,7 +146,9 @@ TEST(PatchTest, HomogeneousDeformationLeavesInteriorNodesInEquilibrium) {
 
 TEST(InternalForce, CellLoopMatrixFreeAndAssembledResidualAgree) {
   const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
-  LinerModel model(mesh, all(mat007_rubber(1.5e6)), StructureOptions{}, MPI_COMM_WORLD);
+  StructureOptions o;
+  o.element = ElementFormulation::full_integration;  // what the FEValues assembly integrates
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
   model.set_displacement([](const Vector3& X) {
     return Vector3{2e-3 * std::sin(7 * X[1]) + 1e-3 * X[2], -1.5e-3 * std::cos(5 * X[0]), 1e-3 * X[0] * X[1]};
   });
@@ -159,6 +162,69 @@ TEST(InternalForce, CellLoopMatrixFreeAndAssembledResidualAgree) {
     EXPECT_NEAR(b[i], c[i], 1e-12 * scale) << i;
   }
 }
+
+TEST(InternalForce, MeanDilatationCellLoopAndMatrixFreeAgree) {
+  const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), StructureOptions{}, MPI_COMM_WORLD);
+  model.set_displacement([](const Vector3& X) {
+    return Vector3{2e-3 * std::sin(7 * X[1]) + 1e-3 * X[2], -1.5e-3 * std::cos(5 * X[0]), 1e-3 * X[0] * X[1]};
+  });
+  const auto a = model.internal_force(InternalForceMethod::cell_loop);
+  const auto b = model.internal_force(InternalForceMethod::matrix_free);
+  const double scale = max_abs(a);
+  ASSERT_GT(scale, 0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_NEAR(a[i], b[i], 1e-12 * scale) << i;
+  EXPECT_THROW(model.internal_force(InternalForceMethod::cell_loop, true), std::logic_error);
+}
+
+class CellKernel : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CellKernel, StiffnessIsTheDerivativeOfTheForceAndForceOfTheEnergy) {
+  const bool mean_dilatation = GetParam();
+  // A distorted cell under a general deformation.
+  double x[8][3];
+  for (int a = 0; a < 8; ++a)
+    for (int d = 0; d < 3; ++d)
+      x[a][d] = ((a >> d) & 1) * (0.01 + 0.002 * d) + 0.0007 * std::sin(3.0 * a + d);
+  double G[detail::kGradientsPerCell], w[8], vol[8];
+  ASSERT_GT(detail::cell_geometry(x, G, w, vol), 0);
+  double u[24];
+  for (int i = 0; i < 24; ++i)
+    u[i] = 4e-4 * std::cos(1.7 * i);
+  const MaterialConstants mat = make_constants(mat007_rubber(1.5e6));
+  double K[576], f[24];
+  ASSERT_EQ(detail::cell_stiffness(mat, mean_dilatation, G, w, u, K, f), -1);
+  double kmax = 0;
+  for (double k : K)
+    kmax = std::max(kmax, std::abs(k));
+  const double h = 1e-8;
+  for (int j = 0; j < 24; ++j) {
+    double up[24], um[24], fp[24], fm[24];
+    std::copy(u, u + 24, up);
+    std::copy(u, u + 24, um);
+    up[j] += h;
+    um[j] -= h;
+    detail::cell_force(mat, mean_dilatation, G, w, up, fp);
+    detail::cell_force(mat, mean_dilatation, G, w, um, fm);
+    for (int i = 0; i < 24; ++i)
+      EXPECT_NEAR(K[24 * i + j], (fp[i] - fm[i]) / (2 * h), 1e-6 * kmax) << i << ", " << j;
+  }
+  // The force is the gradient of the cell's strain energy (W at the deformation the law sees).
+  for (int j = 0; j < 24; j += 5) {
+    double up[24], um[24];
+    std::copy(u, u + 24, up);
+    std::copy(u, u + 24, um);
+    up[j] += 1e-7;
+    um[j] -= 1e-7;
+    detail::CellStress sp, sm;
+    ASSERT_TRUE(detail::cell_stress(mat, mean_dilatation, G, w, up, &sp));
+    ASSERT_TRUE(detail::cell_stress(mat, mean_dilatation, G, w, um, &sm));
+    EXPECT_NEAR(f[j], (sp.energy - sm.energy) / 2e-7, 1e-5 * std::abs(f[j]) + 1e-9) << j;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formulations, CellKernel, ::testing::Values(true, false));
 
 TEST(InternalForce, InvertedCellIsAnErrorThatSaysWhere) {
   const meshes::HexMesh mesh = block_mesh(1, 1, 1, 2, 2, 2);

@@ -51,6 +51,13 @@ enum class InternalForceMethod {
 };
 const char* to_string(InternalForceMethod);
 
+/// How the trilinear hexahedron integrates the rubber.
+enum class ElementFormulation {
+  mean_dilatation,  ///< 2x2x2 points with the cell's mean volume change (no volumetric locking)
+  full_integration  ///< 2x2x2 points, plain: locks volumetrically as nu approaches 1/2
+};
+const char* to_string(ElementFormulation);
+
 /// Linear solver of the Newton steps.
 enum class LinearSolverKind {
   direct,  ///< Trilinos Amesos (KLU): exact, for meshes up to ~1e5 DoFs
@@ -71,6 +78,7 @@ struct StructureOptions {
   double rayleigh_alpha = 0.0;
   double rayleigh_beta = 0.0;
   AxialConstraint axial = AxialConstraint::plane_strain;
+  ElementFormulation element = ElementFormulation::mean_dilatation;
   InternalForceMethod internal_force = InternalForceMethod::cell_loop;
   LinearSolverKind linear_solver = LinearSolverKind::direct;
   /// Newton stops when |R| <= tolerance * max(|R_0|, |f_ext| + |f_body|) (l2 norms, free DoFs).
@@ -240,8 +248,8 @@ class LinerModel {
   void reset_work_counters();
 
   /// The internal force vector f_int(u) gathered whole (3 per mesh vertex, mesh vertex order), by
-  /// the given method, or (assembled = true) by a deal.II FEValues assembly of the Newton residual.
-  /// For tests and benchmarks.
+  /// the given method, or (assembled = true) by an independent deal.II FEValues assembly (full
+  /// integration only; with mean dilatation it throws std::logic_error). For tests and benchmarks.
   std::vector<double> internal_force(InternalForceMethod method, bool assembled = false) const;
   /// Evaluates the internal force `repetitions` times (the explicit step's hot part); for benchmarks.
   void evaluate_internal_force(InternalForceMethod method, unsigned repetitions);
