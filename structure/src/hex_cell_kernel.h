@@ -127,7 +127,7 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
         return q;
     return -1;
   }
-  using std::pow;
+  using std::cbrt;
   Mat3T<T> cof[kQuadPoints];
   T J[kQuadPoints];
   T Jbar(0.0);
@@ -142,7 +142,7 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
   Jbar = Jbar * (1.0 / V0);
   T S(0.0);
   for (int q = 0; q < kQuadPoints; ++q) {
-    const T a = pow(Jbar / J[q], 1.0 / 3.0);
+    const T a = cbrt(Jbar / J[q]);
     const Mat3T<T> Fbar = a * F[q];
     Mat3T<T> Pbar;
     if (!first_piola(mat, Fbar, &Pbar))

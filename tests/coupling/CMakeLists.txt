@@ -9,3 +9,8 @@ gtest_discover_tests(test_case_input PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60
 add_executable(test_mill_case test_mill_case.cc)
 target_link_libraries(test_mill_case PRIVATE tumbler_case GTest::gtest_main)
 gtest_discover_tests(test_mill_case PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
+
+# The deformable liner's case subsections, `tumbler mesh` and `tumbler liner` (MPI main).
+add_executable(test_liner_command test_liner_command.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
+target_link_libraries(test_liner_command PRIVATE tumbler_case GTest::gtest)
+gtest_discover_tests(test_liner_command PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -162,6 +162,13 @@ TUMBLER_STRUCTURE_HD_INLINE Dual<T> pow(const Dual<T>& x, double e) {
   const T p = pow(x.v, e);
   return {p, e * p / x.v * x.d};
 }
+/// (cbrt x)' = x' / (3 cbrt(x)^2).
+template <class T>
+TUMBLER_STRUCTURE_HD_INLINE Dual<T> cbrt(const Dual<T>& x) {
+  using std::cbrt;
+  const T c = cbrt(x.v);
+  return {c, x.d / (3.0 * c * c)};
+}
 /// (sqrt x)' = x' / (2 sqrt x).
 template <class T>
 TUMBLER_STRUCTURE_HD_INLINE Dual<T> sqrt(const Dual<T>& x) {

@@ -12,6 +12,10 @@
 #if defined(__CUDACC__)
 /// Marks a small function of the structure library callable from host and device code.
 #define TUMBLER_STRUCTURE_HD_INLINE __host__ __device__ __forceinline__
+#elif defined(__GNUC__)
+// Forced: the laws are called 8 times per cell in the explicit loop, and GCC otherwise keeps
+// first_piola out of line (measured: 10% of the step in the call alone).
+#define TUMBLER_STRUCTURE_HD_INLINE inline __attribute__((always_inline))
 #else
 #define TUMBLER_STRUCTURE_HD_INLINE inline
 #endif
