@@ -81,8 +81,8 @@ void declare_liner_structure(ParameterHandler& prm) {
                     "plane strain: u_z = 0 on both axial faces (a slice of a long liner); free: open ends.");
   prm.declare_entry("Internal force", "cell loop", Selection("cell loop|matrix-free"),
                     "Explicit internal-force evaluation; both agree to round-off (see the benchmark).");
-  prm.declare_entry("Linear solver", "direct", Selection("direct|cg-amg"),
-                    "Newton steps: direct (KLU) up to about 1e5 DoFs, cg-amg beyond.");
+  prm.declare_entry("Linear solver", "cg-amg", Selection("direct|cg-amg"),
+                    "Newton steps: cg-amg (conjugate gradients, ML multigrid), or direct (KLU, slower).");
   prm.declare_entry("Newton tolerance", str(o.newton_tolerance), Double(1e-15, 0.1), "Relative residual.");
   prm.declare_entry("Newton iterations", std::to_string(o.newton_max_iterations), Integer(1, 1000), "");
   prm.leave_subsection();

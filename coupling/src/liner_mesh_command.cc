@@ -1,3 +1,5 @@
+#include <deal.II/base/mpi.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -20,10 +22,15 @@ std::string run_mesh_command(const Case& c, bool print) {
   const meshes::HexMesh mesh = build_liner_mesh(c);
   const meshes::HexMeshQuality q = meshes::measure_quality(mesh);
   const std::string dir = c.run.output_directory;
-  std::filesystem::create_directories(dir);
   const std::string volume = dir + "/liner_mesh.vtu", surface = dir + "/liner_surface.vtu";
-  meshes::write_hex_mesh_vtu(mesh, volume);
-  meshes::write_boundary_vtu(mesh, surface);
+  // Under mpirun every rank builds the mesh; one writes it.
+  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  print = print && root;
+  if (root) {
+    std::filesystem::create_directories(dir);
+    meshes::write_hex_mesh_vtu(mesh, volume);
+    meshes::write_boundary_vtu(mesh, surface);
+  }
   std::ostringstream out;
   out << "liner mesh (" << (c.structure.gmsh_file.empty() ? "from the Liner profile" : c.structure.gmsh_file)
       << "):\n"

@@ -44,13 +44,13 @@ std::vector<double> load_forces(const Case& c, const meshes::HexMesh& mesh, cons
   const LinerLoadCase& l = c.structure.load;
   const meshes::LinerProfile& p = c.mill.profile;
   if (p.lifter_count == 0)
-    throw std::invalid_argument("Liner load: the liner has no lifters to load");
+    throw std::invalid_argument("Liner load/Lifter: the liner has no lifters to load (Liner/Lifter count = 0)");
   bool parts_known = false;
   for (const auto& f : mesh.faces)
     parts_known = parts_known || f.part >= 0;
   if (!parts_known)
-    throw std::invalid_argument("Liner load: this mesh names no lifter faces (a .msh gives only the contact "
-                                "surface); load cases need the generated mesh");
+    throw std::invalid_argument("Liner load/Face: this mesh names no lifter faces (a .msh gives only the "
+                                "contact surface); load cases need the mesh generated from the Liner profile");
   if (l.kind == LinerLoadCase::Kind::pressure) {
     // A pressure pushes into the rubber: traction -p n with n the outward normal.
     const double pr = l.magnitude;
@@ -74,7 +74,8 @@ std::vector<double> load_forces(const Case& c, const meshes::HexMesh& mesh, cons
       by_z[x[2]] = i;
   }
   if (by_z.size() < 2)
-    throw std::invalid_argument("Liner load: no mesh edge along the top corner of lifter " + std::to_string(l.lifter));
+    throw std::invalid_argument("Liner load/Load: a line load needs a mesh edge along the top corner of lifter " +
+                                std::to_string(l.lifter) + "; with a Liner/Lifter corner radius there is none (use a pressure)");
   std::vector<double> forces(3 * s.vertex_count(), 0.0);
   std::vector<std::pair<double, std::size_t>> nodes(by_z.begin(), by_z.end());
   for (std::size_t k = 0; k < nodes.size(); ++k) {
@@ -156,7 +157,7 @@ LinerRunSummary run_liner(const Case& c, bool print) {
     h5->set_attribute("/liner", "analysis", l.analysis == LinerLoadCase::Analysis::dynamic ? "dynamic" : "static");
   }
   std::vector<std::pair<double, std::string>> pvd;
-  std::vector<double> ts, defl, sec_t, sec_r, vm, reac_x, reac_y, reac_z, kin, strain;
+  std::vector<double> ts, defl, sec_t, sec_r, vm, reac_x, reac_y, reac_z, kin, strain, energy_time;
   auto sample = [&](double time) {
     const auto r = model.read_lifter_sensor(sensor);
     const auto s = model.stress_summary();
@@ -172,6 +173,8 @@ LinerRunSummary run_liner(const Case& c, bool print) {
     reac_z.push_back(reaction[2]);
     kin.push_back(e.kinetic);
     strain.push_back(e.strain);
+    // energies() belongs to the last completed integer step, a step before the state's time.
+    energy_time.push_back(model.step_count() > 0 ? time - model.time_step() : time);
     sum.peak_von_mises = std::max(sum.peak_von_mises, s.max_von_mises);
     if (std::abs(r.deflection) > std::abs(sum.peak_tip_deflection))
       sum.peak_tip_deflection = r.deflection;
@@ -192,6 +195,13 @@ LinerRunSummary run_liner(const Case& c, bool print) {
     }
     frame_out(1.0);
   } else {
+    // Start from equilibrium under the frame's loads (gravity, centrifugal), so that only the load
+    // case sets the liner moving, not a sudden gravity.
+    if (l.gravity || l.rotation) {
+      const auto rep = model.solve_static();
+      if (print)
+        std::printf("  initial equilibrium under the frame's body forces: %u Newton iterations\n", rep.iterations);
+    }
     const double dt = sc.options.time_step_safety * sum.critical_time_step;
     model.set_time_step(dt);
     sum.time_step = dt;
@@ -244,6 +254,7 @@ LinerRunSummary run_liner(const Case& c, bool print) {
     h5->write_vector(g + "bolted_reaction_x", reac_x, "N");
     h5->write_vector(g + "bolted_reaction_y", reac_y, "N");
     h5->write_vector(g + "bolted_reaction_z", reac_z, "N");
+    h5->write_vector(g + "energy_time", energy_time, l.analysis == LinerLoadCase::Analysis::dynamic ? "s" : "load fraction");
     h5->write_vector(g + "kinetic_energy", kin, "J");
     h5->write_vector(g + "strain_energy", strain, "J");
     h5->set_attribute("/liner", "applied_force_x", applied[0]);

@@ -50,7 +50,8 @@ inline void shape_gradient(int a, const double xi[3], double g[3]) {
 
 /// Reference geometry of one cell from its 8 vertices: G (kGradientsPerCell values), jxw (8),
 /// and the lumped (row-sum) nodal volumes vol[a] = sum_q N_a(xi_q) jxw[q], so that the lumped mass
-/// is density * vol. Returns the smallest det(dX/dxi) over the Gauss points (<= 0: bad cell).
+/// is density * vol. Returns the smallest det(dX/dxi) over the Gauss points and the corners
+/// (<= 0: a bad cell).
 inline double cell_geometry(const double x[kNodes][3], double* G, double* jxw, double* vol) {
   double min_det = 1e300;
   for (int a = 0; a < kNodes; ++a)
@@ -77,6 +78,19 @@ inline double cell_geometry(const double x[kNodes][3], double* G, double* jxw, d
             dN[a][0] * Jinv.m[0 + d] + dN[a][1] * Jinv.m[3 + d] + dN[a][2] * Jinv.m[6 + d];
       vol[a] += shape_value(a, xi) * jxw[q];
     }
+  }
+  // A cell can be valid at every Gauss point and inverted at a corner: check the corners too.
+  for (int corner = 0; corner < kNodes; ++corner) {
+    const double xi[3] = {double(corner & 1), double((corner >> 1) & 1), double((corner >> 2) & 1)};
+    Mat3 J = zero<double>();
+    for (int a = 0; a < kNodes; ++a) {
+      double g[3];
+      shape_gradient(a, xi, g);
+      for (int d = 0; d < 3; ++d)
+        for (int k = 0; k < 3; ++k)
+          J.m[3 * d + k] += x[a][d] * g[k];
+    }
+    min_det = std::fmin(min_det, determinant(J));
   }
   return min_det;
 }

@@ -47,11 +47,11 @@ void check_options(const StructureOptions& o) {
   if (!(o.time_step_safety > 0.0 && o.time_step_safety <= 1.0))
     fail("Time step safety", "must lie in (0, 1], got " + std::to_string(o.time_step_safety));
   if (!(o.rayleigh_alpha >= 0.0) || !std::isfinite(o.rayleigh_alpha))
-    fail("Rayleigh alpha", "must be >= 0 [1/s]");
+    fail("Rayleigh alpha", "must be >= 0 [1/s], got " + std::to_string(o.rayleigh_alpha));
   if (!(o.rayleigh_beta >= 0.0) || !std::isfinite(o.rayleigh_beta))
-    fail("Rayleigh beta", "must be >= 0 [s]");
+    fail("Rayleigh beta", "must be >= 0 [s], got " + std::to_string(o.rayleigh_beta));
   if (!(o.newton_tolerance > 0.0 && o.newton_tolerance < 1.0))
-    fail("Newton tolerance", "must lie in (0, 1)");
+    fail("Newton tolerance", "must lie in (0, 1), got " + std::to_string(o.newton_tolerance));
   if (o.newton_max_iterations == 0)
     fail("Newton iterations", "must be at least 1");
 }
@@ -84,6 +84,13 @@ LinerModel::Impl::Impl(const meshes::HexMesh& mesh, const std::array<MaterialPar
   setup_matrix_free();
   build_cell_data();
   build_nodes_and_surface(mesh);
+  rank_count = Utilities::MPI::n_mpi_processes(comm);
+  const auto fixed = Utilities::MPI::sum(static_cast<unsigned long long>(constraints.n_constraints()), comm);
+  if (fixed == 0)
+    throw std::invalid_argument(
+        "liner mesh: no displacement is held (no bolted_face boundary, or no Dirichlet condition "
+        "matches a boundary of the mesh): the liner would float free; check the mesh's bolted_face "
+        "group (Liner mesh/Gmsh file)");
 }
 
 void LinerModel::Impl::build_triangulation(const meshes::HexMesh& mesh) {
@@ -155,6 +162,7 @@ void LinerModel::Impl::build_cell_data() {
   cell_center.resize(n);
   cell_eigenvalue_bound.resize(n);
   cell_vertices.resize(n * kNodes);
+  round_off_force = 0.0;
 
   DistributedVector mass(partitioner);
   std::size_t c = 0;
@@ -201,10 +209,16 @@ void LinerModel::Impl::build_cell_data() {
                   std::sqrt(mat.density * vol[i / 3] * mat.density * vol[j / 3]);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kCellDofs, kCellDofs>> eig(S, Eigen::EigenvaluesOnly);
     cell_eigenvalue_bound[c] = eig.eigenvalues().maxCoeff();
+    double cell_volume = 0.0;
+    for (int q = 0; q < kQuadPoints; ++q)
+      cell_volume += cell_jxw[c * kQuadPoints + q];
+    const double r = p_wave_modulus(mat) * std::pow(cell_volume, 2.0 / 3.0);
+    round_off_force += r * r;
     for (unsigned a = 0; a < kNodes; ++a)
       cell_vertices[c * kNodes + a] = cell->vertex_index(a);
     ++c;
   }
+  round_off_force = std::numeric_limits<double>::epsilon() * std::sqrt(Utilities::MPI::sum(round_off_force, comm));
   mass.compress(VectorOperation::add);
   mass.update_ghost_values();
 
@@ -295,14 +309,34 @@ void LinerModel::Impl::sum_over_ranks(std::vector<double>& values) const {
 }
 double LinerModel::Impl::sum_over_ranks(double value) const { return Utilities::MPI::sum(value, comm); }
 
-void LinerModel::Impl::throw_inverted(unsigned owned_cell, int q) const {
-  const Vector3& c = cell_center[owned_cell];
+void LinerModel::Impl::note_inverted(Inversion& record, unsigned owned_cell, int q) const {
+  if (record.cell >= 0)
+    return;
+  record.cell = owned_cell;
+  record.q = q;
+  record.where = cell_center[owned_cell];
+}
+
+void LinerModel::Impl::raise_if_inverted(const Inversion& record) const {
+  struct {
+    int flag;
+    int rank;
+  } mine{record.cell >= 0 ? 1 : 0, static_cast<int>(Utilities::MPI::this_mpi_process(comm))}, top{};
+  MPI_Allreduce(&mine, &top, 1, MPI_2INT, MPI_MAXLOC, comm);
+  if (top.flag == 0)
+    return;
+  double info[4] = {record.where[0], record.where[1], record.where[2], double(record.q)};
+  MPI_Bcast(info, 4, MPI_DOUBLE, top.rank, comm);
   std::ostringstream msg;
-  msg << "liner: the deformation inverts the rubber (det F <= 0) at Gauss point " << q
-      << " of the cell centred at (" << c[0] << ", " << c[1] << ", " << c[2]
+  msg << "liner: the deformation inverts the rubber (det F <= 0) ";
+  if (info[3] >= 0)
+    msg << "at Gauss point " << int(info[3]) << " of";
+  else
+    msg << "in";
+  msg << " the cell centred at (" << info[0] << ", " << info[1] << ", " << info[2]
       << ") m (reference position), time " << t << " s, step " << steps
-      << "; the load or the time step is too large for this mesh";
-  throw InvertedElementError(msg.str(), c);
+      << "; the load or the time step (Structure/Time step safety) is too large for this mesh";
+  throw InvertedElementError(msg.str(), Vector3{info[0], info[1], info[2]});
 }
 
 void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const DistributedVector* vv, double beta,
@@ -310,6 +344,7 @@ void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const Distri
   out = 0.0;
   const std::size_t n = cell_material.size();
   double ue[kCellDofs], ve[kCellDofs], fe_[kCellDofs];
+  Inversion inverted;
   for (std::size_t c = 0; c < n; ++c) {
     const unsigned* idx = &cell_local_dofs[c * kCellDofs];
     for (int i = 0; i < kCellDofs; ++i)
@@ -319,12 +354,15 @@ void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const Distri
         ve[i] = vv->local_element(idx[i]);
     const int bad = detail::cell_internal_force(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
                                                 &cell_jxw[c * kQuadPoints], ue, vv ? ve : nullptr, beta, fe_);
-    if (bad >= 0)
-      throw_inverted(static_cast<unsigned>(c), bad);
+    if (bad >= 0) {
+      note_inverted(inverted, static_cast<unsigned>(c), bad);
+      continue;
+    }
     for (int i = 0; i < kCellDofs; ++i)
       out.local_element(idx[i]) += fe_[i];
   }
   out.compress(VectorOperation::add);
+  raise_if_inverted(inverted);
 }
 
 void LinerModel::Impl::internal_force(InternalForceMethod method, DistributedVector& out) const {
@@ -362,7 +400,9 @@ double LinerModel::critical_time_step(double contact_stiffness) const {
   if (contact_stiffness > 0.0 && std::isfinite(impl_->smallest_surface_vertex_mass))
     omega2 += contact_stiffness / impl_->smallest_surface_vertex_mass;
   const double omega = std::sqrt(omega2);
-  const double xi = 0.5 * impl_->options.rayleigh_beta * omega;
+  // Central differences with the damping taken at v^{n-1/2} are stable for
+  // omega dt <= 2 (sqrt(1 + xi^2) - xi) with xi = (alpha / omega + beta omega) / 2.
+  const double xi = 0.5 * (impl_->options.rayleigh_alpha / omega + impl_->options.rayleigh_beta * omega);
   return 2.0 / omega * (std::sqrt(1.0 + xi * xi) - xi);
 }
 
@@ -371,11 +411,12 @@ void LinerModel::set_time_step(double dt, double contact_stiffness) {
   if (!(dt > 0.0) || dt > stable) {
     std::ostringstream msg;
     msg << "liner time step " << dt << " s is not in (0, " << stable
-        << "] s: the stable step is " << stable << " s (" << impl_->options.time_step_safety
-        << " x the critical step of central differences for this mesh, rubber"
-        << (contact_stiffness > 0 ? " and contact stiffness" : "") << ")";
+        << "] s: the stable step is " << stable << " s (Structure/Time step safety = "
+        << impl_->options.time_step_safety << " x the critical step of central differences for this mesh, rubber"
+        << (contact_stiffness > 0 ? ", damping and contact stiffness" : " and damping") << ")";
     throw TimeStepError(msg.str(), stable);
   }
+  impl_->dt_previous = impl_->started ? impl_->dt : dt;
   impl_->dt = dt;
 }
 
@@ -418,7 +459,8 @@ void LinerModel::step() {
     m.cell_loop_force(m.u, nullptr, 0.0, m.f);
   }
   // a^n = M^-1 (f_ext + f_body - f_int - alpha M v^{n-1/2}); the first step advances v by dt/2.
-  const double h = m.started ? m.dt : 0.5 * m.dt;
+  // v^{n+1/2} = v^{n-1/2} + (dt_{n-1/2} + dt_{n+1/2}) / 2 a^n (a change of step keeps second order).
+  const double h = m.started ? 0.5 * (m.dt_previous + m.dt) : 0.5 * m.dt;
   double external_power = 0, internal_power = 0, body_power = 0, damping_power = 0;
   for (const OwnedNode& node : m.nodes) {
     Vector3 x, vel;
@@ -445,11 +487,19 @@ void LinerModel::step() {
       damping_power += alpha * node.mass * v_old * vn;
     }
   }
-  const double span = m.started ? m.dt : 0.5 * m.dt;
-  m.work.external_work += span * m.sum_over_ranks(external_power);
-  m.work.damping_dissipation += span * m.sum_over_ranks(damping_power);
-  m.work.body_force_work += span * m.sum_over_ranks(body_power);
-  m.work.strain += span * m.sum_over_ranks(internal_power);  // internal work, rubber's share
+  const double span = h;
+  double powers[4] = {external_power, damping_power, body_power, internal_power};
+  if (m.rank_count > 1)
+    MPI_Allreduce(MPI_IN_PLACE, powers, 4, MPI_DOUBLE, MPI_SUM, m.comm);
+  m.work.external_work += span * powers[0];
+  m.work.damping_dissipation += span * powers[1];
+  m.work.body_force_work += span * powers[2];
+  m.work.strain += span * powers[3];  // internal work, rubber's share
+  // The counters now run to t_n + dt/2; energies() reports t_n and takes the half step back.
+  for (int k = 0; k < 4; ++k)
+    m.last_power[k] = powers[k];
+  m.dt_previous = m.dt;
+  ++m.steps_since_start;
   m.started = true;
   m.t += m.dt;
   ++m.steps;
@@ -501,6 +551,12 @@ void LinerModel::set_displacement(const std::function<Vector3(const Vector3&)>& 
     for (unsigned d = 0; d < 3; ++d)
       m.u.local_element(node.dof[d]) = node.fixed[d] ? 0.0 : val[d];
   }
+  // The state jumped: the work counters restart, from the strain energy of the new state (taken
+  // when energies are next asked for, so that setting a bad state is not itself an error).
+  m.work = EnergyReport{};
+  for (double& p : m.last_power)
+    p = 0.0;
+  m.strain_reset_pending = true;
 }
 
 void LinerModel::set_velocity(const std::function<Vector3(const Vector3&)>& field) {
@@ -513,6 +569,8 @@ void LinerModel::set_velocity(const std::function<Vector3(const Vector3&)>& fiel
     }
   }
   m.started = false;
+  m.steps_since_start = 0;
+  reset_work_counters();
 }
 
 std::vector<double> LinerModel::internal_force(InternalForceMethod method, bool assembled) const {
@@ -568,7 +626,7 @@ unsigned LinerModel::add_lifter_sensor(const LifterSensorDefinition& def) {
     }
     if (best > 2.0 * size) {
       std::ostringstream msg;
-      msg << "lifter sensor " << def.lifter << ": the " << what << " point (" << p[0] << ", " << p[1] << ", "
+      msg << "Sensors/Lifter: lifter sensor " << def.lifter << ": the " << what << " point (" << p[0] << ", " << p[1] << ", "
           << p[2] << ") m is " << best << " m from the nearest mesh vertex, more than two cell sizes ("
           << 2.0 * size << " m): it is not in the rubber";
       throw std::invalid_argument(msg.str());
@@ -576,7 +634,8 @@ unsigned LinerModel::add_lifter_sensor(const LifterSensorDefinition& def) {
     return at;
   };
   sensor.tip_vertex = nearest(def.tip, "tip");
-  sensor.base_vertex = nearest(def.base, "base");
+  // The base node in the tip node's axial layer, so both come from the same cross-section.
+  sensor.base_vertex = nearest(Vector3{def.base[0], def.base[1], m.mesh_vertices[sensor.tip_vertex][2]}, "base");
 
   // Section: the node layer closest to the section radius under the lifter's footprint.
   auto radius = [](const Vector3& x) { return std::hypot(x[0], x[1]); };
@@ -606,7 +665,7 @@ unsigned LinerModel::add_lifter_sensor(const LifterSensorDefinition& def) {
     }
   }
   if (sensor.section_vertices.empty())
-    throw std::invalid_argument("lifter sensor " + std::to_string(def.lifter) +
+    throw std::invalid_argument("Sensors/Section depth: lifter sensor " + std::to_string(def.lifter) +
                                 ": the section behind the lifter catches no mesh node");
   // Inside cells: owned cells with every vertex at or inside the layer and a vertex on it.
   std::size_t c = 0;
@@ -646,19 +705,23 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
   std::vector<double> force(3, 0.0);
   m.u.update_ghost_values();
   double ue[kCellDofs], fe_[kCellDofs];
+  Impl::Inversion inverted;
   for (unsigned c : s.inside_cells) {
     const unsigned* idx = &m.cell_local_dofs[c * kCellDofs];
     for (int i = 0; i < kCellDofs; ++i)
       ue[i] = m.u.local_element(idx[i]);
     const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
                                                 &m.cell_jxw[c * kQuadPoints], ue, nullptr, 0.0, fe_);
-    if (bad >= 0)
-      m.throw_inverted(c, bad);
+    if (bad >= 0) {
+      m.note_inverted(inverted, c, bad);
+      continue;
+    }
     for (int a = 0; a < kNodes; ++a)
       if (std::binary_search(s.section_vertices.begin(), s.section_vertices.end(), m.cell_vertices[c * kNodes + a]))
         for (unsigned d = 0; d < 3; ++d)
           force[d] -= fe_[3 * a + d];
   }
+  m.raise_if_inverted(inverted);
   m.sum_over_ranks(force);
   r.section_force = {force[0], force[1], force[2]};
   for (unsigned d = 0; d < 3; ++d) {
@@ -671,8 +734,15 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
 
 Vector3 LinerModel::bolted_face_reaction() const {
   const Impl& m = *impl_;
-  DistributedVector internal_i(m.partitioner);
-  m.internal_force(InternalForceMethod::cell_loop, internal_i);
+  DistributedVector element_force(m.partitioner);
+  m.u.update_ghost_values();
+  if (m.options.rayleigh_beta > 0.0) {
+    // The bolts also carry the stiffness-proportional damping force the step applies.
+    m.v.update_ghost_values();
+    m.cell_loop_force(m.u, &m.v, m.options.rayleigh_beta, element_force);
+  } else {
+    m.cell_loop_force(m.u, nullptr, 0.0, element_force);
+  }
   // On a bolted node the rubber pushes on the shell with its elements' force, -f_int, plus the
   // body and surface forces of the node's own lumped mass, which the bolt must also carry.
   double r[3] = {0, 0, 0};
@@ -685,8 +755,10 @@ Vector3 LinerModel::bolted_face_reaction() const {
     for (unsigned d = 0; d < 3; ++d)
       x[d] = node.X[d] + m.u.local_element(node.dof[d]);
     const Vector3 b = m.body_acceleration(x, vel);
+    // Only held components carry a reaction; a free one moves with its node.
     for (unsigned d = 0; d < 3; ++d)
-      r[d] += -internal_i.local_element(node.dof[d]) + node.mass * b[d] + m.f_external.local_element(node.dof[d]);
+      if (node.fixed[d])
+        r[d] += -element_force.local_element(node.dof[d]) + node.mass * b[d] + m.f_external.local_element(node.dof[d]);
   }
   return {m.sum_over_ranks(r[0]), m.sum_over_ranks(r[1]), m.sum_over_ranks(r[2])};
 }
@@ -698,14 +770,17 @@ StressSummary LinerModel::stress_summary() const {
   double best = -1.0, energy = 0.0, max_w = 0.0;
   Vector3 at{0, 0, 0};
   double ue[kCellDofs];
+  Impl::Inversion inverted;
   for (std::size_t c = 0; c < m.cell_material.size(); ++c) {
     const unsigned* idx = &m.cell_local_dofs[c * kCellDofs];
     for (int i = 0; i < kCellDofs; ++i)
       ue[i] = m.u.local_element(idx[i]);
     detail::CellStress cs;
     if (!detail::cell_stress(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
-                             &m.cell_jxw[c * kQuadPoints], ue, &cs))
-      m.throw_inverted(static_cast<unsigned>(c), 0);
+                             &m.cell_jxw[c * kQuadPoints], ue, &cs)) {
+      m.note_inverted(inverted, static_cast<unsigned>(c), -1);
+      continue;
+    }
     energy += cs.energy;
     max_w = std::max(max_w, cs.energy_density);
     if (cs.von_mises > best) {
@@ -713,6 +788,7 @@ StressSummary LinerModel::stress_summary() const {
       at = m.cell_center[c];
     }
   }
+  m.raise_if_inverted(inverted);
   // The rank holding the largest stress reports its location.
   struct {
     double value;
@@ -730,16 +806,20 @@ StressSummary LinerModel::stress_summary() const {
 double LinerModel::Impl::strain_energy_of(const DistributedVector& uu) const {
   uu.update_ghost_values();
   double energy = 0.0, ue[kCellDofs];
+  Inversion inverted;
   for (std::size_t c = 0; c < cell_material.size(); ++c) {
     const unsigned* idx = &cell_local_dofs[c * kCellDofs];
     for (int i = 0; i < kCellDofs; ++i)
       ue[i] = uu.local_element(idx[i]);
     detail::CellStress cs;
     if (!detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
-                             &cell_jxw[c * kQuadPoints], ue, &cs))
-      throw_inverted(static_cast<unsigned>(c), 0);
+                             &cell_jxw[c * kQuadPoints], ue, &cs)) {
+      note_inverted(inverted, static_cast<unsigned>(c), -1);
+      continue;
+    }
     energy += cs.energy;
   }
+  raise_if_inverted(inverted);
   return sum_over_ranks(energy);
 }
 
@@ -748,10 +828,19 @@ EnergyReport LinerModel::energies() const {
   EnergyReport e = m.work;
   // Internal work accumulated in work.strain; the stored strain energy is computed afresh, and the
   // difference between the two is what stiffness-proportional damping dissipated.
-  const double internal_work = m.work.strain;
+  // The counters run half a step past t_n: take that half step of every power back.
+  const double back = m.started ? 0.5 * m.dt : 0.0;
+  e.external_work -= back * m.last_power[0];
+  e.damping_dissipation -= back * m.last_power[1];
+  e.body_force_work -= back * m.last_power[2];
+  const double internal_work = m.work.strain - back * m.last_power[3];
   // After a step the state holds u^{n+1} and v^{n+1/2}; the energies are those of step n, with
   // u^n = u^{n+1} - dt v^{n+1/2} and v^n the mean of the two half-step velocities, so that the
   // kinetic and the strain energy belong to the same instant.
+  if (m.strain_reset_pending) {
+    m.strain_reset_pending = false;
+    m.strain_at_reset = m.strain_energy_of(m.u);
+  }
   if (m.started) {
     DistributedVector un(m.u);
     un.add(-m.dt, m.v);
@@ -762,8 +851,11 @@ EnergyReport LinerModel::energies() const {
   double kinetic = 0.0;
   for (const OwnedNode& node : m.nodes)
     for (unsigned d = 0; d < 3; ++d) {
-      const double vn = m.started ? 0.5 * (m.v.local_element(node.dof[d]) + m.v_previous.local_element(node.dof[d]))
-                                  : m.v.local_element(node.dof[d]);
+      // v^n: the mean of the half-step velocities; right after the first step, v^0 itself.
+      const double vn = !m.started ? m.v.local_element(node.dof[d])
+                        : m.steps_since_start == 1
+                            ? m.v_previous.local_element(node.dof[d])
+                            : 0.5 * (m.v.local_element(node.dof[d]) + m.v_previous.local_element(node.dof[d]));
       kinetic += 0.5 * node.mass * vn * vn;
     }
   e.kinetic = m.sum_over_ranks(kinetic);
@@ -773,6 +865,9 @@ EnergyReport LinerModel::energies() const {
 
 void LinerModel::reset_work_counters() {
   impl_->work = EnergyReport{};
+  for (double& p : impl_->last_power)
+    p = 0.0;
+  impl_->strain_reset_pending = false;
   impl_->strain_at_reset = energies().strain;
 }
 

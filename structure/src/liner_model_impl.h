@@ -70,7 +70,16 @@ class LinerModel::Impl {
   double strain_energy_of(const DistributedVector& u) const;
   /// Body acceleration of the frame at position x with velocity v (shell frame).
   Vector3 body_acceleration(const Vector3& x, const Vector3& v) const;
-  [[noreturn]] void throw_inverted(unsigned owned_cell, int q) const;
+  /// Inverted cells are recorded during a loop and raised after it on every rank together
+  /// (raise_if_inverted is collective), so that no rank waits in a collective call while another
+  /// has thrown.
+  struct Inversion {
+    long cell = -1;  ///< owned-cell index of the first inverted cell, -1 when none
+    int q = -1;
+    Vector3 where{0, 0, 0};
+  };
+  void note_inverted(Inversion& record, unsigned owned_cell, int q) const;
+  void raise_if_inverted(const Inversion& record) const;
 
   /// Sums a per-mesh-vertex array (3 per vertex) filled for owned vertices over all ranks.
   void sum_over_ranks(std::vector<double>& values) const;
@@ -89,7 +98,6 @@ class LinerModel::Impl {
   dealii::AffineConstraints<double> constraints;  ///< homogeneous Dirichlet conditions
   std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partitioner;
   std::unique_ptr<dealii::MatrixFree<3, double>> matrix_free;
-  std::vector<unsigned char> matrix_free_batch_material;  ///< material index per cell batch
 
   // Owned cells, in the order of the cell loop.
   std::vector<unsigned> cell_local_dofs;    ///< 24 per cell, local indices in the vectors
@@ -107,6 +115,9 @@ class LinerModel::Impl {
   std::vector<Vector3> mesh_vertices;       ///< reference positions of all mesh vertices
   std::vector<std::uint8_t> vertex_on_bolted_face;
   double smallest_surface_vertex_mass = 0.0;
+  /// eps * sqrt(sum over cells of (P-wave modulus * volume^(2/3))^2): the size of the round-off in
+  /// an assembled force vector [N].
+  double round_off_force = 0.0;
 
   ContactSurface surface;
   std::vector<int> surface_node;            ///< per surface vertex: index into nodes or -1
@@ -114,12 +125,16 @@ class LinerModel::Impl {
 
   // Explicit state.
   DistributedVector u, v, v_previous, f, f_external;
-  double dt = 0.0, t = 0.0;
+  double dt = 0.0, dt_previous = 0.0, t = 0.0;
+  std::uint64_t steps_since_start = 0;  ///< steps since the velocity was last set
+  double last_power[4] = {0, 0, 0, 0};  ///< external, damping, body, internal power at the last step [W]
+  unsigned rank_count = 1;
   std::uint64_t steps = 0;
   bool started = false;  ///< false until the first step (which advances v by half a step)
   FrameState frame;
   EnergyReport work;
-  double strain_at_reset = 0.0;  ///< strain energy when the work counters were reset [J]
+  mutable double strain_at_reset = 0.0;  ///< strain energy when the work counters were reset [J]
+  mutable bool strain_reset_pending = false;
 
   std::vector<LifterSensor> sensors;
 };

@@ -25,6 +25,7 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
   const float this_rank = static_cast<float>(Utilities::MPI::this_mpi_process(m.comm));
   std::size_t c = 0;
   double ue[detail::kCellDofs];
+  LinerModel::Impl::Inversion inverted;
   for (const auto& cell : m.dof_handler.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
@@ -34,7 +35,7 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
     detail::CellStress cs{};
     if (!detail::cell_stress(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * detail::kGradientsPerCell],
                              &m.cell_jxw[c * detail::kQuadPoints], ue, &cs))
-      m.throw_inverted(static_cast<unsigned>(c), 0);
+      m.note_inverted(inverted, static_cast<unsigned>(c), -1);
     const auto k = cell->active_cell_index();
     von_mises[k] = static_cast<float>(cs.von_mises);
     pressure[k] = static_cast<float>(cs.pressure);
@@ -43,6 +44,7 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
     rank[k] = this_rank;
     ++c;
   }
+  m.raise_if_inverted(inverted);
   DataOut<3> out;
   out.attach_dof_handler(m.dof_handler);
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(

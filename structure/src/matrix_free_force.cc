@@ -18,6 +18,7 @@ using Evaluation = FEEvaluation<3, 1, 2, 3, double>;
 
 struct MatrixFreeForce {
   const LinerModel::Impl* model;
+  mutable LinerModel::Impl::Inversion inverted;
 
   void cell_operation(const MatrixFree<3, double>& mf, DistributedVector& dst, const DistributedVector& src,
                       const std::pair<unsigned, unsigned>& range) const {
@@ -42,12 +43,17 @@ struct MatrixFreeForce {
       for (unsigned lane = 0; lane < filled; ++lane) {
         const auto cell = mf.get_cell_iterator(batch, lane);
         const MaterialConstants& mat = model->materials[cell->material_id() - 1];
-        if (detail::effective_stress(mat, model->mean_dilatation, F[lane], jxw[lane], P[lane]) >= 0) {
-          std::ostringstream msg;
-          const Point<3> x = cell->center();
-          msg << "liner: the deformation inverts the rubber (det F <= 0) in the cell centred at (" << x[0]
-              << ", " << x[1] << ", " << x[2] << ") m (reference position)";
-          throw InvertedElementError(msg.str(), Vector3{x[0], x[1], x[2]});
+        const int bad = detail::effective_stress(mat, model->mean_dilatation, F[lane], jxw[lane], P[lane]);
+        if (bad >= 0) {
+          // Recorded, not thrown: cell_loop's ghost exchange must finish on every rank.
+          if (inverted.cell < 0) {
+            const Point<3> x = cell->center();
+            inverted.cell = batch;
+            inverted.q = bad;
+            inverted.where = Vector3{x[0], x[1], x[2]};
+          }
+          for (unsigned q = 0; q < detail::kQuadPoints; ++q)
+            P[lane][q] = zero<double>();
         }
       }
       for (unsigned q = 0; q < phi.n_q_points; ++q) {
@@ -80,8 +86,9 @@ void LinerModel::Impl::setup_matrix_free() {
 }
 
 void LinerModel::Impl::matrix_free_force(const DistributedVector& uu, DistributedVector& out) const {
-  MatrixFreeForce op{this};
+  MatrixFreeForce op{this, {}};
   matrix_free->cell_loop(&MatrixFreeForce::cell_operation, &op, out, uu, true);
+  raise_if_inverted(op.inverted);
 }
 
 }  // namespace tumbler::structure

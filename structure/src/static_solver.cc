@@ -7,6 +7,7 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -36,6 +37,7 @@ void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector
   const FEValuesExtractors::Vector displacement(0);
   R = 0.0;
   std::size_t c = 0;
+  LinerModel::Impl::Inversion inverted;
   for (const auto& cell : m.dof_handler.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
@@ -50,8 +52,10 @@ void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector
         for (unsigned j = 0; j < 3; ++j)
           F.m[3 * i + j] = (i == j ? 1.0 : 0.0) + grad_u[q][i][j];
       Mat3 P;
-      if (!first_piola(mat, F, &P))
-        m.throw_inverted(static_cast<unsigned>(c), static_cast<int>(q));
+      if (!first_piola(mat, F, &P)) {
+        m.note_inverted(inverted, static_cast<unsigned>(c), static_cast<int>(q));
+        P = zero<double>();
+      }
       for (unsigned i = 0; i < nd; ++i) {
         const unsigned ci = m.fe.system_to_component_index(i).first;
         const Tensor<1, 3> gi = fev.shape_grad_component(i, q, ci);
@@ -62,17 +66,21 @@ void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector
     ++c;
   }
   R.compress(VectorOperation::add);
+  m.raise_if_inverted(inverted);
 }
 
 /// Residual R = f_int(u) - f_ext - f_body(u) and, when K is given, its tangent dR/du, from the
 /// cell kernel (the element tangent exact by dual numbers), with the Dirichlet conditions
-/// applied: constrained rows of R are zero.
-void assemble(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R,
+/// applied: constrained rows of R are zero. Returns the l2 norm of all the cells' force entries
+/// before assembly, the scale of the round-off in R.
+double assemble(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R,
               TrilinosWrappers::SparseMatrix* K) {
   std::vector<types::global_dof_index> dofs(kCellDofs);
   Vector<double> Re(kCellDofs);
   FullMatrix<double> Ke(kCellDofs, kCellDofs);
   double ue[kCellDofs], fe_[kCellDofs], ke[kCellDofs * kCellDofs];
+  double force_scale = 0.0;
+  LinerModel::Impl::Inversion inverted;
   R = 0.0;
   if (K != nullptr)
     *K = 0.0;
@@ -87,8 +95,16 @@ void assemble(const LinerModel::Impl& m, const DistributedVector& u, Distributed
     const double* w = &m.cell_jxw[c * kQuadPoints];
     const int bad = K != nullptr ? detail::cell_stiffness(mat, m.mean_dilatation, G, w, ue, ke, fe_)
                                  : detail::cell_force(mat, m.mean_dilatation, G, w, ue, fe_);
-    if (bad >= 0)
-      m.throw_inverted(static_cast<unsigned>(c), bad);
+    if (bad >= 0) {
+      m.note_inverted(inverted, static_cast<unsigned>(c), bad);
+      continue;
+    }
+    force_scale += [&] {
+      double q = 0;
+      for (int i = 0; i < kCellDofs; ++i)
+        q += fe_[i] * fe_[i];
+      return q;
+    }();
     for (int i = 0; i < kCellDofs; ++i)
       Re(i) = fe_[i];
     if (K != nullptr) {
@@ -129,6 +145,8 @@ void assemble(const LinerModel::Impl& m, const DistributedVector& u, Distributed
   R.compress(VectorOperation::add);
   if (K != nullptr)
     K->compress(VectorOperation::add);
+  m.raise_if_inverted(inverted);
+  return std::sqrt(m.sum_over_ranks(force_scale));
 }
 
 /// l2 norm of the loads f_ext + f_body at u over the free DoFs: the scale of the residual.
@@ -167,19 +185,23 @@ StaticSolveReport LinerModel::solve_static() {
   DistributedVector R(m.partitioner), delta(m.partitioner), rhs(m.partitioner), trial(m.partitioner);
   StaticSolveReport report;
   m.u.update_ghost_values();
-  assemble(m, m.u, R, &K);
+  double force_scale = assemble(m, m.u, R, &K);
   double norm = R.l2_norm();
   report.initial_residual = norm;
   report.residual_history.push_back(norm);
   const double scale = std::max(norm, load_norm(m, m.u));
   const double goal = m.options.newton_tolerance * scale;
+  // The Euler term (domega/dt != 0) makes the tangent unsymmetric: GMRES instead of CG then.
+  const bool symmetric = m.frame.omega_dot == 0.0;
 
-  // Round-off floor: once the residual has fallen by four orders of magnitude and Newton no longer
-  // halves it twice running, it is as converged as the arithmetic allows (the floor is set by the
-  // stresses, about eps * modulus * area, not by the load), even if a smaller tolerance was asked.
-  bool at_round_off = false;
+  // Round-off floor: the stresses are differences of terms of the size of the moduli, so the
+  // residual cannot fall below about eps * modulus * area per entry. Below 100 times that estimate
+  // (Impl::round_off_force) a residual that Newton no longer halves is as converged as the
+  // arithmetic allows, even if a smaller tolerance was asked for; the report says so.
+  const double floor = 100.0 * m.round_off_force;
+  (void)force_scale;
   int stalls = 0;
-  while (norm > goal && !at_round_off && report.iterations < m.options.newton_max_iterations) {
+  while (norm > goal && !report.stopped_at_round_off && report.iterations < m.options.newton_max_iterations) {
     const double previous = norm;
     rhs = R;
     rhs *= -1.0;
@@ -192,18 +214,34 @@ StaticSolveReport LinerModel::solve_static() {
     } else {
       TrilinosWrappers::PreconditionAMG amg;
       TrilinosWrappers::PreconditionAMG::AdditionalData data;
-      data.elliptic = true;
+      data.elliptic = symmetric;
       data.smoother_sweeps = 2;
       data.aggregation_threshold = 1e-3;
+      // Deal.II 9.4 takes the near-null space as component masks: the three translations.
       DoFTools::extract_constant_modes(m.dof_handler, ComponentMask(3, true), data.constant_modes);
       amg.initialize(K, data);
-      SolverControl control(5000, 1e-3 * m.options.newton_tolerance * rhs.l2_norm());
-      SolverCG<DistributedVector> cg(control);
-      cg.solve(K, delta, rhs, amg);
+      // Inexact Newton: the linear residual 1e-4 of the Newton residual, or a tenth of the goal.
+      SolverControl control(5000, std::max(0.1 * goal, 1e-4 * rhs.l2_norm()));
+      try {
+        if (symmetric) {
+          SolverCG<DistributedVector> cg(control);
+          cg.solve(K, delta, rhs, amg);
+        } else {
+          SolverGMRES<DistributedVector> gmres(control);
+          gmres.solve(K, delta, rhs, amg);
+        }
+      } catch (const SolverControl::NoConvergence& e) {
+        std::ostringstream msg;
+        msg << "static solve: the linear solver (Structure/Linear solver = cg-amg) did not converge in "
+            << e.last_step << " iterations (residual " << e.last_residual << ", goal " << control.tolerance()
+            << "); try Structure/Linear solver = direct";
+        throw std::runtime_error(msg.str());
+      }
     }
     m.constraints.set_zero(delta);
 
-    // Backtracking line search on the residual norm.
+    // Backtracking line search on the residual norm; a step that inverts a cell (on any rank:
+    // the error is raised on all of them together) is halved too.
     double step = 1.0, trial_norm = 0.0;
     for (int halvings = 0;; ++halvings) {
       trial = m.u;
@@ -214,36 +252,53 @@ StaticSolveReport LinerModel::solve_static() {
         assemble(m, trial, R, nullptr);
         trial_norm = R.l2_norm();
       } catch (const InvertedElementError&) {
-        inverted = true;  // the full step inverts a cell: shorten it
+        inverted = true;
       }
-      if (!inverted && (trial_norm <= (1.0 - 1e-4 * step) * norm || halvings == 10))
+      if (!inverted && trial_norm <= (1.0 - 1e-4 * step) * norm)
         break;
-      if (halvings == 10)
-        throw std::runtime_error("static solve: the line search found no step that keeps every cell valid");
+      if (halvings == 12) {
+        if (!inverted && trial_norm < norm)
+          break;  // a small decrease is still progress
+        if (norm < floor) {
+          report.stopped_at_round_off = true;  // no direction lowers a residual made of round-off
+          break;
+        }
+        std::ostringstream msg;
+        msg << "static solve: the line search found no step along the Newton direction that "
+            << (inverted ? "keeps every cell valid" : "lowers the residual") << " (Newton iteration "
+            << report.iterations + 1 << ", residual " << norm << " N); the load may exceed what the liner can "
+            << "carry, or apply it in more increments (Liner load/Load steps)";
+        throw std::runtime_error(msg.str());
+      }
       step *= 0.5;
     }
+    if (report.stopped_at_round_off)
+      break;
     m.u = trial;
     m.u.update_ghost_values();
     ++report.iterations;
-    assemble(m, m.u, R, &K);
+    force_scale = assemble(m, m.u, R, &K);
     norm = R.l2_norm();
     report.residual_history.push_back(norm);
     stalls = norm > 0.5 * previous ? stalls + 1 : 0;
-    at_round_off = norm < 1e-4 * report.initial_residual && stalls >= 2;
+    report.stopped_at_round_off = norm > goal && stalls >= 1 && norm < floor;
   }
   report.final_residual = norm;
-  report.converged = norm <= goal || at_round_off;
+  report.converged = norm <= goal || report.stopped_at_round_off;
   if (!report.converged) {
     std::ostringstream msg;
     msg << "static solve did not converge in " << report.iterations << " Newton iterations: residual";
     for (double r : report.residual_history)
       msg << ' ' << r;
-    msg << " N, goal " << goal << " N (Structure/Newton tolerance " << m.options.newton_tolerance << ")";
+    msg << " N, goal " << goal << " N (Structure/Newton tolerance " << m.options.newton_tolerance
+        << ", Structure/Newton iterations " << m.options.newton_max_iterations << ")";
     throw std::runtime_error(msg.str());
   }
   m.v = 0.0;
   m.v_previous = 0.0;
   m.started = false;
+  // The state jumped without explicit steps: the work counters start afresh from here.
+  reset_work_counters();
   return report;
 }
 

@@ -111,9 +111,10 @@ TEST(PatchTest, HomogeneousDeformationLeavesInteriorNodesInEquilibrium) {
   const meshes::HexMesh mesh = block_mesh(1.0, 0.7, 0.6, 4, 3, 3, 0.2);
   StructureOptions o;
   o.axial = AxialConstraint::free;
-  o.dirichlet = {{LinerBoundary::bolted_face, 0u}};
+  o.dirichlet = {{LinerBoundary::bolted_face, 1u}};  // held, though the internal force ignores it
   LinerModel model(mesh, all(rubber(1.0, 0.463)), o, MPI_COMM_WORLD);
-  const double G[3][3] = {{0.05, 0.02, -0.01}, {0.01, -0.03, 0.02}, {0.015, 0.0, 0.04}};
+  // Row x keeps u_x = 0 on the held face x = 0; the other rows are general.
+  const double G[3][3] = {{0.05, 0.0, 0.0}, {0.01, -0.03, 0.02}, {0.015, 0.0, 0.04}};
   model.set_displacement([&](const Vector3& X) {
     Vector3 u{};
     for (int i = 0; i < 3; ++i)
@@ -415,6 +416,10 @@ TEST(BadInput, MaterialAndMeshErrorsNameTheParameter) {
   } catch (const MaterialError& e) {
     EXPECT_EQ(e.parameter(), "Rubber/Poisson's ratio");
   }
+  // A liner held nowhere floats free: an error naming the bolted face.
+  StructureOptions floating;
+  floating.dirichlet = {{LinerBoundary::axial_front, 0u}};
+  EXPECT_THROW(LinerModel(mesh, all(rubber(1, 0.463)), floating, MPI_COMM_WORLD), std::invalid_argument);
   meshes::HexMesh wrong = mesh;
   wrong.cell_material[0] = static_cast<meshes::LinerMaterial>(7);
   EXPECT_THROW(LinerModel(wrong, all(rubber(1, 0.463)), StructureOptions{}, MPI_COMM_WORLD), std::invalid_argument);

@@ -60,8 +60,8 @@ const char* to_string(ElementFormulation);
 
 /// Linear solver of the Newton steps.
 enum class LinearSolverKind {
-  direct,  ///< Trilinos Amesos (KLU): exact, for meshes up to ~1e5 DoFs
-  cg_amg   ///< conjugate gradients with Trilinos ML algebraic multigrid (rigid-body modes given)
+  direct,  ///< Trilinos Amesos (KLU): exact; 2.8x slower than cg_amg on the 54k-DoF pilot slice
+  cg_amg   ///< conjugate gradients with Trilinos ML algebraic multigrid (translation modes given)
 };
 const char* to_string(LinearSolverKind);
 
@@ -79,9 +79,10 @@ struct StructureOptions {
   double rayleigh_beta = 0.0;
   AxialConstraint axial = AxialConstraint::plane_strain;
   ElementFormulation element = ElementFormulation::mean_dilatation;
+  /// With rayleigh_beta > 0 the explicit step uses the cell loop (beta K v is a dual-number pass).
   InternalForceMethod internal_force = InternalForceMethod::cell_loop;
-  LinearSolverKind linear_solver = LinearSolverKind::direct;
-  /// Newton stops when |R| <= tolerance * max(|R_0|, |f_ext| + |f_body|) (l2 norms, free DoFs).
+  LinearSolverKind linear_solver = LinearSolverKind::cg_amg;
+  /// Newton stops when |R| <= tolerance * max(|R_0|, |f_ext + f_body|) (l2 norms, free DoFs).
   double newton_tolerance = 1e-10;
   unsigned newton_max_iterations = 30;
   /// Extra fixed components; when empty the defaults apply: the bolted face fully fixed and, for
@@ -153,6 +154,9 @@ struct StaticSolveReport {
   double initial_residual = 0.0, final_residual = 0.0;
   std::vector<double> residual_history;
   bool converged = false;
+  /// Converged at the round-off floor (residual < 1e-9 of the cells' force entries and no longer
+  /// halving) above the requested tolerance.
+  bool stopped_at_round_off = false;
 };
 
 /// A deformation the material cannot take (det F <= 0): where it happened.
@@ -194,9 +198,11 @@ class LinerModel {
   unsigned rank_count() const;
 
   // ---- Time stepping --------------------------------------------------------------------------
-  /// Critical step of central differences, 2/omega_max (sqrt(1 + xi^2) - xi), xi = beta omega_max / 2,
-  /// with omega_max^2 bounded by the largest element eigenvalue of M_e^-1 K_e (Irons' bound, K at the
-  /// reference state) plus, when given, a contact stiffness added at every surface vertex [N/m].
+  /// Critical step of central differences, 2/omega_max (sqrt(1 + xi^2) - xi),
+  /// xi = (alpha / omega_max + beta omega_max) / 2, with omega_max^2 bounded by the largest element
+  /// eigenvalue of M_e^-1 K_e (Irons' bound) plus, when given, a contact stiffness added at every
+  /// surface vertex [N/m]. K_e is taken at the reference state: rubber stiffened by large
+  /// compression has a higher omega_max, which time_step_safety must cover.
   double critical_time_step(double contact_stiffness_per_vertex = 0.0) const;
   /// Sets the explicit step. Throws TimeStepError, naming the stable step
   /// (time_step_safety * critical_time_step(contact_stiffness_per_vertex)), when dt exceeds it.
@@ -227,7 +233,8 @@ class LinerModel {
   const ContactSurface& contact_surface() const;
   /// Current positions X + u of the surface vertices, shell frame, 3 per vertex [m].
   std::vector<double> surface_positions() const;
-  /// Velocities v^{n+1/2} of the surface vertices (those of the coming step), shell frame [m/s].
+  /// Velocities v^{n+1/2} of the surface vertices (the velocity over the step just taken, which
+  /// moves the surface from its previous to its current position), shell frame [m/s].
   std::vector<double> surface_velocities() const;
   /// Displacement of a mesh vertex [m].
   Vector3 vertex_displacement(std::uint32_t mesh_vertex) const;
@@ -236,9 +243,9 @@ class LinerModel {
   void set_velocity(const std::function<Vector3(const Vector3&)>& v);
 
   // ---- Measures -------------------------------------------------------------------------------
-  /// Builds the sensor for a definition (nearest vertices, section nodes). Throws
-  /// std::invalid_argument if the tip or base is farther than a cell size from the rubber, or the
-  /// section catches no node.
+  /// Builds the sensor for a definition (nearest vertices, the base in the tip's axial layer;
+  /// section nodes). Throws std::invalid_argument if the tip or base is farther than two of the
+  /// largest cells' sizes from a mesh vertex, or the section catches no node.
   unsigned add_lifter_sensor(const LifterSensorDefinition& definition);
   LifterSensorReading read_lifter_sensor(unsigned sensor) const;
   /// Sum over the bolted face of the force the rubber puts on the shell (shell frame) [N].
@@ -255,8 +262,7 @@ class LinerModel {
   void evaluate_internal_force(InternalForceMethod method, unsigned repetitions);
 
   // ---- Output ---------------------------------------------------------------------------------
-  /// Writes the liner's current state as VTU (one piece per rank plus a .pvtu record when there
-  /// are several ranks): displacement and velocity (nodal), von Mises, pressure, strain energy
+  /// Writes the liner's current state as VTU (one piece per rank plus a .pvtu record): displacement and velocity (nodal), von Mises, pressure, strain energy
   /// density, material and rank (per cell). Returns the file name to list in a .pvd record.
   std::string write_vtu(const std::string& directory, const std::string& basename, unsigned frame) const;
 
