@@ -10,6 +10,7 @@ packages=(
   libdeal.ii-dev            # deal.II 9.4 (ParameterHandler, HDF5 wrappers, FE)
   libeigen3-dev
   libhdf5-openmpi-dev       # the HDF5 build deal.II links; never the serial one
+  openmpi-bin               # mpiexec: the liner test on two ranks, `mpirun -np N tumbler liner`
   libvtk9-dev               # CommonCore, CommonDataModel, IOXML are used
   libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
