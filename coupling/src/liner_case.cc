@@ -4,24 +4,19 @@
 
 #include <sstream>
 
+#include "case_value_text.h"
 #include "tumbler/coupling/case_error.h"
 
 namespace tumbler::coupling {
 namespace {
 
+using detail::str;
 using dealii::ParameterHandler;
 using dealii::Patterns::Bool;
 using dealii::Patterns::Double;
 using dealii::Patterns::Integer;
 using dealii::Patterns::Selection;
 using Anything = dealii::Patterns::Anything;
-
-std::string str(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 }  // namespace
 

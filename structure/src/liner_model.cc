@@ -505,31 +505,21 @@ void LinerModel::step() {
   ++m.steps;
 }
 
-std::vector<double> LinerModel::surface_positions() const {
-  const Impl& m = *impl_;
-  std::vector<double> out(3 * m.surface_node.size(), 0.0);
-  for (std::size_t i = 0; i < m.surface_node.size(); ++i) {
-    const int n = m.surface_node[i];
+std::vector<double> LinerModel::Impl::gather_surface(const DistributedVector& values, bool add_reference) const {
+  std::vector<double> out(3 * surface_node.size(), 0.0);
+  for (std::size_t i = 0; i < surface_node.size(); ++i) {
+    const int n = surface_node[i];
     if (n >= 0)
       for (unsigned d = 0; d < 3; ++d)
-        out[3 * i + d] = m.nodes[n].X[d] + m.u.local_element(m.nodes[n].dof[d]);
+        out[3 * i + d] = (add_reference ? nodes[n].X[d] : 0.0) + values.local_element(nodes[n].dof[d]);
   }
-  m.sum_over_ranks(out);
+  sum_over_ranks(out);
   return out;
 }
 
-std::vector<double> LinerModel::surface_velocities() const {
-  const Impl& m = *impl_;
-  std::vector<double> out(3 * m.surface_node.size(), 0.0);
-  for (std::size_t i = 0; i < m.surface_node.size(); ++i) {
-    const int n = m.surface_node[i];
-    if (n >= 0)
-      for (unsigned d = 0; d < 3; ++d)
-        out[3 * i + d] = m.v.local_element(m.nodes[n].dof[d]);
-  }
-  m.sum_over_ranks(out);
-  return out;
-}
+std::vector<double> LinerModel::surface_positions() const { return impl_->gather_surface(impl_->u, true); }
+
+std::vector<double> LinerModel::surface_velocities() const { return impl_->gather_surface(impl_->v, false); }
 
 Vector3 LinerModel::vertex_displacement(std::uint32_t vertex) const {
   const Impl& m = *impl_;

@@ -81,6 +81,8 @@ class LinerModel::Impl {
   void note_inverted(Inversion& record, unsigned owned_cell, int q) const;
   void raise_if_inverted(const Inversion& record) const;
 
+  /// A nodal vector at the surface vertices (plus the reference positions), whole on every rank.
+  std::vector<double> gather_surface(const DistributedVector& values, bool add_reference) const;
   /// Sums a per-mesh-vertex array (3 per vertex) filled for owned vertices over all ranks.
   void sum_over_ranks(std::vector<double>& values) const;
   double sum_over_ranks(double value) const;

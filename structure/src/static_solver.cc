@@ -25,6 +25,18 @@ using namespace dealii;
 
 namespace {
 
+/// Surface force plus body force of a node at rest at displacement u (statics: no Coriolis).
+Vector3 nodal_load(const LinerModel::Impl& m, const DistributedVector& u, const OwnedNode& node) {
+  Vector3 x;
+  for (unsigned d = 0; d < 3; ++d)
+    x[d] = node.X[d] + u.local_element(node.dof[d]);
+  const Vector3 b = m.body_acceleration(x, Vector3{0, 0, 0});
+  Vector3 load;
+  for (unsigned d = 0; d < 3; ++d)
+    load[d] = m.f_external.local_element(node.dof[d]) + node.mass * b[d];
+  return load;
+}
+
 /// The raw internal force by an FEValues assembly, independent of the cell kernel (full
 /// integration): every DoF, no constraints. The check of the cell loop and the matrix-free force.
 void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R) {
@@ -71,15 +83,13 @@ void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector
 
 /// Residual R = f_int(u) - f_ext - f_body(u) and, when K is given, its tangent dR/du, from the
 /// cell kernel (the element tangent exact by dual numbers), with the Dirichlet conditions
-/// applied: constrained rows of R are zero. Returns the l2 norm of all the cells' force entries
-/// before assembly, the scale of the round-off in R.
-double assemble(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R,
+/// applied: constrained rows of R are zero.
+void assemble(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R,
               TrilinosWrappers::SparseMatrix* K) {
   std::vector<types::global_dof_index> dofs(kCellDofs);
   Vector<double> Re(kCellDofs);
   FullMatrix<double> Ke(kCellDofs, kCellDofs);
   double ue[kCellDofs], fe_[kCellDofs], ke[kCellDofs * kCellDofs];
-  double force_scale = 0.0;
   LinerModel::Impl::Inversion inverted;
   R = 0.0;
   if (K != nullptr)
@@ -99,12 +109,6 @@ double assemble(const LinerModel::Impl& m, const DistributedVector& u, Distribut
       m.note_inverted(inverted, static_cast<unsigned>(c), bad);
       continue;
     }
-    force_scale += [&] {
-      double q = 0;
-      for (int i = 0; i < kCellDofs; ++i)
-        q += fe_[i] * fe_[i];
-      return q;
-    }();
     for (int i = 0; i < kCellDofs; ++i)
       Re(i) = fe_[i];
     if (K != nullptr) {
@@ -119,13 +123,10 @@ double assemble(const LinerModel::Impl& m, const DistributedVector& u, Distribut
   // Surface and body forces of the lumped nodes; their tangent (centrifugal, Euler).
   const double w2 = m.frame.omega * m.frame.omega, wd = m.frame.omega_dot;
   for (const OwnedNode& node : m.nodes) {
-    Vector3 x;
-    for (unsigned d = 0; d < 3; ++d)
-      x[d] = node.X[d] + u.local_element(node.dof[d]);
-    const Vector3 b = m.body_acceleration(x, Vector3{0, 0, 0});
+    const Vector3 load = nodal_load(m, u, node);
     for (unsigned d = 0; d < 3; ++d)
       if (!node.fixed[d])
-        R.local_element(node.dof[d]) -= m.f_external.local_element(node.dof[d]) + node.mass * b[d];
+        R.local_element(node.dof[d]) -= load[d];
     if (K != nullptr) {
       const auto gx = m.partitioner->local_to_global(node.dof[0]);
       const auto gy = m.partitioner->local_to_global(node.dof[1]);
@@ -146,22 +147,16 @@ double assemble(const LinerModel::Impl& m, const DistributedVector& u, Distribut
   if (K != nullptr)
     K->compress(VectorOperation::add);
   m.raise_if_inverted(inverted);
-  return std::sqrt(m.sum_over_ranks(force_scale));
 }
 
 /// l2 norm of the loads f_ext + f_body at u over the free DoFs: the scale of the residual.
 double load_norm(const LinerModel::Impl& m, const DistributedVector& u) {
   double s = 0.0;
   for (const OwnedNode& node : m.nodes) {
-    Vector3 x;
+    const Vector3 load = nodal_load(m, u, node);
     for (unsigned d = 0; d < 3; ++d)
-      x[d] = node.X[d] + u.local_element(node.dof[d]);
-    const Vector3 b = m.body_acceleration(x, Vector3{0, 0, 0});
-    for (unsigned d = 0; d < 3; ++d)
-      if (!node.fixed[d]) {
-        const double l = m.f_external.local_element(node.dof[d]) + node.mass * b[d];
-        s += l * l;
-      }
+      if (!node.fixed[d])
+        s += load[d] * load[d];
   }
   return std::sqrt(m.sum_over_ranks(s));
 }
@@ -185,7 +180,7 @@ StaticSolveReport LinerModel::solve_static() {
   DistributedVector R(m.partitioner), delta(m.partitioner), rhs(m.partitioner), trial(m.partitioner);
   StaticSolveReport report;
   m.u.update_ghost_values();
-  double force_scale = assemble(m, m.u, R, &K);
+  assemble(m, m.u, R, &K);
   double norm = R.l2_norm();
   report.initial_residual = norm;
   report.residual_history.push_back(norm);
@@ -199,7 +194,6 @@ StaticSolveReport LinerModel::solve_static() {
   // (Impl::round_off_force) a residual that Newton no longer halves is as converged as the
   // arithmetic allows, even if a smaller tolerance was asked for; the report says so.
   const double floor = 100.0 * m.round_off_force;
-  (void)force_scale;
   int stalls = 0;
   while (norm > goal && !report.stopped_at_round_off && report.iterations < m.options.newton_max_iterations) {
     const double previous = norm;
@@ -277,7 +271,7 @@ StaticSolveReport LinerModel::solve_static() {
     m.u = trial;
     m.u.update_ghost_values();
     ++report.iterations;
-    force_scale = assemble(m, m.u, R, &K);
+    assemble(m, m.u, R, &K);
     norm = R.l2_norm();
     report.residual_history.push_back(norm);
     stalls = norm > 0.5 * previous ? stalls + 1 : 0;
