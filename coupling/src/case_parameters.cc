@@ -8,6 +8,7 @@
 
 #include "case_value_text.h"
 #include "tumbler/coupling/case_error.h"
+#include "tumbler/meshes/gmsh_io.h"
 
 namespace tumbler::coupling {
 namespace {
@@ -154,6 +155,13 @@ void check_liner_structure(const MillCase& c, const LinerStructureCase& s) {
     std::ifstream f(s.gmsh_file);
     if (!f)
       throw CaseError("Liner mesh/Gmsh file", "cannot open '" + s.gmsh_file + "'");
+    // Read it once here, so that a file with a missing group or a wrong cell is a bad case
+    // (exit 2, with the case line) before any work starts.
+    try {
+      meshes::read_gmsh(s.gmsh_file);
+    } catch (const std::exception& e) {
+      throw CaseError("Liner mesh/Gmsh file", e.what());
+    }
     return;
   }
   try {

@@ -102,13 +102,11 @@ $Elements
 2 5 2 2 1 1 2 3 4 5 6 7 8
 $EndElements
 )");
-  const Case c = read_case(write_case("gmsh.prm", "subsection Liner mesh\n  set Gmsh file = " + msh + "\nend\n"));
-  try {
-    build_liner_mesh(c);
-    FAIL() << "no error";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("contact_surface"), std::string::npos) << e.what();
-  }
+  // A bad case (exit 2), found when the case is read, with the parameter and its line.
+  const std::string e = error_of("# a .msh without a contact surface\nsubsection Liner mesh\n  set Gmsh file = " + msh + "\nend\n");
+  EXPECT_NE(e.find("contact_surface"), std::string::npos) << e;
+  EXPECT_NE(e.find("Liner mesh/Gmsh file"), std::string::npos) << e;
+  EXPECT_NE(e.find(":3:"), std::string::npos) << e;
 }
 
 TEST(LinerCommand, StaticPressureOnALifterWritesResultsAndBalances) {
