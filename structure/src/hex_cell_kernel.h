@@ -154,15 +154,16 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
     V0 += jxw[q];
   }
   Jbar = Jbar * (1.0 / V0);
+  // det Fbar_q = Jbar at every point: the law's J-dependent factor is taken once per cell.
+  const VolumetricFactor<T> volumetric = volumetric_factor(mat, Jbar);
   T S(0.0);
   for (int q = 0; q < kQuadPoints; ++q) {
     const T a = cbrt(Jbar / J[q]);
     const Mat3T<T> Fbar = a * F[q];
-    Mat3T<T> Pbar;
-    if (!first_piola(mat, Fbar, &Pbar))
-      return q;
-    const T s = double_contraction(Pbar, Fbar) * (1.0 / 3.0);
     cof[q] = cofactor(F[q]);  // J F^-T
+    Mat3T<T> Pbar;
+    first_piola_from(mat, Fbar, (a * a) * cof[q], volumetric, &Pbar);  // cof(a F) = a^2 cof F
+    const T s = double_contraction(Pbar, Fbar) * (1.0 / 3.0);
     const T s_over_J = s / J[q];
     for (int k = 0; k < 9; ++k)
       Peff[q].m[k] = a * Pbar.m[k] - s_over_J * cof[q].m[k];

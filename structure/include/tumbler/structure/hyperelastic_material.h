@@ -114,56 +114,69 @@ MaterialConstants make_constants(const MaterialParameters& p);
 ///   (E does not change under F -> Q F), which the steel inserts of a rotating mill need.
 ///   Valid for small strains only (it softens in strong compression); det F <= 0 is
 ///   rejected as for the other laws.
+/// The part of a law's stress that depends on J = det F alone: P = c_F F + k(J) cof F - c_G G G^T G
+/// (G = cof F / J) for Blatz-Ko and neo-Hookean. Split out so that a caller evaluating the stress
+/// at several F of one J (mean dilatation: every Gauss point of a cell has J = Jbar) takes the
+/// power once. St. Venant-Kirchhoff does not use it.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool first_piola(const MaterialConstants& c,
-                                             const Mat3T<T>& F,
-                                             Mat3T<T>* P) {
+struct VolumetricFactor {
+  T J;  ///< det F
+  T k;  ///< coefficient of cof F [Pa]
+};
+
+/// k(J) of the law (formulas at first_piola); one pow (Blatz-Ko) or one log (neo-Hookean).
+template <class T>
+TUMBLER_STRUCTURE_HD_INLINE VolumetricFactor<T> volumetric_factor(const MaterialConstants& c, const T& J) {
   using std::log;
   using std::pow;
-  const Mat3T<T> K = cofactor(F);  // J F^-T
-  // Expansion of det F along the first row reuses the cofactors.
-  const T J = F.m[0] * K.m[0] + F.m[1] * K.m[1] + F.m[2] * K.m[2];
-  if (!(J > 0.0))
-    return false;  // also rejects NaN
   switch (c.model) {
     case MaterialModel::blatz_ko: {
+      if (c.f == 1.0)
+        return {J, -c.mu * pow(J, -2.0 * c.beta - 1.0)};  // -mu J^(-2 beta - 1)
+      if (c.f == 0.0)
+        return {J, c.mu * pow(J, 2.0 * c.beta - 1.0)};  // mu J^(2 beta - 1)
+      // f mu (-J^(-2 beta - 1)) + (1 - f) mu J^(2 beta - 1), with
+      // J^(2 beta - 1) = 1 / (J^(-2 beta - 1) J^2) to keep to one pow.
+      const double mf = c.f * c.mu, mg = c.mu - mf;
+      const T p = pow(J, -2.0 * c.beta - 1.0);
+      return {J, mg / (J * J * p) - mf * p};
+    }
+    case MaterialModel::neo_hookean:
+      return {J, (c.lambda * log(J) - c.mu) / J};  // (lambda ln J - mu) / J
+    case MaterialModel::linear_elastic:
+      return {J, T{0}};
+  }
+  return {J, T{0}};
+}
+
+/// The stress from F, its cofactor K = cof F and the volumetric factor of det F (which the
+/// caller has checked to be positive).
+template <class T>
+TUMBLER_STRUCTURE_HD_INLINE void first_piola_from(const MaterialConstants& c, const Mat3T<T>& F, const Mat3T<T>& K,
+                                                  const VolumetricFactor<T>& v, Mat3T<T>* P) {
+  switch (c.model) {
+    case MaterialModel::blatz_ko: {
+      const double mf = c.f * c.mu, mg = c.mu - mf;  // f mu, (1 - f) mu
       if (c.f == 1.0) {
         // P = mu F - mu J^(-2 beta - 1) cof F   [Pa]
-        const T a = c.mu * pow(J, -2.0 * c.beta - 1.0);
         for (int i = 0; i < 9; ++i)
-          P->m[i] = c.mu * F.m[i] - a * K.m[i];
-        return true;
+          P->m[i] = mf * F.m[i] + v.k * K.m[i];
+        return;
       }
-      // The (1 - f) part needs G G^T G = F^-T C^-1 with G = cof F / J.
-      const T inv_J = 1.0 / J;
+      // The (1 - f) part needs G G^T G = F^-T C^-1 with G = cof F / J:
+      // P = f mu F + k cof F - (1 - f) mu G G^T G   [Pa]
+      const T inv_J = 1.0 / v.J;
       const Mat3T<T> G = inv_J * K;
       const Mat3T<T> GGtG = (G * transpose(G)) * G;
-      if (c.f == 0.0) {
-        // P = mu J^(2 beta - 1) cof F - mu G G^T G   [Pa]
-        const T b = c.mu * pow(J, 2.0 * c.beta - 1.0);
-        for (int i = 0; i < 9; ++i)
-          P->m[i] = b * K.m[i] - c.mu * GGtG.m[i];
-        return true;
-      }
-      // General f: P = f mu (F - J^(-2 beta - 1) cof F)
-      //              + (1 - f) mu (J^(2 beta - 1) cof F - G G^T G)   [Pa],
-      // with J^(2 beta - 1) = 1 / (J^(-2 beta - 1) J^2) to keep to one pow.
-      const double mf = c.f * c.mu;
-      const double mg = c.mu - mf;  // (1 - f) mu
-      const T p = pow(J, -2.0 * c.beta - 1.0);
-      const T a = mf * p;
-      const T b = mg * (inv_J * inv_J / p);
-      const T k = b - a;  // coefficient of cof F
       for (int i = 0; i < 9; ++i)
-        P->m[i] = mf * F.m[i] + k * K.m[i] - mg * GGtG.m[i];
-      return true;
+        P->m[i] = mf * F.m[i] + v.k * K.m[i] - mg * GGtG.m[i];
+      return;
     }
     case MaterialModel::neo_hookean: {
       // P = mu F + ((lambda ln J - mu) / J) cof F   [Pa]
-      const T k = (c.lambda * log(J) - c.mu) / J;
       for (int i = 0; i < 9; ++i)
-        P->m[i] = c.mu * F.m[i] + k * K.m[i];
-      return true;
+        P->m[i] = c.mu * F.m[i] + v.k * K.m[i];
+      return;
     }
     case MaterialModel::linear_elastic: {
       // E = (F^T F - I)/2, S = lambda tr(E) I + 2 mu E, P = F S   [Pa]
@@ -176,10 +189,22 @@ TUMBLER_STRUCTURE_HD_INLINE bool first_piola(const MaterialConstants& c,
       S.m[4] += d;
       S.m[8] += d;
       *P = F * S;
-      return true;
+      return;
     }
   }
-  return false;
+}
+
+template <class T>
+TUMBLER_STRUCTURE_HD_INLINE bool first_piola(const MaterialConstants& c,
+                                             const Mat3T<T>& F,
+                                             Mat3T<T>* P) {
+  const Mat3T<T> K = cofactor(F);  // J F^-T
+  // Expansion of det F along the first row reuses the cofactors.
+  const T J = F.m[0] * K.m[0] + F.m[1] * K.m[1] + F.m[2] * K.m[2];
+  if (!(J > 0.0))
+    return false;  // also rejects NaN
+  first_piola_from(c, F, K, volumetric_factor(c, J), P);
+  return true;
 }
 
 /// Strain energy density W(F) [J/m^3] per unit reference volume (formulas above at
