@@ -1,6 +1,6 @@
 # The `tumbler` program and its case-file layer (deal.II ParameterHandler).
 include_guard(GLOBAL)
-find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
+include(${PROJECT_SOURCE_DIR}/cmake/deal_ii.cmake)
 find_package(fmt REQUIRED)
 find_package(CLI11 QUIET)
 
@@ -16,10 +16,7 @@ target_link_libraries(tumbler_case PUBLIC tumbler_mill tumbler_output tumbler_st
 target_compile_definitions(tumbler_case PRIVATE
   TUMBLER_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/validation/plot/plot_run.py"
   TUMBLER_VERSION="${PROJECT_VERSION}")
-# deal.II 9.4's deal_ii_setup_target() uses the plain target_link_libraries signature;
-# link its imported target and include directories directly instead.
-target_include_directories(tumbler_case SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
-target_link_libraries(tumbler_case PUBLIC ${DEAL_II_LIBRARIES_RELEASE})
+target_link_libraries(tumbler_case PUBLIC tumbler_deal_ii)
 
 add_executable(tumbler ${CMAKE_CURRENT_LIST_DIR}/src/main.cc)
 target_link_libraries(tumbler PRIVATE tumbler_case)

@@ -1,7 +1,7 @@
 # The deal.II finite-element model of the liner (tumbler_structure). deal.II appears only in the
 # sources; the public header liner_model.h needs MPI's header alone.
 include_guard(GLOBAL)
-find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
+include(${PROJECT_SOURCE_DIR}/cmake/deal_ii.cmake)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_library(tumbler_structure STATIC
@@ -12,8 +12,5 @@ add_library(tumbler_structure STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/surface_load.cc
 )
 target_include_directories(tumbler_structure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
-# deal.II 9.4's deal_ii_setup_target() uses the plain target_link_libraries signature; link its
-# libraries and include directories directly instead (as coupling/program.cmake does).
-target_include_directories(tumbler_structure SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
-target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumbler_meshes
-                      ${DEAL_II_LIBRARIES_RELEASE} PRIVATE Eigen3::Eigen)
+target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumbler_meshes tumbler_deal_ii
+                      PRIVATE Eigen3::Eigen)

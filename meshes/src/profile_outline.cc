@@ -82,13 +82,12 @@ LocalPath lifter_path(const LinerProfile& p) {
     if (j + 1 == m || tangent[j + 1] <= 0.0)
       continue;
 
-    // Fillet at corner j+1, tangent to this segment at b and to the next one. Its centre lies on
-    // the side the outline turns to, at distance cr from both segments.
-    const double next_len = std::hypot(w[j + 2][0] - w[j + 1][0], w[j + 2][1] - w[j + 1][1]);
-    const Vec2 e{(w[j + 2][0] - w[j + 1][0]) / next_len, (w[j + 2][1] - w[j + 1][1]) / next_len};
-    const double turn_sign = (d[0] * e[1] - d[1] * e[0]) > 0.0 ? 1.0 : -1.0;
-    const Vec2 normal{-turn_sign * d[1], turn_sign * d[0]};  // toward the centre
-    const Vec2 c{b[0] + cr * normal[0], b[1] + cr * normal[1]};
+    // Fillet at corner j+1, tangent to this segment at b and to the next one (the same fillet the
+    // hexahedral mesh follows: detail::corner_fillet).
+    const detail::CornerFillet fillet = detail::corner_fillet(shape, j + 1, cr);
+    const Vec2& c = fillet.centre;
+    const double turn_sign =
+        (b[0] - c[0]) * (fillet.end[1] - c[1]) - (b[1] - c[1]) * (fillet.end[0] - c[0]) > 0.0 ? 1.0 : -1.0;
     const double start = std::atan2(b[1] - c[1], b[0] - c[0]);
     const double sweep = turn_sign * detail::turn_angle(shape, j + 1);
     const unsigned steps = arc_steps(cr, std::abs(sweep), l);

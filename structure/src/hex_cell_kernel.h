@@ -129,6 +129,24 @@ inline void add_stress_work(const double* G, int q, const Mat3T<T>& P, double w,
 /// Pbar_q = P(Fbar_q) and s_q = (Pbar_q : Fbar_q) / 3, differentiating gives
 ///   P_eff,q = a_q Pbar_q - s_q F_q^-T + (S / (Jbar V0)) J_q F_q^-T,   S = sum_q w_q s_q,
 /// so that fe_a = sum_q w_q P_eff,q . G_qa. Under homogeneous deformation P_eff = P(F).
+
+/// J_q = det F_q at the Gauss points and the cell's mean volume change Jbar = (1/V0) sum_q w_q J_q.
+/// Returns -1, or the first Gauss point where J_q is not positive.
+template <class T>
+inline int cell_volume_change(const Mat3T<T>* F, const double* jxw, T* J, T* Jbar) {
+  T sum(0.0);
+  double V0 = 0.0;
+  for (int q = 0; q < kQuadPoints; ++q) {
+    J[q] = determinant(F[q]);
+    if (!(J[q] > 0.0))
+      return q;
+    sum += jxw[q] * J[q];
+    V0 += jxw[q];
+  }
+  *Jbar = sum * (1.0 / V0);
+  return -1;
+}
+
 /// The stresses P_eff,q that do work on grad N at the Gauss points, from the deformation gradients
 /// F_q and weights jxw_q of one cell. Returns -1, or the first Gauss point where a Jacobian is not
 /// positive. Shared by the cell loop and the matrix-free operator.
@@ -143,17 +161,13 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
   }
   using std::cbrt;
   Mat3T<T> cof[kQuadPoints];
-  T J[kQuadPoints];
-  T Jbar(0.0);
+  T J[kQuadPoints], Jbar;
+  const int bad = cell_volume_change(F, jxw, J, &Jbar);
+  if (bad >= 0)
+    return bad;
   double V0 = 0.0;
-  for (int q = 0; q < kQuadPoints; ++q) {
-    J[q] = determinant(F[q]);
-    if (!(J[q] > 0.0))
-      return q;
-    Jbar += jxw[q] * J[q];
+  for (int q = 0; q < kQuadPoints; ++q)
     V0 += jxw[q];
-  }
-  Jbar = Jbar * (1.0 / V0);
   // det Fbar_q = Jbar at every point: the law's J-dependent factor is taken once per cell.
   const VolumetricFactor<T> volumetric = volumetric_factor(mat, Jbar);
   T S(0.0);
@@ -233,18 +247,14 @@ inline int cell_stiffness(const MaterialConstants& mat, bool mean_dilatation, co
 /// The deformation gradients the law sees (Fbar) at the Gauss points; false if a J <= 0.
 inline bool cell_deformation(bool mean_dilatation, const double* G, const double* jxw, const double* ue,
                              Mat3* Fbar) {
-  double J[kQuadPoints], Jbar = 0.0, V0 = 0.0;
-  for (int q = 0; q < kQuadPoints; ++q) {
+  double J[kQuadPoints], Jbar;
+  for (int q = 0; q < kQuadPoints; ++q)
     Fbar[q] = deformation_gradient(G, q, ue);
-    J[q] = determinant(Fbar[q]);
-    if (!(J[q] > 0.0))
-      return false;
-    Jbar += jxw[q] * J[q];
-    V0 += jxw[q];
-  }
+  if (cell_volume_change(Fbar, jxw, J, &Jbar) >= 0)
+    return false;
   if (mean_dilatation)
     for (int q = 0; q < kQuadPoints; ++q)
-      Fbar[q] = std::cbrt(Jbar / V0 / J[q]) * Fbar[q];
+      Fbar[q] = std::cbrt(Jbar / J[q]) * Fbar[q];
   return true;
 }
 

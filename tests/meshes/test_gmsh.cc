@@ -17,11 +17,15 @@
 #include "tumbler/meshes/gmsh_io.h"
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
+#include "geometry_test_util.h"
 
 namespace tumbler::meshes {
 namespace {
 
-using V3 = std::array<double, 3>;
+using test::cross;
+using test::dot;
+using test::sub;
+using test::V3;
 
 std::string temp_path(const std::string& name) {
   return ::testing::TempDir() + "tumbler_meshes_" + name;
@@ -43,15 +47,6 @@ std::string read_error(const std::string& path) {
   return "";
 }
 
-V3 sub(const V3& a, const V3& b) {
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-V3 cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const V3& a, const V3& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
 
 /// det of the three edges leaving lexicographic corner (i, j, k) along +i, +j, +k.
 double det_at(const HexMesh& m, std::size_t c, int corner) {

@@ -31,20 +31,14 @@ namespace {
 using test::kDeg;
 using test::kPi;
 using test::P2;
-using V3 = std::array<double, 3>;
+using test::cross;
+using test::dot;
+using test::sub;
+using test::V3;
 using Key = std::array<std::uint32_t, 4>;
 
 constexpr double kR = 0.705, kT = 0.04, kH = 0.10, kBase = 0.10, kTop = 0.04, kL = 0.1;
 
-V3 sub(const V3& a, const V3& b) {
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-V3 cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const V3& a, const V3& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
 double norm(const V3& a) {
   return std::sqrt(dot(a, a));
 }

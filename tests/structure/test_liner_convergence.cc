@@ -21,7 +21,8 @@ namespace tumbler::structure {
 namespace {
 
 /// Tip deflection of lifter 3 per newton of tangential load, for element size h.
-double compliance(double h, const MaterialParameters& rubber, double traction) {
+double compliance(double h, const MaterialParameters& rubber, double traction,
+                  ElementFormulation element = ElementFormulation::mean_dilatation) {
   meshes::LinerProfile profile;
   meshes::HexMeshControls c;
   c.profile_element_size = h;
@@ -31,6 +32,7 @@ double compliance(double h, const MaterialParameters& rubber, double traction) {
   const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(profile, c);
   StructureOptions o;
   o.newton_tolerance = 1e-12;
+  o.element = element;
   LinerModel model(mesh, {rubber, rubber, steel()}, o, MPI_COMM_WORLD);
   model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
   const unsigned k = 3;
@@ -65,10 +67,12 @@ TEST(LifterCantilever, BlatzKoMatchesTheLinearElasticReferenceAndConverges) {
   // A load of 5 kPa shear over the top: tip strain of order 1e-3, small for the rubber.
   const double blatz_ko = compliance(h, mat007_rubber(mu), 5e3);
   const double blatz_ko_fine = compliance(h / 2, mat007_rubber(mu), 5e3);
+  const double full_integration = compliance(h, mat007_rubber(mu), 5e3, ElementFormulation::full_integration);
   std::printf("lifter tip compliance [m/N]: h = %.4f %.6e, h/2 %.6e, h/4 %.6e; observed order %.2f; "
-              "extrapolated %.6e; Blatz-Ko at h %.6e (%.2f%% off), at h/2 %.6e (%.2f%% off)\n",
+              "extrapolated %.6e; Blatz-Ko at h %.6e (%.2f%% off), at h/2 %.6e (%.2f%% off); "
+              "full integration at h %.6e (%.2f%% off)\n",
               h, c1, c2, c4, order, reference, blatz_ko, 100 * (blatz_ko / reference - 1), blatz_ko_fine,
-              100 * (blatz_ko_fine / reference - 1));
+              100 * (blatz_ko_fine / reference - 1), full_integration, 100 * (full_integration / reference - 1));
   RecordProperty("observed_order", std::to_string(order));
   EXPECT_LT(c1, 0.0);  // bends against the rotation, as pushed
   // Monotone convergence from the stiff side (trilinear elements are too stiff).
@@ -82,6 +86,8 @@ TEST(LifterCantilever, BlatzKoMatchesTheLinearElasticReferenceAndConverges) {
   // mean-dilatation hexahedra, order about 1.2 because of the re-entrant corners at the foot).
   EXPECT_NEAR(blatz_ko_fine, reference, 0.02 * std::abs(reference));
   EXPECT_NEAR(blatz_ko, reference, 0.05 * std::abs(reference));
+  // Plain full integration locks volumetrically (nu = 0.463): stiffer than mean dilatation.
+  EXPECT_LT(std::abs(full_integration), std::abs(blatz_ko));
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ const char* to_string(ElementFormulation);
 
 /// Linear solver of the Newton steps.
 enum class LinearSolverKind {
-  direct,  ///< Trilinos Amesos (KLU): exact; 2.8x slower than cg_amg on the 54k-DoF pilot slice
+  direct,  ///< Trilinos Amesos (KLU): exact; about 2.5x slower than cg_amg on the 54k-DoF pilot slice
   cg_amg   ///< conjugate gradients with Trilinos ML algebraic multigrid (translation modes given)
 };
 const char* to_string(LinearSolverKind);
