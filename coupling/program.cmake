@@ -7,6 +7,10 @@ find_package(CLI11 QUIET)
 add_library(tumbler_case STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/case_parameters.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/charge_field_average.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/coupling_case.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/energy_ledger.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/liner_coupler.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/liner_wear_map.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/mill_run.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_case.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_mesh_command.cc

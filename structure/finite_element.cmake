@@ -9,6 +9,7 @@ add_library(tumbler_structure STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/static_solver.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/matrix_free_force.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_output.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/liner_probes.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/surface_load.cc
 )
 target_include_directories(tumbler_structure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)

@@ -6,4 +6,9 @@ if(NOT TUMBLER_CHARGE_ONLY AND TUMBLER_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pilot_mill_rigid/run.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_BINARY_DIR}/validation/pilot_mill_rigid)
   set_tests_properties(validation.pilot_mill_rigid PROPERTIES LABELS validation TIMEOUT 14400)
+  # Two-way coupled: the deformable rubber liner and the same case with a rigid liner.
+  add_test(NAME validation.pilot_mill_coupled
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pilot_mill_coupled/run.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_BINARY_DIR}/validation/pilot_mill_coupled)
+  set_tests_properties(validation.pilot_mill_coupled PROPERTIES LABELS validation TIMEOUT 43200)
 endif()

@@ -175,6 +175,36 @@ public:
     return out;
   }
 
+  WallWear take_wall_wear() override {
+    WallWear out;
+    if (!setup_.record_wall_wear) return out;
+    std::vector<double> all;
+    wear_.download(all);
+    double* wear = wear_.data();
+    Exec::for_each(int(all.size()), [=] TUMBLER_LAMBDA(int k) { wear[k] = 0; });
+    const auto n = std::size_t(wall_triangle_count_);
+    for (int q = 0; q < wall_wear_quantity_count; ++q)
+      wear_field(out, WallWearQuantity(q)).assign(all.begin() + q * n, all.begin() + (q + 1) * n);
+    return out;
+  }
+
+  /// The vector of `out` that holds quantity q.
+  static std::vector<double>& wear_field(WallWear& out, WallWearQuantity q) {
+    switch (q) {
+      case WallWearQuantity::normal_impulse: return out.normal_impulse;
+      case WallWearQuantity::shear_impulse: return out.shear_impulse;
+      case WallWearQuantity::normal_work: return out.normal_work;
+      case WallWearQuantity::shear_work: return out.shear_work;
+      case WallWearQuantity::normal_dissipation: return out.normal_dissipation;
+      case WallWearQuantity::shear_dissipation: return out.shear_dissipation;
+      case WallWearQuantity::impact_excess_energy: return out.impact_excess_energy;
+      case WallWearQuantity::impact_angle_energy: return out.impact_angle_energy;
+      case WallWearQuantity::impact_count: return out.impact_count;
+      case WallWearQuantity::sliding_load: return out.sliding_load;
+    }
+    throw std::logic_error("wear_field: unknown quantity");
+  }
+
   void set_wall_vertices(const std::vector<Vec3>& position,
                          const std::vector<Vec3>& velocity) override {
     if (static_cast<int>(position.size()) != wall_vertex_count_ ||
@@ -183,8 +213,22 @@ public:
     host_vertex_ = position;
     vertex_.upload(position);
     vertex_velocity_.upload(velocity);
-    build_wall_bins();
-    lists_stale_ = true;
+    // The wall lists hold every triangle within reach of a particle plus the skin. They stay
+    // valid while particles and walls have each moved less than half the skin since they were
+    // built; a deforming liner moves a fraction of a millimetre per exchange, so most exchanges
+    // keep the lists (and the bins, which only serve the next build).
+    wall_bins_stale_ = true;
+    if (largest_wall_shift_since_build() > 0.5 * setup_.skin) lists_stale_ = true;
+  }
+
+  /// Largest distance a wall vertex has moved since the lists were built [m].
+  double largest_wall_shift_since_build() const {
+    double largest2 = 0;
+    for (std::size_t i = 0; i < host_vertex_.size(); ++i) {
+      const Vec3 d = host_vertex_[i] - host_vertex_at_build_[i];
+      largest2 = std::max(largest2, double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
+    }
+    return std::sqrt(largest2);
   }
 
   CollisionSpectrum spectrum() const override {
@@ -228,6 +272,10 @@ public:
         throw std::invalid_argument("ChargeSetup: wall material out of range");
     if (s.periodic_z && s.domain_min.z != real(0))
       throw std::invalid_argument("ChargeSetup: a periodic z domain starts at z = 0");
+    if (s.record_wall_wear && !(s.wear_impact_speed >= 0))
+      throw std::invalid_argument("ChargeSetup: wear_impact_speed must be >= 0");
+    if (s.record_wall_wear && !(s.wear_peak_impact_angle_deg > 0 && s.wear_peak_impact_angle_deg <= 90))
+      throw std::invalid_argument("ChargeSetup: wear_peak_impact_angle_deg must be in (0, 90]");
   }
 
   void upload_particles(const ChargeSetup& s) {
@@ -261,6 +309,7 @@ public:
     wall_vertex_count_ = static_cast<int>(s.wall_vertex.size());
     wall_triangle_count_ = static_cast<int>(s.wall_triangle_material.size());
     host_vertex_ = s.wall_vertex;
+    host_vertex_at_build_ = s.wall_vertex;
     host_triangle_ = s.wall_triangle;
     vertex_.upload(s.wall_vertex);
     vertex_velocity_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
@@ -268,6 +317,10 @@ public:
     triangle_material_.upload(s.wall_triangle_material);
     if (s.record_vertex_impulse)
       vertex_impulse_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
+    if (s.record_wall_wear)
+      wear_.upload(std::vector<double>(std::size_t(wall_wear_quantity_count) * wall_triangle_count_, 0.0));
+    walls_.wear_impact_speed = real(s.wear_impact_speed);
+    walls_.wear_peak_angle = real(s.wear_peak_impact_angle_deg * M_PI / 180.0);
     build_wall_bins();
   }
 
@@ -324,6 +377,7 @@ public:
     w.triangle = triangle_.data();
     w.triangle_material = triangle_material_.data();
     w.vertex_impulse = setup_.record_vertex_impulse ? vertex_impulse_.data() : nullptr;
+    w.wear = setup_.record_wall_wear ? wear_.data() : nullptr;
     w.bin_offset = bin_offset_.data();
     w.bin_triangle = bin_triangle_.data();
   }
@@ -406,6 +460,11 @@ public:
   /// every contact's history over to the new lists.
   void rebuild_lists() {
     const bool first = stats_.list_builds == 0;
+    if (wall_bins_stale_) {
+      build_wall_bins();
+      wall_bins_stale_ = false;
+    }
+    host_vertex_at_build_ = host_vertex_;
     int* keys = keys_.data();
     int* slots = slots_.data();
     {
@@ -520,8 +579,11 @@ public:
   // walls
   int wall_vertex_count_ = 0, wall_triangle_count_ = 0;
   std::vector<Vec3> host_vertex_;
+  std::vector<Vec3> host_vertex_at_build_;  ///< wall vertices when the lists were last built
+  bool wall_bins_stale_ = false;            ///< the walls moved since the bins were built
   std::vector<int> host_triangle_;
   Buffer<Vec3> vertex_, vertex_velocity_, vertex_impulse_;
+  Buffer<double> wear_;  ///< [WallWearQuantity][triangle], when recorded
   Buffer<int> triangle_, triangle_material_, bin_offset_, bin_triangle_;
   TriangleWallView walls_{};
   // spectra

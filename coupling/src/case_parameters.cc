@@ -54,11 +54,9 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("First lifter angle", str(p.first_lifter_angle_deg), Double(-360, 360),
                     "Lifter 0's centre line, sensor convention (0 at 9 o'clock, growing with rotation) [deg].");
   prm.declare_entry("Maximum segment length", str(p.max_segment_length), Double(1e-4, 1),
-                    "Longest straight piece of the liner outline [m].");
-  prm.declare_entry("Axial segment length", str(d.axial_segment_length), Double(1e-3, 50),
-                    "Length of the wall triangles along the axis [m].");
+                    "Longest straight piece of the liner outline the charge is filled against [m].");
   prm.declare_entry("Young's modulus", str(d.liner_youngs_modulus), Double(1e3, 1e12),
-                    "Of the rigid liner's contact law [Pa].");
+                    "Of the liner in the charge's contact law, rigid or deformable (the rubber's own stiffness is Rubber/Shear modulus) [Pa].");
   prm.declare_entry("Poisson's ratio", str(d.liner_poisson_ratio), Double(0, 0.5), "");
   prm.declare_entry("Extra walls STL", "", Anything(), "Optional STL of further rigid walls turning with the shell.");
   prm.leave_subsection();
@@ -110,6 +108,7 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Plots", "true", Bool(), "PNG plots from the HDF5 file (needs /usr/bin/python3).");
   prm.leave_subsection();
   declare_liner_structure(prm);
+  declare_coupling(prm);
 }
 
 std::vector<ChargeSizeClass> parse_classes(const std::string& s) {
@@ -144,7 +143,8 @@ void check_liner_structure(const MillCase& c, const LinerStructureCase& s) {
                                      std::to_string(n) + " lifters, numbered 0 to " + std::to_string(int(n) - 1));
   };
   if (n > 0) {
-    lifter_range("Sensors/Lifter", s.sensor_lifter);
+    for (unsigned k : s.sensor_lifters)
+      lifter_range("Sensors/Lifters", k);
     lifter_range("Liner load/Lifter", s.load.lifter);
   }
   if (s.section_depth > c.profile.plate_thickness)
@@ -200,7 +200,6 @@ Case parse(ParameterHandler& prm) {
   p.lifter_corner_radius = prm.get_double("Lifter corner radius");
   p.first_lifter_angle_deg = prm.get_double("First lifter angle");
   p.max_segment_length = prm.get_double("Maximum segment length");
-  c.axial_segment_length = prm.get_double("Axial segment length");
   c.liner_youngs_modulus = prm.get_double("Young's modulus");
   c.liner_poisson_ratio = prm.get_double("Poisson's ratio");
   c.extra_wall_stl = prm.get("Extra walls STL");
@@ -259,6 +258,7 @@ Case parse(ParameterHandler& prm) {
   prm.leave_subsection();
   k.structure = parse_liner_structure(prm, c.slice_length, c.full_length);
   check_liner_structure(c, k.structure);
+  k.coupling = parse_coupling(prm);
   return k;
 }
 

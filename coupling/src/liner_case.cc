@@ -16,7 +16,21 @@ using dealii::Patterns::Bool;
 using dealii::Patterns::Double;
 using dealii::Patterns::Integer;
 using dealii::Patterns::Selection;
+using dealii::Patterns::List;
 using Anything = dealii::Patterns::Anything;
+
+/// The comma-separated items of a list value, trimmed; empty items dropped.
+std::vector<std::string> split_list(const std::string& value) {
+  std::vector<std::string> out;
+  std::stringstream in(value);
+  for (std::string item; std::getline(in, item, ',');) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (!item.empty())
+      out.push_back(item);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -105,9 +119,20 @@ void declare_liner_structure(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Sensors");
-  prm.declare_entry("Lifter", "0", Integer(0, 100000),
-                    "Instrumented lifter: tip-base deflection (pilot_mill.md) and the section force behind it.");
+  prm.declare_entry("Lifters", "0", List(Integer(0, 100000), 1),
+                    "Instrumented lifters: tip-base deflection (pilot_mill.md), the charge's force on the lifter, the "
+                    "section force behind it and a strain gauge. `tumbler liner` uses the first.");
   prm.declare_entry("Section depth", "0.02", Double(0, 10), "Section plane behind the plate surface [m].");
+  prm.declare_entry("Strain gauge position", "0.04, 0.01", List(Double(-10, 10), 2, 2),
+                    "u, v of the virtual strain gauge in the lifter's frame: u across (+ toward the leading face, "
+                    "along the rotation), v up from the plate surface [m]. Must lie in the rubber.");
+  prm.declare_entry("Strain gauge direction", "radial", Selection("radial|tangential"),
+                    "radial: along the lifter's centre line (bending strain); tangential: across it.");
+  prm.declare_entry("Stress points", "0.045:0.005, 0:-0.02", Anything(),
+                    "u:v points of the first sensor lifter (frame as for the strain gauge) whose von Mises stress "
+                    "and pressure histories are recorded; empty: none.");
+  prm.declare_entry("Sample angle", "0.5", Double(0.01, 10),
+                    "Sensors are sampled every this much rotation at full speed [deg]; signatures are binned at 1 deg.");
   prm.leave_subsection();
 }
 
@@ -193,8 +218,25 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm, double slice_len
                                        "choose leading or trailing (top is for a pressure)");
 
   prm.enter_subsection("Sensors");
-  s.sensor_lifter = unsigned(prm.get_integer("Lifter"));
+  s.sensor_lifters.clear();
+  for (const std::string& item : split_list(prm.get("Lifters")))
+    s.sensor_lifters.push_back(unsigned(std::stoul(item)));
+  s.sensor_lifter = s.sensor_lifters.front();
   s.section_depth = prm.get_double("Section depth");
+  const std::vector<std::string> gauge = split_list(prm.get("Strain gauge position"));
+  s.strain_gauge_position = {std::stod(gauge[0]), std::stod(gauge[1])};
+  s.strain_gauge_radial = prm.get("Strain gauge direction") == "radial";
+  s.stress_points.clear();
+  for (const std::string& item : split_list(prm.get("Stress points"))) {
+    const auto colon = item.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(item);
+      s.stress_points.push_back({std::stod(item.substr(0, colon)), std::stod(item.substr(colon + 1))});
+    } catch (const std::exception&) {
+      throw CaseError("Sensors/Stress points", "'" + item + "' is not u:v (two numbers in metres)");
+    }
+  }
+  s.sample_angle_deg = prm.get_double("Sample angle");
   prm.leave_subsection();
   return s;
 }

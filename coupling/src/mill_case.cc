@@ -97,7 +97,7 @@ double critical_speed_rpm(double diameter, double ball_diameter) {
   return 42.3 / std::sqrt(diameter - ball_diameter);
 }
 
-MillModel build_mill_model(const MillCase& c) {
+MillModel build_mill_model(const MillCase& c, const meshes::SurfaceMesh* liner_surface) {
   check_case(c);
   MillModel m;
   const double R = c.profile.liner_radius, L = c.slice_length, g = 9.81;
@@ -107,7 +107,8 @@ MillModel build_mill_model(const MillCase& c) {
   // Walls, in the frame turning with the shell.
   m.outline = meshes::make_outline(c.profile);
   const unsigned axial = std::max(1u, unsigned(std::ceil(L / c.axial_segment_length - 1e-9)));
-  m.walls = meshes::extrude_outline(m.outline, 0.0, L, axial);
+  m.walls = liner_surface ? *liner_surface : meshes::extrude_outline(m.outline, 0.0, L, axial);
+  m.liner_vertex_count = m.walls.vertex_count();
   const double r_shell = R + c.profile.plate_thickness;
   if (!c.periodic) {
     m.walls.append(meshes::end_wall_disc(r_shell, 0.0, true, c.profile.max_segment_length * 4));

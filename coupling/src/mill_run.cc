@@ -7,7 +7,11 @@
 #include <filesystem>
 #include <fmt/core.h>
 
+#include <mpi.h>
+
 #include "tumbler/coupling/case_error.h"
+#include "tumbler/coupling/energy_ledger.h"
+#include "tumbler/coupling/liner_coupler.h"
 #include "tumbler/coupling/charge_field_average.h"
 #include "tumbler/coupling/result_file.h"
 #include "tumbler/coupling/vtk_output.h"
@@ -25,14 +29,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-MillModel checked_model(const Case& c) {
-  try {
-    return build_mill_model(c.mill);
-  } catch (const CaseError& e) {
-    const int line = find_parameter_line(c.text, e.parameter());
-    throw CaseInputError(c.source + (line ? ":" + std::to_string(line) : std::string()) + ": " +
-                         e.parameter() + ": " + e.what());
-  }
+/// A CaseError of the model as the case file's error: file, line, parameter, message.
+CaseInputError case_input_error(const Case& c, const CaseError& e) {
+  const int line = find_parameter_line(c.text, e.parameter());
+  return CaseInputError(c.source + (line ? ":" + std::to_string(line) : std::string()) + ": " + e.parameter() +
+                        ": " + e.what());
+}
+
+int mpi_rank_count() {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
 }
 
 /// Progress on one terminal line: revolutions, simulated time, rate, time left.
@@ -53,8 +60,31 @@ std::string pair_name(const std::vector<std::string>& names, int a, int b) {
 }  // namespace
 
 RunSummary run_mill(const Case& c, bool progress) {
-  MillModel m = checked_model(c);
+  // The liner: the deformable model, or its contact surface as a rigid wall. Both checked
+  // before any file is written.
+  std::unique_ptr<LinerCoupler> coupler;
+  meshes::SurfaceMesh liner_wall;
+  if (c.coupling.deformable && mpi_rank_count() > 1)
+    throw CaseInputError(c.source + ": Coupling/Liner: a coupled run uses one MPI rank (the charge is not "
+                                    "distributed); run it without mpirun");
+  MillModel m;
+  try {
+    if (c.coupling.deformable) {
+      coupler = std::make_unique<LinerCoupler>(c);
+      liner_wall = coupler->charge_wall();
+    } else {
+      liner_wall = rigid_liner_wall(c);
+    }
+    m = build_mill_model(c.mill, &liner_wall);
+    if (coupler) coupler->choose_exchange(m);
+  } catch (const CaseError& e) {
+    throw case_input_error(c, e);
+  }
   m.setup.useful_impact_energy = c.run.useful_impact_energy;
+  m.setup.record_vertex_impulse = bool(coupler);
+  m.setup.record_wall_wear = bool(coupler);
+  m.setup.wear_impact_speed = c.coupling.wear.impact_speed_threshold;
+  m.setup.wear_peak_impact_angle_deg = c.coupling.wear.peak_impact_angle_deg;
   charge::Backend backend = charge::Backend::cpu;
   if (c.run.backend == "cuda" || (c.run.backend == "auto" && charge::cuda_device_available()))
     backend = charge::Backend::cuda;
@@ -77,6 +107,17 @@ RunSummary run_mill(const Case& c, bool progress) {
   std::printf("  backend %s%s, precision %s\n", backend == charge::Backend::cuda ? "cuda " : "cpu",
               backend == charge::Backend::cuda ? charge::cuda_device_name().c_str() : "",
               charge::precision_name);
+  if (coupler)
+    std::printf("  deformable liner: %llu hexahedra, %llu DoFs, %s; structure step %.3e s (stable %.3e s with a "
+                "contact stiffness of %.3g N/m per surface vertex): %d charge step(s) per exchange, %d structure "
+                "step(s) each\n",
+                (unsigned long long)coupler->cell_count(), (unsigned long long)coupler->dof_count(),
+                c.mill.periodic ? "periodic charge slice on a plane-strain liner slice"
+                                : "end walls on a liner of the same length",
+                coupler->structure_time_step(), coupler->stable_structure_time_step(), coupler->contact_stiffness(),
+                coupler->charge_steps_per_exchange(), coupler->structure_steps_per_exchange());
+  else
+    std::printf("  rigid liner: the liner mesh's contact surface, undeformed\n");
 
   // Output only after every check passed.
   const fs::path dir = c.run.output_directory;
@@ -89,15 +130,23 @@ RunSummary run_mill(const Case& c, bool progress) {
   result.set_attribute("/case", "device", backend == charge::Backend::cuda ? charge::cuda_device_name() : "cpu");
   result.set_attribute("/case", "time_step_s", dt);
   result.set_attribute("/case", "particles", double(n));
+  result.set_attribute("/case", "liner", std::string(coupler ? "deformable" : "rigid"));
 
   auto solver = charge::make_charge_solver(m.setup, backend);
   const double ramp_start = c.mill.settling_time;
   const double ramp_end = ramp_start + c.mill.spin_up_time;
   const double end_angle_after_ramp = c.mill.revolutions * 2 * M_PI;
   // The angle turned during the ramp is omega * spin_up / 2; the run ends at ramp_end plus
-  // the revolutions at full speed.
+  // the revolutions at full speed. Everything advances in whole exchanges.
   const double t_end = ramp_end + (m.omega > 0 ? end_angle_after_ramp / m.omega : 0.0);
-  const int sample_steps = std::max(1, int(std::lround(c.run.sample_interval / dt)));
+  const long long quantum = coupler ? coupler->charge_steps_per_exchange() : 1;
+  auto whole_exchanges = [quantum](double steps) {
+    return std::max(quantum, quantum * (long long)std::llround(steps / double(quantum)));
+  };
+  const long long total_steps = quantum * (long long)std::ceil(std::round(t_end / dt) / double(quantum));
+  const long long sample_steps = whole_exchanges(c.run.sample_interval / dt);
+  const long long sensor_steps =
+      coupler ? whole_exchanges(c.structure.sample_angle_deg * M_PI / 180 / std::max(m.omega, 1e-12) / dt) : 0;
   const int field_every = std::max(1, int(std::lround(c.run.field_interval / c.run.sample_interval)));
   const int frame_every = c.run.frame_interval > 0
                               ? std::max(1, int(std::lround(c.run.frame_interval / c.run.sample_interval)))
@@ -109,38 +158,76 @@ RunSummary run_mill(const Case& c, bool progress) {
   std::vector<double> revolution_mean;
   double angle_at_ramp_end = 0, revolution_energy = 0, revolution_time = 0;
   int revolution_index = 0;
-  std::vector<std::pair<double, std::string>> particle_frames, liner_frames;
+  std::vector<std::pair<double, std::string>> particle_frames, liner_frames, surface_frames;
   std::vector<std::array<int, 3>> tris;
   for (const auto& t : m.walls.triangles) tris.push_back({int(t[0]), int(t[1]), int(t[2])});
+  EnergyLedger ledger(m.setup.gravity);
+  double drive_work = 0;  // slice [J]
+  auto energy_state = [&]() {
+    EnergyLedger::State e = ledger.charge_state(*solver);
+    e.drive_work = drive_work;
+    if (coupler) {
+      const LinerEnergy l = coupler->energy();
+      e.liner_stored = l.stored;
+      e.liner_work = l.charge_work;
+      e.rubber_dissipation = l.rubber_dissipation;
+      e.liner_body_work = l.body_force_work;
+    }
+    return e;
+  };
 
   const auto wall_start = std::chrono::steady_clock::now();
-  long long sample = 0;
-  while (solver->time() < t_end - 0.5 * dt) {
+  long long sample = 0, step = 0, next_power = sample_steps, next_sensor = sensor_steps;
+  bool steady = false;
+  while (step < total_steps) {
     const double t = solver->time();
-    double omega = 0;
-    if (t >= ramp_end) omega = m.omega;
-    else if (t > ramp_start) omega = m.omega * (t - ramp_start) / std::max(c.mill.spin_up_time, 1e-12);
+    double omega = 0, omega_dot = 0;
+    if (t >= ramp_end - 0.5 * dt) omega = m.omega;
+    else if (t > ramp_start) {
+      omega = m.omega * (t - ramp_start) / std::max(c.mill.spin_up_time, 1e-12);
+      omega_dot = m.omega / std::max(c.mill.spin_up_time, 1e-12);
+    }
     solver->set_shell_omega(omega);
-    const int steps = std::max(1, std::min(sample_steps, int(std::ceil((t_end - t) / dt - 0.5))));
-    solver->advance(steps);
+    const long long target = std::min({next_power, coupler ? next_sensor : total_steps, total_steps});
+    const long long steps = target - step;
+    if (coupler) {
+      for (long long k = 0; k < steps / quantum; ++k) coupler->exchange(*solver, omega, omega_dot);
+    } else {
+      solver->advance(int(steps));
+    }
+    step = target;
+    const bool full_speed = solver->time() > ramp_end;
+    if (full_speed && !steady) {
+      steady = true;
+      angle_at_ramp_end = solver->shell_angle();
+      ledger.start(energy_state());
+      if (coupler) coupler->start_steady_state(*solver, angle_at_ramp_end);
+    }
+    if (coupler && step == next_sensor) {
+      coupler->sample(solver->time(), solver->shell_angle());
+      next_sensor += sensor_steps;
+    }
+    if (step != next_power && step != total_steps) continue;
+    const long long power_steps = step - (next_power - sample_steps);
+    next_power += sample_steps;
     ++sample;
     const double T = solver->take_mean_wall_torque();
     const double P = -T * omega;
+    drive_work += P * power_steps * dt;
     ts.push_back(solver->time());
     revs.push_back(solver->shell_angle() / (2 * M_PI));
     torque.push_back(T);
     power.push_back(P);
     power_full.push_back(P * scale);
-    const bool full_speed = solver->time() > ramp_end;
     if (full_speed) {
-      if (angle_at_ramp_end == 0) angle_at_ramp_end = solver->shell_angle();
-      revolution_energy += P * scale * steps * dt;
-      revolution_time += steps * dt;
+      revolution_energy += P * scale * power_steps * dt;
+      revolution_time += power_steps * dt;
       const int rev = int((solver->shell_angle() - angle_at_ramp_end) / (2 * M_PI));
       if (rev > revolution_index) {
         revolution_mean.push_back(revolution_energy / revolution_time);
         revolution_energy = revolution_time = 0;
         revolution_index = rev;
+        ledger.close_revolution(energy_state());
       }
       if (sample % field_every == 0) field.add(solver->snapshot());
     }
@@ -157,19 +244,26 @@ RunSummary run_mill(const Case& c, bool progress) {
       const std::string name = fmt::format("particles_{:05d}.vtp", particle_frames.size());
       write_particles_vtp((dir / name).string(), f);
       particle_frames.emplace_back(solver->time(), name);
-      const double a = solver->shell_angle();
-      std::vector<std::array<double, 3>> verts;
-      for (const auto& v : m.walls.vertices)
-        verts.push_back({std::cos(a) * v[0] - std::sin(a) * v[1], std::sin(a) * v[0] + std::cos(a) * v[1], v[2]});
-      const std::string liner_name = fmt::format("liner_{:05d}.vtp", liner_frames.size());
-      std::vector<double> tag(m.walls.triangle_tag.begin(), m.walls.triangle_tag.end());
-      write_surface_vtp((dir / liner_name).string(), verts, tris, {{"segment", tag}});
-      liner_frames.emplace_back(solver->time(), liner_name);
+      if (coupler) {
+        coupler->collect_wear(*solver);
+        const auto files = coupler->write_frame(dir.string(), unsigned(liner_frames.size()));
+        liner_frames.emplace_back(solver->time(), files[0]);
+        surface_frames.emplace_back(solver->time(), files[1]);
+      } else {
+        const double a = solver->shell_angle();
+        std::vector<std::array<double, 3>> verts;
+        for (const auto& v : m.walls.vertices)
+          verts.push_back({std::cos(a) * v[0] - std::sin(a) * v[1], std::sin(a) * v[0] + std::cos(a) * v[1], v[2]});
+        const std::string liner_name = fmt::format("liner_{:05d}.vtp", liner_frames.size());
+        std::vector<double> tag(m.walls.triangle_tag.begin(), m.walls.triangle_tag.end());
+        write_surface_vtp((dir / liner_name).string(), verts, tris, {{"segment", tag}});
+        liner_frames.emplace_back(solver->time(), liner_name);
+      }
     }
     if (progress) {
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
       const double rate = double(n) * solver->statistics().steps / std::max(seconds, 1e-9);
-      const double frac = solver->time() / t_end;
+      const double frac = double(step) / double(total_steps);
       draw_progress(frac, solver->shell_angle() / (2 * M_PI), solver->time(), rate,
                     seconds / std::max(frac, 1e-9) * (1 - frac));
     }
@@ -253,9 +347,36 @@ RunSummary run_mill(const Case& c, bool progress) {
                        std::string("sensor: 0 deg at 9 o'clock, growing with the counterclockwise rotation"));
   result.set_attribute("/performance", "particle_steps_per_s", s.particle_steps_per_second);
   result.set_attribute("/performance", "wall_seconds", seconds);
+  ledger.write(result);
+  if (coupler) {
+    coupler->collect_wear(*solver);
+    const double steady_duration = steady ? solver->time() - ramp_end : 0.0;
+    coupler->write_results(result, steady_duration, scale, true);
+    const CouplingTimers tm = coupler->timers();
+    s.timers = tm;
+    s.coupled = true;
+    s.charge_steps_per_exchange = coupler->charge_steps_per_exchange();
+    s.structure_time_step = coupler->structure_time_step();
+    s.signature = coupler->signature_summary();
+    result.set_attribute("/performance", "charge_seconds", tm.charge);
+    result.set_attribute("/performance", "structure_seconds", tm.structure);
+    result.set_attribute("/performance", "exchange_seconds", tm.exchange);
+    result.set_attribute("/coupling", "charge_steps_per_exchange", double(coupler->charge_steps_per_exchange()));
+    result.set_attribute("/coupling", "structure_steps_per_exchange", double(coupler->structure_steps_per_exchange()));
+    result.set_attribute("/coupling", "structure_time_step_s", coupler->structure_time_step());
+    result.set_attribute("/coupling", "stable_structure_time_step_s", coupler->stable_structure_time_step());
+    result.set_attribute("/coupling", "contact_stiffness_N_per_m", coupler->contact_stiffness());
+    result.set_attribute("/coupling", "axial", std::string(c.mill.periodic ? "periodic charge slice, plane-strain liner"
+                                                                           : "end walls, liner of the same length"));
+    std::printf("  wall time: charge %.1f s, structure %.1f s, exchange %.1f s (%.1f%%)\n", tm.charge, tm.structure,
+                tm.exchange, 100 * tm.exchange / std::max(tm.charge + tm.structure + tm.exchange, 1e-12));
+  }
+  for (const EnergyLedger::Revolution& r : ledger.revolutions())
+    s.energy_relative_residual.push_back(r.relative_residual);
   if (!particle_frames.empty()) {
     write_pvd((dir / "particles.pvd").string(), particle_frames);
     write_pvd((dir / "liner.pvd").string(), liner_frames);
+    if (!surface_frames.empty()) write_pvd((dir / "liner_surface.pvd").string(), surface_frames);
   }
   s.result_file = result.finalize();
 

@@ -48,6 +48,35 @@ inline void shape_gradient(int a, const double xi[3], double g[3]) {
   g[2] = f[0] * f[1] * df[2];
 }
 
+/// J_dk = dX_d / dxi_k, the Jacobian of the trilinear map of a cell with vertices x, at xi.
+inline Mat3 reference_jacobian(const double x[kNodes][3], const double xi[3]) {
+  Mat3 J = zero<double>();
+  for (int a = 0; a < kNodes; ++a) {
+    double g[3];
+    shape_gradient(a, xi, g);
+    for (int d = 0; d < 3; ++d)
+      for (int k = 0; k < 3; ++k)
+        J.m[3 * d + k] += x[a][d] * g[k];
+  }
+  return J;
+}
+
+/// Reference shape gradients G[3 a + d] = dN_a/dX_d at xi (any point of the unit cube, not only
+/// a Gauss point: the point probes use it too). Returns det(dX/dxi).
+inline double reference_gradients(const double x[kNodes][3], const double xi[3], double* G) {
+  const Mat3 J = reference_jacobian(x, xi);
+  const double det = determinant(J);
+  const Mat3 Jinv = inverse(J, det);
+  for (int a = 0; a < kNodes; ++a) {
+    double dN[3];
+    shape_gradient(a, xi, dN);
+    // dN/dX_d = sum_k dN/dxi_k dxi_k/dX_d = sum_k dN_k Jinv_kd
+    for (int d = 0; d < 3; ++d)
+      G[3 * a + d] = dN[0] * Jinv.m[0 + d] + dN[1] * Jinv.m[3 + d] + dN[2] * Jinv.m[6 + d];
+  }
+  return det;
+}
+
 /// Reference geometry of one cell from its 8 vertices: G (kGradientsPerCell values), jxw (8),
 /// and the lumped (row-sum) nodal volumes vol[a] = sum_q N_a(xi_q) jxw[q], so that the lumped mass
 /// is density * vol. Returns the smallest det(dX/dxi) over the Gauss points and the corners
@@ -59,38 +88,16 @@ inline double cell_geometry(const double x[kNodes][3], double* G, double* jxw, d
   for (int q = 0; q < kQuadPoints; ++q) {
     double xi[3];
     gauss_point(q, xi);
-    double dN[kNodes][3];
-    Mat3 J = zero<double>();  // J_dk = dX_d / dxi_k
-    for (int a = 0; a < kNodes; ++a) {
-      shape_gradient(a, xi, dN[a]);
-      for (int d = 0; d < 3; ++d)
-        for (int k = 0; k < 3; ++k)
-          J.m[3 * d + k] += x[a][d] * dN[a][k];
-    }
-    const double det = determinant(J);
+    const double det = reference_gradients(x, xi, G + q * kNodes * 3);
     min_det = std::fmin(min_det, det);
-    const Mat3 Jinv = inverse(J, det);
     jxw[q] = det * 0.125;
-    for (int a = 0; a < kNodes; ++a) {
-      // dN/dX_d = sum_k dN/dxi_k dxi_k/dX_d = sum_k dN_k Jinv_kd
-      for (int d = 0; d < 3; ++d)
-        G[(q * kNodes + a) * 3 + d] =
-            dN[a][0] * Jinv.m[0 + d] + dN[a][1] * Jinv.m[3 + d] + dN[a][2] * Jinv.m[6 + d];
+    for (int a = 0; a < kNodes; ++a)
       vol[a] += shape_value(a, xi) * jxw[q];
-    }
   }
   // A cell can be valid at every Gauss point and inverted at a corner: check the corners too.
   for (int corner = 0; corner < kNodes; ++corner) {
     const double xi[3] = {double(corner & 1), double((corner >> 1) & 1), double((corner >> 2) & 1)};
-    Mat3 J = zero<double>();
-    for (int a = 0; a < kNodes; ++a) {
-      double g[3];
-      shape_gradient(a, xi, g);
-      for (int d = 0; d < 3; ++d)
-        for (int k = 0; k < 3; ++k)
-          J.m[3 * d + k] += x[a][d] * g[k];
-    }
-    min_det = std::fmin(min_det, determinant(J));
+    min_det = std::fmin(min_det, determinant(reference_jacobian(x, xi)));
   }
   return min_det;
 }

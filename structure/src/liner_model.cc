@@ -162,6 +162,9 @@ void LinerModel::Impl::build_cell_data() {
   cell_center.resize(n);
   cell_eigenvalue_bound.resize(n);
   cell_vertices.resize(n * kNodes);
+  cell_active_index.resize(n);
+  cell_max_von_mises.assign(n, 0.0);
+  cell_max_abs_pressure.assign(n, 0.0);
   round_off_force = 0.0;
 
   DistributedVector mass(partitioner);
@@ -216,6 +219,7 @@ void LinerModel::Impl::build_cell_data() {
     round_off_force += r * r;
     for (unsigned a = 0; a < kNodes; ++a)
       cell_vertices[c * kNodes + a] = cell->vertex_index(a);
+    cell_active_index[c] = cell->active_cell_index();
     ++c;
   }
   round_off_force = std::numeric_limits<double>::epsilon() * std::sqrt(Utilities::MPI::sum(round_off_force, comm));
@@ -308,6 +312,31 @@ void LinerModel::Impl::sum_over_ranks(std::vector<double>& values) const {
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_SUM, comm);
 }
 double LinerModel::Impl::sum_over_ranks(double value) const { return Utilities::MPI::sum(value, comm); }
+
+void LinerModel::Impl::largest_over_ranks(double local_value, const Vector3& local_at, double* value,
+                                          Vector3* at) const {
+  struct {
+    double value;
+    int rank;
+  } mine{local_value, static_cast<int>(Utilities::MPI::this_mpi_process(comm))}, top{};
+  MPI_Allreduce(&mine, &top, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm);
+  *at = local_at;
+  MPI_Bcast(at->data(), 3, MPI_DOUBLE, top.rank, comm);
+  *value = top.value;
+}
+
+void LinerModel::Impl::gather_cell(const DistributedVector& uu, std::size_t c, double* ue) const {
+  const unsigned* idx = &cell_local_dofs[c * kCellDofs];
+  for (int i = 0; i < kCellDofs; ++i)
+    ue[i] = uu.local_element(idx[i]);
+}
+
+bool LinerModel::Impl::owned_cell_stress(const DistributedVector& uu, std::size_t c, detail::CellStress* out) const {
+  double ue[kCellDofs];
+  gather_cell(uu, c, ue);
+  return detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
+                             &cell_jxw[c * kQuadPoints], ue, out);
+}
 
 void LinerModel::Impl::note_inverted(Inversion& record, unsigned owned_cell, int q) const {
   if (record.cell >= 0)
@@ -697,9 +726,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
   double ue[kCellDofs], fe_[kCellDofs];
   Impl::Inversion inverted;
   for (unsigned c : s.inside_cells) {
-    const unsigned* idx = &m.cell_local_dofs[c * kCellDofs];
-    for (int i = 0; i < kCellDofs; ++i)
-      ue[i] = m.u.local_element(idx[i]);
+    m.gather_cell(m.u, c, ue);
     const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
                                                 &m.cell_jxw[c * kQuadPoints], ue, nullptr, 0.0, fe_);
     if (bad >= 0) {
@@ -756,38 +783,18 @@ Vector3 LinerModel::bolted_face_reaction() const {
 StressSummary LinerModel::stress_summary() const {
   const Impl& m = *impl_;
   m.u.update_ghost_values();
-  StressSummary s;
   double best = -1.0, energy = 0.0, max_w = 0.0;
   Vector3 at{0, 0, 0};
-  double ue[kCellDofs];
-  Impl::Inversion inverted;
-  for (std::size_t c = 0; c < m.cell_material.size(); ++c) {
-    const unsigned* idx = &m.cell_local_dofs[c * kCellDofs];
-    for (int i = 0; i < kCellDofs; ++i)
-      ue[i] = m.u.local_element(idx[i]);
-    detail::CellStress cs;
-    if (!detail::cell_stress(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
-                             &m.cell_jxw[c * kQuadPoints], ue, &cs)) {
-      m.note_inverted(inverted, static_cast<unsigned>(c), -1);
-      continue;
-    }
+  m.for_each_cell_stress(m.u, [&](std::size_t c, const detail::CellStress& cs) {
     energy += cs.energy;
     max_w = std::max(max_w, cs.energy_density);
     if (cs.von_mises > best) {
       best = cs.von_mises;
       at = m.cell_center[c];
     }
-  }
-  m.raise_if_inverted(inverted);
-  // The rank holding the largest stress reports its location.
-  struct {
-    double value;
-    int rank;
-  } mine{best, static_cast<int>(Utilities::MPI::this_mpi_process(m.comm))}, top{};
-  MPI_Allreduce(&mine, &top, 1, MPI_DOUBLE_INT, MPI_MAXLOC, m.comm);
-  MPI_Bcast(at.data(), 3, MPI_DOUBLE, top.rank, m.comm);
-  s.max_von_mises = top.value;
-  s.max_von_mises_at = at;
+  });
+  StressSummary s;
+  m.largest_over_ranks(best, at, &s.max_von_mises, &s.max_von_mises_at);
   s.strain_energy = m.sum_over_ranks(energy);
   s.max_strain_energy_density = Utilities::MPI::max(max_w, m.comm);
   return s;
@@ -795,21 +802,8 @@ StressSummary LinerModel::stress_summary() const {
 
 double LinerModel::Impl::strain_energy_of(const DistributedVector& uu) const {
   uu.update_ghost_values();
-  double energy = 0.0, ue[kCellDofs];
-  Inversion inverted;
-  for (std::size_t c = 0; c < cell_material.size(); ++c) {
-    const unsigned* idx = &cell_local_dofs[c * kCellDofs];
-    for (int i = 0; i < kCellDofs; ++i)
-      ue[i] = uu.local_element(idx[i]);
-    detail::CellStress cs;
-    if (!detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
-                             &cell_jxw[c * kQuadPoints], ue, &cs)) {
-      note_inverted(inverted, static_cast<unsigned>(c), -1);
-      continue;
-    }
-    energy += cs.energy;
-  }
-  raise_if_inverted(inverted);
+  double energy = 0.0;
+  for_each_cell_stress(uu, [&](std::size_t, const detail::CellStress& cs) { energy += cs.energy; });
   return sum_over_ranks(energy);
 }
 

@@ -2,7 +2,8 @@
 /// @file liner_model_impl.h
 /// Internal: the state of LinerModel, shared by its source files (setup and explicit dynamics in
 /// liner_model.cc, Newton in static_solver.cc, the deal.II matrix-free operator in
-/// matrix_free_force.cc, output in liner_output.cc).
+/// matrix_free_force.cc, point probes and stress maxima in liner_probes.cc, output in
+/// liner_output.cc).
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/distributed/tria.h>
@@ -42,6 +43,17 @@ struct LifterSensor {
   std::uint32_t tip_vertex = 0, base_vertex = 0;
   std::vector<std::uint32_t> section_vertices;  ///< sorted mesh vertex indices of the section
   std::vector<unsigned> inside_cells;           ///< indices into Impl's owned-cell arrays
+};
+
+/// A point probe. Only the rank owning the holding cell has owned = true and the cell data; the
+/// others contribute zeros to the reading's sum.
+struct PointProbe {
+  Vector3 point{};
+  Vector3 direction{};                ///< unit gauge direction
+  bool owned = false;
+  unsigned cell = 0;                  ///< owned-cell index of the holding cell
+  double shape[kNodes] = {};          ///< N_a at the point
+  double gradients[kNodes * 3] = {};  ///< dN_a/dX_d at the point (reference configuration)
 };
 
 class LinerModel::Impl {
@@ -86,6 +98,29 @@ class LinerModel::Impl {
   /// Sums a per-mesh-vertex array (3 per vertex) filled for owned vertices over all ranks.
   void sum_over_ranks(std::vector<double>& values) const;
   double sum_over_ranks(double value) const;
+  /// The largest of the ranks' values and the position that goes with it (MAXLOC, then the
+  /// winning rank broadcasts its position); collective.
+  void largest_over_ranks(double local_value, const Vector3& local_at, double* value, Vector3* at) const;
+
+  /// The 24 nodal values of owned cell c (uu with its ghost values updated).
+  void gather_cell(const DistributedVector& uu, std::size_t c, double* ue) const;
+  /// Cell averages of stress and energy of owned cell c at uu; false when det F <= 0 there.
+  bool owned_cell_stress(const DistributedVector& uu, std::size_t c, detail::CellStress* out) const;
+  /// Calls visit(c, stress) for every owned cell at uu (ghost values updated), the one place that
+  /// evaluates the cell stresses for the measures and the output. Inverted cells are skipped and
+  /// raised after the loop on every rank (collective).
+  template <class Visit>
+  void for_each_cell_stress(const DistributedVector& uu, Visit&& visit) const {
+    Inversion inverted;
+    for (std::size_t c = 0; c < cell_material.size(); ++c) {
+      detail::CellStress cs;
+      if (owned_cell_stress(uu, c, &cs))
+        visit(c, cs);
+      else
+        note_inverted(inverted, static_cast<unsigned>(c), -1);
+    }
+    raise_if_inverted(inverted);
+  }
 
   MPI_Comm comm;
   StructureOptions options;
@@ -110,6 +145,9 @@ class LinerModel::Impl {
   std::vector<Vector3> cell_center;         ///< reference centre
   std::vector<double> cell_eigenvalue_bound;  ///< largest eigenvalue of M_e^-1 K_e at reference
   std::vector<std::uint32_t> cell_vertices;  ///< 8 mesh vertex indices per cell
+  std::vector<unsigned> cell_active_index;   ///< deal.II active_cell_index, for cell data output
+  /// Running maxima of the cell von Mises stress and of |pressure| since the last reset [Pa].
+  std::vector<double> cell_max_von_mises, cell_max_abs_pressure;
 
   std::vector<OwnedNode> nodes;             ///< owned nodes
   std::vector<std::int32_t> node_of_mesh_vertex;  ///< index into nodes, -1 when not owned here
@@ -139,6 +177,7 @@ class LinerModel::Impl {
   mutable bool strain_reset_pending = false;
 
   std::vector<LifterSensor> sensors;
+  std::vector<PointProbe> probes;
 };
 
 }  // namespace tumbler::structure

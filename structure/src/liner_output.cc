@@ -20,31 +20,23 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
   std::filesystem::create_directories(directory);
   const std::size_t n_cells = m.triangulation.n_active_cells();
   Vector<float> von_mises(n_cells), pressure(n_cells), energy(n_cells), material(n_cells), rank(n_cells);
+  Vector<float> max_von_mises(n_cells), max_abs_pressure(n_cells);
   m.u.update_ghost_values();
   m.v.update_ghost_values();
-  const float this_rank = static_cast<float>(Utilities::MPI::this_mpi_process(m.comm));
-  std::size_t c = 0;
-  double ue[detail::kCellDofs];
-  LinerModel::Impl::Inversion inverted;
-  for (const auto& cell : m.dof_handler.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
-      continue;
-    const unsigned* idx = &m.cell_local_dofs[c * detail::kCellDofs];
-    for (int i = 0; i < detail::kCellDofs; ++i)
-      ue[i] = m.u.local_element(idx[i]);
-    detail::CellStress cs{};
-    if (!detail::cell_stress(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * detail::kGradientsPerCell],
-                             &m.cell_jxw[c * detail::kQuadPoints], ue, &cs))
-      m.note_inverted(inverted, static_cast<unsigned>(c), -1);
-    const auto k = cell->active_cell_index();
+  m.for_each_cell_stress(m.u, [&](std::size_t c, const detail::CellStress& cs) {
+    const auto k = m.cell_active_index[c];
     von_mises[k] = static_cast<float>(cs.von_mises);
     pressure[k] = static_cast<float>(cs.pressure);
     energy[k] = static_cast<float>(cs.energy_density);
-    material[k] = static_cast<float>(cell->material_id());
+  });
+  const float this_rank = static_cast<float>(Utilities::MPI::this_mpi_process(m.comm));
+  for (std::size_t c = 0; c < m.cell_material.size(); ++c) {
+    const auto k = m.cell_active_index[c];
+    material[k] = static_cast<float>(m.cell_material[c] + 1);  // the mesh's material id
     rank[k] = this_rank;
-    ++c;
+    max_von_mises[k] = static_cast<float>(m.cell_max_von_mises[c]);
+    max_abs_pressure[k] = static_cast<float>(m.cell_max_abs_pressure[c]);
   }
-  m.raise_if_inverted(inverted);
   DataOut<3> out;
   out.attach_dof_handler(m.dof_handler);
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(
@@ -54,6 +46,8 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
   out.add_data_vector(von_mises, "von_mises", DataOut<3>::type_cell_data);
   out.add_data_vector(pressure, "pressure", DataOut<3>::type_cell_data);
   out.add_data_vector(energy, "strain_energy_density", DataOut<3>::type_cell_data);
+  out.add_data_vector(max_von_mises, "max_von_mises", DataOut<3>::type_cell_data);
+  out.add_data_vector(max_abs_pressure, "max_abs_pressure", DataOut<3>::type_cell_data);
   out.add_data_vector(material, "material", DataOut<3>::type_cell_data);
   out.add_data_vector(rank, "rank", DataOut<3>::type_cell_data);
   out.build_patches(m.mapping);

@@ -14,3 +14,13 @@ gtest_discover_tests(test_mill_case PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
 add_executable(test_liner_command test_liner_command.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
 target_link_libraries(test_liner_command PRIVATE tumbler_case GTest::gtest)
 gtest_discover_tests(test_liner_command PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Lifter signals binned by angle and the signature's features (toe, shoulder, peaks, S1-S7).
+add_executable(test_signature test_signature.cc)
+target_link_libraries(test_signature PRIVATE tumbler_mill GTest::gtest_main)
+gtest_discover_tests(test_signature PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The two-way charge-liner coupling (MPI main: the liner model needs MPI).
+add_executable(test_coupled_run test_coupled_run.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
+target_link_libraries(test_coupled_run PRIVATE tumbler_case GTest::gtest)
+gtest_discover_tests(test_coupled_run PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)

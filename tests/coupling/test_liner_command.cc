@@ -57,7 +57,7 @@ TEST(LinerCase, RubberOutsideItsRangeIsNamedWithRangeAndLine) {
 }
 
 TEST(LinerCase, SensorOnALifterThatDoesNotExist) {
-  const std::string e = error_of("subsection Sensors\n  set Lifter = 12\nend\n");
+  const std::string e = error_of("subsection Sensors\n  set Lifters = 0, 12\nend\n");
   EXPECT_NE(e.find("Sensors/Lifter"), std::string::npos) << e;
   EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
   EXPECT_NE(e.find(":2:"), std::string::npos) << e;
@@ -119,7 +119,7 @@ TEST(LinerCommand, StaticPressureOnALifterWritesResultsAndBalances) {
   set Gravity = false
 end
 subsection Sensors
-  set Lifter = 2
+  set Lifters = 2
 end
 subsection Output
   set Directory = )" + dir.string() + "\nend\n"));
@@ -153,7 +153,7 @@ subsection Structure
   set Rayleigh alpha = 600
 end
 subsection Sensors
-  set Lifter = 2
+  set Lifters = 2
 end
 subsection Output
   set Directory = )" + dir.string() + "\nend\n";

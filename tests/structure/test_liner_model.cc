@@ -1,12 +1,17 @@
 // The finite-element liner model: homogeneous states against closed forms, the patch test, the
 // three internal-force evaluations against each other, explicit dynamics (energy, settling onto
-// the static answer, the turning frame, the critical step), sensors and reactions, bad input.
+// the static answer, the turning frame, the critical step), sensors and reactions, point probes
+// and stress maxima, bad input.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 #include <numeric>
+#include <sstream>
 
 #include "../../structure/src/hex_cell_kernel.h"
 #include "block_mesh.h"
@@ -63,6 +68,18 @@ meshes::HexMesh coarse_liner(double size = 0.03, double length = 0.05) {
 
 // ---- Homogeneous uniaxial stress of a block (closed forms, closed_forms.md) -------------------
 
+/// Nominal stress of Blatz-Ko rubber (shear modulus mu) in uniaxial stress at stretch lambda; the
+/// lateral stretch is lambda^-nu.
+double uniaxial_nominal_stress(double mu, double f, double nu, double lambda) {
+  return mu * (f * (lambda - std::pow(lambda, -2 * nu - 1)) +
+               (1 - f) * (std::pow(lambda, 2 * nu - 1) - std::pow(lambda, -3.0)));
+}
+
+/// The homogeneous uniaxial-stress displacement: stretch lambda along x, t across.
+std::function<Vector3(const Vector3&)> uniaxial_field(double lambda, double t) {
+  return [=](const Vector3& X) { return Vector3{(lambda - 1) * X[0], (t - 1) * X[1], (t - 1) * X[2]}; };
+}
+
 class UniaxialBlock : public ::testing::TestWithParam<std::pair<double, double>> {};
 
 TEST_P(UniaxialBlock, StretchAndLateralContractionMatchClosedForm) {
@@ -74,8 +91,7 @@ TEST_P(UniaxialBlock, StretchAndLateralContractionMatchClosedForm) {
   for (double lambda : {1.3, 0.8}) {
     // Nominal stress of uniaxial stress at stretch lambda; the lateral stretch is lambda^-nu.
     const double t = std::pow(lambda, -nu);
-    const double P = mu * (f * (lambda - std::pow(lambda, -2 * nu - 1)) +
-                           (1 - f) * (std::pow(lambda, 2 * nu - 1) - std::pow(lambda, -3.0)));
+    const double P = uniaxial_nominal_stress(mu, f, nu, lambda);
     const auto forces = traction_forces(
         mesh, model.contact_surface(), [&](const meshes::BoundaryFace& face) {
           return std::abs(mesh.vertices[face.vertices[0]][0] - L) < 1e-12 &&
@@ -405,6 +421,130 @@ TEST(Measures, SectionForceAndBoltedReactionCarryTheLoadOnALifter) {
   const Vector3 reaction = model.bolted_face_reaction();
   for (int d = 0; d < 2; ++d)
     EXPECT_NEAR(reaction[d], load[d], 1e-6 * std::hypot(load[0], load[1]));
+}
+
+// ---- Point probes and stress maxima -------------------------------------------------------------
+
+class UniaxialProbes : public ::testing::TestWithParam<ElementFormulation> {};
+
+TEST_P(UniaxialProbes, UniaxialStretchReadsTheGaugeStrainsAndTheClosedFormCauchyStress) {
+  const double L = 1.0, W = 0.5, H = 0.4, mu = 1.5e6, f = 1.0, nu = 0.463;
+  const meshes::HexMesh mesh = block_mesh(L, W, H, 3, 2, 2, 0.15);
+  StructureOptions o = roller_options();
+  o.element = GetParam();
+  LinerModel model(mesh, all(rubber(f, nu)), o, MPI_COMM_WORLD);
+  const Vector3 at{0.37, 0.21, 0.13};  // inside a distorted cell: F comes from its own trilinear map
+  const unsigned along = model.add_point_probe({at, {1, 0, 0}});
+  const unsigned across = model.add_point_probe({at, {0, 2, 0}});  // normalised by the model
+  const unsigned diagonal = model.add_point_probe({at, {1, 1, 0}});
+  for (double lambda : {1.3, 0.8}) {
+    const double t = std::pow(lambda, -nu);
+    model.set_displacement(uniaxial_field(lambda, t));
+    // The Cauchy stress of uniaxial stress: sigma_xx = P lambda / J with J = lambda t^2, the rest 0.
+    const double sigma = uniaxial_nominal_stress(mu, f, nu, lambda) / (t * t);
+    const PointProbeReading x = model.read_point_probe(along), y = model.read_point_probe(across),
+                            d = model.read_point_probe(diagonal);
+    EXPECT_NEAR(x.strain, lambda - 1, 1e-12) << "lambda " << lambda;
+    EXPECT_NEAR(y.strain, t - 1, 1e-12);
+    EXPECT_NEAR(d.strain, std::sqrt(0.5 * (lambda * lambda + t * t)) - 1, 1e-12);
+    for (const PointProbeReading& r : {x, y, d}) {
+      EXPECT_NEAR(r.von_mises, std::abs(sigma), 1e-9 * std::abs(sigma));
+      EXPECT_NEAR(r.pressure, -sigma / 3, 1e-9 * std::abs(sigma));
+      EXPECT_NEAR(r.displacement[0], (lambda - 1) * at[0], 1e-12);
+      EXPECT_NEAR(r.displacement[1], (t - 1) * at[1], 1e-12);
+      EXPECT_NEAR(r.displacement[2], (t - 1) * at[2], 1e-12);
+    }
+    // The same cell average as the stress summary (and the VTU output).
+    EXPECT_NEAR(x.von_mises, model.stress_summary().max_von_mises, 1e-9 * std::abs(sigma));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formulations, UniaxialProbes,
+                         ::testing::Values(ElementFormulation::mean_dilatation, ElementFormulation::full_integration));
+
+TEST(PointProbes, NonUniformFieldIsReadAtThePointItself) {
+  // u_x = a X Y is trilinear, so the box cells interpolate it exactly: F at the point, not a cell
+  // average, gives the gauge strains a Y (along x) and sqrt(1 + a^2 X^2) - 1 (along y).
+  const meshes::HexMesh mesh = block_mesh(1.0, 0.5, 0.4, 3, 2, 2);
+  LinerModel model(mesh, all(rubber(1.0, 0.463)), roller_options(), MPI_COMM_WORLD);
+  const double a = 0.1;
+  const Vector3 at{0.37, 0.21, 0.13};
+  const unsigned along = model.add_point_probe({at, {1, 0, 0}}), across = model.add_point_probe({at, {0, 1, 0}});
+  model.set_displacement([a](const Vector3& X) { return Vector3{a * X[0] * X[1], 0, 0}; });
+  const PointProbeReading x = model.read_point_probe(along), y = model.read_point_probe(across);
+  EXPECT_NEAR(x.strain, a * at[1], 1e-12);
+  EXPECT_NEAR(y.strain, std::sqrt(1 + a * a * at[0] * at[0]) - 1, 1e-12);
+  EXPECT_NEAR(x.displacement[0], a * at[0] * at[1], 1e-12);
+}
+
+/// The message of the std::invalid_argument that adding the probe throws, or "no error".
+std::string probe_error(LinerModel& model, const PointProbeDefinition& definition) {
+  try {
+    model.add_point_probe(definition);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(PointProbes, PointOutsideTheRubberOrInSteelOrWithoutDirectionIsAnError) {
+  // A 1 x 0.5 x 0.4 block of 0.25 m cells whose half x > 0.5 is a steel insert.
+  meshes::HexMesh mesh = block_mesh(1.0, 0.5, 0.4, 4, 2, 2);
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c)
+    if (mesh.vertices[mesh.cells[c][0]][0] >= 0.5 - 1e-12)
+      mesh.cell_material[c] = meshes::LinerMaterial::steel;
+  LinerModel model(mesh, all(rubber(1.0, 0.463)), roller_options(), MPI_COMM_WORLD);
+  const std::string outside = probe_error(model, {{1.5, 0.2, 0.1}, {1, 0, 0}});
+  EXPECT_NE(outside.find("(1.5, 0.2, 0.1) is outside the rubber"), std::string::npos) << outside;
+  const std::string steel = probe_error(model, {{0.75, 0.2, 0.1}, {1, 0, 0}});
+  EXPECT_NE(steel.find("outside the rubber"), std::string::npos) << steel;
+  EXPECT_NE(steel.find("steel"), std::string::npos) << steel;
+  const std::string zero = probe_error(model, {{0.25, 0.2, 0.1}, {0, 0, 0}});
+  EXPECT_NE(zero.find("direction"), std::string::npos) << zero;
+  // The tolerance is about 1e-9 of a cell: 4e-12 of a cell outside the corner is in, 4e-7 is out.
+  EXPECT_EQ(probe_error(model, {{-1e-12, 0.0, 0.0}, {1, 0, 0}}), "no error");
+  EXPECT_NE(probe_error(model, {{-1e-7, 0.0, 0.0}, {1, 0, 0}}).find("outside the rubber"), std::string::npos);
+  // On the rubber-steel interface the rubber cell holds the point.
+  EXPECT_EQ(probe_error(model, {{0.5, 0.2, 0.1}, {0, 1, 0}}), "no error");
+  EXPECT_THROW(model.read_point_probe(99), std::out_of_range);
+}
+
+TEST(StressMaxima, TheLargestSampleIsKeptUntilReset) {
+  const meshes::HexMesh mesh = block_mesh(1.0, 0.5, 0.4, 3, 2, 2, 0.15);
+  LinerModel model(mesh, all(rubber(1.0, 0.463)), roller_options(), MPI_COMM_WORLD);
+  EXPECT_EQ(model.stress_maxima().max_von_mises, 0.0);  // never updated
+  // A non-uniform stretch, so that one cell holds the largest stress.
+  const auto stretch = [](double a) {
+    return [a](const Vector3& X) { return Vector3{a * X[0] * X[0], 0, 0}; };
+  };
+  model.set_displacement(stretch(0.2));
+  const StressSummary loaded = model.stress_summary();
+  ASSERT_GT(loaded.max_von_mises, 1e4);
+  model.update_stress_maxima();
+  model.set_displacement(stretch(0.1));
+  model.update_stress_maxima();
+  model.set_displacement([](const Vector3&) { return Vector3{0, 0, 0}; });
+  model.update_stress_maxima();
+  const StressSummary kept = model.stress_maxima();
+  EXPECT_DOUBLE_EQ(kept.max_von_mises, loaded.max_von_mises);
+  for (int d = 0; d < 3; ++d)
+    EXPECT_DOUBLE_EQ(kept.max_von_mises_at[d], loaded.max_von_mises_at[d]);
+  EXPECT_LT(model.stress_summary().max_von_mises, 1e-6);  // the state itself is unloaded
+
+  // The VTU frame carries the tracked maxima as cell fields.
+  const std::string directory = ::testing::TempDir() + "tumbler_stress_maxima";
+  std::filesystem::remove_all(directory);
+  const std::string record = model.write_vtu(directory, "liner", 0);
+  std::ifstream file(directory + "/" + std::filesystem::path(record).filename().string());
+  ASSERT_TRUE(file) << record;
+  std::stringstream text;
+  text << file.rdbuf();
+  EXPECT_NE(text.str().find("\"max_von_mises\""), std::string::npos);
+  EXPECT_NE(text.str().find("\"max_abs_pressure\""), std::string::npos);
+
+  model.reset_stress_maxima();
+  model.update_stress_maxima();
+  EXPECT_LT(model.stress_maxima().max_von_mises, 1e-6);
 }
 
 TEST(BadInput, MaterialAndMeshErrorsNameTheParameter) {

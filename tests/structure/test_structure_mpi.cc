@@ -1,6 +1,7 @@
 // Distributed from the start: the same static solve and 100 explicit steps on a liner split over
 // all ranks of MPI_COMM_WORLD (a parallel::distributed triangulation) and on one rank
-// (MPI_COMM_SELF) agree to 1e-10 relative. Run under `mpirun -np 2`.
+// (MPI_COMM_SELF) agree to 1e-10 relative; so do a point probe and the stress maxima, and every
+// rank reads the same. Run under `mpirun -np 2`.
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
@@ -99,6 +100,33 @@ TEST(Distributed, StaticSolveAndExplicitStepsMatchOneRank) {
   const auto b = whole.read_lifter_sensor(whole.add_lifter_sensor(def));
   EXPECT_NEAR(a.deflection, b.deflection, 1e-10 * std::abs(b.deflection));
   EXPECT_NEAR(a.section_tangential, b.section_tangential, 1e-9 * std::abs(b.section_tangential));
+
+  // A strain gauge inside lifter 2, between its tip and base, away from the cell faces.
+  const Vector3 inside{0.47 * def.tip[0] + 0.53 * def.base[0], 0.47 * def.tip[1] + 0.53 * def.base[1], 0.0213};
+  const PointProbeDefinition gauge{inside, def.tangential};
+  const PointProbeReading pa = split.read_point_probe(split.add_point_probe(gauge));
+  const PointProbeReading pb = whole.read_point_probe(whole.add_point_probe(gauge));
+  ASSERT_GT(std::abs(pb.strain), 0.0);
+  EXPECT_NEAR(pa.strain, pb.strain, 1e-10 * std::abs(pb.strain));
+  EXPECT_NEAR(pa.von_mises, pb.von_mises, 1e-10 * pb.von_mises);
+  EXPECT_NEAR(pa.pressure, pb.pressure, 1e-10 * pb.von_mises);
+  for (int d = 0; d < 3; ++d)
+    EXPECT_NEAR(pa.displacement[d], pb.displacement[d], 1e-10 * std::abs(b.deflection));
+  auto same_on_every_rank = [](double x) {
+    return dealii::Utilities::MPI::min(x, MPI_COMM_WORLD) == dealii::Utilities::MPI::max(x, MPI_COMM_WORLD);
+  };
+  EXPECT_TRUE(same_on_every_rank(pa.strain));
+  EXPECT_TRUE(same_on_every_rank(pa.von_mises));
+  EXPECT_TRUE(same_on_every_rank(pa.pressure));
+  EXPECT_TRUE(same_on_every_rank(pa.displacement[0]));
+  split.update_stress_maxima();
+  whole.update_stress_maxima();
+  const StressSummary ma = split.stress_maxima(), mb = whole.stress_maxima();
+  ASSERT_GT(mb.max_von_mises, 0.0);
+  EXPECT_NEAR(ma.max_von_mises, mb.max_von_mises, 1e-10 * mb.max_von_mises);
+  for (int d = 0; d < 3; ++d)
+    EXPECT_DOUBLE_EQ(ma.max_von_mises_at[d], mb.max_von_mises_at[d]);
+  EXPECT_TRUE(same_on_every_rank(ma.max_von_mises));
   RecordProperty("static_difference", std::to_string(static_difference));
   RecordProperty("dynamic_difference", std::to_string(dynamic_difference));
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)

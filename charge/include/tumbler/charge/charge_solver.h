@@ -49,6 +49,11 @@ struct ChargeSetup {
   std::vector<int> wall_triangle_material;
   bool record_vertex_impulse = false;       ///< accumulate the impulse on every wall vertex
 
+  // Wear of the walls (see WallWear).
+  bool record_wall_wear = false;            ///< accumulate the wear measures of every wall triangle
+  double wear_impact_speed = 0.1;           ///< v0 of WallWear::impact_excess_energy [m/s]
+  double wear_peak_impact_angle_deg = 22;   ///< alpha0 of WallWear::impact_angle_energy [deg]
+
   // Collision spectra.
   double spectrum_min_energy = 1e-10;       ///< lower edge of the first bin [J]
   double spectrum_bins_per_decade = 10;
@@ -74,6 +79,38 @@ struct CollisionSpectrum {
   std::vector<unsigned long long> useful_count;
   int bins = 0, pair_types = 0;
   double log10_min_energy = 0, bins_per_decade = 0, useful_threshold = 0;
+};
+
+/// Wear and contact-stress measures of every wall triangle, accumulated since the last take.
+///
+/// Each step, every accepted particle-wall contact (after the smooth-wall rule) credits the
+/// triangle it was found on. With, for that contact,
+///   v_rel = particle surface velocity minus wall velocity at the contact point (spin included),
+///   n     = unit contact normal, from the particle's centre toward the wall,
+///   F_n   = normal part of the force on the particle, F_t its tangential part,
+///   v_n   = v_rel . n (approach speed), v_t = |v_rel - v_n n| (slip speed),
+/// the per-step quantities are sums over steps of the expressions below. Dissipations are the
+/// step's increments of the contact history's sums (the same ones the collision spectra bin),
+/// so a contact that glides onto a neighbouring triangle, and takes its history along, credits
+/// each triangle with what was dissipated on it. The per-impact quantities are credited once,
+/// when a collision begins: an accepted contact whose history was not active after the
+/// hand-over, so a glide across an edge is not a new impact. With m the particle's mass,
+/// v = |v_rel| and v_n clamped at 0 (as ContactHistory::impact_speed), alpha is the impact
+/// angle to the surface plane, sin alpha = v_n / v, and w(alpha) = (alpha/alpha0)
+/// exp(1 - alpha/alpha0) a ductile-erosion weight: 1 at alpha0 (wear_peak_impact_angle_deg),
+/// 0 at grazing incidence, 0.186 at normal incidence for alpha0 = 22 deg.
+/// Each vector has one entry per triangle; all are empty when record_wall_wear is off.
+struct WallWear {
+  std::vector<double> normal_impulse;        ///< sum |F_n| dt [N s] (time-averaged pressure = this / (area * T))
+  std::vector<double> shear_impulse;         ///< sum |F_t| dt [N s]
+  std::vector<double> normal_work;           ///< sum |F_n . v_rel| dt, absolute normal power [J]
+  std::vector<double> shear_work;            ///< sum |F_t . v_rel| dt, absolute tangential power [J]
+  std::vector<double> normal_dissipation;    ///< normal damping dissipation [J] (impact damage)
+  std::vector<double> shear_dissipation;     ///< friction + tangential damping (+rolling) dissipation [J] (abrasion)
+  std::vector<double> impact_excess_energy;  ///< per new contact: (1/2) m max(0, v_n^2 - v0^2), v0 = wear_impact_speed [J]
+  std::vector<double> impact_angle_energy;   ///< per new contact: (1/2) m |v|^2 w(alpha) [J]
+  std::vector<double> impact_count;          ///< new contacts (collisions begun) on the triangle
+  std::vector<double> sliding_load;          ///< sum |F_n| |v_t| dt, Archard's integral [N m]
 };
 
 /// Counters a run reports.
@@ -108,6 +145,10 @@ public:
 
   /// Impulse received by every wall vertex (shell frame) since the last call; zeroes it.
   virtual std::vector<Vec3> take_vertex_impulse() = 0;
+
+  /// Wear measures of every wall triangle since the last call (empty vectors when
+  /// ChargeSetup::record_wall_wear is off); zeroes them.
+  virtual WallWear take_wall_wear() = 0;
 
   /// Moves the wall vertices (shell frame) and gives them velocities relative to the frame.
   virtual void set_wall_vertices(const std::vector<Vec3>& position,

@@ -103,6 +103,76 @@ TUMBLER_HD_INLINE void record_collision(const CollisionSpectrumView& sp, int pai
 }
 
 // ---------------------------------------------------------------------------
+// Wall wear (definitions of the quantities: WallWear in charge_solver.h)
+// ---------------------------------------------------------------------------
+
+/// What a wall contact's history held before this step's contact_force(): the step's
+/// dissipations are the differences, and a history not active then means a collision begins.
+struct WallContactStart {
+  real normal_dissipation;
+  real shear_dissipation;
+  int began;
+};
+
+TUMBLER_HD_INLINE WallContactStart wall_contact_start(const ContactHistory& h) {
+  // contact_force() starts the sums of a new contact at zero, whatever they held.
+  if (!h.active) return WallContactStart{real(0), real(0), 1};
+  return WallContactStart{h.normal_dissipation, h.shear_dissipation, 0};
+}
+
+/// Ductile-erosion weight of the impact angle alpha to the surface:
+/// (alpha/alpha0) exp(1 - alpha/alpha0), 1 at alpha0 and 0 at grazing incidence.
+TUMBLER_HD_INLINE real impact_angle_weight(real alpha, real alpha0) {
+  const real x = alpha / alpha0;
+  return x * std::exp(real(1) - x);
+}
+
+TUMBLER_HD_INLINE void add_wear(const TriangleWallView& w, WallWearQuantity q, int t, real value) {
+  // Zero increments (a frictionless wall's shear terms, an elastic contact's dissipation)
+  // skip the atomic: triangles under a bed are shared by many particles.
+  if (value != real(0)) atomic_add(&w.wear[std::size_t(q) * w.triangle_count + t], double(value));
+}
+
+/// Credits triangle t with a collision that begins with relative velocity v_rel and
+/// approach speed vn.
+TUMBLER_HD_INLINE void record_wall_impact(const TriangleWallView& w, int t, Vec3 v_rel, real vn,
+                                          real mass) {
+  const real approach = vn > real(0) ? vn : real(0);
+  const real v0 = w.wear_impact_speed;
+  const real excess = approach * approach - v0 * v0;
+  add_wear(w, WallWearQuantity::impact_excess_energy, t,
+           excess > real(0) ? real(0.5) * mass * excess : real(0));
+  const real speed2 = norm2(v_rel);
+  const real speed = std::sqrt(speed2);
+  const real sin_alpha = speed > real(0) ? approach / speed : real(0);
+  const real alpha = std::asin(sin_alpha < real(1) ? sin_alpha : real(1));
+  add_wear(w, WallWearQuantity::impact_angle_energy, t,
+           real(0.5) * mass * speed2 * impact_angle_weight(alpha, w.wear_peak_angle));
+  add_wear(w, WallWearQuantity::impact_count, t, real(1));
+}
+
+/// Credits triangle t with one step of an accepted contact: k and f are its kinematics and
+/// force, h its history after contact_force(), start what h held before.
+TUMBLER_HD_INLINE void record_wall_wear(const TriangleWallView& w, int t, const ContactKinematics& k,
+                                        const ContactForce& f, const ContactHistory& h,
+                                        const WallContactStart& start, real mass, real dt) {
+  const Vec3 fn = f.force - f.tangential;
+  const real vn = dot(k.relative_velocity, k.normal);
+  const real vt = norm(k.relative_velocity - vn * k.normal);
+  const real fn_mag = norm(fn);
+  add_wear(w, WallWearQuantity::normal_impulse, t, fn_mag * dt);
+  add_wear(w, WallWearQuantity::shear_impulse, t, norm(f.tangential) * dt);
+  add_wear(w, WallWearQuantity::normal_work, t, std::abs(dot(fn, k.relative_velocity)) * dt);
+  add_wear(w, WallWearQuantity::shear_work, t,
+           std::abs(dot(f.tangential, k.relative_velocity)) * dt);
+  add_wear(w, WallWearQuantity::normal_dissipation, t,
+           h.normal_dissipation - start.normal_dissipation);
+  add_wear(w, WallWearQuantity::shear_dissipation, t, h.shear_dissipation - start.shear_dissipation);
+  add_wear(w, WallWearQuantity::sliding_load, t, fn_mag * vt * dt);
+  if (start.began) record_wall_impact(w, t, k.relative_velocity, vn, mass);
+}
+
+// ---------------------------------------------------------------------------
 // Verlet lists
 // ---------------------------------------------------------------------------
 
@@ -287,7 +357,7 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i, const ParticleView& p, co
 
 /// All triangle-wall contact forces on slot i, with the smooth-wall rule, the hand-over of
 /// a contact's history from one triangle to the next, the mill torque and (when asked) the
-/// impulse on the triangle vertices.
+/// impulse on the triangle vertices and the wear of the triangles.
 TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const TriangleWallView& w,
                                             const StepParameters& s, const NeighbourListView& list,
                                             const CollisionSpectrumView& spectrum, Vec3& force,
@@ -370,8 +440,12 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
     k.effective_radius = ri;
     k.effective_mass = p.mass[i];
     const int mat_w = w.triangle_material[t];
-    const ContactForce f = contact_force(s.model, s.pair[mat_i * s.material_count + mat_w], k,
-                                         s.dt, list.history[c[a].entry]);
+    ContactHistory& h = list.history[c[a].entry];
+    // After the hand-over above, so a contact gliding onto this triangle is no new impact.
+    const WallContactStart start = w.wear ? wall_contact_start(h) : WallContactStart{};
+    const ContactForce f =
+        contact_force(s.model, s.pair[mat_i * s.material_count + mat_w], k, s.dt, h);
+    if (w.wear) record_wall_wear(w, t, k, f, h, start, p.mass[i], s.dt);
     force += f.force;
     torque += lever * cross(normal, f.tangential) + f.rolling_torque;
     // The wall receives -f at `point`: its torque about the mill axis.

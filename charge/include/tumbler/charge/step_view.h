@@ -35,6 +35,23 @@ struct NeighbourListView {
   ContactHistory* history;   ///< one per entry
 };
 
+/// The wear and contact-stress measures accumulated per wall triangle (ChargeSetup::
+/// record_wall_wear); WallWear in charge_solver.h defines each. The value of a quantity is
+/// its index in TriangleWallView::wear.
+enum class WallWearQuantity : int {
+  normal_impulse = 0,
+  shear_impulse,
+  normal_work,
+  shear_work,
+  normal_dissipation,
+  shear_dissipation,
+  impact_excess_energy,
+  impact_angle_energy,
+  impact_count,
+  sliding_load,
+};
+inline constexpr int wall_wear_quantity_count = 10;
+
 /// Triangle walls, stored in the frame turning with the shell (the mill's liners, lifters and
 /// end walls are bolted to it; a wall that does not turn uses omega = 0).
 struct TriangleWallView {
@@ -43,6 +60,11 @@ struct TriangleWallView {
   int* triangle;             ///< three vertex indices per triangle
   int* triangle_material;    ///< material of each triangle
   Vec3* vertex_impulse;      ///< impulse received by each vertex, shell frame [N s]; may be null
+  /// Wear accumulators, [WallWearQuantity][triangle] (double whatever `real` is, since they
+  /// sum many small increments); null when not recorded.
+  double* wear;
+  real wear_impact_speed;    ///< v0 of impact_excess_energy [m/s]
+  real wear_peak_angle;      ///< alpha0 of the impact-angle weight [rad]
   int triangle_count;
   int vertex_count;
   // Uniform bins over the triangles (shell frame) for building the wall lists.

@@ -1,11 +1,13 @@
 #pragma once
 /// @file case_parameters.h
-/// The case file: deal.II ParameterHandler subsections Mill, Liner, Charge, Output, and the
-/// deformable liner's Rubber, Insert, Liner mesh, Structure, Liner load, Sensors (liner_case.h).
+/// The case file: deal.II ParameterHandler subsections Mill, Liner, Charge, Output, the
+/// deformable liner's Rubber, Insert, Liner mesh, Structure, Liner load, Sensors (liner_case.h),
+/// and the two-way run's Coupling and Wear (coupling_case.h).
 /// No deal.II type appears here; the handler lives in case_parameters.cc.
 
 #include <string>
 
+#include "tumbler/coupling/coupling_case.h"
 #include "tumbler/coupling/liner_case.h"
 #include "tumbler/coupling/mill_case.h"
 
@@ -27,6 +29,7 @@ struct Case {
   MillCase mill;
   RunOptions run;
   LinerStructureCase structure;  ///< the deformable liner: Rubber, Insert, Liner mesh, Structure, ...
+  CouplingCase coupling;         ///< Coupling, Wear
   std::string text;    ///< the case file as read (or the embedded default)
   std::string source;  ///< file name, or "embedded default"
 };

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
@@ -47,8 +48,17 @@ struct LinerStructureCase {
   bool full_length = false;  ///< mesh Mill/Full length instead of Mill/Length
   structure::StructureOptions options;
   LinerLoadCase load;
-  unsigned sensor_lifter = 0;
+  unsigned sensor_lifter = 0;             ///< the first of sensor_lifters (`tumbler liner` uses it)
+  std::vector<unsigned> sensor_lifters{0};  ///< lifters whose sensors a coupled run records
   double section_depth = 0.02;  ///< behind the plate surface [m]
+  /// The virtual strain gauge in each sensor lifter: (u, v) in the lifter's own frame (u across,
+  /// positive toward the leading face, i.e. along the rotation; v up from the plate surface) at
+  /// the slice's middle, and its direction (radial: along the centre line; tangential: across).
+  std::array<double, 2> strain_gauge_position{0.04, 0.01};
+  bool strain_gauge_radial = true;
+  /// Points of the first sensor lifter whose stress history is recorded, (u, v) as above.
+  std::vector<std::array<double, 2>> stress_points{{0.045, 0.005}, {0.0, -0.02}};
+  double sample_angle_deg = 0.5;  ///< sensors are sampled every this much rotation at full speed [deg]
 };
 
 void declare_liner_structure(dealii::ParameterHandler& prm);

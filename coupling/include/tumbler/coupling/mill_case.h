@@ -41,7 +41,9 @@ struct MillCase {
   // Liner
   meshes::LinerProfile profile;
   double liner_youngs_modulus = 1e8, liner_poisson_ratio = 0.3;
-  double axial_segment_length = 0.1;  ///< triangle rows along the axis [m]
+  /// Triangle rows along the axis of the extruded-outline wall [m] (the charge benchmark; a run
+  /// takes the liner mesh's contact surface instead).
+  double axial_segment_length = 0.1;
   std::string extra_wall_stl;         ///< optional rigid walls turning with the shell
   // Charge
   std::vector<ChargeMaterial> materials;  ///< particle materials; the liner is added after them
@@ -65,6 +67,7 @@ struct MillModel {
   charge::ChargeSetup setup;
   meshes::ProfileOutline outline;
   meshes::SurfaceMesh walls;            ///< liner (+ end walls, + STL), shell frame
+  std::size_t liner_vertex_count = 0;   ///< the liner's vertices come first in walls
   std::vector<std::string> material_names;  ///< particle materials then "liner"
   std::vector<long long> count_per_class;
   double critical_speed_rpm = 0, omega = 0;  ///< omega at full speed [rad/s]
@@ -79,7 +82,10 @@ double critical_speed_rpm(double diameter, double ball_diameter);
 /// Builds the walls, the charge and the step of a case; checks it first and throws
 /// CaseError naming the parameter for anything impossible (overlapping lifters, balls
 /// wider than the gap between lifters, a fill that does not fit, a step above the stable one).
-MillModel build_mill_model(const MillCase& c);
+/// `liner_surface`, when given, is the liner's wall instead of the extruded outline: the contact
+/// surface of the finite-element liner, so that the charge meets exactly the surface the rubber
+/// has (its vertices come first, in its order); the charge is still filled against the outline.
+MillModel build_mill_model(const MillCase& c, const meshes::SurfaceMesh* liner_surface = nullptr);
 
 }  // namespace tumbler::coupling
 

@@ -1,11 +1,15 @@
 #pragma once
 /// @file mill_run.h
-/// A rigid-liner mill run: settle, spin up, turn; measure power, collision spectra and the
-/// averaged charge field; write the HDF5 result, ParaView frames and plots.
+/// A mill run: settle, spin up, turn; measure power, collision spectra, the averaged charge field
+/// and the energy balance, and with a deformable liner the lifter sensors, liner stress and wear
+/// (liner_coupler.h); write the HDF5 result, ParaView frames and plots.
 
 #include <string>
 
+#include <vector>
+
 #include "tumbler/coupling/case_parameters.h"
+#include "tumbler/coupling/liner_coupler.h"
 
 namespace tumbler::coupling {
 
@@ -16,6 +20,13 @@ struct RunSummary {
   bool toe_found = false;
   long long particles = 0;
   double particle_steps_per_second = 0;
+  // A deformable liner's run:
+  bool coupled = false;
+  int charge_steps_per_exchange = 0;
+  double structure_time_step = 0;
+  CouplingTimers timers;
+  LinerCoupler::SignatureSummary signature;
+  std::vector<double> energy_relative_residual;  ///< per completed revolution
 };
 
 /// Builds the model (throws CaseInputError naming file, line and parameter before any

@@ -139,6 +139,23 @@ struct StressSummary {
   double strain_energy = 0.0;          ///< [J]
 };
 
+/// A virtual strain gauge / stress probe at a point of the rubber (shell frame, reference
+/// configuration).
+struct PointProbeDefinition {
+  Vector3 point{};      ///< reference position [m]
+  Vector3 direction{};  ///< gauge direction (normalised here) in the reference configuration
+};
+
+struct PointProbeReading {
+  /// Engineering normal strain along the gauge, |F d| - 1, F at the point (trilinear
+  /// interpolation of u inside the cell).
+  double strain = 0.0;
+  /// Cauchy von Mises of the containing cell (the same cell average as the VTU output) [Pa].
+  double von_mises = 0.0;
+  double pressure = 0.0;   ///< -tr(sigma)/3 of that cell [Pa]
+  Vector3 displacement{};  ///< u at the point [m]
+};
+
 /// Energies at the last completed integer step t_n = time() - time_step() (after a step the
 /// state holds u^{n+1} and v^{n+1/2}; both energies are evaluated at step n).
 struct EnergyReport {
@@ -254,6 +271,23 @@ class LinerModel {
   EnergyReport energies() const;
   void reset_work_counters();
 
+  /// Finds the cell holding the point (lifter or plate rubber, not steel). Throws
+  /// std::invalid_argument "... (x, y, z) is outside the rubber ..." when no rubber cell holds it
+  /// (tolerance 1e-9 of the cell size in reference coordinates), or the direction is zero. A point
+  /// on a face shared by rubber cells takes the first of them found on the lowest rank holding one.
+  /// Collective: every rank must call it.
+  unsigned add_point_probe(const PointProbeDefinition& definition);
+  /// The probe's reading at the current state, the same on every rank. Collective.
+  PointProbeReading read_point_probe(unsigned probe) const;
+  /// Running per-cell maxima of the cell von Mises and of the pressure magnitude |p| since the last
+  /// reset, updated from the current state when called (the coupler calls it at its sample
+  /// interval). Over all cells, steel included, like stress_summary. Collective.
+  void update_stress_maxima();
+  void reset_stress_maxima();
+  /// Largest tracked von Mises over the liner since the reset, and the reference centre of its
+  /// cell (max_von_mises and max_von_mises_at; the energy fields stay 0). Collective.
+  StressSummary stress_maxima() const;
+
   /// The internal force vector f_int(u) gathered whole (3 per mesh vertex, mesh vertex order), by
   /// the given method, or (assembled = true) by an independent deal.II FEValues assembly (full
   /// integration only; with mean dilatation it throws std::logic_error). For tests and benchmarks.
@@ -263,7 +297,8 @@ class LinerModel {
 
   // ---- Output ---------------------------------------------------------------------------------
   /// Writes the liner's current state as VTU (one piece per rank plus a .pvtu record): displacement and velocity (nodal), von Mises, pressure, strain energy
-  /// density, material and rank (per cell). Returns the file name to list in a .pvd record.
+  /// density, the tracked maxima max_von_mises and max_abs_pressure (zero when never updated),
+  /// material and rank (per cell). Returns the file name to list in a .pvd record.
   std::string write_vtu(const std::string& directory, const std::string& basename, unsigned frame) const;
 
   class Impl;

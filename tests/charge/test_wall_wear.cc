@@ -1,0 +1,266 @@
+// Wear and contact-stress accumulators of the wall triangles (ChargeSetup::record_wall_wear):
+//  - a head-on impact on a flat wall of two triangles, gravity off: one impact; its excess
+//    and angle-weighted energies in closed form; the normal impulse is the momentum change
+//    (to round-off: the leapfrog changes momentum by exactly F dt) and the normal dissipation
+//    the kinetic energy lost (to the dashpot's first-order accuracy in dt); nothing tangential;
+//  - an impact at the peak angle alpha0 has weight 1;
+//  - a frictional oblique bounce: once the contact has ended, the triangles' dissipations are
+//    the collision spectrum's, and the normal one is the normal kinetic energy lost;
+//  - a ball sliding into rolling over a wall of many triangles: one impact however many edges
+//    it glides over; the normal impulse is its weight times the time; the kinetic energy lost
+//    is the dissipation recorded; Archard's integral is m v0^2 / (7 mu) (the slip decays
+//    linearly under the Coulomb force mu m g);
+//  - off, the take is empty; a take zeroes the accumulators;
+//  - the CPU and CUDA backends agree on every total.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <random>
+
+#include "charge_test_support.h"
+#include "tumbler/charge/step_view.h"
+
+namespace tumbler::charge::test {
+namespace {
+
+using WearField = std::vector<double> WallWear::*;
+const WearField wear_fields[] = {
+    &WallWear::normal_impulse,       &WallWear::shear_impulse,       &WallWear::normal_work,
+    &WallWear::shear_work,           &WallWear::normal_dissipation,  &WallWear::shear_dissipation,
+    &WallWear::impact_excess_energy, &WallWear::impact_angle_energy, &WallWear::impact_count,
+    &WallWear::sliding_load};
+const char* const wear_names[] = {"normal_impulse", "shear_impulse", "normal_work", "shear_work",
+                                  "normal_dissipation", "shear_dissipation", "impact_excess_energy",
+                                  "impact_angle_energy", "impact_count", "sliding_load"};
+
+double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+/// The ductile-erosion weight of WallWear, for an angle in degrees.
+double angle_weight(double alpha_deg, double alpha0_deg) {
+  const double x = alpha_deg / alpha0_deg;
+  return x * std::exp(1 - x);
+}
+
+const double radius = 0.01;
+
+/// One ball about to hit the wall y = 0 (two triangles) at `speed`, `angle_deg` to its plane,
+/// gravity off; 2000 steps per contact.
+ChargeSetup impact_case(double speed, double angle_deg, double friction) {
+  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, friction);
+  s.gravity = Vec3{0, 0, 0};
+  s.skin = 0.002;
+  s.record_wall_wear = true;
+  s.domain_min = Vec3{real(-0.1), real(-0.1), real(-0.1)};
+  s.domain_max = Vec3{real(0.1), real(0.1), real(0.1)};
+  add_flat_wall(s, 0.0, -0.1, 0.1, -0.1, 0.1, 1);
+  const double a = angle_deg * M_PI / 180;
+  // Off the square's diagonal, so the whole impact is on one triangle's face.
+  add_particle(s, Vec3{real(-0.03), real(radius + 0.0002), real(0.02)},
+               Vec3{real(speed * std::cos(a)), real(-speed * std::sin(a)), 0}, real(radius));
+  s.time_step = contact_time(s.model, s.pair[1], radius, sphere_mass(radius), speed * std::sin(a)) / 2000;
+  return s;
+}
+
+/// Runs an impact case until the ball has left the wall (two contact times after it reached it).
+std::unique_ptr<ChargeSolver> run_impact(const ChargeSetup& s, double normal_speed) {
+  auto solver = make_charge_solver(s, Backend::cpu);
+  solver->advance(int((0.0002 / normal_speed) / s.time_step) + 2 * 2000);
+  return solver;
+}
+
+double kinetic_energy(const ParticleSnapshot& p, int i) {
+  const double inertia = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
+  return 0.5 * p.mass[i] * norm2(p.velocity_now[i]) + 0.5 * inertia * norm2(p.spin_now[i]);
+}
+
+TEST(WallWear, HeadOnImpactMatchesItsClosedForms) {
+  const double v = 1.0;
+  const ChargeSetup s = impact_case(v, 90, 0.5);
+  auto solver = run_impact(s, v);
+  const ParticleSnapshot p = solver->snapshot();
+  const double m = p.mass[0], rebound = p.velocity_now[0].y;
+  ASSERT_GT(rebound, 0) << "the ball did not rebound";
+  ASSERT_GT(p.position[0].y, radius) << "the ball is still in contact";
+  const WallWear w = solver->take_wall_wear();
+  for (const WearField f : wear_fields) ASSERT_EQ((w.*f).size(), 2u);
+
+  EXPECT_EQ(total(w.impact_count), 1.0);
+  EXPECT_EQ(*std::max_element(w.impact_count.begin(), w.impact_count.end()), 1.0);
+  EXPECT_NEAR(total(w.impact_excess_energy), 0.5 * m * (v * v - 0.1 * 0.1), 1e-12 * m);
+  EXPECT_NEAR(total(w.impact_angle_energy), 0.5 * m * v * v * angle_weight(90, 22), 1e-12 * m);
+  EXPECT_NEAR(total(w.normal_impulse) / (m * (v + rebound)), 1.0, 1e-12);
+  // The dashpot's energy is booked with the leapfrog's half-step velocity, a first-order
+  // estimate: 0.79 / N too much for N steps per contact (4e-4 here; 2e-4 with twice the steps).
+  const double lost = 0.5 * m * (v * v - rebound * rebound);
+  EXPECT_NEAR(total(w.normal_dissipation) / lost, 1.0, 1e-3);
+  // |F_n . v| integrates to the kinetic energy given up while loading plus that regained.
+  EXPECT_NEAR(total(w.normal_work) / (0.5 * m * (v * v + rebound * rebound)), 1.0, 1e-3);
+  // A head-on impact without spin has no tangential motion (only round-off of the normal).
+  EXPECT_LT(total(w.shear_impulse), 1e-9 * total(w.normal_impulse));
+  EXPECT_LT(total(w.shear_work), 1e-9 * lost);
+  EXPECT_LT(total(w.shear_dissipation), 1e-9 * lost);
+  EXPECT_LT(total(w.sliding_load), 1e-9 * total(w.normal_impulse) * v);
+}
+
+TEST(WallWear, ImpactAtThePeakAngleHasUnitWeight) {
+  const double v = 1.0, angle = 22;
+  const ChargeSetup s = impact_case(v, angle, 0.0);
+  auto solver = run_impact(s, v * std::sin(angle * M_PI / 180));
+  const double m = solver->snapshot().mass[0];
+  const WallWear w = solver->take_wall_wear();
+  EXPECT_EQ(total(w.impact_count), 1.0);
+  EXPECT_NEAR(total(w.impact_angle_energy), 0.5 * m * v * v, 1e-12 * m);
+  const double vn = v * std::sin(angle * M_PI / 180);
+  EXPECT_NEAR(total(w.impact_excess_energy), 0.5 * m * (vn * vn - 0.1 * 0.1), 1e-12 * m);
+}
+
+TEST(WallWear, FrictionalBounceDissipationIsTheSpectrums) {
+  const double v = 1.0, angle = 40;
+  const ChargeSetup s = impact_case(v, angle, 0.3);
+  auto solver = run_impact(s, v * std::sin(angle * M_PI / 180));
+  const ParticleSnapshot p = solver->snapshot();
+  ASSERT_GT(p.position[0].y, radius) << "the ball is still in contact";
+  const WallWear w = solver->take_wall_wear();
+  const CollisionSpectrum sp = solver->spectrum();
+  const int ball_wall = pair_type_index(0, 1, s.material_count);
+  double normal = 0, shear = 0;
+  for (int b = 0; b < sp.bins; ++b) {
+    normal += sp.energy[(ball_wall * 2 + 0) * sp.bins + b];
+    shear += sp.energy[(ball_wall * 2 + 1) * sp.bins + b];
+  }
+  ASSERT_GT(shear, 0) << "the ball did not slip";
+  EXPECT_NEAR(total(w.normal_dissipation), normal, 1e-12 * normal);
+  EXPECT_NEAR(total(w.shear_dissipation), shear, 1e-12 * shear);
+  const double vn = v * std::sin(angle * M_PI / 180), rebound = p.velocity_now[0].y;
+  const double normal_lost = 0.5 * p.mass[0] * (vn * vn - rebound * rebound);
+  EXPECT_NEAR(total(w.normal_dissipation) / normal_lost, 1.0, 1e-3);
+  // No energy balance for the shear part: in an impact the history's shear dissipation is
+  // not the tangential energy lost (contact_force resets the Coulomb-capped spring to
+  // -F_t / k_t, dashpot force included, which books spring stretch as slip while k_t ~
+  // sqrt(overlap) is small: about 40% too much here).
+}
+
+TEST(WallWear, SlidingIntoRollingCreditsEveryTriangleItCrosses) {
+  const double v0 = 1.0, mu = 0.3, g = 9.81;
+  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, mu);
+  s.gravity = Vec3{0, real(-g), 0};
+  s.time_step = 2e-6;
+  s.skin = 0.002;
+  s.record_wall_wear = true;
+  s.domain_min = Vec3{real(-0.1), real(-0.1), real(-0.1)};
+  s.domain_max = Vec3{real(0.4), real(0.1), real(0.1)};
+  add_flat_wall(s, 0.0, -0.05, 0.35, -0.05, 0.05, 16);
+  // Start at the static overlap so that the normal force is mg from the first step.
+  const double m = sphere_mass(radius);
+  const double k = 4.0 / 3.0 * s.pair[1].effective_youngs_modulus * std::sqrt(radius);
+  const double overlap = std::pow(m * g / k, 2.0 / 3.0);
+  add_particle(s, Vec3{0, real(radius - overlap), real(0.003)}, Vec3{real(v0), 0, 0}, real(radius));
+  auto solver = make_charge_solver(s, Backend::cpu);
+  const double e0 = kinetic_energy(solver->snapshot(), 0);
+  const double t_roll = 2 * v0 / (7 * mu * g);
+  solver->advance(int(1.5 * t_roll / s.time_step));
+  const ParticleSnapshot p = solver->snapshot();
+  const WallWear w = solver->take_wall_wear();
+
+  EXPECT_EQ(total(w.impact_count), 1.0);  // glides over edges are not impacts
+  int credited = 0;
+  for (double j : w.normal_impulse) credited += j > 0;
+  EXPECT_GE(credited, 8);  // it rolls over about five squares of two triangles
+  EXPECT_NEAR(total(w.normal_impulse) / (m * g * solver->time()), 1.0, 1e-3);
+  const double lost = e0 - kinetic_energy(p, 0);
+  EXPECT_NEAR(lost / (m * v0 * v0 / 7), 1.0, 0.01);
+  // 5e-5 off, not round-off: the first step books the Coulomb reset of the spring (see
+  // FrictionalBounceDissipationIsTheSpectrums) and the spring keeps some energy at the end.
+  EXPECT_NEAR((total(w.normal_dissipation) + total(w.shear_dissipation)) / lost, 1.0, 2e-4);
+  EXPECT_NEAR(mu * total(w.sliding_load) / (m * v0 * v0 / 7), 1.0, 0.01);
+}
+
+TEST(WallWear, OffGivesEmptyVectors) {
+  ChargeSetup s = impact_case(1.0, 90, 0.5);
+  s.record_wall_wear = false;
+  auto solver = run_impact(s, 1.0);
+  const WallWear w = solver->take_wall_wear();
+  for (const WearField f : wear_fields) EXPECT_TRUE((w.*f).empty());
+}
+
+TEST(WallWear, TakeZeroesTheAccumulators) {
+  const ChargeSetup s = impact_case(1.0, 60, 0.5);
+  auto solver = run_impact(s, std::sin(60 * M_PI / 180));
+  const WallWear first = solver->take_wall_wear();
+  EXPECT_GT(total(first.normal_impulse), 0.0);
+  const WallWear second = solver->take_wall_wear();
+  for (int q = 0; q < wall_wear_quantity_count; ++q) {
+    const std::vector<double>& v = second.*wear_fields[q];
+    ASSERT_EQ(v.size(), 2u) << wear_names[q];
+    for (double x : v) EXPECT_EQ(x, 0.0) << wear_names[q];
+  }
+}
+
+/// About 200 balls thrown about a turning 48-sided drum, with friction and rolling resistance.
+ChargeSetup drum_case() {
+  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5, 1e8, 1e5, 0.05,
+                                     RollingResistanceModel::constant_torque);
+  const double R = 0.15, L = 0.06;
+  s.time_step = 2e-5;
+  s.skin = 0.001;
+  s.record_wall_wear = true;
+  s.periodic_z = true;
+  s.domain_min = Vec3{real(-R), real(-R), 0};
+  s.domain_max = Vec3{real(R), real(R), real(L)};
+  const int sides = 48;
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2 * M_PI * k / sides;
+    for (double z : {0.0, L}) s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
+  }
+  for (int k = 0; k < sides; ++k) {
+    const int a0 = 2 * k, a1 = 2 * k + 1, b0 = 2 * ((k + 1) % sides), b1 = b0 + 1;
+    for (int v : {a0, b0, b1, a0, b1, a1}) s.wall_triangle.push_back(v);
+    s.wall_triangle_material.push_back(1);
+    s.wall_triangle_material.push_back(1);
+  }
+  // In a ring near the shell, with speeds of about 1 m/s, so most reach it in 2000 steps.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  int placed = 0;
+  for (int k = 0; placed < 200 && k < 100000; ++k) {
+    const double r = 0.11 + 0.03 * u(rng), a = 2 * M_PI * u(rng), z = L * u(rng);
+    const Vec3 x{real(r * std::cos(a)), real(r * std::sin(a)), real(z)};
+    bool clash = false;
+    for (int j = 0; j < placed && !clash; ++j) {
+      Vec3 d = s.position[j] - x;
+      if (d.z > L / 2) d.z -= L;
+      if (d.z < -L / 2) d.z += L;
+      clash = norm(d) < 0.0085;
+    }
+    if (clash) continue;
+    add_particle(s, x, Vec3{real(2 * u(rng) - 1), real(2 * u(rng) - 1), real(2 * u(rng) - 1)},
+                 real(0.0025 + 0.0015 * u(rng)));
+    ++placed;
+  }
+  return s;
+}
+
+TEST(WallWearGpu, CpuAndCudaTotalsAgree) {
+  if (!cuda_device_available()) GTEST_SKIP() << "no CUDA device: the parity test runs on the GPU machine";
+  const ChargeSetup s = drum_case();
+  auto cpu = make_charge_solver(s, Backend::cpu);
+  auto gpu = make_charge_solver(s, Backend::cuda);
+  for (auto* solver : {cpu.get(), gpu.get()}) {
+    solver->set_shell_omega(3.0);
+    solver->advance(2000);
+  }
+  const WallWear a = cpu->take_wall_wear(), b = gpu->take_wall_wear();
+  EXPECT_GT(total(a.impact_count), 20.0);  // the balls did reach the shell (53 do)
+  for (int q = 0; q < wall_wear_quantity_count; ++q) {
+    const double ta = total(a.*wear_fields[q]), tb = total(b.*wear_fields[q]);
+    EXPECT_GT(ta, 0.0) << wear_names[q];
+    EXPECT_NEAR(ta, tb, 1e-6 * std::abs(ta)) << wear_names[q];
+  }
+}
+
+}  // namespace
+}  // namespace tumbler::charge::test

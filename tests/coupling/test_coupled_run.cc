@@ -1,0 +1,344 @@
+// The two-way charge-liner coupling: momentum across the interface every exchange, a ball on a
+// deformable lifter, a charge at rest on the rubber (reaction = weight, dynamics = statics), very
+// stiff rubber recovering the rigid run, and the coupled run's bad input.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "tumbler/coupling/case_parameters.h"
+#include "tumbler/coupling/liner_commands.h"
+#include "tumbler/coupling/liner_coupler.h"
+#include "tumbler/coupling/mill_run.h"
+#include "tumbler/meshes/gmsh_io.h"
+#include "tumbler/structure/liner_model.h"
+
+namespace tumbler::coupling {
+namespace {
+
+namespace fs = std::filesystem;
+using charge::Vec3;
+
+fs::path test_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "tumbler_coupled_run" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Case read_text(const std::string& name, const std::string& body) {
+  const fs::path file = test_dir(name) / "case.prm";
+  std::ofstream(file) << body;
+  return read_case(file.string());
+}
+
+/// A small mill, quick to run: D = 0.6 m, a 0.06 m periodic slice, 6 lifters 0.04 m high with
+/// lifter 0 at the bottom (sensor angle 90), 16 mm balls, a coarse rubber liner.
+std::string small_mill(const std::string& output, const std::string& extra = "") {
+  return R"(subsection Mill
+  set Diameter = 0.6
+  set Length = 0.06
+  set Fraction of critical speed = 0
+  set Settling time = 0.2
+  set Spin-up time = 0
+  set Revolutions = 0
+end
+subsection Liner
+  set Plate thickness = 0.02
+  set Lifter count = 6
+  set Lifter height = 0.04
+  set Lifter base width = 0.04
+  set Lifter top width = 0.02
+  set First lifter angle = 90
+end
+subsection Liner mesh
+  set Profile element size = 0.02
+  set Thickness element size = 0.01
+  set Axial element size = 0.03
+end
+subsection Charge
+  set Size classes = 0.016:1:steel
+  set Filling = 0.15
+end
+subsection Coupling
+  set Liner = deformable
+end
+subsection Sensors
+  set Strain gauge position = 0.015, 0.005
+  set Stress points = 0:-0.01
+end
+subsection Output
+  set Directory = )" + output + R"(
+  set Plots = false
+  set Frame interval = 0
+end
+)" + extra;
+}
+
+/// The charge system of a case against the coupler's surface (what run_mill builds).
+struct CoupledSystem {
+  std::unique_ptr<LinerCoupler> coupler;
+  MillModel model;
+};
+
+CoupledSystem coupled_system(const Case& c) {
+  CoupledSystem s;
+  s.coupler = std::make_unique<LinerCoupler>(c);
+  const meshes::SurfaceMesh wall = s.coupler->charge_wall();
+  s.model = build_mill_model(c.mill, &wall);
+  s.model.setup.record_vertex_impulse = true;
+  s.coupler->choose_exchange(s.model);
+  return s;
+}
+
+/// One ball of radius r just above the top of the bottom lifter (lifter 0), falling at speed v.
+void one_ball_above_bottom_lifter(charge::ChargeSetup& s, double R_top, double r, double v) {
+  s.position = {Vec3{0, charge::real(-(R_top - r - 0.002)), charge::real(0.03)}};
+  s.velocity = {Vec3{0, charge::real(-v), 0}};
+  s.spin = {Vec3{0, 0, 0}};
+  s.radius = {charge::real(r)};
+  s.density = {7800};
+  s.material = {0};
+  s.gravity = Vec3{0, 0, 0};
+}
+
+double tolerance_for(double scale) {
+  return 200 * std::numeric_limits<charge::real>::epsilon() * scale;
+}
+
+struct DropResult {
+  double rebound_speed = 0, peak_force = 0;
+  int contact_exchanges = 0;
+};
+
+TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
+  const Case c = read_text("ball_drop", small_mill((fs::temp_directory_path() / "tumbler_coupled_run/ball_drop").string()));
+  CoupledSystem sys = coupled_system(c);
+  const double r = 0.008, v = 1.0, R_top = 0.3 - 0.04;
+  one_ball_above_bottom_lifter(sys.model.setup, R_top, r, v);
+  const int n = sys.coupler->charge_steps_per_exchange();
+  const double dt = sys.model.setup.time_step;
+  const double ball_momentum = 4.0 / 3.0 * M_PI * r * r * r * 7800 * v;
+
+  auto drop = [&](bool deformable) -> DropResult {
+    auto solver = charge::make_charge_solver(sys.model.setup, charge::Backend::cpu);
+    DropResult d;
+    const Vec3 v0 = solver->snapshot().velocity[0];
+    const double mass = solver->snapshot().mass[0];
+    double given_so_far[3] = {0, 0, 0};
+    for (int e = 0; e < 4000; ++e) {
+      std::array<double, 3> given{};
+      if (deformable) {
+        sys.coupler->exchange(*solver, 0.0, 0.0);
+        const auto imp = sys.coupler->last_exchange();
+        given = imp.given_by_charge;
+        const double scale = std::hypot(given[0], given[1], given[2]) + 1e-30;
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(imp.received_by_liner[k], given[k], 1e-12 * scale) << "exchange " << e;
+      } else {
+        solver->advance(n);
+        for (const Vec3& j : solver->take_vertex_impulse()) {
+          given[0] += j.x;
+          given[1] += j.y;
+          given[2] += j.z;
+        }
+      }
+      for (int k = 0; k < 3; ++k)
+        given_so_far[k] += given[k];
+      // The shell does not turn: shell frame = inertial frame. The ball's momentum has taken
+      // every force but the last step's (leapfrog: it enters the next velocity update), and the
+      // wall has received every one: m (v - v0) + dt F_last = -(impulse on the wall).
+      const charge::ParticleSnapshot p = solver->snapshot();
+      const Vec3 after = p.velocity[0], f = p.force[0];
+      const double dp[3] = {mass * (after.x - v0.x) + dt * f.x, mass * (after.y - v0.y) + dt * f.y,
+                            mass * (after.z - v0.z) + dt * f.z};
+      const double scale = std::hypot(given[0], given[1], given[2]);
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(dp[k] + given_so_far[k]) > tolerance_for(ball_momentum)) {
+          ADD_FAILURE() << "exchange " << e << ": the ball's momentum change " << dp[k] << " and the wall's impulse "
+                        << given_so_far[k] << " (component " << k << ") do not balance";
+          return d;
+        }
+      if (scale > 0) {
+        ++d.contact_exchanges;
+        d.peak_force = std::max(d.peak_force, scale / (n * dt));
+      }
+      if (d.contact_exchanges > 0 && scale == 0 && after.y > 0) {
+        d.rebound_speed = after.y;
+        break;
+      }
+    }
+    return d;
+  };
+  const DropResult rigid = drop(false);
+  const DropResult soft = drop(true);
+  std::printf("  rigid: contact %d exchanges, peak %.1f N, rebound %.4f m/s; rubber: %d exchanges, peak %.1f N, "
+              "rebound %.4f m/s\n",
+              rigid.contact_exchanges, rigid.peak_force, rigid.rebound_speed, soft.contact_exchanges, soft.peak_force,
+              soft.rebound_speed);
+  ASSERT_GT(rigid.rebound_speed, 0.0);
+  ASSERT_GT(soft.rebound_speed, 0.0);
+  // A softer wall is a softer spring in series with the contact: a longer impact. Its dashpot
+  // then sees less of the approach speed, so less is dissipated: the ball comes back faster.
+  EXPECT_GT(soft.contact_exchanges, rigid.contact_exchanges);
+  EXPECT_GT(soft.rebound_speed, rigid.rebound_speed);
+  // What the ball kept plus what the rubber holds never exceeds what it brought.
+  const double brought = 0.5 * ball_momentum * v;
+  const double kept = 0.5 * ball_momentum / v * soft.rebound_speed * soft.rebound_speed;
+  const structure::EnergyReport e = sys.coupler->model().energies();
+  std::printf("  n = %d charge steps of %.3e s per exchange; ball brought %.4g J, kept %.4g J, rubber holds %.4g J\n",
+              n, dt, brought, kept, e.kinetic + e.strain);
+  EXPECT_LE(kept + e.kinetic + e.strain, brought * (1 + 1e-3));
+}
+
+TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
+  const Case c = read_text("at_rest", small_mill((fs::temp_directory_path() / "tumbler_coupled_run/at_rest").string(),
+                                                 "subsection Structure\n  set Rayleigh alpha = 300\nend\n"));
+  CoupledSystem sys = coupled_system(c);
+  structure::LinerModel& liner = sys.coupler->model();
+  // The liner under its own weight alone: the reaction it puts on the shell without charge.
+  structure::FrameState frame;
+  liner.set_frame(frame);
+  liner.set_surface_forces(std::vector<double>(3 * liner.contact_surface().vertex_count(), 0.0));
+  liner.solve_static();
+  const structure::Vector3 own_weight = liner.bolted_face_reaction();
+
+  auto solver = charge::make_charge_solver(sys.model.setup, charge::Backend::cpu);
+  const int n = sys.coupler->charge_steps_per_exchange();
+  const double dt = sys.model.setup.time_step;
+  const int settle = int(0.5 / (n * dt)), window = int(0.05 / (n * dt));
+  std::vector<double> mean_forces(3 * liner.contact_surface().vertex_count(), 0.0);
+  std::vector<double> dynamic_positions(mean_forces.size(), 0.0);
+  structure::Vector3 reaction{0, 0, 0};
+  for (int e = 0; e < settle + window; ++e) {
+    sys.coupler->exchange(*solver, 0.0, 0.0);
+    if (e < settle)
+      continue;
+    const std::vector<double>& f = liner.surface_forces();
+    const std::vector<double> x = liner.surface_positions();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      mean_forces[i] += f[i] / window;
+      dynamic_positions[i] += x[i] / window;
+    }
+    const structure::Vector3 b = liner.bolted_face_reaction();
+    for (int k = 0; k < 3; ++k)
+      reaction[k] += b[k] / window;
+  }
+  double weight = 0;
+  const charge::ParticleSnapshot p = solver->snapshot();
+  for (double m : p.mass)
+    weight += m * 9.81;
+  const double carried = -(reaction[1] - own_weight[1]);
+  std::printf("  charge weight %.3f N, carried by the bolted face %.3f N (%.3f%%), sideways %.3g N\n", weight,
+              carried, 100 * (carried / weight - 1), reaction[0] - own_weight[0]);
+  EXPECT_NEAR(carried, weight, 0.005 * weight);
+  EXPECT_NEAR(reaction[0] - own_weight[0], 0.0, 0.005 * weight);
+
+  // The settled liner (time-averaged) against a static solve under the same time-averaged
+  // contact forces.
+  liner.set_surface_forces(mean_forces);
+  liner.solve_static();
+  const std::vector<double> static_positions = liner.surface_positions();
+  const structure::ContactSurface& s = liner.contact_surface();
+  double largest = 0, worst = 0;
+  for (std::size_t i = 0; i < s.vertex_count(); ++i) {
+    double u2 = 0, d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double u = static_positions[3 * i + k] - s.reference_position[i][k];
+      u2 += u * u;
+      const double d = dynamic_positions[3 * i + k] - static_positions[3 * i + k];
+      d2 += d * d;
+    }
+    largest = std::max(largest, std::sqrt(u2));
+    worst = std::max(worst, std::sqrt(d2));
+  }
+  std::printf("  largest static displacement %.4g mm; dynamic - static at most %.4g mm\n", 1e3 * largest, 1e3 * worst);
+  ASSERT_GT(largest, 0.0);
+  EXPECT_LT(worst, 0.01 * largest);
+}
+
+TEST(CoupledRun, VeryStiffRubberRecoversTheRigidRun) {
+  const std::string turning = R"(subsection Mill
+  set Fraction of critical speed = 0.73
+  set Settling time = 0.15
+  set Spin-up time = 0.15
+  set Revolutions = 1
+end
+)";
+  const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run").string();
+  std::string rigid_text = small_mill(out + "/stiff_rigid") + turning;
+  rigid_text.replace(rigid_text.find("set Liner = deformable"), 22, "set Liner = rigid");
+  // 100x the shear modulus (and 25x the density, so that the structure's step only halves): the
+  // rubber deflects a hundredth as much as the real one.
+  const Case rigid = read_text("stiff_rigid_case", rigid_text);
+  const Case stiff = read_text("stiff_rubber_case", small_mill(out + "/stiff_rubber") + turning +
+                                                        "subsection Rubber\n  set Shear modulus = 1.5e8\n"
+                                                        "  set Density = 27500\nend\n");
+  const RunSummary a = run_mill(rigid, false);
+  const RunSummary b = run_mill(stiff, false);
+  std::printf("  rigid: %.1f W, toe %.1f, shoulder %.1f; stiff rubber: %.1f W, toe %.1f, shoulder %.1f\n",
+              a.mean_power_full_length_W, a.toe_deg, a.shoulder_deg, b.mean_power_full_length_W, b.toe_deg,
+              b.shoulder_deg);
+  ASSERT_TRUE(a.toe_found && b.toe_found);
+  EXPECT_NEAR(b.mean_power_full_length_W, a.mean_power_full_length_W, 0.02 * a.mean_power_full_length_W);
+  EXPECT_NEAR(b.toe_deg, a.toe_deg, 2.0);
+  EXPECT_NEAR(b.shoulder_deg, a.shoulder_deg, 2.0);
+  EXPECT_TRUE(b.coupled);
+  EXPECT_TRUE(fs::exists(out + "/stiff_rubber/result.h5"));
+}
+
+std::string run_error(const Case& c) {
+  try {
+    run_mill(c, false);
+  } catch (const CaseInputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CoupledRun, StructureStepAboveTheStableOneIsAnErrorWithTheStableValue) {
+  const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run/too_long").string();
+  const Case c = read_text("too_long", small_mill(out, "subsection Coupling\n  set Charge steps per exchange = 5000\nend\n"));
+  const std::string e = run_error(c);
+  EXPECT_NE(e.find("Coupling/Charge steps per exchange"), std::string::npos) << e;
+  EXPECT_NE(e.find("above the stable step"), std::string::npos) << e;
+  EXPECT_NE(e.find("the largest allowed is"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(out + "/result.h5"));
+}
+
+TEST(CoupledRun, BadSensorsAndMismatchedMeshesAreClearErrors) {
+  const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run/bad").string();
+  // A lifter that does not exist: the case itself is bad.
+  try {
+    read_text("bad_lifter", small_mill(out, "subsection Sensors\n  set Lifters = 0, 7\nend\n"));
+    ADD_FAILURE() << "no error for lifter 7 of 6";
+  } catch (const CaseInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Sensors/Lifters"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+  // A strain gauge in the air, beside the lifter.
+  std::string e = run_error(read_text("gauge_outside", small_mill(out, "subsection Sensors\n  set Strain gauge position = 0.05, 0.02\nend\n")));
+  EXPECT_NE(e.find("Sensors/Strain gauge position"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside the rubber"), std::string::npos) << e;
+  e = run_error(read_text("stress_outside", small_mill(out, "subsection Sensors\n  set Stress points = 0:0.2\nend\n")));
+  EXPECT_NE(e.find("Sensors/Stress points"), std::string::npos) << e;
+  // A .msh of another liner (lifters 0.03 m high) under this case's profile (0.04 m).
+  const Case other = read_text("other_liner", small_mill(out, "subsection Liner\n  set Lifter height = 0.03\nend\n"));
+  const fs::path msh = test_dir("other_msh") / "other.msh";
+  meshes::write_gmsh(build_liner_mesh(other), msh.string());
+  e = run_error(read_text("mismatch", small_mill(out, "subsection Liner mesh\n  set Gmsh file = " + msh.string() + "\nend\n")));
+  EXPECT_NE(e.find("Liner mesh/Gmsh file"), std::string::npos) << e;
+  EXPECT_NE(e.find("not the charge's wall"), std::string::npos) << e;
+  // A periodic charge slice on free axial faces.
+  e = run_error(read_text("free_axial", small_mill(out, "subsection Structure\n  set Axial constraint = free\nend\n")));
+  EXPECT_NE(e.find("Structure/Axial constraint"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(out + "/result.h5"));
+}
+
+}  // namespace
+}  // namespace tumbler::coupling
