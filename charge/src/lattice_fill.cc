@@ -57,6 +57,11 @@ FillResult lattice_fill(const FillRequest& r) {
   std::mt19937 rng(r.seed);
   std::shuffle(site_class.begin(), site_class.end(), rng);
 
+  // Each ball is moved at random within the slack of its sub-cell (it stays inside the sphere
+  // of the sub-cell's width, so it overlaps neither a neighbour nor a wall): a lattice whose
+  // layers lie exactly in planes z = const keeps a z-invariant mill's charge in independent
+  // 2-D layers for ever, and the least bend of a wall (a deforming liner) then changes the run.
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   FillResult out;
   out.count_per_class.assign(r.classes.size(), 0);
   for (std::size_t at = 0; at < site_class.size(); ++at) {
@@ -68,8 +73,10 @@ FillResult lattice_fill(const FillRequest& r) {
       for (int b = 0; b < per_axis; ++b)
         for (int e = 0; e < per_axis; ++e) {
           if (out.count_per_class[k] == count[k]) continue;
-          const Vec3 x = sites[at] + Vec3{real((a + 0.5) * sub - 0.5 * s), real((b + 0.5) * sub - 0.5 * s),
-                                          real((e + 0.5) * sub - 0.5 * s)};
+          const double slack = std::max(0.0, 0.5 * (sub - c.diameter)) / std::sqrt(3.0);
+          const double jx = slack * unit(rng), jy = slack * unit(rng), jz = slack * unit(rng);
+          const Vec3 x = sites[at] + Vec3{real((a + 0.5) * sub - 0.5 * s + jx), real((b + 0.5) * sub - 0.5 * s + jy),
+                                          real((e + 0.5) * sub - 0.5 * s + jz)};
           out.position.push_back(x);
           out.radius.push_back(real(0.5 * c.diameter));
           out.density.push_back(real(c.density));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <limits>
 #include <sstream>
 
@@ -244,7 +245,16 @@ MillModel build_mill_model(const MillCase& c, const meshes::SurfaceMesh* liner_s
   s.domain_min = Vec3{real(-r_shell), real(-r_shell), real(0)};
   s.domain_max = Vec3{real(r_shell), real(r_shell), real(L)};
   s.position = placed.position;
-  s.velocity.assign(placed.position.size(), Vec3{0, 0, 0});
+  // Random initial velocities of 0.1 m/s (isotropic; they settle out in the settling time) mix
+  // the lattice into a random packing while it falls.
+  std::mt19937 rng(c.seed + 7919u);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  s.velocity.clear();
+  for (std::size_t i = 0; i < placed.position.size(); ++i) {
+    const double vx = gauss(rng), vy = gauss(rng), vz = gauss(rng);
+    const double scale = 0.1 / std::max(1e-12, std::sqrt(vx * vx + vy * vy + vz * vz));
+    s.velocity.push_back(Vec3{real(scale * vx), real(scale * vy), real(scale * vz)});
+  }
   s.spin.assign(placed.position.size(), Vec3{0, 0, 0});
   s.radius = placed.radius;
   s.density = placed.density;

@@ -2,10 +2,17 @@
 // with Coulomb friction mu: the contact point's slip v + omega_z R decays at (7/2) mu g,
 // so rolling starts at t = 2 v0 / (7 mu g) with v = (5/7) v0 (closed_forms.md). Checked
 // within 1% for both contact laws.
+// On a plane inclined at tan(theta) = mu (1 + m L^2 / I) (L the lever to the contact point,
+// R - delta) gravity speeds the sphere up as fast as friction spins it up, so it slides with
+// a constant slip s: the slip stays s, the shear dissipation grows at mu m g cos(theta) s,
+// and it is the kinetic plus potential energy lost, all to round-off (the forces are steady,
+// for which the leapfrog is exact). Both contact laws.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
+#include <vector>
 
 #include "charge_test_support.h"
 
@@ -49,6 +56,60 @@ TEST_P(SlidingToRolling, RollsAtFiveSeventhsOfTheStartSpeed) {
   const ParticleSnapshot p = solver->snapshot();
   EXPECT_NEAR(p.velocity_now[0].x / (5.0 / 7.0 * v0), 1.0, 0.01);
   EXPECT_NEAR(-p.spin_now[0].z * radius / (5.0 / 7.0 * v0), 1.0, 0.01);
+}
+
+double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+TEST_P(SlidingToRolling, ConstantSlipOnAnInclineDissipatesMuMgCosThetaS) {
+  const double radius = 0.01, mu = 0.1, g = 9.81, slip = 0.5;
+  ChargeSetup s = two_material_setup(GetParam(), 0.5, mu, 1e8, 2e5);
+  const double m = sphere_mass(radius), inertia = 0.4 * m * radius * radius;
+  // The incline and the static overlap under m g cos(theta) depend on each other.
+  double theta = std::atan(3.5 * mu), overlap = 0;
+  for (int it = 0; it < 50; ++it) {
+    const double fn = m * g * std::cos(theta);
+    if (GetParam() == NormalContactModel::hertz_mindlin) {
+      const double k = 4.0 / 3.0 * s.pair[1].effective_youngs_modulus * std::sqrt(radius);
+      overlap = std::pow(fn / k, 2.0 / 3.0);
+    } else {
+      overlap = fn / 2e5;
+    }
+    const double lever = radius - overlap;
+    theta = std::atan(mu * (1 + m * lever * lever / inertia));
+  }
+  const double lever = radius - overlap;
+  // The wall stays y = 0; gravity is tilted instead.
+  s.gravity = Vec3{real(g * std::sin(theta)), real(-g * std::cos(theta)), 0};
+  s.time_step = 4e-6;
+  s.skin = 0.002;
+  s.record_wall_wear = true;
+  s.domain_min = Vec3{real(-0.1), real(-0.1), real(-0.1)};
+  s.domain_max = Vec3{real(0.4), real(0.1), real(0.1)};
+  add_flat_wall(s, 0.0, -0.05, 0.35, -0.05, 0.05, 16);  // it slides over edges too
+  add_particle(s, Vec3{0, real(radius - overlap), real(0.003)}, Vec3{real(slip), 0, 0},
+               real(radius));
+  auto solver = make_charge_solver(s, Backend::cpu);
+  auto state = [&](double& slip_now, double& energy) {
+    const ParticleSnapshot p = solver->snapshot();
+    slip_now = p.velocity[0].x + p.spin[0].z * lever;
+    energy = 0.5 * m * norm2(p.velocity_now[0]) + 0.5 * inertia * norm2(p.spin_now[0]) -
+             m * dot(s.gravity, p.position[0]);
+  };
+  // The tangential spring loads through its dashpot (c_t / k_t ~ 0.5 ms): let it settle.
+  solver->advance(int(0.01 / s.time_step));
+  solver->take_wall_wear();
+  double slip1, e1, slip2, e2;
+  state(slip1, e1);
+  const double t1 = solver->time();
+  solver->advance(int(0.03 / s.time_step));
+  state(slip2, e2);
+  const double t2 = solver->time();
+  const WallWear w = solver->take_wall_wear();
+  const double dissipated = total(w.normal_dissipation) + total(w.shear_dissipation);
+  EXPECT_NEAR(slip1 / slip, 1.0, 1e-9);
+  EXPECT_NEAR(slip2 / slip, 1.0, 1e-9);
+  EXPECT_NEAR(dissipated / (mu * m * g * std::cos(theta) * slip * (t2 - t1)), 1.0, 1e-9);
+  EXPECT_NEAR((e1 - e2) / dissipated, 1.0, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothLaws, SlidingToRolling,

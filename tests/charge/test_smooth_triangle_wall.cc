@@ -142,5 +142,56 @@ TEST(SmoothTriangleWall, ConcaveCornerIsTwoFaceContacts) {
   EXPECT_EQ(faces, 2);
 }
 
+TEST(SmoothTriangleWall, SlightlyBentWallIsStillOneContact) {
+  // A floor y = 0 made of a triangle A and a triangle C that shares only the vertex V = origin
+  // with A, C bent toward the ball by a hair, as on a deformed liner or a CAD mesh. A ball over
+  // A near V rests on A alone; C's edge from V, a hair in front of A's plane, is the same surface.
+  for (const double bend : {0.0, 1e-9, 1e-6, 1e-4}) {
+    TriangleContactCandidate c[2];
+    const Vec3 centre{real(-0.0002), real(0.0099), real(0.0002)};
+    const Vec3 V{0, 0, 0};
+    const Vec3 A[3] = {V, Vec3{-1, 0, 0}, Vec3{0, 0, 1}};
+    const Vec3 C[3] = {V, Vec3{1, real(bend), real(-1)}, Vec3{1, real(bend), real(-0.5)}};
+    const Vec3* tri[2] = {A, C};
+    for (int k = 0; k < 2; ++k) {
+      c[k].closest = closest_point_on_triangle(centre, tri[k][0], tri[k][1], tri[k][2]);
+      const Vec3 r = c[k].closest.point - centre;
+      c[k].distance = norm(r);
+      c[k].normal = (real(1) / c[k].distance) * r;
+      c[k].entry = k;
+      c[k].accepted = 0;
+    }
+    ASSERT_EQ(c[0].closest.feature, TriangleFeature::face);
+    ASSERT_NE(c[1].closest.feature, TriangleFeature::face);
+    select_smooth_wall_contacts(c, 2, real(1e-9));
+    EXPECT_EQ(c[0].accepted, 1) << "bend " << bend;
+    EXPECT_EQ(c[1].accepted, 0) << "bend " << bend;
+  }
+}
+
+TEST(SmoothTriangleWall, ASeparateCornerStillCounts) {
+  // A ball (radius 0.01) on a floor y = 0 touching, beside it, the convex edge of a step whose
+  // top face is at y = 0.008 from x = 0.003 on: two contacts, 77 degrees apart.
+  TriangleContactCandidate c[2];
+  const Vec3 centre{real(-0.005), real(0.0099), 0};
+  const Vec3 floor[3] = {Vec3{-1, 0, -1}, Vec3{-1, 0, 1}, Vec3{real(0.5), 0, 0}};
+  const Vec3 step[3] = {Vec3{real(0.003), real(0.008), -1}, Vec3{real(0.003), real(0.008), 1},
+                        Vec3{1, real(0.008), 0}};
+  const Vec3* tri[2] = {floor, step};
+  for (int k = 0; k < 2; ++k) {
+    c[k].closest = closest_point_on_triangle(centre, tri[k][0], tri[k][1], tri[k][2]);
+    const Vec3 r = c[k].closest.point - centre;
+    c[k].distance = norm(r);
+    c[k].normal = (real(1) / c[k].distance) * r;
+    c[k].entry = k;
+    c[k].accepted = 0;
+  }
+  ASSERT_EQ(c[0].closest.feature, TriangleFeature::face);
+  ASSERT_EQ(c[1].closest.feature, TriangleFeature::edge);
+  ASSERT_LT(c[1].distance, real(0.01));
+  select_smooth_wall_contacts(c, 2, real(1e-9));
+  EXPECT_EQ(c[0].accepted + c[1].accepted, 2);
+}
+
 }  // namespace
 }  // namespace tumbler::charge::test

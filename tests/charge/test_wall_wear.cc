@@ -5,11 +5,14 @@
 //    the kinetic energy lost (to the dashpot's first-order accuracy in dt); nothing tangential;
 //  - an impact at the peak angle alpha0 has weight 1;
 //  - a frictional oblique bounce: once the contact has ended, the triangles' dissipations are
-//    the collision spectrum's, and the normal one is the normal kinetic energy lost;
+//    the collision spectrum's; the normal one is the normal kinetic energy lost, the shear one
+//    the tangential and rotational kinetic energy lost, to the leapfrog's first-order error
+//    (which halves with twice the steps);
 //  - a ball sliding into rolling over a wall of many triangles: one impact however many edges
 //    it glides over; the normal impulse is its weight times the time; the kinetic energy lost
-//    is the dissipation recorded; Archard's integral is m v0^2 / (7 mu) (the slip decays
-//    linearly under the Coulomb force mu m g);
+//    is the dissipation recorded, but for the leapfrog's first-order term 3.5 mu g dt / v0;
+//    Archard's integral is m v0^2 / (7 mu) (the slip decays linearly under the Coulomb force
+//    mu m g);
 //  - off, the take is empty; a take zeroes the accumulators;
 //  - the CPU and CUDA backends agree on every total.
 
@@ -48,8 +51,8 @@ double angle_weight(double alpha_deg, double alpha0_deg) {
 const double radius = 0.01;
 
 /// One ball about to hit the wall y = 0 (two triangles) at `speed`, `angle_deg` to its plane,
-/// gravity off; 2000 steps per contact.
-ChargeSetup impact_case(double speed, double angle_deg, double friction) {
+/// gravity off; `steps` steps per contact.
+ChargeSetup impact_case(double speed, double angle_deg, double friction, int steps = 2000) {
   ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, friction);
   s.gravity = Vec3{0, 0, 0};
   s.skin = 0.002;
@@ -61,14 +64,16 @@ ChargeSetup impact_case(double speed, double angle_deg, double friction) {
   // Off the square's diagonal, so the whole impact is on one triangle's face.
   add_particle(s, Vec3{real(-0.03), real(radius + 0.0002), real(0.02)},
                Vec3{real(speed * std::cos(a)), real(-speed * std::sin(a)), 0}, real(radius));
-  s.time_step = contact_time(s.model, s.pair[1], radius, sphere_mass(radius), speed * std::sin(a)) / 2000;
+  s.time_step =
+      contact_time(s.model, s.pair[1], radius, sphere_mass(radius), speed * std::sin(a)) / steps;
   return s;
 }
 
 /// Runs an impact case until the ball has left the wall (two contact times after it reached it).
-std::unique_ptr<ChargeSolver> run_impact(const ChargeSetup& s, double normal_speed) {
+std::unique_ptr<ChargeSolver> run_impact(const ChargeSetup& s, double normal_speed,
+                                         int steps = 2000) {
   auto solver = make_charge_solver(s, Backend::cpu);
-  solver->advance(int((0.0002 / normal_speed) / s.time_step) + 2 * 2000);
+  solver->advance(int((0.0002 / normal_speed) / s.time_step) + 2 * steps);
   return solver;
 }
 
@@ -118,12 +123,20 @@ TEST(WallWear, ImpactAtThePeakAngleHasUnitWeight) {
   EXPECT_NEAR(total(w.impact_excess_energy), 0.5 * m * (vn * vn - 0.1 * 0.1), 1e-12 * m);
 }
 
-TEST(WallWear, FrictionalBounceDissipationIsTheSpectrums) {
+/// Relative mismatches of a frictional oblique bounce with `steps` steps per contact: the
+/// triangles' shear dissipation against the tangential and rotational kinetic energy lost, and
+/// all their dissipation against all the kinetic energy lost.
+struct BounceBalance {
+  double shear, total;
+};
+
+BounceBalance frictional_bounce(int steps, bool check_spectrum) {
   const double v = 1.0, angle = 40;
-  const ChargeSetup s = impact_case(v, angle, 0.3);
-  auto solver = run_impact(s, v * std::sin(angle * M_PI / 180));
+  const ChargeSetup s = impact_case(v, angle, 0.3, steps);
+  const double vn = v * std::sin(angle * M_PI / 180);
+  auto solver = run_impact(s, vn, steps);
   const ParticleSnapshot p = solver->snapshot();
-  ASSERT_GT(p.position[0].y, radius) << "the ball is still in contact";
+  EXPECT_GT(p.position[0].y, radius) << "the ball is still in contact";
   const WallWear w = solver->take_wall_wear();
   const CollisionSpectrum sp = solver->spectrum();
   const int ball_wall = pair_type_index(0, 1, s.material_count);
@@ -132,16 +145,32 @@ TEST(WallWear, FrictionalBounceDissipationIsTheSpectrums) {
     normal += sp.energy[(ball_wall * 2 + 0) * sp.bins + b];
     shear += sp.energy[(ball_wall * 2 + 1) * sp.bins + b];
   }
-  ASSERT_GT(shear, 0) << "the ball did not slip";
-  EXPECT_NEAR(total(w.normal_dissipation), normal, 1e-12 * normal);
-  EXPECT_NEAR(total(w.shear_dissipation), shear, 1e-12 * shear);
-  const double vn = v * std::sin(angle * M_PI / 180), rebound = p.velocity_now[0].y;
-  const double normal_lost = 0.5 * p.mass[0] * (vn * vn - rebound * rebound);
-  EXPECT_NEAR(total(w.normal_dissipation) / normal_lost, 1.0, 1e-3);
-  // No energy balance for the shear part: in an impact the history's shear dissipation is
-  // not the tangential energy lost (contact_force resets the Coulomb-capped spring to
-  // -F_t / k_t, dashpot force included, which books spring stretch as slip while k_t ~
-  // sqrt(overlap) is small: about 40% too much here).
+  EXPECT_GT(shear, 0) << "the ball did not slip";
+  const double dn = total(w.normal_dissipation), ds = total(w.shear_dissipation);
+  if (check_spectrum) {
+    EXPECT_NEAR(dn, normal, 1e-12 * normal);
+    EXPECT_NEAR(ds, shear, 1e-12 * shear);
+  }
+  // The ball starts and ends free, so its velocities are exact there.
+  const double m = p.mass[0], rebound = p.velocity_now[0].y;
+  const double lost = 0.5 * m * v * v - kinetic_energy(p, 0);
+  const double normal_lost = 0.5 * m * (vn * vn - rebound * rebound);
+  EXPECT_NEAR(dn / normal_lost, 1.0, 1e-3);
+  return BounceBalance{ds / (lost - normal_lost) - 1, (dn + ds) / lost - 1};
+}
+
+TEST(WallWear, FrictionalBounceDissipationIsTheSpectrums) {
+  // The force is booked with the leapfrog's half-step velocities, so the dissipations are first
+  // order in dt. Measured with 2000 steps: shear +1.26e-3 (2.5 / N), all +7.0e-4 (1.4 / N);
+  // before the energy-consistent bookkeeping the shear one was +0.44 and did not converge.
+  const BounceBalance a = frictional_bounce(2000, true);
+  EXPECT_GT(a.shear, 0.0);
+  EXPECT_LT(a.shear, 2.5e-3);
+  EXPECT_NEAR(a.total, 0.0, 1.5e-3);
+  // Twice the steps halve both: an integration error, not a modelling one.
+  const BounceBalance b = frictional_bounce(4000, false);
+  EXPECT_NEAR(b.shear / a.shear, 0.5, 0.02);
+  EXPECT_NEAR(b.total / a.total, 0.5, 0.02);
 }
 
 TEST(WallWear, SlidingIntoRollingCreditsEveryTriangleItCrosses) {
@@ -160,7 +189,9 @@ TEST(WallWear, SlidingIntoRollingCreditsEveryTriangleItCrosses) {
   const double overlap = std::pow(m * g / k, 2.0 / 3.0);
   add_particle(s, Vec3{0, real(radius - overlap), real(0.003)}, Vec3{real(v0), 0, 0}, real(radius));
   auto solver = make_charge_solver(s, Backend::cpu);
-  const double e0 = kinetic_energy(solver->snapshot(), 0);
+  // The leapfrog's energy at the start: its first half-step velocity is the initial one (the
+  // snapshot's velocity_now is already half a step into the Coulomb force).
+  const double e0 = 0.5 * m * v0 * v0;
   const double t_roll = 2 * v0 / (7 * mu * g);
   solver->advance(int(1.5 * t_roll / s.time_step));
   const ParticleSnapshot p = solver->snapshot();
@@ -173,9 +204,12 @@ TEST(WallWear, SlidingIntoRollingCreditsEveryTriangleItCrosses) {
   EXPECT_NEAR(total(w.normal_impulse) / (m * g * solver->time()), 1.0, 1e-3);
   const double lost = e0 - kinetic_energy(p, 0);
   EXPECT_NEAR(lost / (m * v0 * v0 / 7), 1.0, 0.01);
-  // 5e-5 off, not round-off: the first step books the Coulomb reset of the spring (see
-  // FrictionalBounceDissipationIsTheSpectrums) and the spring keeps some energy at the end.
-  EXPECT_NEAR((total(w.normal_dissipation) + total(w.shear_dissipation)) / lost, 1.0, 2e-4);
+  // The dissipation is booked with the half-step slip s(t - dt/2), which exceeds s(t) by
+  // (7/4) mu g dt while sliding: (7/4) mu^2 m g^2 dt^2 a step too much, 3.5 mu g dt / v0 of the
+  // loss in all (2.0601e-5 here; measured 2.0636e-5, the rest from the lever R - delta).
+  const double leapfrog = 3.5 * mu * g * s.time_step / v0;
+  EXPECT_NEAR((total(w.normal_dissipation) + total(w.shear_dissipation)) / lost - 1, leapfrog,
+              1e-6);
   EXPECT_NEAR(mu * total(w.sliding_load) / (m * v0 * v0 / 7), 1.0, 0.01);
 }
 

@@ -267,7 +267,11 @@ TEST(CoupledRun, VeryStiffRubberRecoversTheRigidRun) {
   set Fraction of critical speed = 0.73
   set Settling time = 0.15
   set Spin-up time = 0.15
-  set Revolutions = 1
+  set Revolutions = 2
+end
+subsection Output
+  set Field interval = 0.005
+  set Sample interval = 0.005
 end
 )";
   const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run").string();

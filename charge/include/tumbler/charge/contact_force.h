@@ -54,11 +54,56 @@ TUMBLER_HD_INLINE Vec3 project_to_contact_plane(Vec3 v, Vec3 n) {
 ///                 K = (4/3) E* sqrt(R*)                       [Hertz 1882; Tsuji et al. 1992]
 /// Normal, linear: F_n = k_n delta + 2 zeta sqrt(m* k_n) v_n   (not clipped: e is exact)
 /// with v_n = relative_velocity . normal (> 0 approaching). The force on i points along -normal.
-/// Tangential (Mindlin-Deresiewicz, incremental): xi += v_t dt,
-///                 F_t = -k_t xi - 2 zeta sqrt(m* k_t) v_t, |F_t| <= mu F_n;
-///                 on sliding the spring is reset to xi = -F_t / k_t.
+///
+/// Tangential (Mindlin-Deresiewicz, incremental): a spring xi of stiffness k_t
+/// (8 G* sqrt(R* delta), or ratio * k_n) with a dashpot c_t = 2 zeta sqrt(m* k_t) on its
+/// stretching rate, in series with a Coulomb slider of strength mu F_n. Each step the old
+/// spring is turned into the contact plane (xi_old) and stretched by the slip:
+///   stick:  xi = xi_old + v_t dt,  F_t = -k_t xi - c_t v_t,        if |F_t| <= mu F_n;
+///   slide:  F_t = mu F_n (trial F_t)/|trial F_t|, and the spring keeps only the stretch that,
+///           with its dashpot, carries that force: -k_t xi - c_t (xi - xi_old)/dt = F_t, i.e.
+///           xi = (c_t xi_old / dt - F_t) / (k_t + c_t / dt);
+///           without a normal load (mu F_n = 0: the Hertz force clipped, the linear one
+///           tensile) the spring is released, xi = 0.
+/// While sliding the slider takes the rest of the slip: the spring stretches by less than the
+/// step's slip, and in steady sliding it comes to hold -F_t alone (its dashpot at rest, after a
+/// few c_t / k_t), so a Hertz impact whose first steps are dominated by the dashpot (k_t ~
+/// sqrt(delta) tiny) does not load the spring past the real slip (the former reset
+/// xi = -F_t / k_t put 430 times the slip into it on the first step of a 40 deg impact). In
+/// stick the two agree. Resetting instead to xi = -(F_t + c_t v_t) / k_t, the LAMMPS form,
+/// puts the dashpot on the whole slip; with c_t ~ delta^(1/4) that winds the spring backwards
+/// by ~ c_t v_t / k_t ~ delta^(-1/4) near the start and end of an impact, with an energy
+/// ~ 2 zeta^2 m* v_t^2 that does not vanish with k_t, and the growth of k_t turns it into a
+/// forward push: a 20 deg impact that slides throughout got 18% less than the Coulomb impulse
+/// mu (1 + e) m v_n, and a 60 deg one did not converge with dt. (In LAMMPS's
+/// gran/hertz/history the dashpot scales as k_t: the backward stretch stays finite and its
+/// energy vanishes with k_t.)
+///
 /// Rolling: see RollingResistanceModel.
-/// Dissipation: the non-elastic part of each force times its displacement increment.
+///
+/// Dissipation bookkeeping (ContactHistory):
+///  - normal: (F_n - F_elastic) v_n dt, the dashpot's force times the step's approach;
+///  - tangential: the work the force takes from the relative motion less the change of the
+///    spring's stored energy E = k_t |xi|^2 / 2:
+///      dD = -F_t . v_t dt - (k_t |xi|^2 - k_t,old |xi_old|^2) / 2,
+///    k_t,old the stiffness at the last step's overlap delta - v_n dt (exact for a flat wall,
+///    second order in dt otherwise; the rotation into the contact plane keeps |xi|). The sum
+///    telescopes: over a collision D = -sum F_t . v_t dt - E(end), and E(end) = 0 (damped, the
+///    normal load vanishes before the overlap does and releases the spring; undamped,
+///    k_t |xi| <= mu F_n -> 0), so D is the tangential and rotational kinetic energy lost, to the
+///    leapfrog's first-order error (v_t is the half-step velocity: about 1 / N for N steps per
+///    contact). In steady sliding dD = mu F_n |v_t| dt.
+///    Increments can be negative where k_t grows under a stretched spring (the incremental
+///    spring is not conservative when its stiffness changes). Booking E with the current k_t
+///    for both terms would leave that stiffness work out of the sum: 2% too much in a 40 deg
+///    Hertz impact, 22% in an 80 deg one, whatever the step;
+///  - rolling, constant torque: mu_r R* F_n |omega_r| dt, exactly its work; elastic-plastic:
+///    the torque cap times the plastic rotation, (|M_trial| - M_max) M_max / k_r. The latter
+///    leaves out the energy that the changes of k_r ~ sqrt(delta) put into or take from the
+///    rolling spring: in a 40 deg Hertz impact with spin and mu_r = 0.1 the shear dissipation
+///    is then 0.26-0.30% above the tangential and rotational energy lost, whatever the step
+///    (0.06% and converging when it is booked as the work less the change of |M|^2 / (2 k_r),
+///    as above).
 TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
                                              const ContactPairParameters& p,
                                              const ContactKinematics& k, real dt,
@@ -101,20 +146,33 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
   }
 
   // --- tangential ---
-  const Vec3 xi_trial = project_to_contact_plane(h.tangential_spring, n) + dt * vt;
+  const Vec3 xi_old = project_to_contact_plane(h.tangential_spring, n);
+  const Vec3 xi_trial = xi_old + dt * vt;
   const real ct = real(2) * p.damping_ratio * std::sqrt(m * kt);
   Vec3 ft = -kt * xi_trial - ct * vt;
+  Vec3 xi_new = xi_trial;
   const real ft_limit = p.friction * (fn > real(0) ? fn : real(0));
   const real ft_mag = norm(ft);
   if (ft_mag > ft_limit) {
-    ft = ft_mag > real(0) ? (ft_limit / ft_mag) * ft : Vec3{0, 0, 0};
-    const Vec3 xi_new = (real(-1) / kt) * ft;
-    h.shear_dissipation += ft_limit * norm(xi_trial - xi_new);
-    h.tangential_spring = xi_new;
-  } else {
-    h.shear_dissipation += ct * norm2(vt) * dt;
-    h.tangential_spring = xi_trial;
+    ft = (ft_limit / ft_mag) * ft;
+    // Without a normal load (the Hertz force clipped, the linear one tensile) the contact
+    // holds no tangential spring: it is released, its energy booked as dissipated.
+    const real c_dt = ct / dt;
+    const real stiffness = kt + c_dt;
+    xi_new = ft_limit > real(0) && stiffness > real(0)
+                 ? (real(1) / stiffness) * (c_dt * xi_old - ft)
+                 : Vec3{0, 0, 0};
   }
+  h.tangential_spring = xi_new;
+  real kt_old = kt;  // the linear law's k_t is constant
+  if (model.normal == NormalContactModel::hertz_mindlin) {
+    const real delta_old = delta - vn * dt;
+    kt_old = delta_old > real(0)
+                 ? real(8) * p.effective_shear_modulus * std::sqrt(k.effective_radius * delta_old)
+                 : real(0);
+  }
+  h.shear_dissipation += -dot(ft, vt) * dt -
+                         real(0.5) * (kt * norm2(xi_new) - kt_old * norm2(xi_old));
 
   // --- rolling ---
   Vec3 mr{0, 0, 0};

@@ -42,7 +42,8 @@ std::vector<long long> class_counts(const std::vector<SizeClass>& classes, doubl
 /// Fills a cubic lattice of sites (spacing = largest diameter x gap_factor), lowest sites
 /// first. A site holds one ball of the largest class or a sub-lattice of smaller ones
 /// (as many as fit with the same gap); classes are spread over the sites at random, so
-/// the charge starts mixed. Throws std::invalid_argument, saying how much room was
+/// the charge starts mixed, and each ball sits at a random point of its slack, so that no
+/// two layers of the lattice stay in exact planes. Throws std::invalid_argument, saying how much room was
 /// missing, when the region cannot hold the charge.
 FillResult lattice_fill(const FillRequest& request);
 

@@ -68,8 +68,19 @@ struct TriangleContactCandidate {
 ///     the plane of an accepted face contact, i.e. the sphere already rests on a face
 ///     that contains (or hides) that point: a ball over one triangle of a flat wall,
 ///     however small its neighbours are, and the concave corner between two faces.
+///  4. An edge or vertex candidate is dropped when its normal is within
+///     smooth_wall_max_bend of an accepted contact's: it pushes the sphere the same way from
+///     (nearly) the same place, the same surface bent a little. Without it, on a deformed
+///     liner (or a jittered or CAD mesh) the edge of a triangle that shares only a vertex with
+///     the accepted face sits a hair in front of that face's plane and was counted as a second
+///     contact: a 1e-6 m jitter of the pilot slice's wall raised its power by 18%.
 /// What remains are the face contacts, the edges and vertices that stick out (convex
 /// corners), each counted once.
+/// cos of the largest angle between two contact normals that rule 4 still takes as one
+/// surface (5 degrees: far above the bends of a deformed liner near a contact, far below any
+/// corner a liner is built with).
+constexpr double smooth_wall_max_bend_cos = 0.99619469809174553;
+
 TUMBLER_HD_INLINE void select_smooth_wall_contacts(TriangleContactCandidate* c, int count, real tol) {
   for (int pass = 0; pass < 3; ++pass) {
     const TriangleFeature feature = static_cast<TriangleFeature>(pass);
@@ -79,6 +90,8 @@ TUMBLER_HD_INLINE void select_smooth_wall_contacts(TriangleContactCandidate* c, 
       for (int b = 0; b < count && keep; ++b) {
         if (!c[b].accepted) continue;
         if (norm2(c[a].closest.point - c[b].closest.point) <= tol * tol) keep = 0;
+        if (feature != TriangleFeature::face && dot(c[a].normal, c[b].normal) >= real(smooth_wall_max_bend_cos))
+          keep = 0;
         if (feature != TriangleFeature::face && c[b].closest.feature == TriangleFeature::face) {
           // Plane of the accepted face, oriented towards the sphere (its normal is -c[b].normal).
           const real height = dot(c[a].closest.point - c[b].closest.point, c[b].normal);
