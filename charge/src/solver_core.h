@@ -216,16 +216,17 @@ public:
     // The wall lists hold every triangle within reach of a particle plus the skin. They stay
     // valid while particles and walls have each moved less than half the skin since they were
     // built; a deforming liner moves a fraction of a millimetre per exchange, so most exchanges
-    // keep the lists (and the bins, which only serve the next build).
-    wall_bins_stale_ = true;
-    if (largest_wall_shift_since_build() > 0.5 * setup_.skin) lists_stale_ = true;
+    // keep the lists. The bins (host-built, they only serve list builds) pad every triangle by
+    // half the skin, so they too last until the wall has moved that far.
+    if (largest_wall_shift_from(host_vertex_at_bins_) > bin_margin_) wall_bins_stale_ = true;
+    if (largest_wall_shift_from(host_vertex_at_build_) > 0.5 * setup_.skin) lists_stale_ = true;
   }
 
-  /// Largest distance a wall vertex has moved since the lists were built [m].
-  double largest_wall_shift_since_build() const {
+  /// Largest distance a wall vertex has moved since `then` [m].
+  double largest_wall_shift_from(const std::vector<Vec3>& then) const {
     double largest2 = 0;
     for (std::size_t i = 0; i < host_vertex_.size(); ++i) {
-      const Vec3 d = host_vertex_[i] - host_vertex_at_build_[i];
+      const Vec3 d = host_vertex_[i] - then[i];
       largest2 = std::max(largest2, double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
     }
     return std::sqrt(largest2);
@@ -342,6 +343,9 @@ public:
         hi = Vec3{std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
       }
       const double size = std::max(2.0 * max_radius_ + setup_.skin, 1e-6);
+      bin_margin_ = 0.5 * setup_.skin;
+      host_vertex_at_bins_ = host_vertex_;
+      const real margin = real(bin_margin_);
       auto bins = [&](real a, real b) { return std::max(1, int(std::ceil((b - a) / size)) + 1); };
       w.bin_origin = lo;
       w.bin_size = real(size);
@@ -358,6 +362,8 @@ public:
           a = Vec3{std::min(a.x, v.x), std::min(a.y, v.y), std::min(a.z, v.z)};
           b = Vec3{std::max(b.x, v.x), std::max(b.y, v.y), std::max(b.z, v.z)};
         }
+        a = a - Vec3{margin, margin, margin};
+        b = b + Vec3{margin, margin, margin};
         auto cell = [&](real v, real o, int nb) { return clamp_int(int(std::floor((v - o) / size)), 0, nb - 1); };
         for (int z = cell(a.z, lo.z, w.bins_z); z <= cell(b.z, lo.z, w.bins_z); ++z)
           for (int y = cell(a.y, lo.y, w.bins_y); y <= cell(b.y, lo.y, w.bins_y); ++y)
@@ -580,7 +586,9 @@ public:
   int wall_vertex_count_ = 0, wall_triangle_count_ = 0;
   std::vector<Vec3> host_vertex_;
   std::vector<Vec3> host_vertex_at_build_;  ///< wall vertices when the lists were last built
-  bool wall_bins_stale_ = false;            ///< the walls moved since the bins were built
+  std::vector<Vec3> host_vertex_at_bins_;   ///< wall vertices when the bins were last built
+  double bin_margin_ = 0;                   ///< padding of every triangle in the bins [m]
+  bool wall_bins_stale_ = false;            ///< the walls moved more than bin_margin_ since the bins
   std::vector<int> host_triangle_;
   Buffer<Vec3> vertex_, vertex_velocity_, vertex_impulse_;
   Buffer<double> wear_;  ///< [WallWearQuantity][triangle], when recorded

@@ -179,6 +179,7 @@ RunSummary run_mill(const Case& c, bool progress) {
   const auto wall_start = std::chrono::steady_clock::now();
   long long sample = 0, step = 0, next_power = sample_steps, next_sensor = sensor_steps;
   bool steady = false;
+  auto steady_wall_start = std::chrono::steady_clock::now();
   while (step < total_steps) {
     const double t = solver->time();
     double omega = 0, omega_dot = 0;
@@ -199,6 +200,7 @@ RunSummary run_mill(const Case& c, bool progress) {
     const bool full_speed = solver->time() > ramp_end;
     if (full_speed && !steady) {
       steady = true;
+      steady_wall_start = std::chrono::steady_clock::now();
       angle_at_ramp_end = solver->shell_angle();
       ledger.start(energy_state());
       if (coupler) coupler->start_steady_state(*solver, angle_at_ramp_end);
@@ -274,7 +276,10 @@ RunSummary run_mill(const Case& c, bool progress) {
   RunSummary s;
   s.particles = (long long)n;
   s.particle_steps_per_second = double(n) * solver->statistics().steps / std::max(seconds, 1e-9);
-  if (revolution_time > 0.5 * 2 * M_PI / std::max(m.omega, 1e-12)) revolution_mean.push_back(revolution_energy / revolution_time);
+  if (revolution_time > 0.5 * 2 * M_PI / std::max(m.omega, 1e-12)) {
+    revolution_mean.push_back(revolution_energy / revolution_time);
+    ledger.close_revolution(energy_state());  // the last, partial revolution
+  }
 
   // Mean power: from the 2nd revolution on, or everything at full speed if fewer.
   double sum = 0, weight = 0;
@@ -347,6 +352,9 @@ RunSummary run_mill(const Case& c, bool progress) {
                        std::string("sensor: 0 deg at 9 o'clock, growing with the counterclockwise rotation"));
   result.set_attribute("/performance", "particle_steps_per_s", s.particle_steps_per_second);
   result.set_attribute("/performance", "wall_seconds", seconds);
+  result.set_attribute("/performance", "steady_wall_seconds",
+                       steady ? std::chrono::duration<double>(std::chrono::steady_clock::now() - steady_wall_start).count()
+                              : 0.0);
   ledger.write(result);
   if (coupler) {
     coupler->collect_wear(*solver);

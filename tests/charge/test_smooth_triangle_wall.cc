@@ -142,6 +142,18 @@ TEST(SmoothTriangleWall, ConcaveCornerIsTwoFaceContacts) {
   EXPECT_EQ(faces, 2);
 }
 
+/// The contact candidates of a sphere centred at `centre` with each triangle of `tri`.
+void fill_candidates(TriangleContactCandidate* c, const Vec3& centre, const Vec3* const* tri, int count) {
+  for (int k = 0; k < count; ++k) {
+    c[k].closest = closest_point_on_triangle(centre, tri[k][0], tri[k][1], tri[k][2]);
+    const Vec3 r = c[k].closest.point - centre;
+    c[k].distance = norm(r);
+    c[k].normal = (real(1) / c[k].distance) * r;
+    c[k].entry = k;
+    c[k].accepted = 0;
+  }
+}
+
 TEST(SmoothTriangleWall, SlightlyBentWallIsStillOneContact) {
   // A floor y = 0 made of a triangle A and a triangle C that shares only the vertex V = origin
   // with A, C bent toward the ball by a hair, as on a deformed liner or a CAD mesh. A ball over
@@ -153,14 +165,7 @@ TEST(SmoothTriangleWall, SlightlyBentWallIsStillOneContact) {
     const Vec3 A[3] = {V, Vec3{-1, 0, 0}, Vec3{0, 0, 1}};
     const Vec3 C[3] = {V, Vec3{1, real(bend), real(-1)}, Vec3{1, real(bend), real(-0.5)}};
     const Vec3* tri[2] = {A, C};
-    for (int k = 0; k < 2; ++k) {
-      c[k].closest = closest_point_on_triangle(centre, tri[k][0], tri[k][1], tri[k][2]);
-      const Vec3 r = c[k].closest.point - centre;
-      c[k].distance = norm(r);
-      c[k].normal = (real(1) / c[k].distance) * r;
-      c[k].entry = k;
-      c[k].accepted = 0;
-    }
+    fill_candidates(c, centre, tri, 2);
     ASSERT_EQ(c[0].closest.feature, TriangleFeature::face);
     ASSERT_NE(c[1].closest.feature, TriangleFeature::face);
     select_smooth_wall_contacts(c, 2, real(1e-9));
@@ -178,14 +183,7 @@ TEST(SmoothTriangleWall, ASeparateCornerStillCounts) {
   const Vec3 step[3] = {Vec3{real(0.003), real(0.008), -1}, Vec3{real(0.003), real(0.008), 1},
                         Vec3{1, real(0.008), 0}};
   const Vec3* tri[2] = {floor, step};
-  for (int k = 0; k < 2; ++k) {
-    c[k].closest = closest_point_on_triangle(centre, tri[k][0], tri[k][1], tri[k][2]);
-    const Vec3 r = c[k].closest.point - centre;
-    c[k].distance = norm(r);
-    c[k].normal = (real(1) / c[k].distance) * r;
-    c[k].entry = k;
-    c[k].accepted = 0;
-  }
+  fill_candidates(c, centre, tri, 2);
   ASSERT_EQ(c[0].closest.feature, TriangleFeature::face);
   ASSERT_EQ(c[1].closest.feature, TriangleFeature::edge);
   ASSERT_LT(c[1].distance, real(0.01));

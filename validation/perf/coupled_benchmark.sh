@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Wall time per revolution of the coupled pilot-mill slice against the rigid run on the same
+# backend, split into charge, structure and exchange: one JSON line per run on stdout.
+#   validation/perf/coupled_benchmark.sh [TUMBLER] [CLASSES] [REVOLUTIONS]
+# TUMBLER: the program (default build/tumbler); CLASSES: Charge/Size classes (default the
+# embedded default's 20/30 mm; the validation's graded 10/20/30 mm is
+# "0.010:0.3333333333:steel, 0.020:0.3333333333:steel, 0.030:0.3333333334:steel");
+# REVOLUTIONS: measured at full speed (default 0.05; the figure is scaled to one revolution).
+# The runs settle (0.3 s) and spin up (0.2 s) first; the figure per revolution is the wall time
+# at full speed over the revolutions turned there, and the charge/structure/exchange shares are
+# those of the whole run. A benchmark, never a timed test.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+tumbler="${1:-$here/../../build/tumbler}"
+classes="${2:-0.020:0.5:steel, 0.030:0.5:steel}"
+revolutions="${3:-0.05}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+for liner in rigid deformable; do
+  cat > "$work/$liner.prm" <<PRM
+subsection Mill
+  set Settling time = 0.3
+  set Spin-up time = 0.2
+  set Revolutions = $revolutions
+end
+subsection Charge
+  set Size classes = $classes
+end
+subsection Coupling
+  set Liner = $liner
+end
+subsection Output
+  set Directory = $work/$liner
+  set Frame interval = 0
+  set Plots = false
+end
+PRM
+  "$tumbler" run "$work/$liner.prm" --quiet > "$work/$liner.log"
+  /usr/bin/python3 - "$work/$liner/result.h5" "$liner" "$revolutions" <<'PY'
+import json, sys, h5py
+f = h5py.File(sys.argv[1], "r")
+perf = dict(f["/performance"].attrs)
+case = dict(f["/case"].attrs)
+coupling = dict(f["/coupling"].attrs) if "/coupling" in f else {}
+t = f["/time_series/time"][:]
+wall = float(perf["wall_seconds"])
+parts = {k: float(perf[k]) for k in ("charge_seconds", "structure_seconds", "exchange_seconds") if k in perf}
+total = sum(parts.values()) if parts else wall
+out = {"benchmark": "coupled_mill", "liner": sys.argv[2], "backend": str(case["backend"]),
+       "device": str(case["device"]), "particles": int(case["particles"]),
+       "time_step_s": float(case["time_step_s"]), "simulated_s": float(t[-1]),
+       "revolutions_at_full_speed": float(sys.argv[3]), "wall_seconds": wall,
+       "particle_steps_per_s": float(perf["particle_steps_per_s"])}
+steady = float(perf["steady_wall_seconds"])
+out["steady_wall_seconds"] = steady
+out["wall_seconds_per_revolution"] = steady / float(sys.argv[3])
+for k, v in parts.items():
+    out[k.replace("_seconds", "_share")] = v / total
+out.update({k: (float(v) if not isinstance(v, (str, bytes)) else str(v)) for k, v in coupling.items()})
+print(json.dumps(out))
+PY
+done
