@@ -170,6 +170,7 @@ class LinerCoupler::Impl {
   meshes::SurfaceMesh wall;
   SurfaceTriangleMap triangles;
   int n = 1, m = 1;
+  bool charge_step_reduced = false;
   double dt_c = 0, dt_s = 0, dt_stable = 0, k_contact = 0;
   std::vector<LifterRecord> lifters;
   std::vector<StressProbe> probes;
@@ -307,29 +308,35 @@ LinerCoupler::~LinerCoupler() = default;
 
 const meshes::SurfaceMesh& LinerCoupler::charge_wall() const { return impl_->wall; }
 
-void LinerCoupler::choose_exchange(const MillModel& mm) {
+void LinerCoupler::choose_exchange(MillModel& mm) {
   Impl& d = *impl_;
   d.dt_c = mm.setup.time_step;
   d.gravity = {mm.setup.gravity.x, mm.setup.gravity.y, mm.setup.gravity.z};
   d.k_contact = d.c.coupling.contact_stiffness > 0 ? d.c.coupling.contact_stiffness : ball_liner_contact_stiffness(d.c, mm);
   d.dt_stable = d.c.structure.options.time_step_safety * d.model->critical_time_step(d.k_contact);
   const unsigned user_n = d.c.coupling.charge_steps_per_exchange;
+  if (user_n > 0 && user_n * d.dt_c > d.dt_stable)
+    throw CaseError("Coupling/Charge steps per exchange",
+                    fmt::format("{} charge steps of {:.4e} s make a structure step of {:.4e} s, above the stable "
+                                "step {:.4e} s (Structure/Time step safety x the critical step with a contact "
+                                "stiffness of {:.4g} N/m per surface vertex); the largest allowed is {}",
+                                user_n, d.dt_c, user_n * d.dt_c, d.dt_stable, d.k_contact,
+                                std::max(0, int(std::floor(d.dt_stable / d.dt_c)))));
+  d.m = 1;
+  d.charge_step_reduced = false;
   if (user_n > 0) {
-    if (user_n * d.dt_c > d.dt_stable)
-      throw CaseError("Coupling/Charge steps per exchange",
-                      fmt::format("{} charge steps of {:.4e} s make a structure step of {:.4e} s, above the stable "
-                                  "step {:.4e} s (Structure/Time step safety x the critical step with a contact "
-                                  "stiffness of {:.4g} N/m per surface vertex); the largest allowed is {}",
-                                  user_n, d.dt_c, user_n * d.dt_c, d.dt_stable, d.k_contact,
-                                  std::max(0, int(std::floor(d.dt_stable / d.dt_c)))));
     d.n = int(user_n);
-    d.m = 1;
   } else if (d.dt_c <= d.dt_stable) {
     d.n = std::max(1, int(std::floor(d.dt_stable / d.dt_c * (1 - 1e-12))));
-    d.m = 1;
   } else {
+    // The exchange itself must be within the stable step: a ball's contact spring on a surface
+    // node is part of the structure's fastest mode, and holding its force over several structure
+    // steps (or seeing the node only every charge step) lets that mode grow until cells invert.
+    // So the charge steps at the structure's stable step, one exchange per step.
     d.n = 1;
-    d.m = int(std::ceil(d.dt_c / d.dt_stable * (1 + 1e-12)));
+    d.dt_c = d.dt_stable;
+    mm.setup.time_step = d.dt_stable;
+    d.charge_step_reduced = true;
   }
   d.dt_s = d.n * d.dt_c / d.m;
   d.model->set_time_step(d.dt_s, d.k_contact);
@@ -340,6 +347,7 @@ void LinerCoupler::choose_exchange(const MillModel& mm) {
 
 int LinerCoupler::charge_steps_per_exchange() const { return impl_->n; }
 int LinerCoupler::structure_steps_per_exchange() const { return impl_->m; }
+bool LinerCoupler::charge_step_reduced() const { return impl_->charge_step_reduced; }
 double LinerCoupler::structure_time_step() const { return impl_->dt_s; }
 double LinerCoupler::stable_structure_time_step() const { return impl_->dt_stable; }
 double LinerCoupler::contact_stiffness() const { return impl_->k_contact; }

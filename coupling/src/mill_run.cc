@@ -116,6 +116,10 @@ RunSummary run_mill(const Case& c, bool progress) {
                                 : "end walls on a liner of the same length",
                 coupler->structure_time_step(), coupler->stable_structure_time_step(), coupler->contact_stiffness(),
                 coupler->charge_steps_per_exchange(), coupler->structure_steps_per_exchange());
+  if (coupler && coupler->charge_step_reduced())
+    std::printf("  the charge steps at the structure's stable step (%.3e s): its own step was longer; a coarser liner "
+                "mesh (Liner mesh) or a smaller Coupling/Contact stiffness would allow a longer one\n",
+                dt);
   else
     std::printf("  rigid liner: the liner mesh's contact surface, undeformed\n");
 

@@ -274,6 +274,11 @@ subsection Output
   set Field interval = 0.005
   set Sample interval = 0.005
 end
+subsection Charge
+  # Both runs at the step the coupled one needs (the structure's stable step with the contact
+  # stiffness, 2.53e-5 s here), so that the rubber is all that differs.
+  set Time step = 2.5e-05
+end
 )";
   const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run").string();
   std::string rigid_text = small_mill(out + "/stiff_rigid") + turning;
@@ -298,10 +303,8 @@ end
   ASSERT_TRUE(a.toe_found && b.toe_found);
   EXPECT_NEAR(b.mean_power_full_length_W, a.mean_power_full_length_W, 0.02 * a.mean_power_full_length_W);
   EXPECT_NEAR(b.toe_deg, a.toe_deg, 2.0);
-  // The shoulder of a 689-ball charge over three revolutions, read from 5-degree bins, scatters
-  // by about 2 degrees between runs that differ only by round-off; 3 degrees is what this short
-  // case can hold (measured: 1.9% power, 1.6 deg toe, 2.7 deg shoulder).
-  EXPECT_NEAR(b.shoulder_deg, a.shoulder_deg, 3.0);
+  // Measured: 1225.9 W against 1225.3 W, toe 89.9 / 90.8 deg, shoulder 185.3 / 183.7 deg.
+  EXPECT_NEAR(b.shoulder_deg, a.shoulder_deg, 2.0);
   EXPECT_TRUE(b.coupled);
   EXPECT_TRUE(fs::exists(out + "/stiff_rubber/result.h5"));
 }

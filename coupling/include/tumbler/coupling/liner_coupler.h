@@ -10,13 +10,14 @@
 ///     v^{n-1/2} relative to the shell frame (the charge adds the frame's rotation itself);
 ///  2. the charge runs n steps against it and returns the impulse J_i it put on every surface
 ///     vertex (each contact force split to its triangle's vertices by barycentric weights);
-///  3. the liner takes F_i = J_i / (n dt_c) as nodal forces, constant over its step(s), and
-///     advances m >= 1 central-difference steps of dt_s = n dt_c / m.
+///  3. the liner takes F_i = J_i / (n dt_c) as nodal forces and advances one central-difference
+///     step of dt_s = n dt_c (structure_steps_per_exchange() is 1; see below).
 /// So the liner receives exactly the impulse the charge gave (momentum is conserved across the
 /// interface every exchange), lagged by at most one exchange. n is the largest whole number
 /// with n dt_c within the structure's stable step, Irons' bound with the contact stiffness added
-/// at every surface vertex; when even one charge step is above it, m structure steps share one
-/// charge step instead.
+/// at every surface vertex; when even one charge step is above it, the charge steps at the
+/// structure's stable step (m = 1 always: holding a contact force over several structure steps
+/// let the surface nodes' contact mode grow until cells inverted).
 ///
 /// Axial treatment: a periodic charge slice meets a plane-strain liner slice (u_z = 0 on both
 /// axial faces, a slice of a long liner loaded alike along the axis); a charge between end walls
@@ -72,9 +73,12 @@ class LinerCoupler {
   /// The contact surface as the charge's wall (vertex i = surface vertex i), shell frame.
   const meshes::SurfaceMesh& charge_wall() const;
 
-  /// Chooses n and m for the charge step of `model`. Throws CaseError("Coupling/Charge steps per
-  /// exchange") with the stable step and the largest allowed n when a user's n is too large.
-  void choose_exchange(const MillModel& model);
+  /// Chooses n for the charge step of `model`. When one charge step is already above the
+  /// structure's stable step, it lowers the model's charge step to that (n = 1). Throws
+  /// CaseError("Coupling/Charge steps per exchange") with the stable step and the largest
+  /// allowed n when a user's n is too large.
+  void choose_exchange(MillModel& model);
+  bool charge_step_reduced() const;  ///< the charge step was lowered to the structure's
   int charge_steps_per_exchange() const;
   int structure_steps_per_exchange() const;
   double structure_time_step() const;
