@@ -106,7 +106,7 @@ below, with a warning on stderr):
         part [1] (0 plate, 1 leading_side, 2 leading_chamfer, 3 top, 4 trailing_chamfer,
         5 trailing_side, 6 fillet, -1 unknown), lifter [1] (nearest lifter),
         pitch_coordinate [m] (arc length along the profile from the middle of the plate
-        before that lifter: plate, leading face, top, trailing face, plate),
+        before that lifter: plate, trailing face, top, leading face, plate: along the rotation),
         normal_impulse, shear_impulse [N s], normal_work, shear_work,
         normal_dissipation, shear_dissipation, impact_excess_energy,
         impact_angle_energy [J], impact_count [1], sliding_load [N m],

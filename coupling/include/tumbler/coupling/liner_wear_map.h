@@ -1,7 +1,7 @@
 #pragma once
 /// @file liner_wear_map.h
 /// Where each triangle of the liner's contact surface sits on the profile, so that wear and
-/// contact stress can be drawn along it (plate, leading face, top, trailing face) the way mill
+/// contact stress can be drawn along it (plate, trailing face, top, leading face) the way mill
 /// DEM studies show them.
 
 #include <array>
@@ -19,8 +19,9 @@ struct SurfaceTriangleMap {
   std::vector<double> area;                     ///< [m^2]
   std::vector<int> part;                        ///< meshes::SurfacePart of the face, -1 unknown
   std::vector<int> lifter;                      ///< the lifter whose pitch holds the centroid
-  /// Arc length along the profile outline from the middle of the plate before `lifter` (plate,
-  /// leading face, top, trailing face, plate) [m]: one pitch, the same for every lifter.
+  /// Arc length along the profile outline, in the direction of rotation, from the middle of the
+  /// plate before `lifter`: plate, trailing face (facing back), top, leading face, plate [m]. One
+  /// pitch, the same for every lifter.
   std::vector<double> pitch_coordinate;
   double pitch_length = 0;                      ///< outline perimeter / lifter count [m]
 };
