@@ -75,14 +75,7 @@ void check_surface_matches_charge_wall(const meshes::SurfaceMesh& s, const Case&
   for (const auto& x : s.vertices) {
     z_lo = std::min(z_lo, x[2]);
     z_hi = std::max(z_hi, x[2]);
-    double best = std::numeric_limits<double>::max();
-    for (std::size_t i = 0; i < o.points.size(); ++i) {
-      const auto& a = o.points[i];
-      const auto& b = o.points[(i + 1) % o.points.size()];
-      const double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey;
-      const double t = l2 > 0 ? std::clamp(((x[0] - a[0]) * ex + (x[1] - a[1]) * ey) / l2, 0.0, 1.0) : 0.0;
-      best = std::min(best, std::hypot(a[0] + t * ex - x[0], a[1] + t * ey - x[1]));
-    }
+    const double best = nearest_outline_point(o, x[0], x[1]).distance;
     if (best > tol)
       throw CaseError(parameter, fmt::format("the liner's contact surface is not the charge's wall: its vertex ({:.4f}, "
                                              "{:.4f}, {:.4f}) m is {:.4f} m from the Liner profile's outline "
@@ -144,13 +137,6 @@ struct StressProbe {
   std::vector<double> von_mises, pressure, strain;
 };
 
-std::vector<double> nan_to(double fill, std::vector<double> v) {
-  for (double& x : v)
-    if (!std::isfinite(x))
-      x = fill;
-  return v;
-}
-
 }  // namespace
 
 meshes::SurfaceMesh rigid_liner_wall(const Case& c) {
@@ -169,7 +155,7 @@ class LinerCoupler::Impl {
   std::unique_ptr<structure::LinerModel> model;
   meshes::SurfaceMesh wall;
   SurfaceTriangleMap triangles;
-  int n = 1, m = 1;
+  int n = 1;
   bool charge_step_reduced = false;
   double dt_c = 0, dt_s = 0, dt_stable = 0, k_contact = 0;
   std::vector<LifterRecord> lifters;
@@ -322,7 +308,6 @@ void LinerCoupler::choose_exchange(MillModel& mm) {
                                 "stiffness of {:.4g} N/m per surface vertex); the largest allowed is {}",
                                 user_n, d.dt_c, user_n * d.dt_c, d.dt_stable, d.k_contact,
                                 std::max(0, int(std::floor(d.dt_stable / d.dt_c)))));
-  d.m = 1;
   d.charge_step_reduced = false;
   if (user_n > 0) {
     d.n = int(user_n);
@@ -338,7 +323,7 @@ void LinerCoupler::choose_exchange(MillModel& mm) {
     mm.setup.time_step = d.dt_stable;
     d.charge_step_reduced = true;
   }
-  d.dt_s = d.n * d.dt_c / d.m;
+  d.dt_s = d.n * d.dt_c;
   d.model->set_time_step(d.dt_s, d.k_contact);
   // The walls after the liner's (end walls, STL) stay where they are.
   d.fixed_vertex_start = d.wall.vertex_count();
@@ -346,7 +331,6 @@ void LinerCoupler::choose_exchange(MillModel& mm) {
 }
 
 int LinerCoupler::charge_steps_per_exchange() const { return impl_->n; }
-int LinerCoupler::structure_steps_per_exchange() const { return impl_->m; }
 bool LinerCoupler::charge_step_reduced() const { return impl_->charge_step_reduced; }
 double LinerCoupler::structure_time_step() const { return impl_->dt_s; }
 double LinerCoupler::stable_structure_time_step() const { return impl_->dt_stable; }
@@ -394,7 +378,7 @@ void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double o
     d.last.given_by_charge[1] += J[i].y;
     d.last.given_by_charge[2] += J[i].z;
     for (int k = 0; k < 3; ++k)
-      d.last.received_by_liner[k] += d.forces[3 * i + k] * (d.m * d.dt_s);
+      d.last.received_by_liner[k] += d.forces[3 * i + k] * d.dt_s;
   }
   d.timers.exchange += seconds_since(t0);
 
@@ -403,11 +387,9 @@ void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double o
   frame.omega = omega;
   frame.omega_dot = omega_dot;
   frame.gravity = d.gravity;
-  for (int s = 0; s < d.m; ++s) {
-    frame.angle = angle0 + omega * s * d.dt_s;
-    d.model->set_frame(frame);
-    d.model->step();
-  }
+  frame.angle = angle0;
+  d.model->set_frame(frame);
+  d.model->step();
   d.timers.structure += seconds_since(t0);
 }
 

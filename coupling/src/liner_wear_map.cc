@@ -9,8 +9,9 @@
 namespace tumbler::coupling {
 namespace {
 
-/// Arc length of the point of the outline nearest to (x, y).
-double outline_arclength(const meshes::ProfileOutline& o, double x, double y) {
+}  // namespace
+
+OutlinePoint nearest_outline_point(const meshes::ProfileOutline& o, double x, double y) {
   const std::size_t n = o.points.size();
   double best = std::numeric_limits<double>::max(), s_best = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -26,8 +27,10 @@ double outline_arclength(const meshes::ProfileOutline& o, double x, double y) {
       s_best = o.arclength[i] + t * std::sqrt(len2);
     }
   }
-  return s_best;
+  return {std::sqrt(best), s_best};
 }
+
+namespace {
 
 /// Arc length of the middle of the plate before each lifter: halfway between the end of the
 /// previous lifter's segments and the start of this one's.
@@ -76,7 +79,7 @@ SurfaceTriangleMap map_surface_triangles(const meshes::SurfaceMesh& surface, con
     const std::int32_t face = surface.triangle_tag[t];
     m.part.push_back(face >= 0 && std::size_t(face) < mesh.faces.size() ? mesh.faces[face].part : -1);
     // The pitch holding the centroid: the last mid-plate point at or before its arc length.
-    const double s = outline_arclength(outline, c[0], c[1]);
+    const double s = nearest_outline_point(outline, c[0], c[1]).arclength;
     unsigned k_best = 0;
     double along_best = std::numeric_limits<double>::max();
     for (unsigned k = 0; k < mid.size(); ++k) {

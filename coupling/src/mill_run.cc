@@ -109,13 +109,12 @@ RunSummary run_mill(const Case& c, bool progress) {
               charge::precision_name);
   if (coupler)
     std::printf("  deformable liner: %llu hexahedra, %llu DoFs, %s; structure step %.3e s (stable %.3e s with a "
-                "contact stiffness of %.3g N/m per surface vertex): %d charge step(s) per exchange, %d structure "
-                "step(s) each\n",
+                "contact stiffness of %.3g N/m per surface vertex): %d charge step(s) per exchange\n",
                 (unsigned long long)coupler->cell_count(), (unsigned long long)coupler->dof_count(),
                 c.mill.periodic ? "periodic charge slice on a plane-strain liner slice"
                                 : "end walls on a liner of the same length",
                 coupler->structure_time_step(), coupler->stable_structure_time_step(), coupler->contact_stiffness(),
-                coupler->charge_steps_per_exchange(), coupler->structure_steps_per_exchange());
+                coupler->charge_steps_per_exchange());
   if (coupler && coupler->charge_step_reduced())
     std::printf("  the charge steps at the structure's stable step (%.3e s): its own step was longer; a coarser liner "
                 "mesh (Liner mesh) or a smaller Coupling/Contact stiffness would allow a longer one\n",
@@ -374,7 +373,6 @@ RunSummary run_mill(const Case& c, bool progress) {
     result.set_attribute("/performance", "structure_seconds", tm.structure);
     result.set_attribute("/performance", "exchange_seconds", tm.exchange);
     result.set_attribute("/coupling", "charge_steps_per_exchange", double(coupler->charge_steps_per_exchange()));
-    result.set_attribute("/coupling", "structure_steps_per_exchange", double(coupler->structure_steps_per_exchange()));
     result.set_attribute("/coupling", "structure_time_step_s", coupler->structure_time_step());
     result.set_attribute("/coupling", "stable_structure_time_step_s", coupler->stable_structure_time_step());
     result.set_attribute("/coupling", "contact_stiffness_N_per_m", coupler->contact_stiffness());

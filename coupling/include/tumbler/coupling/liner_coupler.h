@@ -11,7 +11,7 @@
 ///  2. the charge runs n steps against it and returns the impulse J_i it put on every surface
 ///     vertex (each contact force split to its triangle's vertices by barycentric weights);
 ///  3. the liner takes F_i = J_i / (n dt_c) as nodal forces and advances one central-difference
-///     step of dt_s = n dt_c (structure_steps_per_exchange() is 1; see below).
+///     step of dt_s = n dt_c.
 /// So the liner receives exactly the impulse the charge gave (momentum is conserved across the
 /// interface every exchange), lagged by at most one exchange. n is the largest whole number
 /// with n dt_c within the structure's stable step, Irons' bound with the contact stiffness added
@@ -80,7 +80,6 @@ class LinerCoupler {
   void choose_exchange(MillModel& model);
   bool charge_step_reduced() const;  ///< the charge step was lowered to the structure's
   int charge_steps_per_exchange() const;
-  int structure_steps_per_exchange() const;
   double structure_time_step() const;
   double stable_structure_time_step() const;  ///< with the contact stiffness
   double contact_stiffness() const;           ///< per surface vertex [N/m]

@@ -10,6 +10,7 @@
 
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_profile.h"
+#include "tumbler/meshes/profile_outline.h"
 #include "tumbler/meshes/surface_mesh.h"
 
 namespace tumbler::coupling {
@@ -25,6 +26,13 @@ struct SurfaceTriangleMap {
   std::vector<double> pitch_coordinate;
   double pitch_length = 0;                      ///< outline perimeter / lifter count [m]
 };
+
+/// The point of a profile outline nearest to (x, y) in the cross-section.
+struct OutlinePoint {
+  double distance = 0;   ///< from (x, y) [m]
+  double arclength = 0;  ///< along the outline from its first point [m]
+};
+OutlinePoint nearest_outline_point(const meshes::ProfileOutline& outline, double x, double y);
 
 /// Maps the triangles of a contact surface whose triangle_tag is the face index in `mesh`. The
 /// centroid is projected on the profile's outline (nearest segment in the cross-section).
