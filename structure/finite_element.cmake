@@ -14,4 +14,4 @@ add_library(tumbler_structure STATIC
 )
 target_include_directories(tumbler_structure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumbler_meshes tumbler_deal_ii
-                      PRIVATE Eigen3::Eigen)
+                      PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -22,7 +22,17 @@ void declare_coupling(dealii::ParameterHandler& prm) {
                     "the contact stiffness added. A step above the stable one is an error.");
   prm.declare_entry("Contact stiffness", "0", Double(0, 1e15),
                     "Contact stiffness added at every surface vertex in the structure's critical step [N/m]; "
-                    "0: the secant stiffness of the stiffest ball-liner impact at the Charge's impact speed.");
+                    "0: the tangent stiffness of the stiffest ball-liner impact at the Charge's impact speed "
+                    "(the larger of the normal and tangential).");
+  prm.declare_entry("Contact damping", "0", Double(0, 1e15),
+                    "Contact dashpot added at every surface vertex in the structure's critical step [N s/m]; 0: the "
+                    "largest ball-liner dashpot of that impact (normal or tangential). A ball's dashpot on a surface "
+                    "node lighter than the ball limits the explicit step more than its spring does.");
+  prm.declare_entry("Added mass limit", str(d.added_mass_limit), Double(0, 10),
+                    "Selective mass scaling: when the charge's step is above the structure's stable step, mass is "
+                    "added to the contact-surface vertices (each the least that makes it stable at the charge's "
+                    "step) up to this fraction of the liner's mass; beyond it the charge steps at the largest step "
+                    "that fits. 0: no mass is added.");
   prm.leave_subsection();
   prm.enter_subsection("Wear");
   prm.declare_entry("Archard specific wear rate", str(d.wear.archard_specific_wear_rate), Double(0, 1),
@@ -40,6 +50,8 @@ CouplingCase parse_coupling(dealii::ParameterHandler& prm) {
   c.deformable = prm.get("Liner") == "deformable";
   c.charge_steps_per_exchange = unsigned(prm.get_integer("Charge steps per exchange"));
   c.contact_stiffness = prm.get_double("Contact stiffness");
+  c.contact_damping = prm.get_double("Contact damping");
+  c.added_mass_limit = prm.get_double("Added mass limit");
   prm.leave_subsection();
   prm.enter_subsection("Wear");
   c.wear.archard_specific_wear_rate = prm.get_double("Archard specific wear rate");

@@ -91,32 +91,47 @@ void check_surface_matches_charge_wall(const meshes::SurfaceMesh& s, const Case&
                                 str(z_lo), str(z_hi), str(L)));
 }
 
-/// Tangent stiffness of the stiffest ball-liner impact at the impact speed [N/m]: Hertz
-/// k = 3/2 K sqrt(delta_max), K = 4/3 E* sqrt(R*), (2/5) K delta_max^(5/2) = m v^2 / 2.
-double ball_liner_contact_stiffness(const Case& c, const MillModel& m) {
+/// What a ball-liner contact puts on one surface vertex at its stiffest: the tangent stiffness
+/// and the dashpot, each the larger of normal and tangential, over the size classes.
+struct VertexContactLoad {
+  double stiffness = 0;  ///< [N/m]
+  double damping = 0;    ///< [N s/m]
+};
+
+/// The stiffest ball-liner impact at the impact speed, the law of contact_force.h with the
+/// ball's mass as the effective mass (the wall as the charge sees it): Hertz K = 4/3 E* sqrt(R*),
+/// (2/5) K delta^(5/2) = m v^2 / 2, normal k = 3/2 K sqrt(delta), c = gamma sqrt(K m) delta^(1/4),
+/// tangential k_t = 8 G* sqrt(R* delta), c_t = 2 zeta sqrt(m k_t); linear k_n, c = 2 zeta sqrt(m k_n).
+VertexContactLoad ball_liner_contact_load(const Case& c, const MillModel& m) {
   const int n = m.setup.material_count, liner = n - 1;
-  double k_max = 0;
+  VertexContactLoad load;
   for (const ChargeSizeClass& k : c.mill.classes) {
     const auto it = std::find(m.material_names.begin(), m.material_names.end(), k.material);
     const int mat = int(it - m.material_names.begin());
     const charge::ContactPairParameters& pair = m.setup.pair[std::size_t(mat) * n + liner];
-    double k_c;
+    double density = 7800;
+    for (const ChargeMaterial& cm : c.mill.materials)
+      if (cm.name == k.material)
+        density = cm.density;
+    const double mass = kPi / 6 * std::pow(k.diameter, 3) * density;
+    double k_n, c_n, k_t;
     if (c.mill.model.normal == charge::NormalContactModel::linear_spring_dashpot) {
-      k_c = pair.normal_stiffness;
+      k_n = pair.normal_stiffness;
+      c_n = 2 * pair.damping_ratio * std::sqrt(mass * k_n);
+      k_t = pair.tangential_stiffness_ratio * k_n;
     } else {
       const double r = 0.5 * k.diameter;
-      double density = 7800;
-      for (const ChargeMaterial& cm : c.mill.materials)
-        if (cm.name == k.material)
-          density = cm.density;
-      const double mass = kPi / 6 * std::pow(k.diameter, 3) * density;
       const double K = 4.0 / 3.0 * pair.effective_youngs_modulus * std::sqrt(r);
       const double delta = std::pow(1.25 * mass * m.impact_speed * m.impact_speed / K, 0.4);
-      k_c = 1.5 * K * std::sqrt(delta);
+      k_n = 1.5 * K * std::sqrt(delta);
+      c_n = pair.hertz_damping * std::sqrt(K * mass) * std::sqrt(std::sqrt(delta));
+      k_t = 8 * pair.effective_shear_modulus * std::sqrt(r * delta);
     }
-    k_max = std::max(k_max, k_c);
+    const double c_t = 2 * pair.damping_ratio * std::sqrt(mass * k_t);
+    load.stiffness = std::max({load.stiffness, k_n, k_t});
+    load.damping = std::max({load.damping, c_n, c_t});
   }
-  return k_max;
+  return load;
 }
 
 /// What one sensor lifter records.
@@ -157,7 +172,7 @@ class LinerCoupler::Impl {
   SurfaceTriangleMap triangles;
   int n = 1;
   bool charge_step_reduced = false;
-  double dt_c = 0, dt_s = 0, dt_stable = 0, k_contact = 0;
+  double dt_c = 0, dt_s = 0, dt_stable = 0, k_contact = 0, c_contact = 0, added_mass = 0, liner_mass = 0;
   std::vector<LifterRecord> lifters;
   std::vector<StressProbe> probes;
   std::vector<double> stress_time, max_von_mises;
@@ -296,35 +311,62 @@ const meshes::SurfaceMesh& LinerCoupler::charge_wall() const { return impl_->wal
 
 void LinerCoupler::choose_exchange(MillModel& mm) {
   Impl& d = *impl_;
+  structure::LinerModel& model = *d.model;
   d.dt_c = mm.setup.time_step;
   d.gravity = {mm.setup.gravity.x, mm.setup.gravity.y, mm.setup.gravity.z};
-  d.k_contact = d.c.coupling.contact_stiffness > 0 ? d.c.coupling.contact_stiffness : ball_liner_contact_stiffness(d.c, mm);
-  d.dt_stable = d.c.structure.options.time_step_safety * d.model->critical_time_step(d.k_contact);
+  const VertexContactLoad law = ball_liner_contact_load(d.c, mm);
+  d.k_contact = d.c.coupling.contact_stiffness > 0 ? d.c.coupling.contact_stiffness : law.stiffness;
+  d.c_contact = d.c.coupling.contact_damping > 0 ? d.c.coupling.contact_damping : law.damping;
+  d.liner_mass = model.mass();
+  const double budget = d.c.coupling.added_mass_limit * d.liner_mass;
+  const double safety = d.c.structure.options.time_step_safety;
+  auto stable_step = [&] { return safety * model.critical_time_step(d.k_contact, d.c_contact); };
+  auto needed_mass = [&](double dt) { return model.contact_surface_mass_needed(dt, d.k_contact, d.c_contact); };
+  const double dt_unscaled = stable_step();
   const unsigned user_n = d.c.coupling.charge_steps_per_exchange;
-  if (user_n > 0 && user_n * d.dt_c > d.dt_stable)
-    throw CaseError("Coupling/Charge steps per exchange",
-                    fmt::format("{} charge steps of {:.4e} s make a structure step of {:.4e} s, above the stable "
-                                "step {:.4e} s (Structure/Time step safety x the critical step with a contact "
-                                "stiffness of {:.4g} N/m per surface vertex); the largest allowed is {}",
-                                user_n, d.dt_c, user_n * d.dt_c, d.dt_stable, d.k_contact,
-                                std::max(0, int(std::floor(d.dt_stable / d.dt_c)))));
   d.charge_step_reduced = false;
   if (user_n > 0) {
     d.n = int(user_n);
-  } else if (d.dt_c <= d.dt_stable) {
-    d.n = std::max(1, int(std::floor(d.dt_stable / d.dt_c * (1 - 1e-12))));
+    const double dt = d.n * d.dt_c;
+    const double needed = dt > dt_unscaled ? needed_mass(dt) : 0.0;
+    if (!(needed <= budget))
+      throw CaseError("Coupling/Charge steps per exchange",
+                      fmt::format("{} charge steps of {:.4e} s make a structure step of {:.4e} s, above the stable "
+                                  "step {:.4e} s (Structure/Time step safety x the critical step with a contact "
+                                  "spring of {:.4g} N/m and dashpot of {:.4g} N s/m per surface vertex), and {}; the "
+                                  "largest n allowed without added mass is {}",
+                                  user_n, d.dt_c, dt, dt_unscaled, d.k_contact, d.c_contact,
+                                  std::isfinite(needed)
+                                      ? fmt::format("making it stable needs {:.4g} kg on the contact surface, above "
+                                                    "Coupling/Added mass limit = {} of the liner's {:.4g} kg",
+                                                    needed, d.c.coupling.added_mass_limit, d.liner_mass)
+                                      : std::string("no added mass makes it stable: the liner's cells alone forbid it"),
+                                  std::max(0, int(std::floor(dt_unscaled / d.dt_c)))));
+  } else if (d.dt_c <= dt_unscaled) {
+    d.n = std::max(1, int(std::floor(dt_unscaled / d.dt_c * (1 - 1e-12))));
   } else {
-    // The exchange itself must be within the stable step: a ball's contact spring on a surface
-    // node is part of the structure's fastest mode, and holding its force over several structure
-    // steps (or seeing the node only every charge step) lets that mode grow until cells invert.
-    // So the charge steps at the structure's stable step, one exchange per step.
+    // The exchange itself must be within the stable step: a ball's contact on a surface node is
+    // part of the structure's fastest mode (holding its force over several structure steps, or
+    // seeing the node only every charge step, lets that mode grow until cells invert). So the
+    // structure steps with the charge, n = 1: with mass added to the contact-surface vertices
+    // that need it when the budget allows, else with the charge stepping at the largest step
+    // the budget makes stable.
     d.n = 1;
-    d.dt_c = d.dt_stable;
-    mm.setup.time_step = d.dt_stable;
-    d.charge_step_reduced = true;
+    if (!(needed_mass(d.dt_c) <= budget)) {
+      double lo = dt_unscaled, hi = d.dt_c;
+      for (int i = 0; i < 60 && hi - lo > 1e-9 * hi; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (needed_mass(mid) <= budget ? lo : hi) = mid;
+      }
+      d.dt_c = lo;
+      mm.setup.time_step = lo;
+      d.charge_step_reduced = true;
+    }
   }
   d.dt_s = d.n * d.dt_c;
-  d.model->set_time_step(d.dt_s, d.k_contact);
+  d.added_mass = d.dt_s > dt_unscaled ? model.scale_contact_surface_mass(d.dt_s, d.k_contact, d.c_contact) : 0.0;
+  d.dt_stable = stable_step();
+  model.set_time_step(d.dt_s, d.k_contact, d.c_contact);
   // The walls after the liner's (end walls, STL) stay where they are.
   d.fixed_vertex_start = d.wall.vertex_count();
   d.fixed_vertices.assign(mm.setup.wall_vertex.begin() + std::ptrdiff_t(d.fixed_vertex_start), mm.setup.wall_vertex.end());
@@ -335,6 +377,9 @@ bool LinerCoupler::charge_step_reduced() const { return impl_->charge_step_reduc
 double LinerCoupler::structure_time_step() const { return impl_->dt_s; }
 double LinerCoupler::stable_structure_time_step() const { return impl_->dt_stable; }
 double LinerCoupler::contact_stiffness() const { return impl_->k_contact; }
+double LinerCoupler::contact_damping() const { return impl_->c_contact; }
+double LinerCoupler::added_mass() const { return impl_->added_mass; }
+double LinerCoupler::liner_mass() const { return impl_->liner_mass; }
 std::uint64_t LinerCoupler::dof_count() const { return impl_->model->dof_count(); }
 std::uint64_t LinerCoupler::cell_count() const { return impl_->model->cell_count(); }
 

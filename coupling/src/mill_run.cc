@@ -107,20 +107,28 @@ RunSummary run_mill(const Case& c, bool progress) {
   std::printf("  backend %s%s, precision %s\n", backend == charge::Backend::cuda ? "cuda " : "cpu",
               backend == charge::Backend::cuda ? charge::cuda_device_name().c_str() : "",
               charge::precision_name);
-  if (coupler)
+  if (coupler) {
     std::printf("  deformable liner: %llu hexahedra, %llu DoFs, %s; structure step %.3e s (stable %.3e s with a "
-                "contact stiffness of %.3g N/m per surface vertex): %d charge step(s) per exchange\n",
+                "contact spring of %.3g N/m and dashpot of %.3g N s/m per surface vertex): %d charge step(s) per "
+                "exchange\n",
                 (unsigned long long)coupler->cell_count(), (unsigned long long)coupler->dof_count(),
                 c.mill.periodic ? "periodic charge slice on a plane-strain liner slice"
                                 : "end walls on a liner of the same length",
                 coupler->structure_time_step(), coupler->stable_structure_time_step(), coupler->contact_stiffness(),
-                coupler->charge_steps_per_exchange());
-  if (coupler && coupler->charge_step_reduced())
-    std::printf("  the charge steps at the structure's stable step (%.3e s): its own step was longer; a coarser liner "
-                "mesh (Liner mesh) or a smaller Coupling/Contact stiffness would allow a longer one\n",
-                dt);
-  else
+                coupler->contact_damping(), coupler->charge_steps_per_exchange());
+    if (coupler->added_mass() > 0)
+      std::printf("  selective mass scaling: %.4g kg added to the contact-surface vertices, %.2f%% of the liner's "
+                  "%.4g kg (Coupling/Added mass limit %.2f%%)\n",
+                  coupler->added_mass(), 100 * coupler->added_mass() / coupler->liner_mass(), coupler->liner_mass(),
+                  100 * c.coupling.added_mass_limit);
+    if (coupler->charge_step_reduced())
+      std::printf("  the charge steps at %.3e s, the largest step the structure allows within Coupling/Added mass "
+                  "limit: its own step was longer; a coarser liner mesh (Liner mesh) or a larger limit would allow "
+                  "a longer one\n",
+                  dt);
+  } else {
     std::printf("  rigid liner: the liner mesh's contact surface, undeformed\n");
+  }
 
   // Output only after every check passed.
   const fs::path dir = c.run.output_directory;
@@ -376,6 +384,9 @@ RunSummary run_mill(const Case& c, bool progress) {
     result.set_attribute("/coupling", "structure_time_step_s", coupler->structure_time_step());
     result.set_attribute("/coupling", "stable_structure_time_step_s", coupler->stable_structure_time_step());
     result.set_attribute("/coupling", "contact_stiffness_N_per_m", coupler->contact_stiffness());
+    result.set_attribute("/coupling", "contact_damping_N_s_per_m", coupler->contact_damping());
+    result.set_attribute("/coupling", "added_mass_kg", coupler->added_mass());
+    result.set_attribute("/coupling", "liner_mass_kg", coupler->liner_mass());
     result.set_attribute("/coupling", "axial", std::string(c.mill.periodic ? "periodic charge slice, plane-strain liner"
                                                                            : "end walls, liner of the same length"));
     std::printf("  wall time: charge %.1f s, structure %.1f s, exchange %.1f s (%.1f%%)\n", tm.charge, tm.structure,

@@ -282,7 +282,6 @@ void LinerModel::Impl::build_nodes_and_surface(const meshes::HexMesh& mesh) {
   const std::size_t ns = surface.mesh_vertex.size();
   std::vector<std::uint64_t> dofs(3 * ns, 0);
   surface_node.assign(ns, -1);
-  smallest_surface_vertex_mass = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < ns; ++i) {
     const int n = node_of_mesh_vertex[surface.mesh_vertex[i]];
     surface_node[i] = n;
@@ -290,10 +289,8 @@ void LinerModel::Impl::build_nodes_and_surface(const meshes::HexMesh& mesh) {
       continue;
     for (unsigned d = 0; d < 3; ++d)
       dofs[3 * i + d] = partitioner->local_to_global(nodes[n].dof[d]);
-    smallest_surface_vertex_mass = std::min(smallest_surface_vertex_mass, nodes[n].mass);
   }
   MPI_Allreduce(MPI_IN_PLACE, dofs.data(), static_cast<int>(dofs.size()), MPI_UINT64_T, MPI_MAX, comm);
-  smallest_surface_vertex_mass = Utilities::MPI::min(smallest_surface_vertex_mass, comm);
   surface.dof.resize(ns);
   for (std::size_t i = 0; i < ns; ++i)
     surface.dof[i] = {dofs[3 * i], dofs[3 * i + 1], dofs[3 * i + 2]};
@@ -371,24 +368,34 @@ void LinerModel::Impl::raise_if_inverted(const Inversion& record) const {
 void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const DistributedVector* vv, double beta,
                                        DistributedVector& out) const {
   out = 0.0;
-  const std::size_t n = cell_material.size();
-  double ue[kCellDofs], ve[kCellDofs], fe_[kCellDofs];
-  Inversion inverted;
-  for (std::size_t c = 0; c < n; ++c) {
-    const unsigned* idx = &cell_local_dofs[c * kCellDofs];
+  const long n = static_cast<long>(cell_material.size());
+  cell_force.resize(std::size_t(n) * kCellDofs);
+  cell_inverted_at.resize(std::size_t(n));
+  // The cells in parallel into a buffer, then the sum into the nodes in cell order: the same
+  // additions in the same order whatever the thread count, so a run is the same bit for bit.
+#pragma omp parallel for schedule(static)
+  for (long c = 0; c < n; ++c) {
+    double ue[kCellDofs], ve[kCellDofs];
+    const unsigned* idx = &cell_local_dofs[std::size_t(c) * kCellDofs];
     for (int i = 0; i < kCellDofs; ++i)
       ue[i] = uu.local_element(idx[i]);
     if (vv != nullptr)
       for (int i = 0; i < kCellDofs; ++i)
         ve[i] = vv->local_element(idx[i]);
-    const int bad = detail::cell_internal_force(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
-                                                &cell_jxw[c * kQuadPoints], ue, vv ? ve : nullptr, beta, fe_);
-    if (bad >= 0) {
-      note_inverted(inverted, static_cast<unsigned>(c), bad);
+    cell_inverted_at[std::size_t(c)] = detail::cell_internal_force(
+        materials[cell_material[std::size_t(c)]], mean_dilatation, &cell_gradients[std::size_t(c) * kGradientsPerCell],
+        &cell_jxw[std::size_t(c) * kQuadPoints], ue, vv ? ve : nullptr, beta, &cell_force[std::size_t(c) * kCellDofs]);
+  }
+  Inversion inverted;
+  for (long c = 0; c < n; ++c) {
+    if (cell_inverted_at[std::size_t(c)] >= 0) {
+      note_inverted(inverted, static_cast<unsigned>(c), cell_inverted_at[std::size_t(c)]);
       continue;
     }
+    const unsigned* idx = &cell_local_dofs[std::size_t(c) * kCellDofs];
+    const double* fe = &cell_force[std::size_t(c) * kCellDofs];
     for (int i = 0; i < kCellDofs; ++i)
-      out.local_element(idx[i]) += fe_[i];
+      out.local_element(idx[i]) += fe[i];
   }
   out.compress(VectorOperation::add);
   raise_if_inverted(inverted);
@@ -424,25 +431,85 @@ std::uint64_t LinerModel::cell_count() const { return impl_->triangulation.n_glo
 std::uint64_t LinerModel::locally_owned_dof_count() const { return impl_->owned_dofs.n_elements(); }
 unsigned LinerModel::rank_count() const { return Utilities::MPI::n_mpi_processes(impl_->comm); }
 
-double LinerModel::critical_time_step(double contact_stiffness) const {
-  double omega2 = impl_->element_eigenvalue_bound();
-  if (contact_stiffness > 0.0 && std::isfinite(impl_->smallest_surface_vertex_mass))
-    omega2 += contact_stiffness / impl_->smallest_surface_vertex_mass;
-  const double omega = std::sqrt(omega2);
-  // Central differences with the damping taken at v^{n-1/2} are stable for
-  // omega dt <= 2 (sqrt(1 + xi^2) - xi) with xi = (alpha / omega + beta omega) / 2.
-  const double xi = 0.5 * (impl_->options.rayleigh_alpha / omega + impl_->options.rayleigh_beta * omega);
-  return 2.0 / omega * (std::sqrt(1.0 + xi * xi) - xi);
+NodeOscillator LinerModel::Impl::surface_oscillator(double contact_stiffness, double contact_damping) const {
+  NodeOscillator o;
+  o.omega2_cells = element_eigenvalue_bound();
+  o.alpha = options.rayleigh_alpha;
+  o.beta = options.rayleigh_beta;
+  o.contact_stiffness = std::max(0.0, contact_stiffness);
+  o.contact_damping = std::max(0.0, contact_damping);
+  return o;
 }
 
-void LinerModel::set_time_step(double dt, double contact_stiffness) {
-  const double stable = impl_->options.time_step_safety * critical_time_step(contact_stiffness);
+double LinerModel::critical_time_step(double contact_stiffness, double contact_damping) const {
+  const Impl& m = *impl_;
+  const NodeOscillator contact = m.surface_oscillator(contact_stiffness, contact_damping);
+  NodeOscillator cells = contact;
+  cells.contact_stiffness = cells.contact_damping = 0.0;
+  // Interior nodes: the cells' bound alone, whatever the mass.
+  double local = central_difference_critical_step(cells, 1.0);
+  if (contact.contact_stiffness > 0.0 || contact.contact_damping > 0.0)
+    for (int n : m.surface_node)
+      if (n >= 0)
+        local = std::min(local, central_difference_critical_step(contact, m.nodes[std::size_t(n)].mass));
+  return Utilities::MPI::min(local, m.comm);
+}
+
+double LinerModel::contact_surface_mass_needed(double dt, double contact_stiffness, double contact_damping) const {
+  const Impl& m = *impl_;
+  const NodeOscillator o = m.surface_oscillator(contact_stiffness, contact_damping);
+  const double stable_mass = central_difference_stable_mass(o, dt / m.options.time_step_safety);
+  double needed = 0.0;
+  if (!std::isfinite(stable_mass)) {
+    needed = std::numeric_limits<double>::infinity();
+  } else {
+    for (int n : m.surface_node)
+      if (n >= 0)
+        needed += std::max(0.0, stable_mass - m.nodes[std::size_t(n)].mass);
+  }
+  return Utilities::MPI::sum(needed, m.comm);
+}
+
+double LinerModel::scale_contact_surface_mass(double dt, double contact_stiffness, double contact_damping) {
+  Impl& m = *impl_;
+  if (m.started)
+    throw std::logic_error("LinerModel::scale_contact_surface_mass: only before the first step");
+  const NodeOscillator o = m.surface_oscillator(contact_stiffness, contact_damping);
+  const double stable_mass = central_difference_stable_mass(o, dt / m.options.time_step_safety);
+  if (!std::isfinite(stable_mass))
+    throw TimeStepError("liner time step " + std::to_string(dt) +
+                            " s is above what the cells allow with any contact-surface mass",
+                        m.options.time_step_safety * critical_time_step());
+  double added = 0.0;
+  // A mesh vertex is one surface vertex, so no node is scaled twice.
+  for (int n : m.surface_node)
+    if (n >= 0 && m.nodes[std::size_t(n)].mass < stable_mass) {
+      added += stable_mass - m.nodes[std::size_t(n)].mass;
+      m.nodes[std::size_t(n)].mass = stable_mass;
+    }
+  added = Utilities::MPI::sum(added, m.comm);
+  m.added_mass += added;
+  return added;
+}
+
+double LinerModel::mass() const {
+  double local = 0.0;
+  for (const OwnedNode& node : impl_->nodes)
+    local += node.mass;
+  return Utilities::MPI::sum(local, impl_->comm);
+}
+
+double LinerModel::added_mass() const { return impl_->added_mass; }
+
+void LinerModel::set_time_step(double dt, double contact_stiffness, double contact_damping) {
+  const double stable = impl_->options.time_step_safety * critical_time_step(contact_stiffness, contact_damping);
   if (!(dt > 0.0) || dt > stable) {
     std::ostringstream msg;
     msg << "liner time step " << dt << " s is not in (0, " << stable
         << "] s: the stable step is " << stable << " s (Structure/Time step safety = "
         << impl_->options.time_step_safety << " x the critical step of central differences for this mesh, rubber"
-        << (contact_stiffness > 0 ? ", damping and contact stiffness" : " and damping") << ")";
+        << (contact_stiffness > 0 || contact_damping > 0 ? ", damping and contact spring and dashpot" : " and damping")
+        << ")";
     throw TimeStepError(msg.str(), stable);
   }
   impl_->dt_previous = impl_->started ? impl_->dt : dt;

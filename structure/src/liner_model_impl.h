@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hex_cell_kernel.h"
+#include "tumbler/structure/explicit_stability.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::structure {
@@ -154,7 +155,9 @@ class LinerModel::Impl {
   std::uint32_t mesh_vertex_count = 0;
   std::vector<Vector3> mesh_vertices;       ///< reference positions of all mesh vertices
   std::vector<std::uint8_t> vertex_on_bolted_face;
-  double smallest_surface_vertex_mass = 0.0;
+  double added_mass = 0.0;  ///< contact-surface mass scaling, summed over ranks [kg]
+  /// The oscillator of a contact-surface node under a contact spring and dashpot.
+  NodeOscillator surface_oscillator(double contact_stiffness, double contact_damping) const;
   /// eps * sqrt(sum over cells of (P-wave modulus * volume^(2/3))^2): the size of the round-off in
   /// an assembled force vector [N].
   double round_off_force = 0.0;
@@ -173,6 +176,10 @@ class LinerModel::Impl {
   bool started = false;  ///< false until the first step (which advances v by half a step)
   FrameState frame;
   EnergyReport work;
+  /// cell_loop_force's scratch: each cell's 24 force components, and the quadrature point at
+  /// which it inverted (-1 when it did not).
+  mutable std::vector<double> cell_force;
+  mutable std::vector<int> cell_inverted_at;
   mutable double strain_at_reset = 0.0;  ///< strain energy when the work counters were reset [J]
   mutable bool strain_reset_pending = false;
 

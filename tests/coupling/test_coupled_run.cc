@@ -275,9 +275,10 @@ subsection Output
   set Sample interval = 0.005
 end
 subsection Charge
-  # Both runs at the step the coupled one needs (the structure's stable step with the contact
-  # stiffness, 2.53e-5 s here), so that the rubber is all that differs.
-  set Time step = 2.5e-05
+  # Both runs at a step the coupled one allows without added mass (the structure's stable step
+  # with the contact spring and dashpot is 2.485e-5 s here), so that the rubber is all that
+  # differs.
+  set Time step = 2.45e-05
 end
 )";
   const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run").string();
@@ -324,7 +325,8 @@ TEST(CoupledRun, StructureStepAboveTheStableOneIsAnErrorWithTheStableValue) {
   const std::string e = run_error(c);
   EXPECT_NE(e.find("Coupling/Charge steps per exchange"), std::string::npos) << e;
   EXPECT_NE(e.find("above the stable step"), std::string::npos) << e;
-  EXPECT_NE(e.find("the largest allowed is"), std::string::npos) << e;
+  EXPECT_NE(e.find("the largest n allowed"), std::string::npos) << e;
+  EXPECT_NE(e.find("cells alone forbid"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(out + "/result.h5"));
 }
 

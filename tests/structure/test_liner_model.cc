@@ -384,6 +384,35 @@ TEST(ExplicitDynamics, TimeStepAboveTheStableOneIsAnErrorWithTheStableValue) {
   EXPECT_LT(e.kinetic + e.strain, 1.1 * e0);
 }
 
+TEST(ExplicitDynamics, ContactSurfaceMassScalingMakesTheStepStableWithTheContactDashpot) {
+  Column col;
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  LinerModel model(col.mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  const double k = 8e5, c = 120;
+  const double with_spring = model.critical_time_step(k), with_dashpot = model.critical_time_step(k, c);
+  EXPECT_LT(with_dashpot, with_spring);
+  // A step between the contact-loaded one and the cells' own: the surface needs mass.
+  const double dt = 0.5 * (o.time_step_safety * with_dashpot + o.time_step_safety * model.critical_time_step());
+  EXPECT_THROW(model.set_time_step(dt, k, c), TimeStepError);
+  const double needed = model.contact_surface_mass_needed(dt, k, c), before = model.mass();
+  ASSERT_TRUE(std::isfinite(needed));
+  EXPECT_GT(needed, 0);
+  EXPECT_EQ(model.contact_surface_mass_needed(0.5 * o.time_step_safety * with_dashpot, k, c), 0.0);
+  const double added = model.scale_contact_surface_mass(dt, k, c);
+  EXPECT_NEAR(added, needed, 1e-12 * needed);
+  EXPECT_NEAR(model.mass(), before + added, 1e-12 * before);
+  EXPECT_NEAR(model.added_mass(), added, 0.0);
+  EXPECT_GE(o.time_step_safety * model.critical_time_step(k, c), dt * (1 - 1e-12));
+  EXPECT_NO_THROW(model.set_time_step(dt, k, c));
+  EXPECT_NEAR(model.contact_surface_mass_needed(dt, k, c), 0.0, 1e-15 * before);
+  // Above what the cells allow no mass will do; after the first step the masses are fixed.
+  EXPECT_TRUE(std::isinf(model.contact_surface_mass_needed(1.01 * model.critical_time_step() , k, c)));
+  model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  model.step();
+  EXPECT_THROW(model.scale_contact_surface_mass(dt, k, c), std::logic_error);
+}
+
 // ---- Sensors, section force, reaction -----------------------------------------------------------
 
 TEST(Measures, SectionForceAndBoltedReactionCarryTheLoadOnALifter) {

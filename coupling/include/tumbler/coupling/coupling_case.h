@@ -25,6 +25,10 @@ struct CouplingCase {
   bool deformable = false;               ///< false: the rigid liner (the same surface, undeformed)
   unsigned charge_steps_per_exchange = 0;  ///< n; 0: the largest the structure's stable step allows
   double contact_stiffness = 0;          ///< per surface vertex in the critical step [N/m]; 0: automatic
+  double contact_damping = 0;            ///< per surface vertex in the critical step [N s/m]; 0: automatic
+  /// Selective mass scaling: the most mass that may be added to the contact-surface vertices, as a
+  /// fraction of the liner's mass, so that the structure steps at the charge's own step.
+  double added_mass_limit = 0.05;
   WearOptions wear;
 };
 

@@ -73,16 +73,22 @@ class LinerCoupler {
   /// The contact surface as the charge's wall (vertex i = surface vertex i), shell frame.
   const meshes::SurfaceMesh& charge_wall() const;
 
-  /// Chooses n for the charge step of `model`. When one charge step is already above the
-  /// structure's stable step, it lowers the model's charge step to that (n = 1). Throws
-  /// CaseError("Coupling/Charge steps per exchange") with the stable step and the largest
-  /// allowed n when a user's n is too large.
+  /// Chooses n for the charge step of `model` from the structure's stable step with the
+  /// stiffest ball-liner contact's spring and dashpot on a surface vertex. When one charge step
+  /// is already above it, n = 1: mass is added to the contact-surface vertices that need it, up to
+  /// Coupling/Added mass limit of the liner's mass, and beyond that the model's charge step is
+  /// lowered to the largest step the limit makes stable. Throws
+  /// CaseError("Coupling/Charge steps per exchange") with the stable step, the mass it would need
+  /// and the largest n allowed when a user's n is too large.
   void choose_exchange(MillModel& model);
   bool charge_step_reduced() const;  ///< the charge step was lowered to the structure's
   int charge_steps_per_exchange() const;
   double structure_time_step() const;
-  double stable_structure_time_step() const;  ///< with the contact stiffness
+  double stable_structure_time_step() const;  ///< with the contact spring, dashpot and added mass
   double contact_stiffness() const;           ///< per surface vertex [N/m]
+  double contact_damping() const;             ///< per surface vertex [N s/m]
+  double added_mass() const;                  ///< on the contact surface [kg]
+  double liner_mass() const;                  ///< before mass scaling [kg]
   std::uint64_t dof_count() const;
   std::uint64_t cell_count() const;
 

@@ -215,15 +215,33 @@ class LinerModel {
   unsigned rank_count() const;
 
   // ---- Time stepping --------------------------------------------------------------------------
-  /// Critical step of central differences, 2/omega_max (sqrt(1 + xi^2) - xi),
-  /// xi = (alpha / omega_max + beta omega_max) / 2, with omega_max^2 bounded by the largest element
-  /// eigenvalue of M_e^-1 K_e (Irons' bound) plus, when given, a contact stiffness added at every
-  /// surface vertex [N/m]. K_e is taken at the reference state: rubber stiffened by large
-  /// compression has a higher omega_max, which time_step_safety must cover.
-  double critical_time_step(double contact_stiffness_per_vertex = 0.0) const;
+  /// Critical step of central differences (explicit_stability.h): the least over the cells'
+  /// Irons bound omega_e^2 (largest eigenvalue of M_e^-1 K_e) with Rayleigh damping, and over the
+  /// contact-surface vertices, each with its own lumped mass, omega_e^2, and a contact spring
+  /// [N/m] and dashpot [N s/m] to the charge when given. K_e is taken at the reference state:
+  /// rubber stiffened by large compression has a higher omega_max, which time_step_safety must
+  /// cover. The dashpot matters: a ball's dashpot on a surface node much lighter than the ball
+  /// is an explicit damper with c dt / m above 2 long before the spring limits the step.
+  double critical_time_step(double contact_stiffness_per_vertex = 0.0,
+                            double contact_damping_per_vertex = 0.0) const;
   /// Sets the explicit step. Throws TimeStepError, naming the stable step
-  /// (time_step_safety * critical_time_step(contact_stiffness_per_vertex)), when dt exceeds it.
-  void set_time_step(double dt, double contact_stiffness_per_vertex = 0.0);
+  /// (time_step_safety * critical_time_step(k, c)), when dt exceeds it.
+  void set_time_step(double dt, double contact_stiffness_per_vertex = 0.0,
+                     double contact_damping_per_vertex = 0.0);
+  /// Selective mass scaling of the contact surface: the mass [kg] that must be added to the
+  /// contact-surface vertices, each the least that makes it stable at dt (with
+  /// time_step_safety) under the contact spring and dashpot; infinity when the cells alone
+  /// forbid dt. Nothing changes.
+  double contact_surface_mass_needed(double dt, double contact_stiffness_per_vertex,
+                                     double contact_damping_per_vertex) const;
+  /// Adds that mass to the contact-surface vertices (before the first step only: it changes the
+  /// lumped mass matrix, so momentum, body forces and kinetic energy all use the scaled mass).
+  /// Returns the mass added [kg].
+  double scale_contact_surface_mass(double dt, double contact_stiffness_per_vertex,
+                                    double contact_damping_per_vertex);
+  /// The lumped mass of the model [kg], added mass included, and the mass added so far [kg].
+  double mass() const;
+  double added_mass() const;
   double time_step() const;
   double time() const;
   std::uint64_t step_count() const;
