@@ -121,3 +121,78 @@ INSTANTIATE_TEST_SUITE_P(BothLaws, SlidingToRolling,
 
 }  // namespace
 }  // namespace tumbler::charge::test
+
+// Rolling resistance against a turning wall acts on the spin relative to the wall, and the
+// shell takes the rolling couple's reaction.
+namespace tumbler::charge::test {
+namespace {
+
+/// A ball pressed onto a flat wall 0.2 m below the mill axis, no gravity, moving with the shell
+/// at omega: the wall's push is its centripetal force. With `spinning` it also spins at omega
+/// (rigid co-rotation); without, it slips on the wall.
+ChargeSetup ball_on_turning_wall(double omega, bool spinning) {
+  const double radius = 0.01, depth = 0.2;
+  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5, 1e8, 1e5, 0.1,
+                                     RollingResistanceModel::elastic_plastic);
+  s.gravity = Vec3{0, 0, 0};
+  s.time_step = 2e-6;
+  s.skin = 0.002;
+  s.domain_min = Vec3{real(-0.3), real(-0.3), real(-0.1)};
+  s.domain_max = Vec3{real(0.3), real(0.3), real(0.1)};
+  add_flat_wall(s, -depth, -0.15, 0.15, -0.05, 0.05, 12);
+  const double m = sphere_mass(radius);
+  const double K = 4.0 / 3.0 * s.pair[1].effective_youngs_modulus * std::sqrt(radius);
+  // Solve K delta^1.5 = m omega^2 (depth - radius + delta) by fixed point.
+  double delta = 0;
+  for (int i = 0; i < 50; ++i)
+    delta = std::pow(m * omega * omega * (depth - radius + delta) / K, 2.0 / 3.0);
+  const double rc = depth - radius + delta;
+  const Vec3 v{real(omega * rc), 0, 0};
+  const Vec3 spin = spinning ? Vec3{0, 0, real(omega)} : Vec3{0, 0, 0};
+  add_particle(s, Vec3{0, real(-rc), 0}, v, real(radius), 7800, spin);
+  return s;
+}
+
+TEST(RollingOnATurningWall, ABallTurningWithTheShellFeelsNoRollingTorque) {
+  const double omega = 10.0;
+  auto solver = make_charge_solver(ball_on_turning_wall(omega, true), Backend::cpu);
+  solver->set_shell_omega(omega);
+  solver->advance(20000);  // 0.04 s, 0.4 rad
+  const ParticleSnapshot p = solver->snapshot();
+  // Had the law taken the ball's own spin as the relative one, the rolling couple
+  // (mu_r R F_n) would have slowed the spin by about 20 rad/s over the run.
+  // (The leapfrog's orbit is not exactly the wall's circle: a slip of 4e-5 omega remains.)
+  EXPECT_NEAR(p.spin[0].z, omega, 1e-4 * omega);
+  EXPECT_NEAR(std::hypot(double(p.position[0].x), double(p.position[0].y)), 0.2 - 0.01, 1e-4);
+}
+
+TEST(RollingOnATurningWall, TheShellTakesTheReactionOfEveryTorqueOnTheBall) {
+  // A ball moving with the shell but not spinning: friction and the rolling couple spin it up.
+  // What the ball gains in angular momentum about the axis the shell's drive supplies: the
+  // wall torque integrated over the run is minus the ball's change of L_z.
+  const double omega = 10.0;
+  const ChargeSetup s = ball_on_turning_wall(omega, false);
+  auto solver = make_charge_solver(s, Backend::cpu);
+  solver->set_shell_omega(omega);
+  const double m = sphere_mass(0.01), inertia = 0.4 * m * 0.01 * 0.01;
+  auto angular_momentum = [&](const ParticleSnapshot& p) {
+    return m * (double(p.position[0].x) * p.velocity[0].y - double(p.position[0].y) * p.velocity[0].x) +
+           inertia * p.spin[0].z;
+  };
+  const double L0 = angular_momentum(solver->snapshot());
+  double wall_impulse = 0;
+  const int chunks = 100, steps = 100;
+  for (int c = 0; c < chunks; ++c) {
+    solver->advance(steps);
+    wall_impulse += solver->take_mean_wall_torque() * steps * s.time_step;
+  }
+  const ParticleSnapshot p = solver->snapshot();
+  const double gained = angular_momentum(p) - L0;
+  ASSERT_GT(std::abs(p.spin[0].z), 1.0);  // the wall did spin it up
+  // Leapfrog: the last step's torque is in the wall's sum but not yet in the ball's velocity.
+  const double tol = 1e-3 * std::abs(gained);
+  EXPECT_NEAR(wall_impulse, -gained, tol);
+}
+
+}  // namespace
+}  // namespace tumbler::charge::test

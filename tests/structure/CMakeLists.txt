@@ -25,9 +25,10 @@ find_package(MPI REQUIRED COMPONENTS C)
 add_test(NAME structure.distributed_two_ranks
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
                  $<TARGET_FILE:test_structure_mpi>)
-# OpenMPI refuses to start as root unless told (CI containers run as root).
+# OpenMPI refuses to start as root unless told (CI containers run as root). One thread per rank:
+# two ranks on two cores already fill the machine.
 set_tests_properties(structure.distributed_two_ranks PROPERTIES LABELS unit TIMEOUT 300
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1")
 
 # The lifter cantilever against the linear-elastic reference, with refinement (about a minute).
 add_executable(test_liner_convergence

@@ -4,5 +4,5 @@ target_link_libraries(charge_benchmark PRIVATE tumbler_mill)
 
 if(NOT TUMBLER_CHARGE_ONLY)
   add_executable(liner_benchmark liner_benchmark.cc)
-  target_link_libraries(liner_benchmark PRIVATE tumbler_structure)
+  target_link_libraries(liner_benchmark PRIVATE tumbler_structure OpenMP::OpenMP_CXX)
 endif()

@@ -1,12 +1,14 @@
 // Explicit-step throughput of the rubber liner: the internal force by Tumbler's cell loop and by
 // deal.II's matrix-free operator, and whole central-difference steps, as DoF-steps per second
-// (per core: one rank = one core, no threads). One JSON line per measurement on stdout.
+// (per core: one rank = one core; the cell loop takes OMP_NUM_THREADS threads). One JSON line per measurement on stdout.
 //
 //   liner_benchmark [--length 0.1] [--profile-size 0.015] [--thickness-size 0.015]
 //                   [--axial-size 0.0125] [--repetitions 50] [--machine NAME]
 //   mpirun -np 2 liner_benchmark ...   (rates are then per rank)
 
 #include <deal.II/base/mpi.h>
+
+#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -58,14 +60,16 @@ int main(int argc, char** argv) {
   const unsigned ranks = model.rank_count();
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const double dofs = double(model.dof_count());
+  // The cell loop's threads; deal.II's matrix-free operator runs on one.
+  const int threads = omp_get_max_threads();
   auto report = [&](const char* what, double seconds, unsigned reps) {
     const double rate = dofs * reps / seconds;
     if (root)
       std::printf("{\"benchmark\": \"liner_explicit\", \"machine\": \"%s\", \"measure\": \"%s\", \"cells\": %llu, "
-                  "\"dofs\": %.0f, \"length_m\": %g, \"ranks\": %u, \"repetitions\": %u, \"seconds\": %.4f, "
-                  "\"dof_steps_per_s\": %.4e, \"dof_steps_per_s_per_core\": %.4e}\n",
-                  machine.c_str(), what, static_cast<unsigned long long>(model.cell_count()), dofs, c.z1, ranks, reps,
-                  seconds, rate, rate / ranks);
+                  "\"dofs\": %.0f, \"length_m\": %g, \"ranks\": %u, \"threads\": %d, \"repetitions\": %u, "
+                  "\"seconds\": %.4f, \"dof_steps_per_s\": %.4e, \"dof_steps_per_s_per_core\": %.4e}\n",
+                  machine.c_str(), what, static_cast<unsigned long long>(model.cell_count()), dofs, c.z1, ranks, threads,
+                  reps, seconds, rate, rate / (ranks * threads));
   };
   for (auto method : {structure::InternalForceMethod::cell_loop, structure::InternalForceMethod::matrix_free}) {
     model.evaluate_internal_force(method, 2);  // warm up
@@ -77,6 +81,9 @@ int main(int argc, char** argv) {
                                                                : "internal force, matrix-free",
            seconds_since(t0), repetitions);
   }
+  // The steps start from rest on the undeformed liner (the deformation above is no equilibrium:
+  // stepping from it inverts cells within about 50 steps) and turn with gravity.
+  model.set_displacement([](const structure::Vector3&) { return structure::Vector3{0.0, 0.0, 0.0}; });
   model.set_frame(structure::FrameState{0.0, 2.7, 0.0, {0.0, -9.81, 0.0}});
   model.set_time_step(0.9 * model.critical_time_step());
   MPI_Barrier(MPI_COMM_WORLD);

@@ -436,7 +436,8 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
     // The lever is the distance to the contact point on the wall surface.
     const real lever = c[a].distance;
     k.relative_velocity = vi + cross(lever * wi, normal) - wall_velocity;
-    k.relative_spin = wi;
+    // The wall turns with the shell: rolling resistance acts on the spin relative to it.
+    k.relative_spin = wi - Vec3{0, 0, s.shell_omega};
     k.effective_radius = ri;
     k.effective_mass = p.mass[i];
     const int mat_w = w.triangle_material[t];
@@ -448,8 +449,9 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
     if (w.wear) record_wall_wear(w, t, k, f, h, start, p.mass[i], s.dt);
     force += f.force;
     torque += lever * cross(normal, f.tangential) + f.rolling_torque;
-    // The wall receives -f at `point`: its torque about the mill axis.
-    p.wall_torque[i] += -(point.x * f.force.y - point.y * f.force.x);
+    // The wall receives -f at `point` and the rolling couple's reaction: its torque about the
+    // mill axis.
+    p.wall_torque[i] += -(point.x * f.force.y - point.y * f.force.x) - f.rolling_torque.z;
     if (w.vertex_impulse) {
       const Vec3 j_shell = rotate_z(-s.dt * f.force, s.shell_cos, -s.shell_sin);
       const real wt[3] = {cp.w0, cp.w1, cp.w2};
