@@ -304,7 +304,7 @@ end
   ASSERT_TRUE(a.toe_found && b.toe_found);
   EXPECT_NEAR(b.mean_power_full_length_W, a.mean_power_full_length_W, 0.02 * a.mean_power_full_length_W);
   EXPECT_NEAR(b.toe_deg, a.toe_deg, 2.0);
-  // Measured: 1225.9 W against 1225.3 W, toe 89.9 / 90.8 deg, shoulder 185.3 / 183.7 deg.
+  // Measured at 2.45e-5 s: 1214.4 W against 1219.1 W, toe 90.6 / 91.2 deg, shoulder 182.5 / 182.6 deg.
   EXPECT_NEAR(b.shoulder_deg, a.shoulder_deg, 2.0);
   EXPECT_TRUE(b.coupled);
   EXPECT_TRUE(fs::exists(out + "/stiff_rubber/result.h5"));
