@@ -6,6 +6,7 @@ find_package(CLI11 QUIET)
 
 add_library(tumbler_case STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/case_parameters.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/charge_containment.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/charge_field_average.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/coupling_case.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/energy_ledger.cc

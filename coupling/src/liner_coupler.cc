@@ -13,6 +13,7 @@
 
 #include "case_value_text.h"
 #include "tumbler/charge/contact_calibration.h"
+#include "tumbler/charge/contact_force.h"
 #include "tumbler/coupling/angle_binned_signal.h"
 #include "tumbler/coupling/case_error.h"
 #include "tumbler/coupling/liner_commands.h"
@@ -114,20 +115,18 @@ VertexContactLoad ball_liner_contact_load(const Case& c, const MillModel& m) {
       if (cm.name == k.material)
         density = cm.density;
     const double mass = kPi / 6 * std::pow(k.diameter, 3) * density;
-    double k_n, c_n, k_t;
-    if (c.mill.model.normal == charge::NormalContactModel::linear_spring_dashpot) {
-      k_n = pair.normal_stiffness;
-      c_n = 2 * pair.damping_ratio * std::sqrt(mass * k_n);
-      k_t = pair.tangential_stiffness_ratio * k_n;
-    } else {
-      const double r = 0.5 * k.diameter;
-      const double K = 4.0 / 3.0 * pair.effective_youngs_modulus * std::sqrt(r);
-      const double delta = std::pow(1.25 * mass * m.impact_speed * m.impact_speed / K, 0.4);
-      k_n = 1.5 * K * std::sqrt(delta);
-      c_n = pair.hertz_damping * std::sqrt(K * mass) * std::sqrt(std::sqrt(delta));
-      k_t = 8 * pair.effective_shear_modulus * std::sqrt(r * delta);
+    // The overlap at which the coefficients are taken: Hertz's largest at the case's impact
+    // speed (the linear law's do not depend on it).
+    double delta = 0;
+    if (c.mill.model.normal != charge::NormalContactModel::linear_spring_dashpot) {
+      const double K = 4.0 / 3.0 * pair.effective_youngs_modulus * std::sqrt(0.5 * k.diameter);
+      delta = std::pow(1.25 * mass * m.impact_speed * m.impact_speed / K, 0.4);
     }
-    const double c_t = 2 * pair.damping_ratio * std::sqrt(mass * k_t);
+    // A ball on a wall: R* = r and m* = m.
+    const charge::ContactCoefficients law = charge::contact_coefficients(
+        c.mill.model, pair, charge::real(0.5 * k.diameter), charge::real(mass), charge::real(delta));
+    const double k_n = law.normal_stiffness, c_n = law.normal_damping;
+    const double k_t = law.tangential_stiffness, c_t = law.tangential_damping;
     load.stiffness = std::max({load.stiffness, k_n, k_t});
     load.damping = std::max({load.damping, c_n, c_t});
   }

@@ -1,15 +1,18 @@
 #include "tumbler/coupling/mill_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <fmt/core.h>
 
 #include <mpi.h>
 
 #include "tumbler/coupling/case_error.h"
+#include "tumbler/coupling/charge_containment.h"
 #include "tumbler/coupling/energy_ledger.h"
 #include "tumbler/coupling/liner_coupler.h"
 #include "tumbler/coupling/charge_field_average.h"
@@ -187,6 +190,13 @@ RunSummary run_mill(const Case& c, bool progress) {
     return e;
   };
 
+  // Every sample checks that no particle has gone through the liner (charge_containment.h).
+  double wall_radius = 0, largest_radius = 0;
+  for (const auto& v : m.walls.vertices) wall_radius = std::max(wall_radius, std::hypot(double(v[0]), double(v[1])));
+  for (const charge::real r : m.setup.radius) largest_radius = std::max(largest_radius, double(r));
+  const ChargeContainment containment =
+      charge_containment(wall_radius, largest_radius, c.mill.periodic, c.mill.slice_length);
+
   const auto wall_start = std::chrono::steady_clock::now();
   long long sample = 0, step = 0, next_power = sample_steps, next_sensor = sensor_steps;
   bool steady = false;
@@ -232,6 +242,9 @@ RunSummary run_mill(const Case& c, bool progress) {
     torque.push_back(T);
     power.push_back(P);
     power_full.push_back(P * scale);
+    const charge::ParticleSnapshot now = solver->snapshot();
+    if (const long long lost = first_particle_outside(now, containment); lost >= 0)
+      throw std::runtime_error(lost_particle_message(now, lost, containment, solver->time()));
     if (full_speed) {
       revolution_energy += P * scale * power_steps * dt;
       revolution_time += power_steps * dt;
@@ -242,10 +255,10 @@ RunSummary run_mill(const Case& c, bool progress) {
         revolution_index = rev;
         ledger.close_revolution(energy_state());
       }
-      if (sample % field_every == 0) field.add(solver->snapshot());
+      if (sample % field_every == 0) field.add(now);
     }
     if (frame_every && sample % frame_every == 0) {
-      const charge::ParticleSnapshot p = solver->snapshot();
+      const charge::ParticleSnapshot& p = now;
       ParticleFrame f;
       for (std::size_t k = 0; k < p.position.size(); ++k) {
         f.position.push_back({p.position[k].x, p.position[k].y, p.position[k].z});

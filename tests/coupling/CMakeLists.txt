@@ -6,7 +6,7 @@ target_link_libraries(test_case_input PRIVATE tumbler_case GTest::gtest_main)
 target_compile_definitions(test_case_input PRIVATE TUMBLER_EXECUTABLE="$<TARGET_FILE:tumbler>")
 gtest_discover_tests(test_case_input PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(test_mill_case test_mill_case.cc)
+add_executable(test_mill_case test_mill_case.cc test_charge_containment.cc)
 target_link_libraries(test_mill_case PRIVATE tumbler_case GTest::gtest_main)
 gtest_discover_tests(test_mill_case PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
 

@@ -50,6 +50,36 @@ TUMBLER_HD_INLINE Vec3 project_to_contact_plane(Vec3 v, Vec3 n) {
 
 /// Contact force for one time step dt (the history is advanced by dt).
 ///
+/// The law's stiffnesses and dashpots at overlap delta, for the force below and for whoever must
+/// know what a contact loads its partner with (the liner's stable step: liner_coupler.cc).
+struct ContactCoefficients {
+  real normal_stiffness;      ///< tangent dF_n/d delta: (3/2) K sqrt(delta) = 2 E* sqrt(R* delta), or k_n [N/m]
+  real normal_damping;        ///< c_n: gamma sqrt(K m*) delta^(1/4), or 2 zeta sqrt(m* k_n) [N s/m]
+  real tangential_stiffness;  ///< k_t: 8 G* sqrt(R* delta), or ratio k_n [N/m]
+  real tangential_damping;    ///< c_t = 2 zeta sqrt(m* k_t) [N s/m]
+};
+
+TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& model,
+                                                           const ContactPairParameters& p,
+                                                           real effective_radius, real effective_mass,
+                                                           real delta) {
+  ContactCoefficients c;
+  const real m = effective_mass;
+  if (model.normal == NormalContactModel::hertz_mindlin) {
+    const real sqrt_rd = std::sqrt(effective_radius * delta);
+    const real kh = real(4) / real(3) * p.effective_youngs_modulus * std::sqrt(effective_radius);
+    c.normal_stiffness = real(2) * p.effective_youngs_modulus * sqrt_rd;
+    c.normal_damping = p.hertz_damping * std::sqrt(kh * m) * std::sqrt(std::sqrt(delta));
+    c.tangential_stiffness = real(8) * p.effective_shear_modulus * sqrt_rd;
+  } else {
+    c.normal_stiffness = p.normal_stiffness;
+    c.normal_damping = real(2) * p.damping_ratio * std::sqrt(m * p.normal_stiffness);
+    c.tangential_stiffness = p.tangential_stiffness_ratio * p.normal_stiffness;
+  }
+  c.tangential_damping = real(2) * p.damping_ratio * std::sqrt(m * c.tangential_stiffness);
+  return c;
+}
+
 /// Normal, Hertz:  F_n = max(0, K delta^(3/2) + gamma sqrt(K m*) delta^(1/4) v_n),
 ///                 K = (4/3) E* sqrt(R*)                       [Hertz 1882; Tsuji et al. 1992]
 /// Normal, linear: F_n = k_n delta + 2 zeta sqrt(m* k_n) v_n   (not clipped: e is exact)
@@ -124,31 +154,25 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
   }
 
   // --- normal ---
-  real fn;           // magnitude of the normal force, repulsive > 0
-  real kn_tangent;   // tangent normal stiffness, for the tangential and rolling springs
-  real kt;           // tangential stiffness
+  const ContactCoefficients cc = contact_coefficients(model, p, k.effective_radius, m, delta);
+  real fn;  // magnitude of the normal force, repulsive > 0
   if (model.normal == NormalContactModel::hertz_mindlin) {
-    const real sqrt_rd = std::sqrt(k.effective_radius * delta);
     const real kh = real(4) / real(3) * p.effective_youngs_modulus * std::sqrt(k.effective_radius);
     const real f_elastic = kh * delta * std::sqrt(delta);
-    const real c = p.hertz_damping * std::sqrt(kh * m) * std::sqrt(std::sqrt(delta));
-    fn = f_elastic + c * vn;
+    fn = f_elastic + cc.normal_damping * vn;
     if (fn < real(0)) fn = real(0);
     h.normal_dissipation += (fn - f_elastic) * vn * dt;
-    kn_tangent = real(2) * p.effective_youngs_modulus * sqrt_rd;
-    kt = real(8) * p.effective_shear_modulus * sqrt_rd;
   } else {
-    const real c = real(2) * p.damping_ratio * std::sqrt(m * p.normal_stiffness);
-    fn = p.normal_stiffness * delta + c * vn;
-    h.normal_dissipation += c * vn * vn * dt;
-    kn_tangent = p.normal_stiffness;
-    kt = p.tangential_stiffness_ratio * p.normal_stiffness;
+    fn = p.normal_stiffness * delta + cc.normal_damping * vn;
+    h.normal_dissipation += cc.normal_damping * vn * vn * dt;
   }
+  const real kn_tangent = cc.normal_stiffness;  // for the tangential and rolling springs
+  const real kt = cc.tangential_stiffness;
 
   // --- tangential ---
   const Vec3 xi_old = project_to_contact_plane(h.tangential_spring, n);
   const Vec3 xi_trial = xi_old + dt * vt;
-  const real ct = real(2) * p.damping_ratio * std::sqrt(m * kt);
+  const real ct = cc.tangential_damping;
   Vec3 ft = -kt * xi_trial - ct * vt;
   Vec3 xi_new = xi_trial;
   const real ft_limit = p.friction * (fn > real(0) ? fn : real(0));
