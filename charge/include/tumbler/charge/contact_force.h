@@ -48,8 +48,6 @@ TUMBLER_HD_INLINE Vec3 project_to_contact_plane(Vec3 v, Vec3 n) {
   return after > real(0) ? std::sqrt(before / after) * t : Vec3{0, 0, 0};
 }
 
-/// Contact force for one time step dt (the history is advanced by dt).
-///
 /// The law's stiffnesses and dashpots at overlap delta, for the force below and for whoever must
 /// know what a contact loads its partner with (the liner's stable step: liner_coupler.cc).
 struct ContactCoefficients {
@@ -80,6 +78,8 @@ TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& m
   return c;
 }
 
+/// Contact force for one time step dt (the history is advanced by dt).
+///
 /// Normal, Hertz:  F_n = max(0, K delta^(3/2) + gamma sqrt(K m*) delta^(1/4) v_n),
 ///                 K = (4/3) E* sqrt(R*)                       [Hertz 1882; Tsuji et al. 1992]
 /// Normal, linear: F_n = k_n delta + 2 zeta sqrt(m* k_n) v_n   (not clipped: e is exact)
