@@ -1,5 +1,11 @@
 add_subdirectory(perf)
 
+# Experiments that print what happens (no assertions), built only on request.
+if(NOT TUMBLER_CHARGE_ONLY)
+  add_executable(small_ball_under_impact EXCLUDE_FROM_ALL experiments/small_ball_under_impact.cc)
+  target_link_libraries(small_ball_under_impact PRIVATE tumbler_case)
+endif()
+
 # Long validation cases (label `validation`, never in CI's `unit|case|gpu`).
 if(NOT TUMBLER_CHARGE_ONLY AND TUMBLER_BUILD_TESTS)
   add_test(NAME validation.pilot_mill_rigid
