@@ -59,15 +59,30 @@ double hertz_damping_for_restitution(double e) {
   return 0.5 * (lo + hi);
 }
 
+namespace {
+/// The overlap unit of solve_dimensionless_hertz_impact, (m* v0^2 / K)^(2/5).
+double hertz_overlap_unit(const ContactPairParameters& p, double effective_radius, double effective_mass,
+                          double impact_speed) {
+  const double k = 4.0 / 3.0 * p.effective_youngs_modulus * std::sqrt(effective_radius);
+  return std::pow(effective_mass * impact_speed * impact_speed / k, 0.4);
+}
+}  // namespace
+
 double contact_time(const ContactModel& model, const ContactPairParameters& p,
                     double effective_radius, double effective_mass, double impact_speed) {
   if (model.normal == NormalContactModel::hertz_mindlin) {
-    const double k = 4.0 / 3.0 * p.effective_youngs_modulus * std::sqrt(effective_radius);
-    const double delta0 = std::pow(effective_mass * impact_speed * impact_speed / k, 0.4);
+    const double delta0 = hertz_overlap_unit(p, effective_radius, effective_mass, impact_speed);
     return solve_dimensionless_hertz_impact(p.hertz_damping).contact_time * delta0 / impact_speed;
   }
   const double w0 = std::sqrt(p.normal_stiffness / effective_mass);
   return M_PI / (w0 * std::sqrt(1.0 - p.damping_ratio * p.damping_ratio));
+}
+
+double impact_overlap(const ContactModel& model, const ContactPairParameters& p, double effective_radius,
+                      double effective_mass, double impact_speed) {
+  if (model.normal != NormalContactModel::hertz_mindlin) return 0.0;
+  // Undamped energy balance m* v0^2 / 2 = (2/5) K delta^(5/2): delta = 1.25^(2/5) units.
+  return std::pow(1.25, 0.4) * hertz_overlap_unit(p, effective_radius, effective_mass, impact_speed);
 }
 
 double rayleigh_time_step(double radius, double density, double youngs_modulus, double nu) {

@@ -115,16 +115,12 @@ VertexContactLoad ball_liner_contact_load(const Case& c, const MillModel& m) {
       if (cm.name == k.material)
         density = cm.density;
     const double mass = kPi / 6 * std::pow(k.diameter, 3) * density;
-    // The overlap at which the coefficients are taken: Hertz's largest at the case's impact
-    // speed (the linear law's do not depend on it).
-    double delta = 0;
-    if (c.mill.model.normal != charge::NormalContactModel::linear_spring_dashpot) {
-      const double K = 4.0 / 3.0 * pair.effective_youngs_modulus * std::sqrt(0.5 * k.diameter);
-      delta = std::pow(1.25 * mass * m.impact_speed * m.impact_speed / K, 0.4);
-    }
-    // A ball on a wall: R* = r and m* = m.
+    // A ball on a wall: R* = r and m* = m; the coefficients at the largest overlap of an impact
+    // at the case's impact speed.
+    const double r = 0.5 * k.diameter;
+    const double delta = charge::impact_overlap(c.mill.model, pair, r, mass, m.impact_speed);
     const charge::ContactCoefficients law = charge::contact_coefficients(
-        c.mill.model, pair, charge::real(0.5 * k.diameter), charge::real(mass), charge::real(delta));
+        c.mill.model, pair, charge::real(r), charge::real(mass), charge::real(delta));
     const double k_n = law.normal_stiffness, c_n = law.normal_damping;
     const double k_t = law.tangential_stiffness, c_t = law.tangential_damping;
     load.stiffness = std::max({load.stiffness, k_n, k_t});

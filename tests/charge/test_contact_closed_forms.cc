@@ -89,6 +89,8 @@ TEST_P(HertzUndampedImpact, OverlapForceAndDurationMatchClosedForm) {
   const double f_max = 4.0 / 3.0 * e_eff * std::sqrt(r_eff) * std::pow(delta_max, 1.5);
   const double t_c = 2.868 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v0), 0.2);
   const ImpactRecord r = run_impact(s, wall, radius, v0, t_c / 2000);
+  EXPECT_NEAR(impact_overlap(s.model, s.pair[0], r_eff, m_eff, v0) / delta_max, 1.0, 1e-12);
+  EXPECT_EQ(impact_overlap(ContactModel{NormalContactModel::linear_spring_dashpot}, s.pair[0], r_eff, m_eff, v0), 0.0);
   EXPECT_NEAR(r.max_overlap / delta_max, 1.0, 0.01);
   EXPECT_NEAR(r.max_force / f_max, 1.0, 0.01);
   EXPECT_NEAR(r.contact_time / t_c, 1.0, 0.01);

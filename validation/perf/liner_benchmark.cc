@@ -1,6 +1,7 @@
 // Explicit-step throughput of the rubber liner: the internal force by Tumbler's cell loop and by
 // deal.II's matrix-free operator, and whole central-difference steps, as DoF-steps per second
-// (per core: one rank = one core; the cell loop takes OMP_NUM_THREADS threads). One JSON line per measurement on stdout.
+// (per core: per rank and thread; the cell loop takes OMP_NUM_THREADS threads, deal.II's matrix-free
+// operator one). One JSON line per measurement on stdout.
 //
 //   liner_benchmark [--length 0.1] [--profile-size 0.015] [--thickness-size 0.015]
 //                   [--axial-size 0.0125] [--repetitions 50] [--machine NAME]
@@ -60,9 +61,10 @@ int main(int argc, char** argv) {
   const unsigned ranks = model.rank_count();
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const double dofs = double(model.dof_count());
-  // The cell loop's threads; deal.II's matrix-free operator runs on one.
-  const int threads = omp_get_max_threads();
-  auto report = [&](const char* what, double seconds, unsigned reps) {
+  // The cell loop's threads; deal.II's matrix-free operator runs on one. Each measure is per core
+  // of the threads it ran on.
+  const int cell_loop_threads = omp_get_max_threads();
+  auto report = [&](const char* what, double seconds, unsigned reps, int threads) {
     const double rate = dofs * reps / seconds;
     if (root)
       std::printf("{\"benchmark\": \"liner_explicit\", \"machine\": \"%s\", \"measure\": \"%s\", \"cells\": %llu, "
@@ -77,9 +79,9 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     model.evaluate_internal_force(method, repetitions);
     MPI_Barrier(MPI_COMM_WORLD);
-    report(method == structure::InternalForceMethod::cell_loop ? "internal force, cell loop"
-                                                               : "internal force, matrix-free",
-           seconds_since(t0), repetitions);
+    const bool cell_loop = method == structure::InternalForceMethod::cell_loop;
+    report(cell_loop ? "internal force, cell loop" : "internal force, matrix-free", seconds_since(t0), repetitions,
+           cell_loop ? cell_loop_threads : 1);
   }
   // The steps start from rest on the undeformed liner (the deformation above is no equilibrium:
   // stepping from it inverts cells within about 50 steps) and turn with gravity.
@@ -91,6 +93,6 @@ int main(int argc, char** argv) {
   for (unsigned s = 0; s < repetitions; ++s)
     model.step();
   MPI_Barrier(MPI_COMM_WORLD);
-  report("central-difference step (cell loop)", seconds_since(t0), repetitions);
+  report("central-difference step (cell loop)", seconds_since(t0), repetitions, cell_loop_threads);
   return 0;
 }

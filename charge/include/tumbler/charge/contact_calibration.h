@@ -32,6 +32,12 @@ double hertz_damping_for_restitution(double e);
 double contact_time(const ContactModel& model, const ContactPairParameters& p,
                     double effective_radius, double effective_mass, double impact_speed);
 
+/// Largest overlap of an undamped head-on impact at speed v0 of a pair with effective radius R*
+/// and mass m*: (5 m* v0^2 / (4 K))^(2/5), K = (4/3) E* sqrt(R*), for Hertz; 0 for the linear law,
+/// whose stiffness and dashpot do not depend on the overlap. (The dashpot only makes it smaller.)
+double impact_overlap(const ContactModel& model, const ContactPairParameters& p, double effective_radius,
+                      double effective_mass, double impact_speed);
+
 /// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766) of a sphere.
 double rayleigh_time_step(double radius, double density, double youngs_modulus, double poisson_ratio);
 
