@@ -259,6 +259,8 @@ public:
     if (!(s.skin > 0)) throw std::invalid_argument("ChargeSetup: skin must be > 0");
     if (s.wall_triangle.size() % 3 != 0 || s.wall_triangle.size() / 3 != s.wall_triangle_material.size())
       throw std::invalid_argument("ChargeSetup: wall triangles and materials differ");
+    if (!s.wall_triangle_one_sided.empty() && s.wall_triangle_one_sided.size() != s.wall_triangle_material.size())
+      throw std::invalid_argument("ChargeSetup: wall_triangle_one_sided must be empty or have one entry per triangle");
     for (int v : s.wall_triangle)
       if (v < 0 || std::size_t(v) >= s.wall_vertex.size())
         throw std::invalid_argument("ChargeSetup: wall triangle refers to a missing vertex");
@@ -316,6 +318,7 @@ public:
     vertex_velocity_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
     triangle_.upload(s.wall_triangle);
     triangle_material_.upload(s.wall_triangle_material);
+    triangle_one_sided_.upload(s.wall_triangle_one_sided);
     if (s.record_vertex_impulse)
       vertex_impulse_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
     if (s.record_wall_wear)
@@ -382,6 +385,7 @@ public:
     w.vertex_velocity = vertex_velocity_.data();
     w.triangle = triangle_.data();
     w.triangle_material = triangle_material_.data();
+    w.triangle_one_sided = setup_.wall_triangle_one_sided.empty() ? nullptr : triangle_one_sided_.data();
     w.vertex_impulse = setup_.record_vertex_impulse ? vertex_impulse_.data() : nullptr;
     w.wear = setup_.record_wall_wear ? wear_.data() : nullptr;
     w.bin_offset = bin_offset_.data();
@@ -592,7 +596,7 @@ public:
   std::vector<int> host_triangle_;
   Buffer<Vec3> vertex_, vertex_velocity_, vertex_impulse_;
   Buffer<double> wear_;  ///< [WallWearQuantity][triangle], when recorded
-  Buffer<int> triangle_, triangle_material_, bin_offset_, bin_triangle_;
+  Buffer<int> triangle_, triangle_material_, triangle_one_sided_, bin_offset_, bin_triangle_;
   TriangleWallView walls_{};
   // spectra
   Buffer<double> spectrum_energy_, useful_energy_;

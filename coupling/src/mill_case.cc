@@ -115,6 +115,7 @@ MillModel build_mill_model(const MillCase& c, const meshes::SurfaceMesh* liner_s
     m.walls.append(meshes::end_wall_disc(r_shell, 0.0, true, c.profile.max_segment_length * 4));
     m.walls.append(meshes::end_wall_disc(r_shell, L, false, c.profile.max_segment_length * 4));
   }
+  m.solid_wall_triangle_count = m.walls.triangles.size();
   if (!c.extra_wall_stl.empty()) {
     try {
       m.walls.append(meshes::read_stl(c.extra_wall_stl));
@@ -263,6 +264,8 @@ MillModel build_mill_model(const MillCase& c, const meshes::SurfaceMesh* liner_s
   for (const auto& t : m.walls.triangles)
     for (int k = 0; k < 3; ++k) s.wall_triangle.push_back(int(t[k]));
   s.wall_triangle_material.assign(m.walls.triangles.size(), liner);
+  s.wall_triangle_one_sided.assign(m.walls.triangles.size(), 0);
+  std::fill_n(s.wall_triangle_one_sided.begin(), m.solid_wall_triangle_count, 1);
   return m;
 }
 

@@ -47,6 +47,10 @@ struct ChargeSetup {
   std::vector<Vec3> wall_vertex;
   std::vector<int> wall_triangle;           ///< 3 vertex indices per triangle
   std::vector<int> wall_triangle_material;
+  /// Per triangle, 1: the face of a solid (liner, end wall) whose normal (e1 x e2 in vertex
+  /// order) points out of it, so a particle pushed behind its plane comes back out; 0: a
+  /// two-sided sheet. Empty: every triangle two-sided.
+  std::vector<int> wall_triangle_one_sided;
   bool record_vertex_impulse = false;       ///< accumulate the impulse on every wall vertex
 
   // Wear of the walls (see WallWear).

@@ -374,15 +374,22 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
   for (int e = first; e < last && nc < max_wall_contacts; ++e) {
     const int t = list.partner[e];
     const int* v = &w.triangle[3 * t];
-    const TriangleClosestPoint cp =
-        closest_point_on_triangle(q, w.vertex[v[0]], w.vertex[v[1]], w.vertex[v[2]]);
-    const Vec3 r = cp.point - q;
-    const real d2 = norm2(r);
-    if (d2 >= ri * ri || d2 == real(0)) continue;
-    const real d = std::sqrt(d2);
+    const Vec3 a = w.vertex[v[0]], b = w.vertex[v[1]], cc = w.vertex[v[2]];
+    const TriangleClosestPoint cp = closest_point_on_triangle(q, a, b, cc);
+    if (w.triangle_one_sided && w.triangle_one_sided[t]) {
+      const OneSidedContact o = one_sided_contact(q, ri, a, b, cc, cp);
+      if (!o.touching) continue;
+      c[nc].normal = o.normal;
+      c[nc].distance = o.distance;
+    } else {
+      const Vec3 r = cp.point - q;
+      const real d2 = norm2(r);
+      if (d2 >= ri * ri || d2 == real(0)) continue;
+      const real d = std::sqrt(d2);
+      c[nc].normal = (real(1) / d) * r;
+      c[nc].distance = d;
+    }
     c[nc].closest = cp;
-    c[nc].normal = (real(1) / d) * r;
-    c[nc].distance = d;
     c[nc].entry = e;
     c[nc].accepted = 0;
     ++nc;
@@ -432,9 +439,10 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
                                rotate_z(deformation, s.shell_cos, s.shell_sin);
     ContactKinematics k;
     k.normal = normal;
+    // distance < 0: a centre behind a one-sided wall, pushed back with more than a radius.
     k.overlap = ri - c[a].distance;
-    // The lever is the distance to the contact point on the wall surface.
-    const real lever = c[a].distance;
+    // The lever is the distance to the contact point on the wall surface (none from behind it).
+    const real lever = c[a].distance > real(0) ? c[a].distance : real(0);
     k.relative_velocity = vi + cross(lever * wi, normal) - wall_velocity;
     // The wall turns with the shell: rolling resistance acts on the spin relative to it.
     k.relative_spin = wi - Vec3{0, 0, s.shell_omega};

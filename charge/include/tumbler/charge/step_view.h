@@ -59,6 +59,10 @@ struct TriangleWallView {
   Vec3* vertex_velocity;     ///< vertex velocities relative to the shell frame (deforming liner) [m/s]
   int* triangle;             ///< three vertex indices per triangle
   int* triangle_material;    ///< material of each triangle
+  /// Per triangle, 1 where a solid lies behind it (its normal (b - a) x (c - a) points out of the
+  /// solid): a centre that got behind its plane over its face is pushed back out, not through.
+  /// 0: a two-sided sheet (a baffle from STL). Null: all two-sided.
+  int* triangle_one_sided;
   Vec3* vertex_impulse;      ///< impulse received by each vertex, shell frame [N s]; may be null
   /// Wear accumulators, [WallWearQuantity][triangle] (double whatever `real` is, since they
   /// sum many small increments); null when not recorded.

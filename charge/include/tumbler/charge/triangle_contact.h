@@ -49,6 +49,47 @@ TUMBLER_HD_INLINE TriangleClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a,
   return {a + v * ab + w * ac, 1 - v - w, v, w, TriangleFeature::face};
 }
 
+/// A sphere against the face of a solid (a one-sided triangle, its normal n along (b - a) x (c - a)
+/// pointing out of the solid). The two-sided rule takes the normal from the centre to the closest
+/// point, so a centre that has crossed the surface (a small ball rammed into soft rubber) is pushed
+/// on through; here the push is always out of the solid. With h the signed height of the centre
+/// above the triangle's plane:
+///  - over the face (the centre's projection inside the triangle), -r < h < r: normal -n,
+///    overlap r - h (more than r behind the plane);
+///  - off the face (the closest point on an edge or vertex) and in front of the plane: the
+///    two-sided rule, a convex corner;
+///  - off the face and behind the plane, closer than r: the closest point still pushes the centre
+///    toward itself, overlap r plus the distance. That is the centre under the bottom of a valley
+///    (a dent), whose projections fall off both faces of the valley; where the centre is over a
+///    neighbouring face as well (under a convex corner), that face pushes and the smooth-wall rule
+///    drops this candidate, its point lying in the face's plane.
+/// Deeper than r is not a contact: the wall lists reach r plus the skin, and the far face of a
+/// thin part must not catch a ball in front of its near face.
+struct OneSidedContact {
+  int touching;  ///< 0: no contact
+  Vec3 normal;   ///< unit, from the centre toward where the push comes from (-push direction)
+  real distance; ///< centre's distance in front of the surface; < 0 behind it
+};
+
+TUMBLER_HD_INLINE OneSidedContact one_sided_contact(Vec3 centre, real radius, Vec3 a, Vec3 b, Vec3 c,
+                                                    const TriangleClosestPoint& closest) {
+  const Vec3 n_raw = cross(b - a, c - a);
+  const real n_len = std::sqrt(norm2(n_raw));
+  if (!(n_len > real(0))) return {0, Vec3{0, 0, 0}, 0};  // degenerate triangle: no face to push from
+  const Vec3 n = (real(1) / n_len) * n_raw;
+  const real h = dot(centre - a, n);
+  if (closest.feature == TriangleFeature::face) {
+    if (h >= radius || h <= -radius) return {0, Vec3{0, 0, 0}, 0};
+    return {1, real(-1) * n, h};
+  }
+  const Vec3 r = closest.point - centre;
+  const real d2 = norm2(r);
+  if (d2 >= radius * radius || d2 == real(0)) return {0, Vec3{0, 0, 0}, 0};
+  const real d = std::sqrt(d2);
+  if (h > real(0)) return {1, (real(1) / d) * r, d};
+  return {1, (real(-1) / d) * r, -d};
+}
+
 /// A sphere-triangle contact candidate, before the smooth-wall rule is applied.
 struct TriangleContactCandidate {
   TriangleClosestPoint closest;
