@@ -201,6 +201,7 @@ public:
       case WallWearQuantity::impact_angle_energy: return out.impact_angle_energy;
       case WallWearQuantity::impact_count: return out.impact_count;
       case WallWearQuantity::sliding_load: return out.sliding_load;
+      case WallWearQuantity::behind_face_steps: return out.behind_face_steps;
     }
     throw std::logic_error("wear_field: unknown quantity");
   }

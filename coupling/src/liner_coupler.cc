@@ -286,6 +286,7 @@ void LinerCoupler::Impl::add_wear(const charge::WallWear& w) {
   add(wear.impact_angle_energy, w.impact_angle_energy);
   add(wear.impact_count, w.impact_count);
   add(wear.sliding_load, w.sliding_load);
+  add(wear.behind_face_steps, w.behind_face_steps);
 }
 
 void LinerCoupler::Impl::record_impulse(const std::vector<charge::Vec3>& impulse, double duration) {
@@ -497,6 +498,13 @@ void LinerCoupler::sample(double time, double shell_angle) {
 
 void LinerCoupler::collect_wear(charge::ChargeSolver& solver) { impl_->add_wear(solver.take_wall_wear()); }
 
+double LinerCoupler::behind_face_contact_steps() const {
+  double sum = 0;
+  for (double x : impl_->wear.behind_face_steps)
+    sum += x;
+  return sum;
+}
+
 LinerEnergy LinerCoupler::energy() const {
   const structure::EnergyReport e = impl_->model->energies();
   return {e.kinetic + e.strain, e.external_work, e.damping_dissipation, e.body_force_work};
@@ -671,6 +679,7 @@ void LinerCoupler::write_results(ResultFile& result, double steady_duration, dou
   result.write_vector("/wear/impact_angle_energy", full(d.wear.impact_angle_energy), "J");
   result.write_vector("/wear/impact_count", full(d.wear.impact_count), "1");
   result.write_vector("/wear/sliding_load", full(d.wear.sliding_load), "N m");
+  result.write_vector("/wear/behind_face_steps", full(d.wear.behind_face_steps), "1");
   result.write_vector("/wear/archard_volume", archard, "m^3");
   result.write_vector("/wear/mean_pressure", pressure, "Pa");
   result.write_vector("/wear/mean_shear_stress", shear, "Pa");

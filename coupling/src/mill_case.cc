@@ -115,7 +115,9 @@ MillModel build_mill_model(const MillCase& c, const meshes::SurfaceMesh* liner_s
     m.walls.append(meshes::end_wall_disc(r_shell, 0.0, true, c.profile.max_segment_length * 4));
     m.walls.append(meshes::end_wall_disc(r_shell, L, false, c.profile.max_segment_length * 4));
   }
-  m.solid_wall_triangle_count = m.walls.triangles.size();
+  // The walls so far face a solid (liner, end walls): one-sided in the charge's contact. The STL
+  // walls after them are two-sided sheets.
+  const std::size_t solid_wall_triangles = m.walls.triangles.size();
   if (!c.extra_wall_stl.empty()) {
     try {
       m.walls.append(meshes::read_stl(c.extra_wall_stl));
@@ -265,7 +267,7 @@ MillModel build_mill_model(const MillCase& c, const meshes::SurfaceMesh* liner_s
     for (int k = 0; k < 3; ++k) s.wall_triangle.push_back(int(t[k]));
   s.wall_triangle_material.assign(m.walls.triangles.size(), liner);
   s.wall_triangle_one_sided.assign(m.walls.triangles.size(), 0);
-  std::fill_n(s.wall_triangle_one_sided.begin(), m.solid_wall_triangle_count, 1);
+  std::fill_n(s.wall_triangle_one_sided.begin(), solid_wall_triangles, 1);
   return m;
 }
 

@@ -402,6 +402,8 @@ RunSummary run_mill(const Case& c, bool progress) {
     result.set_attribute("/coupling", "liner_mass_kg", coupler->liner_mass());
     result.set_attribute("/coupling", "axial", std::string(c.mill.periodic ? "periodic charge slice, plane-strain liner"
                                                                            : "end walls, liner of the same length"));
+    std::printf("  contact-steps with a ball's centre behind a liner face, at full speed: %.0f\n",
+                coupler->behind_face_contact_steps());
     std::printf("  wall time: charge %.1f s, structure %.1f s, exchange %.1f s (%.1f%%)\n", tm.charge, tm.structure,
                 tm.exchange, 100 * tm.exchange / std::max(tm.charge + tm.structure + tm.exchange, 1e-12));
   }

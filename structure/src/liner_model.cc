@@ -160,14 +160,13 @@ void LinerModel::Impl::build_cell_data() {
   cell_jxw.resize(n * kQuadPoints);
   cell_material.resize(n);
   cell_center.resize(n);
-  cell_eigenvalue_bound.resize(n);
   cell_vertices.resize(n * kNodes);
   cell_active_index.resize(n);
   cell_max_von_mises.assign(n, 0.0);
   cell_max_abs_pressure.assign(n, 0.0);
   round_off_force = 0.0;
 
-  DistributedVector mass(partitioner);
+  DistributedVector mass(partitioner), cell_stiffness(partitioner);
   std::size_t c = 0;
   for (const auto& cell : dof_handler.active_cell_iterators()) {
     if (!cell->is_locally_owned())
@@ -211,7 +210,9 @@ void LinerModel::Impl::build_cell_data() {
         S(i, j) = 0.5 * (Ke[kCellDofs * i + j] + Ke[kCellDofs * j + i]) /
                   std::sqrt(mat.density * vol[i / 3] * mat.density * vol[j / 3]);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kCellDofs, kCellDofs>> eig(S, Eigen::EigenvaluesOnly);
-    cell_eigenvalue_bound[c] = eig.eigenvalues().maxCoeff();
+    const double lambda = eig.eigenvalues().maxCoeff();
+    for (unsigned a = 0; a < kNodes; ++a)
+      cell_stiffness.local_element(cell_local_dofs[c * kCellDofs + 3 * a]) += lambda * mat.density * vol[a];
     double cell_volume = 0.0;
     for (int q = 0; q < kQuadPoints; ++q)
       cell_volume += cell_jxw[c * kQuadPoints + q];
@@ -225,6 +226,8 @@ void LinerModel::Impl::build_cell_data() {
   round_off_force = std::numeric_limits<double>::epsilon() * std::sqrt(Utilities::MPI::sum(round_off_force, comm));
   mass.compress(VectorOperation::add);
   mass.update_ghost_values();
+  cell_stiffness.compress(VectorOperation::add);
+  cell_stiffness.update_ghost_values();
 
   // Owned nodes with their masses and fixed components.
   nodes.clear();
@@ -244,6 +247,7 @@ void LinerModel::Impl::build_cell_data() {
         node.X[d] = cell->vertex(a)[d];
       }
       node.mass = mass.local_element(node.dof[0]);
+      node.cell_stiffness = cell_stiffness.local_element(node.dof[0]);
       node_of_mesh_vertex[vtx] = static_cast<std::int32_t>(nodes.size());
       nodes.push_back(node);
     }
@@ -282,11 +286,13 @@ void LinerModel::Impl::build_nodes_and_surface(const meshes::HexMesh& mesh) {
   const std::size_t ns = surface.mesh_vertex.size();
   std::vector<std::uint64_t> dofs(3 * ns, 0);
   surface_node.assign(ns, -1);
+  node_on_surface.assign(nodes.size(), 0);
   for (std::size_t i = 0; i < ns; ++i) {
     const int n = node_of_mesh_vertex[surface.mesh_vertex[i]];
     surface_node[i] = n;
     if (n < 0)
       continue;
+    node_on_surface[std::size_t(n)] = 1;
     for (unsigned d = 0; d < 3; ++d)
       dofs[3 * i + d] = partitioner->local_to_global(nodes[n].dof[d]);
   }
@@ -295,13 +301,6 @@ void LinerModel::Impl::build_nodes_and_surface(const meshes::HexMesh& mesh) {
   for (std::size_t i = 0; i < ns; ++i)
     surface.dof[i] = {dofs[3 * i], dofs[3 * i + 1], dofs[3 * i + 2]};
   surface_forces.assign(3 * ns, 0.0);
-}
-
-double LinerModel::Impl::element_eigenvalue_bound() const {
-  double local = 0.0;
-  for (double e : cell_eigenvalue_bound)
-    local = std::max(local, e);
-  return Utilities::MPI::max(local, comm);
 }
 
 void LinerModel::Impl::sum_over_ranks(std::vector<double>& values) const {
@@ -410,12 +409,11 @@ void LinerModel::Impl::internal_force(InternalForceMethod method, DistributedVec
 }
 
 Vector3 LinerModel::Impl::body_acceleration(const Vector3& x, const Vector3& vel) const {
-  const double c = std::cos(frame.angle), s = std::sin(frame.angle);
-  const Vector3& g = frame.gravity;
+  const Vector3& g = frame_gravity;
   const double w = frame.omega, wd = frame.omega_dot;
   // R(-theta) g + omega^2 (x, y, 0) - 2 omega e_z x v - omega_dot e_z x x
-  return {c * g[0] + s * g[1] + w * w * x[0] + 2.0 * w * vel[1] + wd * x[1],
-          -s * g[0] + c * g[1] + w * w * x[1] - 2.0 * w * vel[0] - wd * x[0], g[2]};
+  return {g[0] + w * w * x[0] + 2.0 * w * vel[1] + wd * x[1], g[1] + w * w * x[1] - 2.0 * w * vel[0] - wd * x[0],
+          g[2]};
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -431,63 +429,74 @@ std::uint64_t LinerModel::cell_count() const { return impl_->triangulation.n_glo
 std::uint64_t LinerModel::locally_owned_dof_count() const { return impl_->owned_dofs.n_elements(); }
 unsigned LinerModel::rank_count() const { return Utilities::MPI::n_mpi_processes(impl_->comm); }
 
-NodeOscillator LinerModel::Impl::surface_oscillator(double contact_stiffness, double contact_damping) const {
+NodeOscillator LinerModel::Impl::node_oscillator(const OwnedNode& node, bool with_contact, double contact_stiffness,
+                                                 double contact_damping) const {
   NodeOscillator o;
-  o.omega2_cells = element_eigenvalue_bound();
+  o.cell_stiffness = node.cell_stiffness;
   o.alpha = options.rayleigh_alpha;
   o.beta = options.rayleigh_beta;
-  o.contact_stiffness = std::max(0.0, contact_stiffness);
-  o.contact_damping = std::max(0.0, contact_damping);
+  if (with_contact) {
+    o.contact_stiffness = std::max(0.0, contact_stiffness);
+    o.contact_damping = std::max(0.0, contact_damping);
+  }
   return o;
 }
 
 double LinerModel::critical_time_step(double contact_stiffness, double contact_damping) const {
   const Impl& m = *impl_;
-  const NodeOscillator contact = m.surface_oscillator(contact_stiffness, contact_damping);
-  NodeOscillator cells = contact;
-  cells.contact_stiffness = cells.contact_damping = 0.0;
-  // Interior nodes: the cells' bound alone, whatever the mass.
-  double local = central_difference_critical_step(cells, 1.0);
-  if (contact.contact_stiffness > 0.0 || contact.contact_damping > 0.0)
-    for (int n : m.surface_node)
-      if (n >= 0)
-        local = std::min(local, central_difference_critical_step(contact, m.nodes[std::size_t(n)].mass));
+  double local = std::numeric_limits<double>::infinity();
+  for (std::size_t n = 0; n < m.nodes.size(); ++n)
+    local = std::min(local, central_difference_critical_step(
+                                m.node_oscillator(m.nodes[n], m.node_on_surface[n], contact_stiffness, contact_damping),
+                                m.nodes[n].mass));
   return Utilities::MPI::min(local, m.comm);
 }
 
-double LinerModel::contact_surface_mass_needed(double dt, double contact_stiffness, double contact_damping) const {
-  const Impl& m = *impl_;
-  const NodeOscillator o = m.surface_oscillator(contact_stiffness, contact_damping);
-  const double stable_mass = central_difference_stable_mass(o, dt / m.options.time_step_safety);
-  double needed = 0.0;
-  if (!std::isfinite(stable_mass)) {
-    needed = std::numeric_limits<double>::infinity();
-  } else {
-    for (int n : m.surface_node)
-      if (n >= 0)
-        needed += std::max(0.0, stable_mass - m.nodes[std::size_t(n)].mass);
+double LinerModel::Impl::surface_mass_deficit(double dt, double contact_stiffness, double contact_damping,
+                                              std::vector<std::pair<std::size_t, double>>* raise) const {
+  const double dt_bare = dt / options.time_step_safety;
+  double deficit = 0.0;
+  bool interior_unstable = false;
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    const NodeOscillator o = node_oscillator(nodes[n], node_on_surface[n], contact_stiffness, contact_damping);
+    if (!node_on_surface[n]) {
+      // Only the contact surface gets mass: a node inside must be stable at dt as it is.
+      interior_unstable = interior_unstable || central_difference_critical_step(o, nodes[n].mass) < dt_bare;
+      continue;
+    }
+    // A hair above the closed form, so that round-off in the critical step's own closed form
+    // cannot put dt above it once the mass is set.
+    const double stable_mass = central_difference_stable_mass(o, dt_bare) * (1 + 1e-12);
+    if (!std::isfinite(stable_mass)) {
+      interior_unstable = true;
+    } else if (nodes[n].mass < stable_mass) {
+      deficit += stable_mass - nodes[n].mass;
+      if (raise)
+        raise->emplace_back(n, stable_mass);
+    }
   }
-  return Utilities::MPI::sum(needed, m.comm);
+  if (Utilities::MPI::max(interior_unstable ? 1 : 0, comm) > 0)
+    return std::numeric_limits<double>::infinity();
+  return Utilities::MPI::sum(deficit, comm);
+}
+
+double LinerModel::contact_surface_mass_needed(double dt, double contact_stiffness, double contact_damping) const {
+  return impl_->surface_mass_deficit(dt, contact_stiffness, contact_damping, nullptr);
 }
 
 double LinerModel::scale_contact_surface_mass(double dt, double contact_stiffness, double contact_damping) {
   Impl& m = *impl_;
   if (m.started)
     throw std::logic_error("LinerModel::scale_contact_surface_mass: only before the first step");
-  const NodeOscillator o = m.surface_oscillator(contact_stiffness, contact_damping);
-  const double stable_mass = central_difference_stable_mass(o, dt / m.options.time_step_safety);
-  if (!std::isfinite(stable_mass))
+  std::vector<std::pair<std::size_t, double>> raise;
+  const double added = m.surface_mass_deficit(dt, contact_stiffness, contact_damping, &raise);
+  if (!std::isfinite(added))
     throw TimeStepError("liner time step " + std::to_string(dt) +
-                            " s is above what the cells allow with any contact-surface mass",
+                            " s is above what the cells inside the liner (or its Rayleigh alpha) allow with any "
+                            "contact-surface mass",
                         m.options.time_step_safety * critical_time_step());
-  double added = 0.0;
-  // A mesh vertex is one surface vertex, so no node is scaled twice.
-  for (int n : m.surface_node)
-    if (n >= 0 && m.nodes[std::size_t(n)].mass < stable_mass) {
-      added += stable_mass - m.nodes[std::size_t(n)].mass;
-      m.nodes[std::size_t(n)].mass = stable_mass;
-    }
-  added = Utilities::MPI::sum(added, m.comm);
+  for (const auto& [n, stable_mass] : raise)
+    m.nodes[n].mass = stable_mass;
   m.added_mass += added;
   return added;
 }
@@ -519,7 +528,13 @@ void LinerModel::set_time_step(double dt, double contact_stiffness, double conta
 double LinerModel::time_step() const { return impl_->dt; }
 double LinerModel::time() const { return impl_->t; }
 std::uint64_t LinerModel::step_count() const { return impl_->steps; }
-void LinerModel::set_frame(const FrameState& frame) { impl_->frame = frame; }
+void LinerModel::set_frame(const FrameState& frame) {
+  Impl& m = *impl_;
+  m.frame = frame;
+  const double c = std::cos(frame.angle), s = std::sin(frame.angle);
+  const Vector3& g = frame.gravity;
+  m.frame_gravity = {c * g[0] + s * g[1], -s * g[0] + c * g[1], g[2]};
+}
 const FrameState& LinerModel::frame() const { return impl_->frame; }
 const ContactSurface& LinerModel::contact_surface() const { return impl_->surface; }
 const std::vector<double>& LinerModel::surface_forces() const { return impl_->surface_forces; }

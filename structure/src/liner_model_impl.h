@@ -36,6 +36,7 @@ struct OwnedNode {
   unsigned dof[3];
   Vector3 X;
   double mass;
+  double cell_stiffness;  ///< C_i of explicit_stability.h: sum of lambda_e m_{e,i} over its cells [N/m]
   bool fixed[3];
 };
 
@@ -68,7 +69,6 @@ class LinerModel::Impl {
   void build_cell_data();
   void build_nodes_and_surface(const meshes::HexMesh& mesh);
   void setup_matrix_free();
-  double element_eigenvalue_bound() const;
 
   // --- evaluation
   /// f = f_int(u) [+ beta K v] over the owned cells, then compress(add). u (and v) must have
@@ -144,7 +144,6 @@ class LinerModel::Impl {
   std::vector<double> cell_jxw;             ///< 8 per cell
   std::vector<unsigned char> cell_material; ///< index into materials
   std::vector<Vector3> cell_center;         ///< reference centre
-  std::vector<double> cell_eigenvalue_bound;  ///< largest eigenvalue of M_e^-1 K_e at reference
   std::vector<std::uint32_t> cell_vertices;  ///< 8 mesh vertex indices per cell
   std::vector<unsigned> cell_active_index;   ///< deal.II active_cell_index, for cell data output
   /// Running maxima of the cell von Mises stress and of |pressure| since the last reset [Pa].
@@ -157,13 +156,22 @@ class LinerModel::Impl {
   std::vector<std::uint8_t> vertex_on_bolted_face;
   double added_mass = 0.0;  ///< contact-surface mass scaling, summed over ranks [kg]
   /// The oscillator of a contact-surface node under a contact spring and dashpot.
-  NodeOscillator surface_oscillator(double contact_stiffness, double contact_damping) const;
+  /// Node n's oscillator (explicit_stability.h); the contact spring and dashpot only on the
+  /// contact surface.
+  NodeOscillator node_oscillator(const OwnedNode& node, bool with_contact, double contact_stiffness,
+                                 double contact_damping) const;
+  /// The mass the contact-surface nodes lack for stability at dt (with time_step_safety), summed
+  /// over the ranks, or infinity when a node inside is unstable at dt; with raise, the owned
+  /// nodes to scale and their stable masses.
+  double surface_mass_deficit(double dt, double contact_stiffness, double contact_damping,
+                              std::vector<std::pair<std::size_t, double>>* raise) const;
   /// eps * sqrt(sum over cells of (P-wave modulus * volume^(2/3))^2): the size of the round-off in
   /// an assembled force vector [N].
   double round_off_force = 0.0;
 
   ContactSurface surface;
   std::vector<int> surface_node;            ///< per surface vertex: index into nodes or -1
+  std::vector<char> node_on_surface;        ///< per owned node: 1 on the contact surface
   std::vector<double> surface_forces;
 
   // Explicit state.
@@ -175,6 +183,8 @@ class LinerModel::Impl {
   std::uint64_t steps = 0;
   bool started = false;  ///< false until the first step (which advances v by half a step)
   FrameState frame;
+  /// The frame's gravity R(-theta) g, kept with frame by set_frame (not per node and step).
+  Vector3 frame_gravity{0.0, -9.81, 0.0};
   EnergyReport work;
   /// cell_loop_force's scratch: each cell's 24 force components, and the quadrature point at
   /// which it inverted (-1 when it did not).

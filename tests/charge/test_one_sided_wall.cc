@@ -24,12 +24,12 @@ namespace {
 // The triangle (0,0,0), (0,0,1), (1,0,1): counterclockwise seen from +y, so its normal is +y.
 const Vec3 ta{0, 0, 0}, tb{0, 0, 1}, tc{1, 0, 1};
 
-OneSidedContact contact_at(Vec3 centre, real radius) {
+WallContact contact_at(Vec3 centre, real radius) {
   return one_sided_contact(centre, radius, ta, tb, tc, closest_point_on_triangle(centre, ta, tb, tc));
 }
 
 TEST(OneSidedContact, InFrontOfTheFaceIsTheTwoSidedContact) {
-  const OneSidedContact c = contact_at(Vec3{real(0.2), real(0.03), real(0.6)}, real(0.05));
+  const WallContact c = contact_at(Vec3{real(0.2), real(0.03), real(0.6)}, real(0.05));
   ASSERT_TRUE(c.touching);
   EXPECT_NEAR(c.distance, 0.03, 1e-15);
   EXPECT_NEAR(c.normal.y, -1.0, 1e-15);
@@ -37,14 +37,14 @@ TEST(OneSidedContact, InFrontOfTheFaceIsTheTwoSidedContact) {
 }
 
 TEST(OneSidedContact, BehindTheFacePushesOutOfTheSolid) {
-  const OneSidedContact c = contact_at(Vec3{real(0.2), real(-0.03), real(0.6)}, real(0.05));
+  const WallContact c = contact_at(Vec3{real(0.2), real(-0.03), real(0.6)}, real(0.05));
   ASSERT_TRUE(c.touching);
   EXPECT_NEAR(c.distance, -0.03, 1e-15);  // overlap r - h = 0.08, more than the radius
   EXPECT_NEAR(c.normal.x, 0.0, 1e-15);
   EXPECT_NEAR(c.normal.y, -1.0, 1e-15);  // toward the wall from the centre: the push is along +y
   EXPECT_NEAR(c.normal.z, 0.0, 1e-15);
   // Exactly on the plane: overlap one radius, still outward.
-  const OneSidedContact on = contact_at(Vec3{real(0.2), real(0), real(0.6)}, real(0.05));
+  const WallContact on = contact_at(Vec3{real(0.2), real(0), real(0.6)}, real(0.05));
   ASSERT_TRUE(on.touching);
   EXPECT_NEAR(on.normal.y, -1.0, 1e-15);
   // Deeper than a radius: the far face of a thin part, not this one.
@@ -53,13 +53,13 @@ TEST(OneSidedContact, BehindTheFacePushesOutOfTheSolid) {
 
 TEST(OneSidedContact, OffTheFaceFromTheFrontAndFromBehind) {
   // Beyond the edge x = 0, in front: the edge pushes, from the edge point to the centre.
-  const OneSidedContact front = contact_at(Vec3{real(-0.03), real(0.03), real(0.6)}, real(0.05));
+  const WallContact front = contact_at(Vec3{real(-0.03), real(0.03), real(0.6)}, real(0.05));
   ASSERT_TRUE(front.touching);
   EXPECT_NEAR(front.distance, std::sqrt(0.0018), 1e-15);
   EXPECT_NEAR(front.normal.x, std::sqrt(0.5), 1e-15);
   EXPECT_NEAR(front.normal.y, -std::sqrt(0.5), 1e-15);
   // The same place mirrored behind the plane: the edge pulls the centre back toward itself.
-  const OneSidedContact behind = contact_at(Vec3{real(-0.03), real(-0.03), real(0.6)}, real(0.05));
+  const WallContact behind = contact_at(Vec3{real(-0.03), real(-0.03), real(0.6)}, real(0.05));
   ASSERT_TRUE(behind.touching);
   EXPECT_NEAR(behind.distance, -std::sqrt(0.0018), 1e-15);
   EXPECT_NEAR(behind.normal.x, -std::sqrt(0.5), 1e-15);
@@ -74,7 +74,7 @@ TEST(OneSidedContact, UnderTheBottomOfADentBothFacesPushOut) {
   for (const auto& tri : {std::array<Vec3, 3>{p0, left, p1}, std::array<Vec3, 3>{p0, p1, right}}) {
     const TriangleClosestPoint cp = closest_point_on_triangle(centre, tri[0], tri[1], tri[2]);
     ASSERT_EQ(cp.feature, TriangleFeature::edge);
-    const OneSidedContact c = one_sided_contact(centre, real(0.05), tri[0], tri[1], tri[2], cp);
+    const WallContact c = one_sided_contact(centre, real(0.05), tri[0], tri[1], tri[2], cp);
     ASSERT_TRUE(c.touching);
     EXPECT_NEAR(c.distance, -0.01, 1e-15);
     EXPECT_NEAR(c.normal.y, -1.0, 1e-15);
@@ -128,6 +128,24 @@ TEST(OneSidedWall, BallRammedPastThePlaneComesBackWithItsSpeed) {
   EXPECT_NEAR(p.velocity[0].y / b.speed, 1.0, 1e-3);
   EXPECT_NEAR(p.velocity[0].x, 0.0, 1e-9);
   EXPECT_NEAR(p.velocity[0].z, 0.0, 1e-9);
+}
+
+TEST(OneSidedWall, WallWearCountsTheStepsTheCentreSpentBehindTheFace) {
+  RammedBall b = rammed_ball(true);
+  b.setup.record_wall_wear = true;
+  auto solver = make_charge_solver(b.setup, Backend::cpu);
+  int behind = 0;
+  const int steps = int(std::ceil(1.5 * b.contact_time / b.setup.time_step));
+  for (int k = 0; k < steps; ++k) {
+    solver->advance(1);
+    behind += solver->snapshot().position[0].y < 0 ? 1 : 0;
+  }
+  const WallWear w = solver->take_wall_wear();
+  double counted = 0;
+  for (double x : w.behind_face_steps) counted += x;
+  // The count is taken where the force is, at the step's start: at most a step off at each end.
+  ASSERT_GT(behind, 100);
+  EXPECT_NEAR(counted, behind, 2.0);
 }
 
 TEST(OneSidedWall, TheSameBallGoesThroughATwoSidedSheet) {

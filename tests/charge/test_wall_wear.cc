@@ -35,10 +35,10 @@ const WearField wear_fields[] = {
     &WallWear::normal_impulse,       &WallWear::shear_impulse,       &WallWear::normal_work,
     &WallWear::shear_work,           &WallWear::normal_dissipation,  &WallWear::shear_dissipation,
     &WallWear::impact_excess_energy, &WallWear::impact_angle_energy, &WallWear::impact_count,
-    &WallWear::sliding_load};
+    &WallWear::sliding_load,         &WallWear::behind_face_steps};
 const char* const wear_names[] = {"normal_impulse", "shear_impulse", "normal_work", "shear_work",
                                   "normal_dissipation", "shear_dissipation", "impact_excess_energy",
-                                  "impact_angle_energy", "impact_count", "sliding_load"};
+                                  "impact_angle_energy", "impact_count", "sliding_load", "behind_face_steps"};
 
 double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 

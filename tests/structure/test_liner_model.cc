@@ -384,6 +384,32 @@ TEST(ExplicitDynamics, TimeStepAboveTheStableOneIsAnErrorWithTheStableValue) {
   EXPECT_LT(e.kinetic + e.strain, 1.1 * e0);
 }
 
+TEST(ExplicitDynamics, NodeWiseIronsBoundIsRigorousOnADistortedColumn) {
+  // Cells of unequal size give unequal lambda_e; the node-wise bound max_i C_i / m_i must still
+  // hold the largest mode: at exactly the critical step (safety 1) the column stays bounded.
+  const meshes::HexMesh mesh =
+      block_mesh(0.1, 0.1, 0.2, 3, 3, 6, 0.35,
+                 testing::BlockBoundaries{LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                                          LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                                          LinerBoundary::bolted_face, LinerBoundary::contact_surface});
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  o.time_step_safety = 1.0;
+  LinerModel m(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  m.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  // Rough initial velocity: every node against its neighbours, so the highest modes are in it.
+  m.set_velocity([](const Vector3& X) {
+    const double s = std::sin(311 * X[0] + 173 * X[1] + 97 * X[2]);
+    return Vector3{0.01 * s, -0.01 * s, 0.005 * s};
+  });
+  m.set_time_step(m.critical_time_step());
+  const double e0 = m.energies().kinetic;
+  for (int s = 0; s < 3000; ++s)
+    m.step();
+  const EnergyReport e = m.energies();
+  EXPECT_LT(e.kinetic + e.strain, 1.1 * e0);
+}
+
 TEST(ExplicitDynamics, ContactSurfaceMassScalingMakesTheStepStableWithTheContactDashpot) {
   Column col;
   StructureOptions o;
@@ -406,7 +432,8 @@ TEST(ExplicitDynamics, ContactSurfaceMassScalingMakesTheStepStableWithTheContact
   EXPECT_GE(o.time_step_safety * model.critical_time_step(k, c), dt * (1 - 1e-12));
   EXPECT_NO_THROW(model.set_time_step(dt, k, c));
   EXPECT_NEAR(model.contact_surface_mass_needed(dt, k, c), 0.0, 1e-15 * before);
-  // Above what the cells allow no mass will do; after the first step the masses are fixed.
+  // Above what the cells inside allow no surface mass will do; after the first step the masses
+  // are fixed.
   EXPECT_TRUE(std::isinf(model.contact_surface_mass_needed(1.01 * model.critical_time_step() , k, c)));
   model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
   model.step();

@@ -110,7 +110,7 @@ below, with a warning on stderr):
         normal_impulse, shear_impulse [N s], normal_work, shear_work,
         normal_dissipation, shear_dissipation, impact_excess_energy,
         impact_angle_energy [J], impact_count [1], sliding_load [N m],
-        archard_volume [m^3], mean_pressure, mean_shear_stress [Pa]
+        behind_face_steps [1], archard_volume [m^3], mean_pressure, mean_shear_stress [Pa]
     /wear                       attrs: duration_s, archard_specific_wear_rate [m^3/(N m)],
                                 part_names (comma-separated, in id order), pitch_length_m
     /energy/ (one entry per completed revolution) drive_work, contact_dissipation,

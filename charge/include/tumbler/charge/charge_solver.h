@@ -115,6 +115,10 @@ struct WallWear {
   std::vector<double> impact_angle_energy;   ///< per new contact: (1/2) m |v|^2 w(alpha) [J]
   std::vector<double> impact_count;          ///< new contacts (collisions begun) on the triangle
   std::vector<double> sliding_load;          ///< sum |F_n| |v_t| dt, Archard's integral [N m]
+  /// Steps of contacts whose particle's centre was behind the (one-sided) face's plane, pushed
+  /// back out of the solid with an overlap above its radius: how often a ball was rammed that
+  /// deep into the rubber.
+  std::vector<double> behind_face_steps;
 };
 
 /// Counters a run reports.

@@ -169,6 +169,7 @@ TUMBLER_HD_INLINE void record_wall_wear(const TriangleWallView& w, int t, const 
            h.normal_dissipation - start.normal_dissipation);
   add_wear(w, WallWearQuantity::shear_dissipation, t, h.shear_dissipation - start.shear_dissipation);
   add_wear(w, WallWearQuantity::sliding_load, t, fn_mag * vt * dt);
+  if (k.overlap > k.effective_radius) add_wear(w, WallWearQuantity::behind_face_steps, t, real(1));
   if (start.began) record_wall_impact(w, t, k.relative_velocity, vn, mass);
 }
 
@@ -376,19 +377,11 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
     const int* v = &w.triangle[3 * t];
     const Vec3 a = w.vertex[v[0]], b = w.vertex[v[1]], cc = w.vertex[v[2]];
     const TriangleClosestPoint cp = closest_point_on_triangle(q, a, b, cc);
-    if (w.triangle_one_sided && w.triangle_one_sided[t]) {
-      const OneSidedContact o = one_sided_contact(q, ri, a, b, cc, cp);
-      if (!o.touching) continue;
-      c[nc].normal = o.normal;
-      c[nc].distance = o.distance;
-    } else {
-      const Vec3 r = cp.point - q;
-      const real d2 = norm2(r);
-      if (d2 >= ri * ri || d2 == real(0)) continue;
-      const real d = std::sqrt(d2);
-      c[nc].normal = (real(1) / d) * r;
-      c[nc].distance = d;
-    }
+    const WallContact o = w.triangle_one_sided && w.triangle_one_sided[t] ? one_sided_contact(q, ri, a, b, cc, cp)
+                                                                           : two_sided_contact(q, ri, cp);
+    if (!o.touching) continue;
+    c[nc].normal = o.normal;
+    c[nc].distance = o.distance;
     c[nc].closest = cp;
     c[nc].entry = e;
     c[nc].accepted = 0;

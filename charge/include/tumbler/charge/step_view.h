@@ -49,8 +49,9 @@ enum class WallWearQuantity : int {
   impact_angle_energy,
   impact_count,
   sliding_load,
+  behind_face_steps,
 };
-inline constexpr int wall_wear_quantity_count = 10;
+inline constexpr int wall_wear_quantity_count = 11;
 
 /// Triangle walls, stored in the frame turning with the shell (the mill's liners, lifters and
 /// end walls are bolted to it; a wall that does not turn uses omega = 0).

@@ -49,6 +49,23 @@ TUMBLER_HD_INLINE TriangleClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a,
   return {a + v * ab + w * ac, 1 - v - w, v, w, TriangleFeature::face};
 }
 
+/// A sphere's contact with one triangle, before the smooth-wall rule.
+struct WallContact {
+  int touching;  ///< 0: no contact
+  Vec3 normal;   ///< unit, from the centre toward where the push comes from (-push direction)
+  real distance; ///< centre's distance in front of the surface; < 0 behind it
+};
+
+/// The two-sided rule (a sheet, or a one-sided wall's convex corner): the closest point pushes
+/// the centre away from itself when it is closer than the radius.
+TUMBLER_HD_INLINE WallContact two_sided_contact(Vec3 centre, real radius, const TriangleClosestPoint& closest) {
+  const Vec3 r = closest.point - centre;
+  const real d2 = norm2(r);
+  if (d2 >= radius * radius || d2 == real(0)) return {0, Vec3{0, 0, 0}, 0};
+  const real d = std::sqrt(d2);
+  return {1, (real(1) / d) * r, d};
+}
+
 /// A sphere against the face of a solid (a one-sided triangle, its normal n along (b - a) x (c - a)
 /// pointing out of the solid). The two-sided rule takes the normal from the centre to the closest
 /// point, so a centre that has crossed the surface (a small ball rammed into soft rubber) is pushed
@@ -65,14 +82,8 @@ TUMBLER_HD_INLINE TriangleClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a,
 ///    drops this candidate, its point lying in the face's plane.
 /// Deeper than r is not a contact: the wall lists reach r plus the skin, and the far face of a
 /// thin part must not catch a ball in front of its near face.
-struct OneSidedContact {
-  int touching;  ///< 0: no contact
-  Vec3 normal;   ///< unit, from the centre toward where the push comes from (-push direction)
-  real distance; ///< centre's distance in front of the surface; < 0 behind it
-};
-
-TUMBLER_HD_INLINE OneSidedContact one_sided_contact(Vec3 centre, real radius, Vec3 a, Vec3 b, Vec3 c,
-                                                    const TriangleClosestPoint& closest) {
+TUMBLER_HD_INLINE WallContact one_sided_contact(Vec3 centre, real radius, Vec3 a, Vec3 b, Vec3 c,
+                                                const TriangleClosestPoint& closest) {
   const Vec3 n_raw = cross(b - a, c - a);
   const real n_len = std::sqrt(norm2(n_raw));
   if (!(n_len > real(0))) return {0, Vec3{0, 0, 0}, 0};  // degenerate triangle: no face to push from
@@ -82,12 +93,13 @@ TUMBLER_HD_INLINE OneSidedContact one_sided_contact(Vec3 centre, real radius, Ve
     if (h >= radius || h <= -radius) return {0, Vec3{0, 0, 0}, 0};
     return {1, real(-1) * n, h};
   }
-  const Vec3 r = closest.point - centre;
-  const real d2 = norm2(r);
-  if (d2 >= radius * radius || d2 == real(0)) return {0, Vec3{0, 0, 0}, 0};
-  const real d = std::sqrt(d2);
-  if (h > real(0)) return {1, (real(1) / d) * r, d};
-  return {1, (real(-1) / d) * r, -d};
+  WallContact edge = two_sided_contact(centre, radius, closest);
+  if (edge.touching && !(h > real(0))) {
+    // Behind the plane: toward the closest point, at a negative distance.
+    edge.normal = real(-1) * edge.normal;
+    edge.distance = -edge.distance;
+  }
+  return edge;
 }
 
 /// A sphere-triangle contact candidate, before the smooth-wall rule is applied.

@@ -102,6 +102,9 @@ class LinerCoupler {
   void sample(double time, double shell_angle);
   /// Adds the charge's wear since the last call to the run's totals.
   void collect_wear(charge::ChargeSolver& solver);
+  /// The contact-steps at full speed with a ball's centre behind a liner face (pushed back out
+  /// of the rubber with more than its radius of overlap), summed over the surface.
+  double behind_face_contact_steps() const;
 
   LinerEnergy energy() const;
   CouplingTimers timers() const;

@@ -68,9 +68,6 @@ struct MillModel {
   meshes::ProfileOutline outline;
   meshes::SurfaceMesh walls;            ///< liner (+ end walls, + STL), shell frame
   std::size_t liner_vertex_count = 0;   ///< the liner's vertices come first in walls
-  /// Triangles of walls that face a solid (liner, end walls; they come first): one-sided in
-  /// the charge's contact. The STL walls after them are two-sided sheets.
-  std::size_t solid_wall_triangle_count = 0;
   std::vector<std::string> material_names;  ///< particle materials then "liner"
   std::vector<long long> count_per_class;
   double critical_speed_rpm = 0, omega = 0;  ///< omega at full speed [rad/s]
