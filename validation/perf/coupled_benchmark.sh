@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Wall time per revolution of the coupled pilot-mill slice against the rigid run on the same
 # backend, split into charge, structure and exchange: one JSON line per run on stdout.
-#   validation/perf/coupled_benchmark.sh [TUMBLER] [CLASSES] [REVOLUTIONS]
+#   validation/perf/coupled_benchmark.sh [TUMBLER] [CLASSES] [REVOLUTIONS] [ADDED_MASS_LIMIT]
 # TUMBLER: the program (default build/tumbler); CLASSES: Charge/Size classes (default the
 # embedded default's 20/30 mm; the validation's graded 10/20/30 mm is
 # "0.010:0.3333333333:steel, 0.020:0.3333333333:steel, 0.030:0.3333333334:steel");
-# REVOLUTIONS: measured at full speed (default 0.05; the figure is scaled to one revolution).
+# REVOLUTIONS: measured at full speed (default 0.05; the figure is scaled to one revolution);
+# ADDED_MASS_LIMIT: Coupling/Added mass limit (default the parameter's default, 0.05; the
+# validation case's is 0.16).
 # The runs settle (0.3 s) and spin up (0.2 s) first; the figure per revolution is the wall time
 # at full speed over the revolutions turned there, and the charge/structure/exchange shares are
 # those of the whole run. A benchmark, never a timed test.
@@ -14,6 +16,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 tumbler="${1:-$here/../../build/tumbler}"
 classes="${2:-0.020:0.5:steel, 0.030:0.5:steel}"
 revolutions="${3:-0.05}"
+added_mass_limit="${4:-0.05}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 for liner in rigid deformable; do
@@ -28,6 +31,7 @@ subsection Charge
 end
 subsection Coupling
   set Liner = $liner
+  set Added mass limit = $added_mass_limit
 end
 subsection Output
   set Directory = $work/$liner
