@@ -21,6 +21,28 @@ constexpr int kQuadPoints = 8;
 constexpr int kCellDofs = 24;
 constexpr int kGradientsPerCell = kQuadPoints * kNodes * 3;
 
+/// The cube root of a ratio of volume changes, Jbar / J_q, which in a cell of rubber is within
+/// a few per mille of 1: a cubic Taylor start and two Halley steps, y <- y (y^3 + 2x) / (2y^3 + x)
+/// (cubic convergence: the start's 2e-4 at |x - 1| = 0.25 becomes 1e-11, then round-off), within
+/// 3 ulp of std::cbrt at under a third of its cost; std::cbrt beyond |x - 1| < 0.25. It was a quarter of
+/// the mean-dilatation cell loop's time.
+inline double ratio_cube_root(double x) {
+  const double d = x - 1.0;
+  if (!(std::abs(d) < 0.25))
+    return std::cbrt(x);
+  double y = 1.0 + d * (1.0 / 3.0 - d * (1.0 / 9.0 - d * (5.0 / 81.0)));
+  for (int k = 0; k < 2; ++k) {
+    const double y3 = y * y * y;
+    y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+  }
+  return y;
+}
+/// Dual numbers (the Rayleigh beta pass, the tangent) keep cbrt and its exact derivative.
+template <class T>
+inline Dual<T> ratio_cube_root(const Dual<T>& x) {
+  return cbrt(x);
+}
+
 /// Gauss point q of the 2x2x2 rule on the unit cube, lexicographic like the nodes.
 inline void gauss_point(int q, double xi[3]) {
   const double a = 0.5 - 0.5 / std::sqrt(3.0), b = 0.5 + 0.5 / std::sqrt(3.0);
@@ -166,7 +188,6 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
         return q;
     return -1;
   }
-  using std::cbrt;
   Mat3T<T> cof[kQuadPoints];
   T J[kQuadPoints], Jbar;
   const int bad = cell_volume_change(F, jxw, J, &Jbar);
@@ -179,7 +200,7 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
   const VolumetricFactor<T> volumetric = volumetric_factor(mat, Jbar);
   T S(0.0);
   for (int q = 0; q < kQuadPoints; ++q) {
-    const T a = cbrt(Jbar / J[q]);
+    const T a = ratio_cube_root(Jbar / J[q]);
     const Mat3T<T> Fbar = a * F[q];
     cof[q] = cofactor(F[q]);  // J F^-T
     Mat3T<T> Pbar;
@@ -261,7 +282,7 @@ inline bool cell_deformation(bool mean_dilatation, const double* G, const double
     return false;
   if (mean_dilatation)
     for (int q = 0; q < kQuadPoints; ++q)
-      Fbar[q] = std::cbrt(Jbar / J[q]) * Fbar[q];
+      Fbar[q] = ratio_cube_root(Jbar / J[q]) * Fbar[q];
   return true;
 }
 

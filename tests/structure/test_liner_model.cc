@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -160,6 +161,17 @@ TEST(PatchTest, HomogeneousDeformationLeavesInteriorNodesInEquilibrium) {
 }
 
 // ---- Three evaluations of the internal force ----------------------------------------------------
+
+TEST(CellKernelMath, RatioCubeRootIsStdCbrtToRoundOff) {
+  EXPECT_EQ(detail::ratio_cube_root(1.0), 1.0);
+  for (double x = 0.5; x < 2.0; x += 1.37e-4) {
+    const double exact = std::cbrt(x);
+    EXPECT_NEAR(detail::ratio_cube_root(x), exact, 4 * std::numeric_limits<double>::epsilon() * exact) << x;
+  }
+  // The dual pass keeps the derivative (cbrt x)' = 1 / (3 x^(2/3)).
+  const Dual<double> y = detail::ratio_cube_root(Dual<double>(1.1, 1.0));
+  EXPECT_NEAR(y.d, 1.0 / (3.0 * std::cbrt(1.1 * 1.1)), 1e-15);
+}
 
 TEST(InternalForce, CellLoopMatrixFreeAndAssembledResidualAgree) {
   const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
