@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "cell_lanes.h"
 #include "tumbler/structure/dual_number.h"
 #include "tumbler/structure/hyperelastic_material.h"
 #include "tumbler/structure/mat3.h"
@@ -24,17 +25,29 @@ constexpr int kGradientsPerCell = kQuadPoints * kNodes * 3;
 /// The cube root of a ratio of volume changes, Jbar / J_q, which in a cell of rubber is within
 /// a few per mille of 1: a cubic Taylor start and two Halley steps, y <- y (y^3 + 2x) / (2y^3 + x)
 /// (cubic convergence: the start's 2e-4 at |x - 1| = 0.25 becomes 1e-11, then round-off), within
-/// 3 ulp of std::cbrt at under a third of its cost; std::cbrt beyond |x - 1| < 0.25. It was a quarter of
-/// the mean-dilatation cell loop's time.
-inline double ratio_cube_root(double x) {
-  const double d = x - 1.0;
-  if (!(std::abs(d) < 0.25))
-    return std::cbrt(x);
-  double y = 1.0 + d * (1.0 / 3.0 - d * (1.0 / 9.0 - d * (5.0 / 81.0)));
+/// 3 ulp of std::cbrt at a fraction of its cost, and free of branches, so that it runs in SIMD
+/// lanes; std::cbrt beyond |x - 1| < 0.25. The callers below take std::cbrt beyond that.
+template <class T>
+inline T ratio_cube_root_near_one(const T& x) {
+  const T d = x - 1.0;
+  T y = 1.0 + d * (1.0 / 3.0 - d * (1.0 / 9.0 - d * (5.0 / 81.0)));
   for (int k = 0; k < 2; ++k) {
-    const double y3 = y * y * y;
+    const T y3 = y * y * y;
     y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
   }
+  return y;
+}
+inline bool ratio_near_one(double x) {
+  return std::abs(x - 1.0) < 0.25;
+}
+inline double ratio_cube_root(double x) {
+  return ratio_near_one(x) ? ratio_cube_root_near_one(x) : std::cbrt(x);
+}
+inline Lanes ratio_cube_root(const Lanes& x) {
+  Lanes y = ratio_cube_root_near_one(x);
+  for (int l = 0; l < kLanes; ++l)
+    if (!ratio_near_one(x[l]))
+      y.set(l, std::cbrt(x[l]));
   return y;
 }
 /// Dual numbers (the Rayleigh beta pass, the tangent) keep cbrt and its exact derivative.
@@ -124,11 +137,12 @@ inline double cell_geometry(const double x[kNodes][3], double* G, double* jxw, d
   return min_det;
 }
 
-/// Deformation gradient F = I + sum_a u_a (x) G_qa at Gauss point q.
-template <class T>
-inline Mat3T<T> deformation_gradient(const double* G, int q, const T* ue) {
+/// Deformation gradient F = I + sum_a u_a (x) G_qa at Gauss point q. R, the type of the
+/// reference geometry (G, jxw), is double, or Lanes for a group of cells.
+template <class T, class R>
+inline Mat3T<T> deformation_gradient(const R* G, int q, const T* ue) {
   Mat3T<T> F = identity<T>();
-  const double* g = G + q * kNodes * 3;
+  const R* g = G + q * kNodes * 3;
   for (int a = 0; a < kNodes; ++a)
     for (int c = 0; c < 3; ++c)
       for (int d = 0; d < 3; ++d)
@@ -137,9 +151,9 @@ inline Mat3T<T> deformation_gradient(const double* G, int q, const T* ue) {
 }
 
 /// fe[3a + c] += sum_d P_cd G_qad * w  (the virtual work of P on the shape gradients).
-template <class T>
-inline void add_stress_work(const double* G, int q, const Mat3T<T>& P, double w, T* fe) {
-  const double* g = G + q * kNodes * 3;
+template <class T, class R>
+inline void add_stress_work(const R* G, int q, const Mat3T<T>& P, const R& w, T* fe) {
+  const R* g = G + q * kNodes * 3;
   for (int a = 0; a < kNodes; ++a)
     for (int c = 0; c < 3; ++c)
       fe[3 * a + c] +=
@@ -161,10 +175,10 @@ inline void add_stress_work(const double* G, int q, const Mat3T<T>& P, double w,
 
 /// J_q = det F_q at the Gauss points and the cell's mean volume change Jbar = (1/V0) sum_q w_q J_q.
 /// Returns -1, or the first Gauss point where J_q is not positive.
-template <class T>
-inline int cell_volume_change(const Mat3T<T>* F, const double* jxw, T* J, T* Jbar) {
+template <class T, class R>
+inline int cell_volume_change(const Mat3T<T>* F, const R* jxw, T* J, T* Jbar) {
   T sum(0.0);
-  double V0 = 0.0;
+  R V0(0.0);
   for (int q = 0; q < kQuadPoints; ++q) {
     J[q] = determinant(F[q]);
     if (!(J[q] > 0.0))
@@ -179,9 +193,9 @@ inline int cell_volume_change(const Mat3T<T>* F, const double* jxw, T* J, T* Jba
 /// The stresses P_eff,q that do work on grad N at the Gauss points, from the deformation gradients
 /// F_q and weights jxw_q of one cell. Returns -1, or the first Gauss point where a Jacobian is not
 /// positive. Shared by the cell loop and the matrix-free operator.
-template <class T>
+template <class T, class R>
 inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, const Mat3T<T>* F,
-                            const double* jxw, Mat3T<T>* Peff) {
+                            const R* jxw, Mat3T<T>* Peff) {
   if (!mean_dilatation) {
     for (int q = 0; q < kQuadPoints; ++q)
       if (!first_piola(mat, F[q], &Peff[q]))
@@ -193,7 +207,7 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
   const int bad = cell_volume_change(F, jxw, J, &Jbar);
   if (bad >= 0)
     return bad;
-  double V0 = 0.0;
+  R V0(0.0);
   for (int q = 0; q < kQuadPoints; ++q)
     V0 += jxw[q];
   // det Fbar_q = Jbar at every point: the law's J-dependent factor is taken once per cell.
@@ -221,9 +235,9 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
 /// Internal force of one cell fe = d/due sum_q w_q W(Fbar_q) (overwritten), for T = double or
 /// Dual<double> (then fe.d is the tangent stiffness applied to ue.d). Returns -1, or the first
 /// Gauss point where a Jacobian is not positive.
-template <class T>
-inline int cell_force(const MaterialConstants& mat, bool mean_dilatation, const double* G, const double* jxw,
-                      const T* ue, T* fe) {
+template <class T, class R>
+inline int cell_force(const MaterialConstants& mat, bool mean_dilatation, const R* G, const R* jxw, const T* ue,
+                      T* fe) {
   Mat3T<T> F[kQuadPoints], P[kQuadPoints];
   for (int q = 0; q < kQuadPoints; ++q)
     F[q] = deformation_gradient(G, q, ue);

@@ -152,6 +152,50 @@ void LinerModel::Impl::distribute_dofs() {
   constraints.close();
 }
 
+void LinerModel::Impl::build_cell_groups() {
+  using detail::kLanes;
+  const std::size_t n = cell_material.size();
+  group_cells.clear();
+  group_size.clear();
+  group_material.clear();
+  for (unsigned char m = 0; m < materials.size(); ++m) {
+    std::vector<unsigned> cells;
+    for (std::size_t c = 0; c < n; ++c)
+      if (cell_material[c] == m)
+        cells.push_back(unsigned(c));
+    for (std::size_t first = 0; first < cells.size(); first += kLanes) {
+      const std::size_t size = std::min<std::size_t>(kLanes, cells.size() - first);
+      for (std::size_t l = 0; l < std::size_t(kLanes); ++l)
+        group_cells.push_back(cells[first + std::min(l, size - 1)]);
+      group_size.push_back(static_cast<unsigned char>(size));
+      group_material.push_back(m);
+    }
+  }
+  const std::size_t groups = group_size.size();
+  group_gradients.resize(groups * kGradientsPerCell);
+  group_jxw.resize(groups * kQuadPoints);
+  for (std::size_t g = 0; g < groups; ++g)
+    for (int l = 0; l < kLanes; ++l) {
+      const std::size_t c = group_cells[g * kLanes + std::size_t(l)];
+      for (int i = 0; i < kGradientsPerCell; ++i)
+        group_gradients[g * kGradientsPerCell + std::size_t(i)].set(l, cell_gradients[c * kGradientsPerCell + std::size_t(i)]);
+      for (int q = 0; q < kQuadPoints; ++q)
+        group_jxw[g * kQuadPoints + std::size_t(q)].set(l, cell_jxw[c * kQuadPoints + std::size_t(q)]);
+    }
+
+  // Each local vector entry's shares of cell_force, in cell order (a counting sort).
+  const std::size_t entries = partitioner->locally_owned_size() + partitioner->n_ghost_indices();
+  dof_share_start.assign(entries + 1, 0);
+  for (std::size_t i = 0; i < n * kCellDofs; ++i)
+    ++dof_share_start[cell_local_dofs[i] + 1];
+  for (std::size_t k = 0; k < entries; ++k)
+    dof_share_start[k + 1] += dof_share_start[k];
+  dof_share.resize(n * kCellDofs);
+  std::vector<unsigned> next(dof_share_start.begin(), dof_share_start.end() - 1);
+  for (std::size_t i = 0; i < n * kCellDofs; ++i)
+    dof_share[next[cell_local_dofs[i]]++] = unsigned(i);
+}
+
 void LinerModel::Impl::build_cell_data() {
   const std::size_t n = triangulation.n_locally_owned_active_cells();
   cell_local_dofs.resize(n * kCellDofs);
@@ -224,6 +268,7 @@ void LinerModel::Impl::build_cell_data() {
     ++c;
   }
   round_off_force = std::numeric_limits<double>::epsilon() * std::sqrt(Utilities::MPI::sum(round_off_force, comm));
+  build_cell_groups();
   mass.compress(VectorOperation::add);
   mass.update_ghost_values();
   cell_stiffness.compress(VectorOperation::add);
@@ -364,37 +409,77 @@ void LinerModel::Impl::raise_if_inverted(const Inversion& record) const {
   throw InvertedElementError(msg.str(), Vector3{info[0], info[1], info[2]});
 }
 
+void LinerModel::Impl::group_force(const DistributedVector& uu, std::size_t g) const {
+  using detail::kLanes;
+  using detail::Lanes;
+  const unsigned* cells = &group_cells[g * kLanes];
+  Lanes ue[kCellDofs], fe[kCellDofs];
+  for (int l = 0; l < kLanes; ++l) {
+    const unsigned* idx = &cell_local_dofs[std::size_t(cells[l]) * kCellDofs];
+    for (int i = 0; i < kCellDofs; ++i)
+      ue[i].set(l, uu.local_element(idx[i]));
+  }
+  const MaterialConstants& mat = materials[group_material[g]];
+  const int bad = detail::cell_force(mat, mean_dilatation, &group_gradients[g * kGradientsPerCell],
+                                     &group_jxw[g * kQuadPoints], ue, fe);
+  for (int l = 0; l < group_size[g]; ++l) {
+    const std::size_t c = cells[l];
+    double* out = &cell_force[c * kCellDofs];
+    if (bad < 0) {
+      for (int i = 0; i < kCellDofs; ++i)
+        out[i] = fe[i][l];
+      cell_inverted_at[c] = -1;
+    } else {
+      double u1[kCellDofs];
+      gather_cell(uu, c, u1);
+      cell_inverted_at[c] = detail::cell_force(mat, mean_dilatation, &cell_gradients[c * kGradientsPerCell],
+                                               &cell_jxw[c * kQuadPoints], u1, out);
+    }
+  }
+}
+
 void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const DistributedVector* vv, double beta,
                                        DistributedVector& out) const {
-  out = 0.0;
   const long n = static_cast<long>(cell_material.size());
   cell_force.resize(std::size_t(n) * kCellDofs);
   cell_inverted_at.resize(std::size_t(n));
-  // The cells in parallel into a buffer, then the sum into the nodes in cell order: the same
-  // additions in the same order whatever the thread count, so a run is the same bit for bit.
+  // The cells in parallel into a buffer, then each vector entry sums its cells' shares in cell
+  // order: the same additions in the same order whatever the thread count, so a run is the same
+  // bit for bit.
+  if (vv != nullptr && beta > 0.0) {
+    // The Rayleigh beta pass is a dual pass, one cell at a time.
 #pragma omp parallel for schedule(static)
-  for (long c = 0; c < n; ++c) {
-    double ue[kCellDofs], ve[kCellDofs];
-    const unsigned* idx = &cell_local_dofs[std::size_t(c) * kCellDofs];
-    for (int i = 0; i < kCellDofs; ++i)
-      ue[i] = uu.local_element(idx[i]);
-    if (vv != nullptr)
-      for (int i = 0; i < kCellDofs; ++i)
+    for (long c = 0; c < n; ++c) {
+      double ue[kCellDofs], ve[kCellDofs];
+      const unsigned* idx = &cell_local_dofs[std::size_t(c) * kCellDofs];
+      for (int i = 0; i < kCellDofs; ++i) {
+        ue[i] = uu.local_element(idx[i]);
         ve[i] = vv->local_element(idx[i]);
-    cell_inverted_at[std::size_t(c)] = detail::cell_internal_force(
-        materials[cell_material[std::size_t(c)]], mean_dilatation, &cell_gradients[std::size_t(c) * kGradientsPerCell],
-        &cell_jxw[std::size_t(c) * kQuadPoints], ue, vv ? ve : nullptr, beta, &cell_force[std::size_t(c) * kCellDofs]);
+      }
+      cell_inverted_at[std::size_t(c)] = detail::cell_internal_force(
+          materials[cell_material[std::size_t(c)]], mean_dilatation, &cell_gradients[std::size_t(c) * kGradientsPerCell],
+          &cell_jxw[std::size_t(c) * kQuadPoints], ue, ve, beta, &cell_force[std::size_t(c) * kCellDofs]);
+    }
+  } else {
+    const long groups = static_cast<long>(group_size.size());
+#pragma omp parallel for schedule(static)
+    for (long g = 0; g < groups; ++g)
+      group_force(uu, std::size_t(g));
   }
   Inversion inverted;
-  for (long c = 0; c < n; ++c) {
+  for (long c = 0; c < n; ++c)
     if (cell_inverted_at[std::size_t(c)] >= 0) {
       note_inverted(inverted, static_cast<unsigned>(c), cell_inverted_at[std::size_t(c)]);
-      continue;
+      std::fill_n(&cell_force[std::size_t(c) * kCellDofs], kCellDofs, 0.0);
     }
-    const unsigned* idx = &cell_local_dofs[std::size_t(c) * kCellDofs];
-    const double* fe = &cell_force[std::size_t(c) * kCellDofs];
-    for (int i = 0; i < kCellDofs; ++i)
-      out.local_element(idx[i]) += fe[i];
+  out.zero_out_ghost_values();
+  const long entries = static_cast<long>(dof_share_start.size()) - 1;
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < entries; ++k) {
+    double sum = 0.0;
+    for (unsigned e = dof_share_start[std::size_t(k)]; e < dof_share_start[std::size_t(k) + 1]; ++e)
+      sum += cell_force[dof_share[e]];
+    out.local_element(unsigned(k)) = sum;
   }
   out.compress(VectorOperation::add);
   raise_if_inverted(inverted);
@@ -572,34 +657,48 @@ void LinerModel::step() {
   // a^n = M^-1 (f_ext + f_body - f_int - alpha M v^{n-1/2}); the first step advances v by dt/2.
   // v^{n+1/2} = v^{n-1/2} + (dt_{n-1/2} + dt_{n+1/2}) / 2 a^n (a change of step keeps second order).
   const double h = m.started ? 0.5 * (m.dt_previous + m.dt) : 0.5 * m.dt;
-  double external_power = 0, internal_power = 0, body_power = 0, damping_power = 0;
-  for (const OwnedNode& node : m.nodes) {
-    Vector3 x, vel;
-    for (unsigned d = 0; d < 3; ++d) {
-      x[d] = node.X[d] + m.u.local_element(node.dof[d]);
-      vel[d] = m.v.local_element(node.dof[d]);
+  // The nodes in parallel, in fixed blocks whose powers are summed in block order: the sums do
+  // not depend on the thread count either.
+  constexpr std::size_t kBlock = 256;
+  const long blocks = static_cast<long>((m.nodes.size() + kBlock - 1) / kBlock);
+  m.block_power.resize(std::size_t(blocks));
+#pragma omp parallel for schedule(static)
+  for (long block = 0; block < blocks; ++block) {
+    double external_power = 0, internal_power = 0, body_power = 0, damping_power = 0;
+    const std::size_t end = std::min(m.nodes.size(), std::size_t(block + 1) * kBlock);
+    for (std::size_t k = std::size_t(block) * kBlock; k < end; ++k) {
+      const OwnedNode& node = m.nodes[k];
+      Vector3 x, vel;
+      for (unsigned d = 0; d < 3; ++d) {
+        x[d] = node.X[d] + m.u.local_element(node.dof[d]);
+        vel[d] = m.v.local_element(node.dof[d]);
+      }
+      const Vector3 b = m.body_acceleration(x, vel);
+      for (unsigned d = 0; d < 3; ++d) {
+        const unsigned i = node.dof[d];
+        const double v_old = vel[d];
+        double v_new = 0.0;
+        const double external_i = m.f_external.local_element(i), internal_i = m.f.local_element(i);
+        if (!node.fixed[d])
+          v_new = v_old + h * ((external_i - internal_i) / node.mass + b[d] - alpha * v_old);
+        m.v_previous.local_element(i) = v_old;
+        m.v.local_element(i) = v_new;
+        m.u.local_element(i) += m.dt * v_new;
+        // Power at the integer step with v^n = (v^{n-1/2} + v^{n+1/2}) / 2.
+        const double vn = m.started ? 0.5 * (v_old + v_new) : v_old;
+        external_power += external_i * vn;
+        internal_power += internal_i * vn;
+        body_power += node.mass * b[d] * vn;
+        damping_power += alpha * node.mass * v_old * vn;
+      }
     }
-    const Vector3 b = m.body_acceleration(x, vel);
-    for (unsigned d = 0; d < 3; ++d) {
-      const unsigned i = node.dof[d];
-      const double v_old = vel[d];
-      double v_new = 0.0;
-      const double external_i = m.f_external.local_element(i), internal_i = m.f.local_element(i);
-      if (!node.fixed[d])
-        v_new = v_old + h * ((external_i - internal_i) / node.mass + b[d] - alpha * v_old);
-      m.v_previous.local_element(i) = v_old;
-      m.v.local_element(i) = v_new;
-      m.u.local_element(i) += m.dt * v_new;
-      // Power at the integer step with v^n = (v^{n-1/2} + v^{n+1/2}) / 2.
-      const double vn = m.started ? 0.5 * (v_old + v_new) : v_old;
-      external_power += external_i * vn;
-      internal_power += internal_i * vn;
-      body_power += node.mass * b[d] * vn;
-      damping_power += alpha * node.mass * v_old * vn;
-    }
+    m.block_power[std::size_t(block)] = {external_power, damping_power, body_power, internal_power};
   }
+  double powers[4] = {0, 0, 0, 0};
+  for (const std::array<double, 4>& p : m.block_power)
+    for (int k = 0; k < 4; ++k)
+      powers[k] += p[std::size_t(k)];
   const double span = h;
-  double powers[4] = {external_power, damping_power, body_power, internal_power};
   if (m.rank_count > 1)
     MPI_Allreduce(MPI_IN_PLACE, powers, 4, MPI_DOUBLE, MPI_SUM, m.comm);
   m.work.external_work += span * powers[0];

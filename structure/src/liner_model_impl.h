@@ -14,6 +14,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/matrix_free/matrix_free.h>
 
+#include <array>
 #include <map>
 #include <memory>
 #include <vector>
@@ -67,6 +68,8 @@ class LinerModel::Impl {
   void build_triangulation(const meshes::HexMesh& mesh);
   void distribute_dofs();
   void build_cell_data();
+  /// group_* and dof_share* from the cell arrays (called by build_cell_data).
+  void build_cell_groups();
   void build_nodes_and_surface(const meshes::HexMesh& mesh);
   void setup_matrix_free();
 
@@ -75,6 +78,9 @@ class LinerModel::Impl {
   /// their ghost values updated.
   void cell_loop_force(const DistributedVector& u, const DistributedVector* v, double beta,
                        DistributedVector& f) const;
+  /// The internal forces of cell group g into cell_force (and cell_inverted_at): the group's cells
+  /// in SIMD lanes, or one by one when any of them inverts, to say where.
+  void group_force(const DistributedVector& u, std::size_t g) const;
   void matrix_free_force(const DistributedVector& u, DistributedVector& f) const;
   /// FEValues assembly of the raw internal force (all DoFs, no constraints), for the check.
   void assembled_force(const DistributedVector& u, DistributedVector& f) const;
@@ -146,6 +152,17 @@ class LinerModel::Impl {
   std::vector<Vector3> cell_center;         ///< reference centre
   std::vector<std::uint32_t> cell_vertices;  ///< 8 mesh vertex indices per cell
   std::vector<unsigned> cell_active_index;   ///< deal.II active_cell_index, for cell data output
+  /// The same cells in groups of kLanes of one material (cell_lanes.h), for the explicit cell loop:
+  /// group g holds cells group_cells[kLanes g + l], its last group per material padded by
+  /// repeating a cell, and their reference geometry lane by lane.
+  std::vector<unsigned> group_cells;
+  std::vector<unsigned char> group_size, group_material;
+  std::vector<detail::Lanes> group_gradients;  ///< kGradientsPerCell per group
+  std::vector<detail::Lanes> group_jxw;        ///< kQuadPoints per group
+  /// For each local vector entry k (owned, then ghost), the positions in cell_force of the cells'
+  /// shares, in cell order: dof_share[dof_share_start[k]] .. dof_share[dof_share_start[k + 1] - 1].
+  /// Each entry sums its shares in parallel in the order a serial scatter would add them.
+  std::vector<unsigned> dof_share_start, dof_share;
   /// Running maxima of the cell von Mises stress and of |pressure| since the last reset [Pa].
   std::vector<double> cell_max_von_mises, cell_max_abs_pressure;
 
@@ -190,6 +207,8 @@ class LinerModel::Impl {
   /// which it inverted (-1 when it did not).
   mutable std::vector<double> cell_force;
   mutable std::vector<int> cell_inverted_at;
+  /// step()'s scratch: the four powers of each block of nodes, summed in block order.
+  mutable std::vector<std::array<double, 4>> block_power;
   mutable double strain_at_reset = 0.0;  ///< strain energy when the work counters were reset [J]
   mutable bool strain_reset_pending = false;
 

@@ -282,30 +282,52 @@ subsection Charge
 end
 )";
   const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run").string();
-  std::string rigid_text = small_mill(out + "/stiff_rigid") + turning;
-  rigid_text.replace(rigid_text.find("set Liner = deformable"), 22, "set Liner = rigid");
   // 100x the shear modulus (and 25x the density, so that the structure's step only halves): the
   // rubber deflects a hundredth as much as the real one.
-  const Case rigid = read_text("stiff_rigid_case", rigid_text);
   const Case stiff = read_text("stiff_rubber_case", small_mill(out + "/stiff_rubber") + turning +
                                                         "subsection Rubber\n  set Shear modulus = 1.5e8\n"
                                                         "  set Density = 27500\nend\n");
-  // One thread: each run is then deterministic (a threaded force sum changes the order of
-  // additions, and the charge's chaos turns that into another trajectory), so the test gives
-  // the same verdict every time; the two runs still differ by the rubber's deflection.
+  // The charge is chaotic: a run that differs from another by round-off (a cube root's last
+  // bit, a millisecond more settling) follows another trajectory, and over 3 revolutions of this
+  // small mill its shoulder moves by up to 3 deg and its power by 3% (measured: rigid shoulders
+  // 183.1, 185.6, 185.9, 183.7 deg for settling times 0.150 to 0.153 s). So "the rigid run" is
+  // the band of three realizations of it, and the stiff rubber must fall within the issue's
+  // 2 deg and 2% of that band; one realization against another would fail on chaos alone.
+  std::vector<RunSummary> rigid;
+  for (const char* settling : {"0.15", "0.151", "0.152"}) {
+    std::string text = small_mill(out + "/stiff_rigid_" + settling) + turning;
+    text.replace(text.find("set Liner = deformable"), 22, "set Liner = rigid");
+    text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, std::string("set Settling time = ") + settling);
+    rigid.push_back(run_mill(read_text(std::string("stiff_rigid_case_") + settling, text), false));
+    ASSERT_TRUE(rigid.back().toe_found);
+  }
+  // One thread for the coupled run: the charge's impulse sums on the liner's vertices then add
+  // in one order, so the run is deterministic and the test gives the same verdict every time.
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  const RunSummary a = run_mill(rigid, false);
   const RunSummary b = run_mill(stiff, false);
   omp_set_num_threads(threads);
-  std::printf("  rigid: %.1f W, toe %.1f, shoulder %.1f; stiff rubber: %.1f W, toe %.1f, shoulder %.1f\n",
-              a.mean_power_full_length_W, a.toe_deg, a.shoulder_deg, b.mean_power_full_length_W, b.toe_deg,
-              b.shoulder_deg);
-  ASSERT_TRUE(a.toe_found && b.toe_found);
-  EXPECT_NEAR(b.mean_power_full_length_W, a.mean_power_full_length_W, 0.02 * a.mean_power_full_length_W);
-  EXPECT_NEAR(b.toe_deg, a.toe_deg, 2.0);
-  // Measured at 2.45e-5 s: 1214.4 W against 1219.1 W, toe 90.6 / 91.2 deg, shoulder 182.5 / 182.6 deg.
-  EXPECT_NEAR(b.shoulder_deg, a.shoulder_deg, 2.0);
+  auto band = [&](double RunSummary::*field) {
+    double lo = 1e300, hi = -1e300;
+    for (const RunSummary& r : rigid) {
+      lo = std::min(lo, r.*field);
+      hi = std::max(hi, r.*field);
+    }
+    return std::pair<double, double>(lo, hi);
+  };
+  const auto power = band(&RunSummary::mean_power_full_length_W);
+  const auto toe = band(&RunSummary::toe_deg), shoulder = band(&RunSummary::shoulder_deg);
+  std::printf("  rigid (3 realizations): %.1f-%.1f W, toe %.1f-%.1f, shoulder %.1f-%.1f; stiff rubber: %.1f W, toe "
+              "%.1f, shoulder %.1f\n",
+              power.first, power.second, toe.first, toe.second, shoulder.first, shoulder.second,
+              b.mean_power_full_length_W, b.toe_deg, b.shoulder_deg);
+  ASSERT_TRUE(b.toe_found);
+  EXPECT_GE(b.mean_power_full_length_W, 0.98 * power.first);
+  EXPECT_LE(b.mean_power_full_length_W, 1.02 * power.second);
+  EXPECT_GE(b.toe_deg, toe.first - 2.0);
+  EXPECT_LE(b.toe_deg, toe.second + 2.0);
+  EXPECT_GE(b.shoulder_deg, shoulder.first - 2.0);
+  EXPECT_LE(b.shoulder_deg, shoulder.second + 2.0);
   EXPECT_TRUE(b.coupled);
   EXPECT_TRUE(fs::exists(out + "/stiff_rubber/result.h5"));
 }

@@ -255,6 +255,64 @@ TEST_P(CellKernel, StiffnessIsTheDerivativeOfTheForceAndForceOfTheEnergy) {
 
 INSTANTIATE_TEST_SUITE_P(Formulations, CellKernel, ::testing::Values(true, false));
 
+// The explicit loop runs the law on kLanes cells at once (cell_lanes.h): each lane must give its
+// own cell's force, whatever the law, the formulation and the other lanes' cells.
+TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
+  using detail::kLanes;
+  using detail::Lanes;
+  std::vector<MaterialParameters> laws = {mat007_rubber(1.5e6), blatz_ko_foam(1e6), steel()};
+  MaterialParameters neo = mat007_rubber(1.5e6), mixed = mat007_rubber(1.5e6);
+  neo.model = MaterialModel::neo_hookean;
+  mixed.blatz_ko_f = 0.4;
+  laws.push_back(neo);
+  laws.push_back(mixed);
+  double G[kLanes][detail::kGradientsPerCell], w[kLanes][8], u[kLanes][24];
+  Lanes Gl[detail::kGradientsPerCell], wl[8], ul[24];
+  for (int l = 0; l < kLanes; ++l) {
+    double x[8][3], vol[8];
+    for (int a = 0; a < 8; ++a)
+      for (int d = 0; d < 3; ++d)
+        x[a][d] = ((a >> d) & 1) * (0.01 + 0.002 * d + 0.001 * l) + 0.0007 * std::sin(3.0 * a + d + 1.3 * l);
+    ASSERT_GT(detail::cell_geometry(x, G[l], w[l], vol), 0);
+    for (int i = 0; i < 24; ++i)
+      u[l][i] = 4e-4 * std::cos(1.7 * i + 0.9 * l) * (1 + l);  // lane 0 small, the last large
+    for (int i = 0; i < detail::kGradientsPerCell; ++i)
+      Gl[i].set(l, G[l][i]);
+    for (int q = 0; q < 8; ++q)
+      wl[q].set(l, w[l][q]);
+    for (int i = 0; i < 24; ++i)
+      ul[i].set(l, u[l][i]);
+  }
+  for (const MaterialParameters& law : laws)
+    for (bool mean_dilatation : {true, false}) {
+      const MaterialConstants mat = make_constants(law);
+      Lanes fl[24];
+      ASSERT_EQ(detail::cell_force(mat, mean_dilatation, Gl, wl, ul, fl), -1);
+      for (int l = 0; l < kLanes; ++l) {
+        double f[24];
+        ASSERT_EQ(detail::cell_force(mat, mean_dilatation, G[l], w[l], u[l], f), -1);
+        double scale = 0;
+        for (double fi : f)
+          scale = std::max(scale, std::abs(fi));
+        ASSERT_GT(scale, 0);
+        for (int i = 0; i < 24; ++i)
+          EXPECT_NEAR(fl[i][l], f[i], 1e-14 * scale) << to_string(law.model) << " f " << law.blatz_ko_f << " lane " << l;
+      }
+    }
+  // One inverted cell rejects the group, which the loop then evaluates cell by cell.
+  for (int a = 0; a < 8; ++a)
+    ul[3 * a].set(kLanes - 1, -0.05 * (a & 1));  // folds the last lane's cell through itself
+  Lanes fl[24];
+  EXPECT_GE(detail::cell_force(make_constants(mat007_rubber(1.5e6)), true, Gl, wl, ul, fl), 0);
+  // The cube root of the volume ratio lane by lane, the branch beyond |x - 1| < 0.25 included.
+  Lanes x;
+  for (int l = 0; l < kLanes; ++l)
+    x.set(l, 0.6 + 0.9 * l / (kLanes - 1));
+  const Lanes y = detail::ratio_cube_root(x);
+  for (int l = 0; l < kLanes; ++l)  // within an ulp: the compiler may fold the scalar's std::cbrt
+    EXPECT_DOUBLE_EQ(y[l], detail::ratio_cube_root(x[l])) << x[l];
+}
+
 TEST(InternalForce, InvertedCellIsAnErrorThatSaysWhere) {
   const meshes::HexMesh mesh = block_mesh(1, 1, 1, 2, 2, 2);
   LinerModel model(mesh, all(mat007_rubber(1.5e6)), roller_options(), MPI_COMM_WORLD);

@@ -192,6 +192,7 @@ TUMBLER_STRUCTURE_HD_INLINE void first_piola_from(const MaterialConstants& c, co
       return;
     }
   }
+  *P = zero<T>();  // not reached (every model returns above); tells the compiler *P is always set
 }
 
 template <class T>
