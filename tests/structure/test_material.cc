@@ -152,7 +152,7 @@ UniaxialSolution solve_uniaxial(const MaterialConstants& c, double lambda) {
     s.t += alpha * dt;
     r = r_new;
   }
-  Mat3 P;
+  Mat3 P = zero<double>();
   if (!first_piola(c, diagonal(lambda, s.t, s.t), &P))
     s.converged = false;
   s.P11 = P(0, 0);

@@ -124,7 +124,10 @@ TEST(Distributed, StaticSolveAndExplicitStepsMatchOneRank) {
   const StressSummary ma = split.stress_maxima(), mb = whole.stress_maxima();
   ASSERT_GT(mb.max_von_mises, 0.0);
   EXPECT_NEAR(ma.max_von_mises, mb.max_von_mises, 1e-10 * mb.max_von_mises);
-  for (int d = 0; d < 3; ++d)
+  // The liner and its load are mirror-symmetric about the slice's mid-plane, so mirrored cells
+  // tie to round-off and either may hold the maximum (here z = 0.0125 or 0.0375 m): the place
+  // must agree across the section, not along the axis.
+  for (int d = 0; d < 2; ++d)
     EXPECT_DOUBLE_EQ(ma.max_von_mises_at[d], mb.max_von_mises_at[d]);
   EXPECT_TRUE(same_on_every_rank(ma.max_von_mises));
   RecordProperty("static_difference", std::to_string(static_difference));
