@@ -4,12 +4,8 @@
 /// Plain data in, plain data out (no deal.II), so the explicit loop, the matrix-free operator's
 /// check and the critical-step estimate all call the same code.
 ///
-/// Data of one cell: Jinv[9 q + 3 k + d] = dxi_k/dX_d, the inverse of the reference Jacobian at
-/// Gauss point q, and jxw[q] = det(dX/dxi) * weight. The shape gradients dN_a/dX_d =
-/// sum_k dN_a/dxi_k Jinv_kd are not stored: dN_a/dxi_k at the Gauss points are the same for every
-/// cell (a table of constants), so a cell carries 72 + 8 numbers instead of 192 + 8, and the
-/// explicit loop, which streams every cell's geometry each step (past the charge's data in the
-/// caches), reads 2.4x less. Nodal vectors are ue[3 a + c] (node a, component c), nodes in
+/// Data of one cell: G[q][a][d] = dN_a/dX_d at Gauss point q (reference configuration), and
+/// jxw[q] = det(dX/dxi) * weight. Nodal vectors are ue[3 a + c] (node a, component c), nodes in
 /// deal.II's lexicographic hexahedron order.
 
 #include <cmath>
@@ -24,7 +20,7 @@ namespace tumbler::structure::detail {
 constexpr int kNodes = 8;
 constexpr int kQuadPoints = 8;
 constexpr int kCellDofs = 24;
-constexpr int kGeometryPerCell = kQuadPoints * 9;  ///< Jinv at each Gauss point
+constexpr int kGradientsPerCell = kQuadPoints * kNodes * 3;
 
 /// The cube root of a ratio of volume changes, Jbar / J_q, which in a cell of rubber is within
 /// a few per mille of 1: a cubic Taylor start and two Halley steps, y <- y (y^3 + 2x) / (2y^3 + x)
@@ -61,51 +57,12 @@ inline Dual<T> ratio_cube_root(const Dual<T>& x) {
 }
 
 /// Gauss point q of the 2x2x2 rule on the unit cube, lexicographic like the nodes.
-constexpr double kGaussLow = 0.5 - 0.5 / 1.7320508075688772;  // sqrt(3), correctly rounded
-constexpr double kGaussHigh = 0.5 + 0.5 / 1.7320508075688772;
-constexpr double gauss_coordinate(int q, int d) {
-  return ((q >> d) & 1) ? kGaussHigh : kGaussLow;
-}
 inline void gauss_point(int q, double xi[3]) {
-  for (int d = 0; d < 3; ++d)
-    xi[d] = gauss_coordinate(q, d);
+  const double a = 0.5 - 0.5 / std::sqrt(3.0), b = 0.5 + 0.5 / std::sqrt(3.0);
+  xi[0] = (q & 1) ? b : a;
+  xi[1] = (q & 2) ? b : a;
+  xi[2] = (q & 4) ? b : a;
 }
-
-/// dN_a/dxi_k of the trilinear shape functions at the Gauss points, the same for every cell:
-/// v[q][a][k] = prod over the other two directions of (xi or 1 - xi), times +-1.
-struct GaussShapeGradients {
-  double v[kQuadPoints][kNodes][3];
-};
-constexpr GaussShapeGradients make_gauss_shape_gradients() {
-  GaussShapeGradients t{};
-  for (int q = 0; q < kQuadPoints; ++q)
-    for (int a = 0; a < kNodes; ++a)
-      for (int k = 0; k < 3; ++k) {
-        double g = ((a >> k) & 1) ? 1.0 : -1.0;
-        for (int d = 0; d < 3; ++d)
-          if (d != k)
-            g *= ((a >> d) & 1) ? gauss_coordinate(q, d) : 1.0 - gauss_coordinate(q, d);
-        t.v[q][a][k] = g;
-      }
-  return t;
-}
-inline constexpr GaussShapeGradients kGaussShapeGradients = make_gauss_shape_gradients();
-/// The same table in the scalar type R of the reference geometry: for Lanes each constant is
-/// already in every lane, so that the kinematics' products take no broadcast in the loop (which
-/// a portable build makes through memory, at 2.5x the loop's cost).
-template <class R>
-struct GaussShapeGradientsIn {
-  R v[kQuadPoints][kNodes][3];
-};
-template <class R>
-inline const GaussShapeGradientsIn<R> kGaussShapeGradientsIn = [] {
-  GaussShapeGradientsIn<R> t;
-  for (int q = 0; q < kQuadPoints; ++q)
-    for (int a = 0; a < kNodes; ++a)
-      for (int k = 0; k < 3; ++k)
-        t.v[q][a][k] = R(kGaussShapeGradients.v[q][a][k]);
-  return t;
-}();
 
 /// Trilinear shape function a and its gradient on the unit cube at xi.
 inline double shape_value(int a, const double xi[3]) {
@@ -155,33 +112,18 @@ inline double reference_gradients(const double x[kNodes][3], const double xi[3],
   return det;
 }
 
-/// Deformation gradient F = I + sum_a u_a (x) G_a at a point of a cell, from the shape gradients
-/// G there (reference_gradients: the point probes, which are not at Gauss points).
-inline Mat3 point_deformation_gradient(const double* G, const double* ue) {
-  Mat3 F = identity<double>();
-  for (int a = 0; a < kNodes; ++a)
-    for (int c = 0; c < 3; ++c)
-      for (int d = 0; d < 3; ++d)
-        F.m[3 * c + d] += ue[3 * a + c] * G[3 * a + d];
-  return F;
-}
-
-/// Reference geometry of one cell from its 8 vertices: Jinv (kGeometryPerCell values), jxw (8),
+/// Reference geometry of one cell from its 8 vertices: G (kGradientsPerCell values), jxw (8),
 /// and the lumped (row-sum) nodal volumes vol[a] = sum_q N_a(xi_q) jxw[q], so that the lumped mass
 /// is density * vol. Returns the smallest det(dX/dxi) over the Gauss points and the corners
-/// (<= 0: a bad cell; Jinv is then not to be used).
-inline double cell_geometry(const double x[kNodes][3], double* Jinv, double* jxw, double* vol) {
+/// (<= 0: a bad cell).
+inline double cell_geometry(const double x[kNodes][3], double* G, double* jxw, double* vol) {
   double min_det = 1e300;
   for (int a = 0; a < kNodes; ++a)
     vol[a] = 0.0;
   for (int q = 0; q < kQuadPoints; ++q) {
     double xi[3];
     gauss_point(q, xi);
-    const Mat3 J = reference_jacobian(x, xi);
-    const double det = determinant(J);
-    const Mat3 inv = inverse(J, det);
-    for (int i = 0; i < 9; ++i)
-      Jinv[9 * q + i] = inv.m[i];
+    const double det = reference_gradients(x, xi, G + q * kNodes * 3);
     min_det = std::fmin(min_det, det);
     jxw[q] = det * 0.125;
     for (int a = 0; a < kNodes; ++a)
@@ -195,40 +137,27 @@ inline double cell_geometry(const double x[kNodes][3], double* Jinv, double* jxw
   return min_det;
 }
 
-/// Deformation gradient F = I + sum_a u_a (x) dN_a/dX at Gauss point q, as I + H Jinv_q with
-/// H_ck = sum_a u_ac dN_a/dxi_k. R, the type of the reference geometry (Jinv, jxw), is double, or
-/// Lanes for a group of cells.
+/// Deformation gradient F = I + sum_a u_a (x) G_qa at Gauss point q. R, the type of the
+/// reference geometry (G, jxw), is double, or Lanes for a group of cells.
 template <class T, class R>
-inline Mat3T<T> deformation_gradient(const R* Jinv, int q, const T* ue) {
-  const R(*dN)[3] = kGaussShapeGradientsIn<R>.v[q];
-  T H[9];
-  for (int i = 0; i < 9; ++i)
-    H[i] = T(0.0);
+inline Mat3T<T> deformation_gradient(const R* G, int q, const T* ue) {
+  Mat3T<T> F = identity<T>();
+  const R* g = G + q * kNodes * 3;
   for (int a = 0; a < kNodes; ++a)
     for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 3; ++k)
-        H[3 * c + k] += ue[3 * a + c] * dN[a][k];
-  const R* J = Jinv + 9 * q;
-  Mat3T<T> F = identity<T>();
-  for (int c = 0; c < 3; ++c)
-    for (int d = 0; d < 3; ++d)
-      F.m[3 * c + d] += H[3 * c] * J[d] + H[3 * c + 1] * J[3 + d] + H[3 * c + 2] * J[6 + d];
+      for (int d = 0; d < 3; ++d)
+        F.m[3 * c + d] += ue[3 * a + c] * g[3 * a + d];
   return F;
 }
 
-/// fe[3a + c] += w sum_d P_cd dN_a/dX_d (the virtual work of P on the shape gradients), as
-/// sum_k Q_ck dN_a/dxi_k with Q = w P Jinv_q^T.
+/// fe[3a + c] += sum_d P_cd G_qad * w  (the virtual work of P on the shape gradients).
 template <class T, class R>
-inline void add_stress_work(const R* Jinv, int q, const Mat3T<T>& P, const R& w, T* fe) {
-  const R(*dN)[3] = kGaussShapeGradientsIn<R>.v[q];
-  const R* J = Jinv + 9 * q;
-  T Q[9];
-  for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < 3; ++k)
-      Q[3 * c + k] = w * (P.m[3 * c] * J[3 * k] + P.m[3 * c + 1] * J[3 * k + 1] + P.m[3 * c + 2] * J[3 * k + 2]);
+inline void add_stress_work(const R* G, int q, const Mat3T<T>& P, const R& w, T* fe) {
+  const R* g = G + q * kNodes * 3;
   for (int a = 0; a < kNodes; ++a)
     for (int c = 0; c < 3; ++c)
-      fe[3 * a + c] += Q[3 * c] * dN[a][0] + Q[3 * c + 1] * dN[a][1] + Q[3 * c + 2] * dN[a][2];
+      fe[3 * a + c] +=
+          w * (P.m[3 * c] * g[3 * a] + P.m[3 * c + 1] * g[3 * a + 1] + P.m[3 * c + 2] * g[3 * a + 2]);
 }
 
 /// The deformation the law sees at each Gauss point, and the stress that does work on grad N.
@@ -307,32 +236,32 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
 /// Dual<double> (then fe.d is the tangent stiffness applied to ue.d). Returns -1, or the first
 /// Gauss point where a Jacobian is not positive.
 template <class T, class R>
-inline int cell_force(const MaterialConstants& mat, bool mean_dilatation, const R* Jinv, const R* jxw, const T* ue,
+inline int cell_force(const MaterialConstants& mat, bool mean_dilatation, const R* G, const R* jxw, const T* ue,
                       T* fe) {
   Mat3T<T> F[kQuadPoints], P[kQuadPoints];
   for (int q = 0; q < kQuadPoints; ++q)
-    F[q] = deformation_gradient(Jinv, q, ue);
+    F[q] = deformation_gradient(G, q, ue);
   const int bad = effective_stress(mat, mean_dilatation, F, jxw, P);
   if (bad >= 0)
     return bad;
   for (int i = 0; i < kCellDofs; ++i)
     fe[i] = T(0.0);
   for (int q = 0; q < kQuadPoints; ++q)
-    add_stress_work(Jinv, q, P[q], jxw[q], fe);
+    add_stress_work(G, q, P[q], jxw[q], fe);
   return -1;
 }
 
 /// Internal force, plus (beta > 0, ve given) the stiffness-proportional Rayleigh force
 /// beta K(u) ve, K(u) ve evaluated exactly as the directional derivative of the cell force along
 /// ve (one dual-number pass).
-inline int cell_internal_force(const MaterialConstants& mat, bool mean_dilatation, const double* Jinv,
+inline int cell_internal_force(const MaterialConstants& mat, bool mean_dilatation, const double* G,
                                const double* jxw, const double* ue, const double* ve, double beta, double* fe) {
   if (ve == nullptr || beta <= 0.0)
-    return cell_force(mat, mean_dilatation, Jinv, jxw, ue, fe);
+    return cell_force(mat, mean_dilatation, G, jxw, ue, fe);
   Dual<double> ud[kCellDofs], fd[kCellDofs];
   for (int i = 0; i < kCellDofs; ++i)
     ud[i] = Dual<double>(ue[i], ve[i]);
-  const int bad = cell_force(mat, mean_dilatation, Jinv, jxw, ud, fd);
+  const int bad = cell_force(mat, mean_dilatation, G, jxw, ud, fd);
   for (int i = 0; i < kCellDofs; ++i)
     fe[i] = fd[i].v + beta * fd[i].d;
   return bad;
@@ -340,13 +269,13 @@ inline int cell_internal_force(const MaterialConstants& mat, bool mean_dilatatio
 
 /// Element tangent stiffness Ke[24 * i + j] = d fe_i / d ue_j at the state ue (exact: one dual
 /// pass per column), and the internal force fe. Returns -1 or the failing Gauss point.
-inline int cell_stiffness(const MaterialConstants& mat, bool mean_dilatation, const double* Jinv,
+inline int cell_stiffness(const MaterialConstants& mat, bool mean_dilatation, const double* G,
                           const double* jxw, const double* ue, double* Ke, double* fe) {
   Dual<double> ud[kCellDofs], fd[kCellDofs];
   for (int j = 0; j < kCellDofs; ++j) {
     for (int i = 0; i < kCellDofs; ++i)
       ud[i] = Dual<double>(ue[i], i == j ? 1.0 : 0.0);
-    const int bad = cell_force(mat, mean_dilatation, Jinv, jxw, ud, fd);
+    const int bad = cell_force(mat, mean_dilatation, G, jxw, ud, fd);
     if (bad >= 0)
       return bad;
     for (int i = 0; i < kCellDofs; ++i)
@@ -358,11 +287,11 @@ inline int cell_stiffness(const MaterialConstants& mat, bool mean_dilatation, co
 }
 
 /// The deformation gradients the law sees (Fbar) at the Gauss points; false if a J <= 0.
-inline bool cell_deformation(bool mean_dilatation, const double* Jinv, const double* jxw, const double* ue,
+inline bool cell_deformation(bool mean_dilatation, const double* G, const double* jxw, const double* ue,
                              Mat3* Fbar) {
   double J[kQuadPoints], Jbar;
   for (int q = 0; q < kQuadPoints; ++q)
-    Fbar[q] = deformation_gradient(Jinv, q, ue);
+    Fbar[q] = deformation_gradient(G, q, ue);
   if (cell_volume_change(Fbar, jxw, J, &Jbar) >= 0)
     return false;
   if (mean_dilatation)
@@ -376,10 +305,10 @@ inline bool cell_deformation(bool mean_dilatation, const double* Jinv, const dou
 struct CellStress {
   double von_mises, pressure, energy_density, energy;
 };
-inline bool cell_stress(const MaterialConstants& mat, bool mean_dilatation, const double* Jinv,
+inline bool cell_stress(const MaterialConstants& mat, bool mean_dilatation, const double* G,
                         const double* jxw, const double* ue, CellStress* out) {
   Mat3 Fbar[kQuadPoints];
-  if (!cell_deformation(mean_dilatation, Jinv, jxw, ue, Fbar))
+  if (!cell_deformation(mean_dilatation, G, jxw, ue, Fbar))
     return false;
   double vm = 0, p = 0, e = 0, vol = 0;
   for (int q = 0; q < kQuadPoints; ++q) {

@@ -172,13 +172,13 @@ void LinerModel::Impl::build_cell_groups() {
     }
   }
   const std::size_t groups = group_size.size();
-  group_inverse_jacobians.resize(groups * kGeometryPerCell);
+  group_gradients.resize(groups * kGradientsPerCell);
   group_jxw.resize(groups * kQuadPoints);
   for (std::size_t g = 0; g < groups; ++g)
     for (int l = 0; l < kLanes; ++l) {
       const std::size_t c = group_cells[g * kLanes + std::size_t(l)];
-      for (int i = 0; i < kGeometryPerCell; ++i)
-        group_inverse_jacobians[g * kGeometryPerCell + std::size_t(i)].set(l, cell_inverse_jacobians[c * kGeometryPerCell + std::size_t(i)]);
+      for (int i = 0; i < kGradientsPerCell; ++i)
+        group_gradients[g * kGradientsPerCell + std::size_t(i)].set(l, cell_gradients[c * kGradientsPerCell + std::size_t(i)]);
       for (int q = 0; q < kQuadPoints; ++q)
         group_jxw[g * kQuadPoints + std::size_t(q)].set(l, cell_jxw[c * kQuadPoints + std::size_t(q)]);
     }
@@ -200,7 +200,7 @@ void LinerModel::Impl::build_cell_data() {
   const std::size_t n = triangulation.n_locally_owned_active_cells();
   cell_local_dofs.resize(n * kCellDofs);
   cell_global_dofs.resize(n * kCellDofs);
-  cell_inverse_jacobians.resize(n * kGeometryPerCell);
+  cell_gradients.resize(n * kGradientsPerCell);
   cell_jxw.resize(n * kQuadPoints);
   cell_material.resize(n);
   cell_center.resize(n);
@@ -224,7 +224,7 @@ void LinerModel::Impl::build_cell_data() {
       }
     cell_center[c] = centre;
     const double min_det =
-        detail::cell_geometry(x, &cell_inverse_jacobians[c * kGeometryPerCell], &cell_jxw[c * kQuadPoints], vol);
+        detail::cell_geometry(x, &cell_gradients[c * kGradientsPerCell], &cell_jxw[c * kQuadPoints], vol);
     if (!(min_det > 0.0)) {
       std::ostringstream msg;
       msg << "liner mesh: cell centred at (" << centre[0] << ", " << centre[1] << ", " << centre[2]
@@ -246,7 +246,7 @@ void LinerModel::Impl::build_cell_data() {
     // Irons' bound: the largest eigenvalue of M^-1 K is at most the largest over the cells of
     // M_e^-1 K_e (lumped M_e, K_e at the reference state).
     double ue[kCellDofs] = {}, fe_[kCellDofs], Ke[kCellDofs * kCellDofs];
-    detail::cell_stiffness(mat, mean_dilatation, &cell_inverse_jacobians[c * kGeometryPerCell], &cell_jxw[c * kQuadPoints], ue,
+    detail::cell_stiffness(mat, mean_dilatation, &cell_gradients[c * kGradientsPerCell], &cell_jxw[c * kQuadPoints], ue,
                            Ke, fe_);
     Eigen::Matrix<double, kCellDofs, kCellDofs> S;
     for (int i = 0; i < kCellDofs; ++i)
@@ -375,7 +375,7 @@ void LinerModel::Impl::gather_cell(const DistributedVector& uu, std::size_t c, d
 bool LinerModel::Impl::owned_cell_stress(const DistributedVector& uu, std::size_t c, detail::CellStress* out) const {
   double ue[kCellDofs];
   gather_cell(uu, c, ue);
-  return detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_inverse_jacobians[c * kGeometryPerCell],
+  return detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
                              &cell_jxw[c * kQuadPoints], ue, out);
 }
 
@@ -420,7 +420,7 @@ void LinerModel::Impl::group_force(const DistributedVector& uu, std::size_t g) c
       ue[i].set(l, uu.local_element(idx[i]));
   }
   const MaterialConstants& mat = materials[group_material[g]];
-  const int bad = detail::cell_force(mat, mean_dilatation, &group_inverse_jacobians[g * kGeometryPerCell],
+  const int bad = detail::cell_force(mat, mean_dilatation, &group_gradients[g * kGradientsPerCell],
                                      &group_jxw[g * kQuadPoints], ue, fe);
   for (int l = 0; l < group_size[g]; ++l) {
     const std::size_t c = cells[l];
@@ -432,7 +432,7 @@ void LinerModel::Impl::group_force(const DistributedVector& uu, std::size_t g) c
     } else {
       double u1[kCellDofs];
       gather_cell(uu, c, u1);
-      cell_inverted_at[c] = detail::cell_force(mat, mean_dilatation, &cell_inverse_jacobians[c * kGeometryPerCell],
+      cell_inverted_at[c] = detail::cell_force(mat, mean_dilatation, &cell_gradients[c * kGradientsPerCell],
                                                &cell_jxw[c * kQuadPoints], u1, out);
     }
   }
@@ -457,7 +457,7 @@ void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const Distri
         ve[i] = vv->local_element(idx[i]);
       }
       cell_inverted_at[std::size_t(c)] = detail::cell_internal_force(
-          materials[cell_material[std::size_t(c)]], mean_dilatation, &cell_inverse_jacobians[std::size_t(c) * kGeometryPerCell],
+          materials[cell_material[std::size_t(c)]], mean_dilatation, &cell_gradients[std::size_t(c) * kGradientsPerCell],
           &cell_jxw[std::size_t(c) * kQuadPoints], ue, ve, beta, &cell_force[std::size_t(c) * kCellDofs]);
     }
   } else {
@@ -908,7 +908,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
   Impl::Inversion inverted;
   for (unsigned c : s.inside_cells) {
     m.gather_cell(m.u, c, ue);
-    const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_inverse_jacobians[c * kGeometryPerCell],
+    const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
                                                 &m.cell_jxw[c * kQuadPoints], ue, nullptr, 0.0, fe_);
     if (bad >= 0) {
       m.note_inverted(inverted, c, bad);

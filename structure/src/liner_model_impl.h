@@ -27,7 +27,7 @@ namespace tumbler::structure {
 
 using DistributedVector = dealii::LinearAlgebra::distributed::Vector<double>;
 using detail::kCellDofs;
-using detail::kGeometryPerCell;
+using detail::kGradientsPerCell;
 using detail::kNodes;
 using detail::kQuadPoints;
 
@@ -146,7 +146,7 @@ class LinerModel::Impl {
   // Owned cells, in the order of the cell loop.
   std::vector<unsigned> cell_local_dofs;    ///< 24 per cell, local indices in the vectors
   std::vector<dealii::types::global_dof_index> cell_global_dofs;  ///< 24 per cell
-  std::vector<double> cell_inverse_jacobians;  ///< kGeometryPerCell per cell (hex_cell_kernel.h)
+  std::vector<double> cell_gradients;       ///< kGradientsPerCell per cell
   std::vector<double> cell_jxw;             ///< 8 per cell
   std::vector<unsigned char> cell_material; ///< index into materials
   std::vector<Vector3> cell_center;         ///< reference centre
@@ -157,7 +157,7 @@ class LinerModel::Impl {
   /// repeating a cell, and their reference geometry lane by lane.
   std::vector<unsigned> group_cells;
   std::vector<unsigned char> group_size, group_material;
-  std::vector<detail::Lanes> group_inverse_jacobians;  ///< kGeometryPerCell per group
+  std::vector<detail::Lanes> group_gradients;  ///< kGradientsPerCell per group
   std::vector<detail::Lanes> group_jxw;        ///< kQuadPoints per group
   /// For each local vector entry k (owned, then ghost), the positions in cell_force of the cells'
   /// shares, in cell order: dof_share[dof_share_start[k]] .. dof_share[dof_share_start[k + 1] - 1].

@@ -216,7 +216,7 @@ TEST_P(CellKernel, StiffnessIsTheDerivativeOfTheForceAndForceOfTheEnergy) {
   for (int a = 0; a < 8; ++a)
     for (int d = 0; d < 3; ++d)
       x[a][d] = ((a >> d) & 1) * (0.01 + 0.002 * d) + 0.0007 * std::sin(3.0 * a + d);
-  double G[detail::kGeometryPerCell], w[8], vol[8];
+  double G[detail::kGradientsPerCell], w[8], vol[8];
   ASSERT_GT(detail::cell_geometry(x, G, w, vol), 0);
   double u[24];
   for (int i = 0; i < 24; ++i)
@@ -266,8 +266,8 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
   mixed.blatz_ko_f = 0.4;
   laws.push_back(neo);
   laws.push_back(mixed);
-  double G[kLanes][detail::kGeometryPerCell], w[kLanes][8], u[kLanes][24];
-  Lanes Gl[detail::kGeometryPerCell], wl[8], ul[24];
+  double G[kLanes][detail::kGradientsPerCell], w[kLanes][8], u[kLanes][24];
+  Lanes Gl[detail::kGradientsPerCell], wl[8], ul[24];
   for (int l = 0; l < kLanes; ++l) {
     double x[8][3], vol[8];
     for (int a = 0; a < 8; ++a)
@@ -276,7 +276,7 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
     ASSERT_GT(detail::cell_geometry(x, G[l], w[l], vol), 0);
     for (int i = 0; i < 24; ++i)
       u[l][i] = 4e-4 * std::cos(1.7 * i + 0.9 * l) * (1 + l);  // lane 0 small, the last large
-    for (int i = 0; i < detail::kGeometryPerCell; ++i)
+    for (int i = 0; i < detail::kGradientsPerCell; ++i)
       Gl[i].set(l, G[l][i]);
     for (int q = 0; q < 8; ++q)
       wl[q].set(l, w[l][q]);
