@@ -26,7 +26,7 @@ constexpr int kGradientsPerCell = kQuadPoints * kNodes * 3;
 /// a few per mille of 1: a cubic Taylor start and two Halley steps, y <- y (y^3 + 2x) / (2y^3 + x)
 /// (cubic convergence: the start's 2e-4 at |x - 1| = 0.25 becomes 1e-11, then round-off), within
 /// 3 ulp of std::cbrt at a fraction of its cost, and free of branches, so that it runs in SIMD
-/// lanes; std::cbrt beyond |x - 1| < 0.25. The callers below take std::cbrt beyond that.
+/// lanes. Beyond |x - 1| < 0.25 the overloads below take std::cbrt.
 template <class T>
 inline T ratio_cube_root_near_one(const T& x) {
   const T d = x - 1.0;
@@ -232,9 +232,10 @@ inline int effective_stress(const MaterialConstants& mat, bool mean_dilatation, 
   return -1;
 }
 
-/// Internal force of one cell fe = d/due sum_q w_q W(Fbar_q) (overwritten), for T = double or
-/// Dual<double> (then fe.d is the tangent stiffness applied to ue.d). Returns -1, or the first
-/// Gauss point where a Jacobian is not positive.
+/// Internal force of one cell fe = d/due sum_q w_q W(Fbar_q) (overwritten), for T = double,
+/// Dual<double> (then fe.d is the tangent stiffness applied to ue.d), or Lanes with R = Lanes (a
+/// group of cells, one in each lane). Returns -1, or the first Gauss point where a Jacobian is not
+/// positive (for Lanes: in any of the lanes).
 template <class T, class R>
 inline int cell_force(const MaterialConstants& mat, bool mean_dilatation, const R* G, const R* jxw, const T* ue,
                       T* fe) {
