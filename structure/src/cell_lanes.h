@@ -60,7 +60,8 @@ inline bool operator>(const Lanes& a, double b) {
   return true;
 }
 
-/// The transcendental functions lane by lane (the laws take one pow or log per cell).
+/// The laws' transcendental functions lane by lane (one pow or log per cell; the cube root of
+/// the volume ratio is ratio_cube_root in hex_cell_kernel.h).
 inline Lanes pow(const Lanes& x, double e) {
   Lanes r;
   for (int l = 0; l < kLanes; ++l)
@@ -71,12 +72,6 @@ inline Lanes log(const Lanes& x) {
   Lanes r;
   for (int l = 0; l < kLanes; ++l)
     r.v[l] = std::log(x.v[l]);
-  return r;
-}
-inline Lanes cbrt(const Lanes& x) {
-  Lanes r;
-  for (int l = 0; l < kLanes; ++l)
-    r.v[l] = std::cbrt(x.v[l]);
   return r;
 }
 
