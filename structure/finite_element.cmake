@@ -15,3 +15,8 @@ add_library(tumbler_structure STATIC
 target_include_directories(tumbler_structure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumbler_meshes tumbler_deal_ii
                       PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
+# Eigen serves one 24x24 eigenvalue solve per cell at setup (the critical step), where SIMD does
+# not matter; unvectorized it also avoids GCC 12's false "uninitialized" warnings inside Eigen's
+# AVX-512 reductions in a native build.
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/liner_model.cc PROPERTIES
+                            COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)

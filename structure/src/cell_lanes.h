@@ -11,6 +11,8 @@
 
 #include <cmath>
 
+#include "tumbler/structure/volume_power.h"
+
 namespace tumbler::structure::detail {
 
 #if defined(__AVX512F__)
@@ -60,14 +62,24 @@ inline bool operator>(const Lanes& a, double b) {
   return true;
 }
 
-/// The laws' transcendental functions lane by lane (one pow or log per cell; the cube root of
-/// the volume ratio is ratio_cube_root in hex_cell_kernel.h).
-inline Lanes pow(const Lanes& x, double e) {
-  Lanes r;
-  for (int l = 0; l < kLanes; ++l)
-    r.v[l] = std::pow(x.v[l], e);
-  return r;
+/// 2^k lane by lane for integral k in [-1022, 1023], from the exponent bits (volume_power.h).
+inline Lanes two_to_the(const Lanes& k) {
+  typedef long long Integers __attribute__((vector_size(kLanes * sizeof(long long))));
+  const Integers bits = (__builtin_convertvector(k.v, Integers) + 1023) << 52;
+  return Lanes((Lanes::Vector)bits);  // a cast between vectors of one size keeps the bits
 }
+
+/// J^e for a group of cells: the branch-free form of volume_power.h in every lane, and std::pow
+/// in the lanes (if any) where J is not near 1.
+inline Lanes volume_power(const Lanes& x, double e) {
+  Lanes p = power_near_one(x, e);
+  for (int l = 0; l < kLanes; ++l)
+    if (!volume_power_near_one(x.v[l], e))
+      p.v[l] = std::pow(x.v[l], e);
+  return p;
+}
+
+/// The neo-Hookean law's log, lane by lane (one per cell).
 inline Lanes log(const Lanes& x) {
   Lanes r;
   for (int l = 0; l < kLanes; ++l)

@@ -282,54 +282,65 @@ subsection Charge
 end
 )";
   const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run").string();
+  // The charge is chaotic: a run that differs from another by round-off (a power's last bit, a
+  // millisecond more settling) follows another trajectory, and over 3 revolutions of this small
+  // mill one realization's shoulder lies anywhere in about 5 deg (measured, settling 0.150 to
+  // 0.154 s: rigid 182.4-185.9 deg over 7 runs, stiff rubber 182.4-187.8 over 5). One run
+  // against another cannot then decide the issue's 2 deg. So each liner runs three realizations
+  // (settling 0.150, 0.151, 0.152 s), and the stiff rubber's mean must lie within the issue's
+  // 2 deg (2% for the power) of the rigid mean, plus twice the standard error of the difference
+  // of the two means, which the realizations' own spread estimates (a test at about 95%).
+  struct Realizations {
+    std::vector<RunSummary> runs;
+    std::pair<double, double> mean_and_variance_of_mean(double RunSummary::*field) const {
+      double m = 0, v = 0;
+      for (const RunSummary& r : runs)
+        m += r.*field / double(runs.size());
+      for (const RunSummary& r : runs)
+        v += (r.*field - m) * (r.*field - m) / double(runs.size() - 1);
+      return {m, v / double(runs.size())};
+    }
+  };
+  Realizations rigid, stiff;
   // 100x the shear modulus (and 25x the density, so that the structure's step only halves): the
   // rubber deflects a hundredth as much as the real one.
-  const Case stiff = read_text("stiff_rubber_case", small_mill(out + "/stiff_rubber") + turning +
-                                                        "subsection Rubber\n  set Shear modulus = 1.5e8\n"
-                                                        "  set Density = 27500\nend\n");
-  // The charge is chaotic: a run that differs from another by round-off (a cube root's last
-  // bit, a millisecond more settling) follows another trajectory, and over 3 revolutions of this
-  // small mill its shoulder moves by up to 3 deg and its power by 3% (measured: rigid shoulders
-  // 183.1, 185.6, 185.9, 183.7 deg for settling times 0.150 to 0.153 s). So "the rigid run" is
-  // the band of three realizations of it, and the stiff rubber must fall within the issue's
-  // 2 deg and 2% of that band; one realization against another would fail on chaos alone.
-  std::vector<RunSummary> rigid;
+  const std::string stiff_text = small_mill(out + "/stiff_rubber") + turning +
+                                 "subsection Rubber\n  set Shear modulus = 1.5e8\n  set Density = 27500\nend\n";
   for (const char* settling : {"0.15", "0.151", "0.152"}) {
+    const std::string settle = std::string("set Settling time = ") + settling;
     std::string text = small_mill(out + "/stiff_rigid_" + settling) + turning;
     text.replace(text.find("set Liner = deformable"), 22, "set Liner = rigid");
-    text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, std::string("set Settling time = ") + settling);
-    rigid.push_back(run_mill(read_text(std::string("stiff_rigid_case_") + settling, text), false));
-    ASSERT_TRUE(rigid.back().toe_found);
+    text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, settle);
+    rigid.runs.push_back(run_mill(read_text(std::string("stiff_rigid_case_") + settling, text), false));
+    ASSERT_TRUE(rigid.runs.back().toe_found);
+    // One thread for the coupled runs: the charge's impulse sums on the liner's vertices then add
+    // in one order, so each run is deterministic and the test gives the same verdict every time.
+    text = stiff_text;
+    text.replace(text.find("/stiff_rubber"), 13, std::string("/stiff_rubber_") + settling);
+    text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, settle);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    stiff.runs.push_back(run_mill(read_text(std::string("stiff_rubber_case_") + settling, text), false));
+    omp_set_num_threads(threads);
+    ASSERT_TRUE(stiff.runs.back().toe_found);
+    EXPECT_TRUE(stiff.runs.back().coupled);
   }
-  // One thread for the coupled run: the charge's impulse sums on the liner's vertices then add
-  // in one order, so the run is deterministic and the test gives the same verdict every time.
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const RunSummary b = run_mill(stiff, false);
-  omp_set_num_threads(threads);
-  auto band = [&](double RunSummary::*field) {
-    double lo = 1e300, hi = -1e300;
-    for (const RunSummary& r : rigid) {
-      lo = std::min(lo, r.*field);
-      hi = std::max(hi, r.*field);
-    }
-    return std::pair<double, double>(lo, hi);
+  auto check = [&](const char* name, double RunSummary::*field, bool relative) {
+    const auto r = rigid.mean_and_variance_of_mean(field), b = stiff.mean_and_variance_of_mean(field);
+    const double tolerance = (relative ? 0.02 * r.first : 2.0) + 2.0 * std::sqrt(r.second + b.second);
+    std::printf("  %s: rigid mean %.2f (", name, r.first);
+    for (const RunSummary& x : rigid.runs)
+      std::printf(" %.1f", x.*field);
+    std::printf(" ), stiff rubber mean %.2f (", b.first);
+    for (const RunSummary& x : stiff.runs)
+      std::printf(" %.1f", x.*field);
+    std::printf(" ): difference %.2f, allowed %.2f\n", b.first - r.first, tolerance);
+    EXPECT_LE(std::abs(b.first - r.first), tolerance) << name;
   };
-  const auto power = band(&RunSummary::mean_power_full_length_W);
-  const auto toe = band(&RunSummary::toe_deg), shoulder = band(&RunSummary::shoulder_deg);
-  std::printf("  rigid (3 realizations): %.1f-%.1f W, toe %.1f-%.1f, shoulder %.1f-%.1f; stiff rubber: %.1f W, toe "
-              "%.1f, shoulder %.1f\n",
-              power.first, power.second, toe.first, toe.second, shoulder.first, shoulder.second,
-              b.mean_power_full_length_W, b.toe_deg, b.shoulder_deg);
-  ASSERT_TRUE(b.toe_found);
-  EXPECT_GE(b.mean_power_full_length_W, 0.98 * power.first);
-  EXPECT_LE(b.mean_power_full_length_W, 1.02 * power.second);
-  EXPECT_GE(b.toe_deg, toe.first - 2.0);
-  EXPECT_LE(b.toe_deg, toe.second + 2.0);
-  EXPECT_GE(b.shoulder_deg, shoulder.first - 2.0);
-  EXPECT_LE(b.shoulder_deg, shoulder.second + 2.0);
-  EXPECT_TRUE(b.coupled);
-  EXPECT_TRUE(fs::exists(out + "/stiff_rubber/result.h5"));
+  check("power [W]", &RunSummary::mean_power_full_length_W, true);
+  check("toe [deg]", &RunSummary::toe_deg, false);
+  check("shoulder [deg]", &RunSummary::shoulder_deg, false);
+  EXPECT_TRUE(fs::exists(out + "/stiff_rubber_0.15/result.h5"));
 }
 
 std::string run_error(const Case& c) {

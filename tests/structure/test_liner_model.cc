@@ -173,6 +173,27 @@ TEST(CellKernelMath, RatioCubeRootIsStdCbrtToRoundOff) {
   EXPECT_NEAR(y.d, 1.0 / (3.0 * std::cbrt(1.1 * 1.1)), 1e-15);
 }
 
+TEST(CellKernelMath, VolumePowerIsStdPowToRoundOff) {
+  // The Blatz-Ko exponents of nu = 0.3, 0.463 (MAT_007), 0.49 and 0.4995, both signs, and a
+  // fraction; relative error against std::pow within (4 + 2 |e ln x|) ulp.
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (double e : {-2.5, -13.456, 11.456, -49.0, 0.37, -999.0})
+    for (double x = 0.7501; x < 1.25; x += 1.1e-4) {
+      const double exact = std::pow(x, e);
+      const double ulps = 4.0 + 2.0 * std::abs(e * std::log(x));
+      ASSERT_NEAR(volume_power(x, e), exact, ulps * eps * exact) << x << " ^ " << e;
+    }
+  EXPECT_EQ(volume_power(1.0, -13.456), 1.0);
+  // Beyond the near range (|x - 1| >= 1/4, or |e| >= 2000) it is std::pow itself.
+  for (double x : {0.5, 0.75, 1.25, 3.0})
+    EXPECT_EQ(volume_power(x, -13.456), std::pow(x, -13.456)) << x;
+  EXPECT_EQ(volume_power(1.001, -2001.0), std::pow(1.001, -2001.0));
+  // The dual pass: (x^e)' = e x^(e - 1), the value the scalar's.
+  const Dual<double> y = volume_power(Dual<double>(1.03, 1.0), -13.456);
+  EXPECT_EQ(y.v, volume_power(1.03, -13.456));
+  EXPECT_NEAR(y.d, -13.456 * std::pow(1.03, -14.456), 8 * eps * std::abs(y.d));
+}
+
 TEST(InternalForce, CellLoopMatrixFreeAndAssembledResidualAgree) {
   const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
   StructureOptions o;
@@ -311,6 +332,13 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
   const Lanes y = detail::ratio_cube_root(x);
   for (int l = 0; l < kLanes; ++l)  // within an ulp: the compiler may fold the scalar's std::cbrt
     EXPECT_DOUBLE_EQ(y[l], detail::ratio_cube_root(x[l])) << x[l];
+  // The volume power lane by lane is the scalar's bit for bit near 1; std::pow beyond.
+  Lanes j;
+  for (int l = 0; l < kLanes; ++l)
+    j.set(l, l + 1 < kLanes ? 0.8 + 0.4 * l / (kLanes - 1) : 1.6);
+  const Lanes p = volume_power(j, -13.456);
+  for (int l = 0; l < kLanes; ++l)
+    EXPECT_EQ(p[l], volume_power(j[l], -13.456)) << j[l];
 }
 
 TEST(InternalForce, InvertedCellIsAnErrorThatSaysWhere) {

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "tumbler/structure/mat3.h"
+#include "tumbler/structure/volume_power.h"
 
 namespace tumbler::structure {
 
@@ -160,6 +161,12 @@ template <class T>
 TUMBLER_STRUCTURE_HD_INLINE Dual<T> pow(const Dual<T>& x, double e) {
   using std::pow;
   const T p = pow(x.v, e);
+  return {p, e * p / x.v * x.d};
+}
+/// volume_power(x, e)' = e (x^e / x) x', the value from the same function as for the scalar.
+template <class T>
+TUMBLER_STRUCTURE_HD_INLINE Dual<T> volume_power(const Dual<T>& x, double e) {
+  const T p = volume_power(x.v, e);
   return {p, e * p / x.v * x.d};
 }
 /// (cbrt x)' = x' / (3 cbrt(x)^2).

@@ -21,6 +21,7 @@
 
 #include "tumbler/structure/dual_number.h"
 #include "tumbler/structure/mat3.h"
+#include "tumbler/structure/volume_power.h"
 
 namespace tumbler::structure {
 
@@ -128,17 +129,16 @@ struct VolumetricFactor {
 template <class T>
 TUMBLER_STRUCTURE_HD_INLINE VolumetricFactor<T> volumetric_factor(const MaterialConstants& c, const T& J) {
   using std::log;
-  using std::pow;
   switch (c.model) {
     case MaterialModel::blatz_ko: {
       if (c.f == 1.0)
-        return {J, -c.mu * pow(J, -2.0 * c.beta - 1.0)};  // -mu J^(-2 beta - 1)
+        return {J, -c.mu * volume_power(J, -2.0 * c.beta - 1.0)};  // -mu J^(-2 beta - 1)
       if (c.f == 0.0)
-        return {J, c.mu * pow(J, 2.0 * c.beta - 1.0)};  // mu J^(2 beta - 1)
+        return {J, c.mu * volume_power(J, 2.0 * c.beta - 1.0)};  // mu J^(2 beta - 1)
       // f mu (-J^(-2 beta - 1)) + (1 - f) mu J^(2 beta - 1), with
       // J^(2 beta - 1) = 1 / (J^(-2 beta - 1) J^2) to keep to one pow.
       const double mf = c.f * c.mu, mg = c.mu - mf;
-      const T p = pow(J, -2.0 * c.beta - 1.0);
+      const T p = volume_power(J, -2.0 * c.beta - 1.0);
       return {J, mg / (J * J * p) - mf * p};
     }
     case MaterialModel::neo_hookean:
@@ -215,7 +215,6 @@ TUMBLER_STRUCTURE_HD_INLINE bool strain_energy(const MaterialConstants& c,
                                                const Mat3T<T>& F,
                                                T* W) {
   using std::log;
-  using std::pow;
   const Mat3T<T> K = cofactor(F);
   const T J = F.m[0] * K.m[0] + F.m[1] * K.m[1] + F.m[2] * K.m[2];
   if (!(J > 0.0))
@@ -226,13 +225,13 @@ TUMBLER_STRUCTURE_HD_INLINE bool strain_energy(const MaterialConstants& c,
       if (c.f != 0.0) {
         // (mu/2) [(I1 - 3) + (J^(-2 beta) - 1) / beta]
         const T I1 = double_contraction(F, F);
-        w = w + c.f * (0.5 * c.mu) * ((I1 - 3.0) + (pow(J, -2.0 * c.beta) - 1.0) / c.beta);
+        w = w + c.f * (0.5 * c.mu) * ((I1 - 3.0) + (volume_power(J, -2.0 * c.beta) - 1.0) / c.beta);
       }
       if (c.f != 1.0) {
         // (mu/2) [(tr C^-1 - 3) + (J^(2 beta) - 1) / beta],  tr C^-1 = |F^-1|^2 = |cof F|^2 / J^2
         const T trCinv = double_contraction(K, K) / (J * J);
         w = w +
-            (1.0 - c.f) * (0.5 * c.mu) * ((trCinv - 3.0) + (pow(J, 2.0 * c.beta) - 1.0) / c.beta);
+            (1.0 - c.f) * (0.5 * c.mu) * ((trCinv - 3.0) + (volume_power(J, 2.0 * c.beta) - 1.0) / c.beta);
       }
       *W = w;
       return true;
