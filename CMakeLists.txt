@@ -18,8 +18,9 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 #   (-march=native), as GROMACS picks the build host's SIMD: the liner's cell loop
 #   then runs in the widest lanes it has (8 with AVX-512, 2.4x the portable build).
 #   OFF for a binary that must run on other x86-64 machines. Either way floating-point
-#   contraction is off (-ffp-contract=off), so a native and a portable build give the
-#   same numbers bit for bit.
+#   contraction is off (-ffp-contract=off), so that a cell's force in SIMD lanes is its
+#   scalar force bit for bit. (A native and a portable build still do not give the same
+#   run bit for bit: their charges part after about 0.05 s; each is deterministic.)
 option(TUMBLER_CHARGE_ONLY "Build only the charge library, its tests and benchmark" OFF)
 set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
 set_property(CACHE TUMBLER_CUDA PROPERTY STRINGS AUTO ON OFF)
@@ -79,8 +80,8 @@ endif()
 
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
 
-# No fused multiply-add contraction in any build: a fused a*b+c rounds once, so contraction
-# would make results depend on the instruction set the code was compiled for.
+# No fused multiply-add contraction in any build: a fused a*b+c rounds once, and the compiler
+# fuses differently in the lanes and in the scalar path (and per instruction set).
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 if(TUMBLER_NATIVE)
   include(CheckCXXCompilerFlag)
