@@ -20,7 +20,7 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 #   OFF for a binary that must run on other x86-64 machines. Either way floating-point
 #   contraction is off (-ffp-contract=off), so that a cell's force in SIMD lanes is its
 #   scalar force bit for bit. (A native and a portable build still do not give the same
-#   run bit for bit: their charges part after about 0.05 s, from the AVX code generation;
+#   run bit for bit: GCC 12's SLP vectoriser emits vfmaddsub despite -ffp-contract=off;
 #   README, Quick start.)
 option(TUMBLER_CHARGE_ONLY "Build only the charge library, its tests and benchmark" OFF)
 set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
