@@ -19,9 +19,8 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 #   then runs in the widest lanes it has (8 with AVX-512, 2.4x the portable build).
 #   OFF for a binary that must run on other x86-64 machines. Either way floating-point
 #   contraction is off (-ffp-contract=off), so that a cell's force in SIMD lanes is its
-#   scalar force bit for bit. (A native and a portable build still do not give the same
-#   run bit for bit: GCC 12's SLP vectoriser emits vfmaddsub despite -ffp-contract=off;
-#   README, Quick start.)
+#   scalar force bit for bit, and (with GCC's SLP vectoriser off, below) a native and a
+#   portable build give the same runs bit for bit.
 option(TUMBLER_CHARGE_ONLY "Build only the charge library, its tests and benchmark" OFF)
 set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
 set_property(CACHE TUMBLER_CUDA PROPERTY STRINGS AUTO ON OFF)
@@ -84,6 +83,13 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-
 # No fused multiply-add contraction in any build: a fused a*b+c rounds once, and the compiler
 # fuses differently in the lanes and in the scalar path (and per instruction set).
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12's SLP vectoriser fuses a pair a*b - c*d, e*f + g*h into vfmaddsub/vfmsubadd even
+  # with -ffp-contract=off wherever the target has FMA (AVX-512F carries it too), so a native
+  # build rounded otherwise than a portable one. Without SLP the two builds give the same runs
+  # bit for bit; the charge and liner benchmarks showed no cost (README, Quick start).
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-tree-slp-vectorize>)
+endif()
 if(TUMBLER_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native TUMBLER_COMPILER_HAS_MARCH_NATIVE)
