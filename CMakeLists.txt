@@ -20,7 +20,7 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 #   OFF for a binary that must run on other x86-64 machines. Either way floating-point
 #   contraction is off (-ffp-contract=off), so that a cell's force in SIMD lanes is its
 #   scalar force bit for bit, and (with GCC's SLP vectoriser off, below) a native and a
-#   portable build give the same runs bit for bit.
+#   portable build give the same rigid runs bit for bit (measured; README, Quick start).
 option(TUMBLER_CHARGE_ONLY "Build only the charge library, its tests and benchmark" OFF)
 set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
 set_property(CACHE TUMBLER_CUDA PROPERTY STRINGS AUTO ON OFF)
@@ -86,7 +86,7 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12's SLP vectoriser fuses a pair a*b - c*d, e*f + g*h into vfmaddsub/vfmsubadd even
   # with -ffp-contract=off wherever the target has FMA (AVX-512F carries it too), so a native
-  # build rounded otherwise than a portable one. Without SLP the two builds give the same runs
+  # build rounded otherwise than a portable one. Without SLP the two builds give the same rigid runs
   # bit for bit; the charge and liner benchmarks showed no cost (README, Quick start).
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-tree-slp-vectorize>)
 endif()
