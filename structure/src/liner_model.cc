@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -172,18 +173,27 @@ void LinerModel::Impl::build_cell_groups() {
     }
   }
   const std::size_t groups = group_size.size();
-  group_gradients.resize(groups * kGradientsPerCell);
+  group_inverse_jacobians.resize(groups * kInverseJacobianPerCell);
   group_jxw.resize(groups * kQuadPoints);
+  group_local_dofs.resize(groups * kCellDofs * kLanes);
+  cell_slot.assign(n, 0);
   for (std::size_t g = 0; g < groups; ++g)
     for (int l = 0; l < kLanes; ++l) {
       const std::size_t c = group_cells[g * kLanes + std::size_t(l)];
-      for (int i = 0; i < kGradientsPerCell; ++i)
-        group_gradients[g * kGradientsPerCell + std::size_t(i)].set(l, cell_gradients[c * kGradientsPerCell + std::size_t(i)]);
+      if (l < group_size[g])
+        cell_slot[c] = unsigned(g * kLanes + std::size_t(l));
+      for (int i = 0; i < kInverseJacobianPerCell; ++i)
+        group_inverse_jacobians[g * kInverseJacobianPerCell + std::size_t(i)].set(
+            l, cell_inverse_jacobians[c * kInverseJacobianPerCell + std::size_t(i)]);
       for (int q = 0; q < kQuadPoints; ++q)
         group_jxw[g * kQuadPoints + std::size_t(q)].set(l, cell_jxw[c * kQuadPoints + std::size_t(q)]);
+      for (int i = 0; i < kCellDofs; ++i)
+        group_local_dofs[(g * kCellDofs + std::size_t(i)) * kLanes + std::size_t(l)] = cell_local_dofs[c * kCellDofs + std::size_t(i)];
     }
+  grouped_cell_force.assign(groups * kCellDofs * kLanes, 0.0);
+  group_inverted.assign(groups, 0);
 
-  // Each local vector entry's shares of cell_force, in cell order (a counting sort).
+  // Each local vector entry's shares of grouped_cell_force, in cell order (a counting sort).
   const std::size_t entries = partitioner->locally_owned_size() + partitioner->n_ghost_indices();
   dof_share_start.assign(entries + 1, 0);
   for (std::size_t i = 0; i < n * kCellDofs; ++i)
@@ -192,15 +202,16 @@ void LinerModel::Impl::build_cell_groups() {
     dof_share_start[k + 1] += dof_share_start[k];
   dof_share.resize(n * kCellDofs);
   std::vector<unsigned> next(dof_share_start.begin(), dof_share_start.end() - 1);
-  for (std::size_t i = 0; i < n * kCellDofs; ++i)
-    dof_share[next[cell_local_dofs[i]]++] = unsigned(i);
+  for (std::size_t c = 0; c < n; ++c)
+    for (int i = 0; i < kCellDofs; ++i)
+      dof_share[next[cell_local_dofs[c * kCellDofs + std::size_t(i)]]++] = unsigned(force_position(c, i));
 }
 
 void LinerModel::Impl::build_cell_data() {
   const std::size_t n = triangulation.n_locally_owned_active_cells();
   cell_local_dofs.resize(n * kCellDofs);
   cell_global_dofs.resize(n * kCellDofs);
-  cell_gradients.resize(n * kGradientsPerCell);
+  cell_inverse_jacobians.resize(n * kInverseJacobianPerCell);
   cell_jxw.resize(n * kQuadPoints);
   cell_material.resize(n);
   cell_center.resize(n);
@@ -224,7 +235,7 @@ void LinerModel::Impl::build_cell_data() {
       }
     cell_center[c] = centre;
     const double min_det =
-        detail::cell_geometry(x, &cell_gradients[c * kGradientsPerCell], &cell_jxw[c * kQuadPoints], vol);
+        detail::cell_geometry(x, &cell_inverse_jacobians[c * kInverseJacobianPerCell], &cell_jxw[c * kQuadPoints], vol);
     if (!(min_det > 0.0)) {
       std::ostringstream msg;
       msg << "liner mesh: cell centred at (" << centre[0] << ", " << centre[1] << ", " << centre[2]
@@ -246,7 +257,7 @@ void LinerModel::Impl::build_cell_data() {
     // Irons' bound: the largest eigenvalue of M^-1 K is at most the largest over the cells of
     // M_e^-1 K_e (lumped M_e, K_e at the reference state).
     double ue[kCellDofs] = {}, fe_[kCellDofs], Ke[kCellDofs * kCellDofs];
-    detail::cell_stiffness(mat, mean_dilatation, &cell_gradients[c * kGradientsPerCell], &cell_jxw[c * kQuadPoints], ue,
+    detail::cell_stiffness(mat, mean_dilatation, &cell_inverse_jacobians[c * kInverseJacobianPerCell], &cell_jxw[c * kQuadPoints], ue,
                            Ke, fe_);
     Eigen::Matrix<double, kCellDofs, kCellDofs> S;
     for (int i = 0; i < kCellDofs; ++i)
@@ -375,7 +386,7 @@ void LinerModel::Impl::gather_cell(const DistributedVector& uu, std::size_t c, d
 bool LinerModel::Impl::owned_cell_stress(const DistributedVector& uu, std::size_t c, detail::CellStress* out) const {
   double ue[kCellDofs];
   gather_cell(uu, c, ue);
-  return detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_gradients[c * kGradientsPerCell],
+  return detail::cell_stress(materials[cell_material[c]], mean_dilatation, &cell_inverse_jacobians[c * kInverseJacobianPerCell],
                              &cell_jxw[c * kQuadPoints], ue, out);
 }
 
@@ -412,36 +423,38 @@ void LinerModel::Impl::raise_if_inverted(const Inversion& record) const {
 void LinerModel::Impl::group_force(const DistributedVector& uu, std::size_t g) const {
   using detail::kLanes;
   using detail::Lanes;
-  const unsigned* cells = &group_cells[g * kLanes];
+  // The group's nodal values lane by lane from its lane-major dof indices, and its forces back
+  // the same way: whole SIMD registers, no per-lane inserts or extracts.
+  const unsigned* idx = &group_local_dofs[g * kCellDofs * kLanes];
   Lanes ue[kCellDofs], fe[kCellDofs];
-  for (int l = 0; l < kLanes; ++l) {
-    const unsigned* idx = &cell_local_dofs[std::size_t(cells[l]) * kCellDofs];
-    for (int i = 0; i < kCellDofs; ++i)
-      ue[i].set(l, uu.local_element(idx[i]));
-  }
+  for (int i = 0; i < kCellDofs; ++i)
+    for (int l = 0; l < kLanes; ++l)
+      ue[i].v[l] = uu.local_element(idx[i * kLanes + l]);
   const MaterialConstants& mat = materials[group_material[g]];
-  const int bad = detail::cell_force(mat, mean_dilatation, &group_gradients[g * kGradientsPerCell],
+  const int bad = detail::cell_force(mat, mean_dilatation, &group_inverse_jacobians[g * kInverseJacobianPerCell],
                                      &group_jxw[g * kQuadPoints], ue, fe);
+  double* out = &grouped_cell_force[g * kCellDofs * kLanes];
+  group_inverted[g] = bad >= 0;
+  if (bad < 0) {
+    std::memcpy(out, fe, sizeof fe);
+    return;
+  }
+  // Some cell of the group inverts: each cell alone, to say which and where.
   for (int l = 0; l < group_size[g]; ++l) {
-    const std::size_t c = cells[l];
-    double* out = &cell_force[c * kCellDofs];
-    if (bad < 0) {
-      for (int i = 0; i < kCellDofs; ++i)
-        out[i] = fe[i][l];
-      cell_inverted_at[c] = -1;
-    } else {
-      double u1[kCellDofs];
-      gather_cell(uu, c, u1);
-      cell_inverted_at[c] = detail::cell_force(mat, mean_dilatation, &cell_gradients[c * kGradientsPerCell],
-                                               &cell_jxw[c * kQuadPoints], u1, out);
-    }
+    const std::size_t c = group_cells[g * kLanes + std::size_t(l)];
+    double u1[kCellDofs], f1[kCellDofs];
+    gather_cell(uu, c, u1);
+    cell_inverted_at[c] = detail::cell_force(mat, mean_dilatation, &cell_inverse_jacobians[c * kInverseJacobianPerCell],
+                                             &cell_jxw[c * kQuadPoints], u1, f1);
+    for (int i = 0; i < kCellDofs; ++i)
+      out[i * kLanes + l] = f1[i];
   }
 }
 
 void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const DistributedVector* vv, double beta,
                                        DistributedVector& out) const {
   const long n = static_cast<long>(cell_material.size());
-  cell_force.resize(std::size_t(n) * kCellDofs);
+  const long groups = static_cast<long>(group_size.size());
   cell_inverted_at.resize(std::size_t(n));
   // The cells in parallel into a buffer, then each vector entry sums its cells' shares in cell
   // order: the same additions in the same order whatever the thread count, so a run is the same
@@ -450,35 +463,45 @@ void LinerModel::Impl::cell_loop_force(const DistributedVector& uu, const Distri
     // The Rayleigh beta pass is a dual pass, one cell at a time.
 #pragma omp parallel for schedule(static)
     for (long c = 0; c < n; ++c) {
-      double ue[kCellDofs], ve[kCellDofs];
+      double ue[kCellDofs], ve[kCellDofs], fe[kCellDofs];
       const unsigned* idx = &cell_local_dofs[std::size_t(c) * kCellDofs];
       for (int i = 0; i < kCellDofs; ++i) {
         ue[i] = uu.local_element(idx[i]);
         ve[i] = vv->local_element(idx[i]);
       }
       cell_inverted_at[std::size_t(c)] = detail::cell_internal_force(
-          materials[cell_material[std::size_t(c)]], mean_dilatation, &cell_gradients[std::size_t(c) * kGradientsPerCell],
-          &cell_jxw[std::size_t(c) * kQuadPoints], ue, ve, beta, &cell_force[std::size_t(c) * kCellDofs]);
+          materials[cell_material[std::size_t(c)]], mean_dilatation, &cell_inverse_jacobians[std::size_t(c) * kInverseJacobianPerCell],
+          &cell_jxw[std::size_t(c) * kQuadPoints], ue, ve, beta, fe);
+      for (int i = 0; i < kCellDofs; ++i)
+        grouped_cell_force[force_position(std::size_t(c), i)] = fe[i];
     }
+    for (long g = 0; g < groups; ++g)
+      group_inverted[std::size_t(g)] = 1;  // every cell has its own verdict in cell_inverted_at
   } else {
-    const long groups = static_cast<long>(group_size.size());
 #pragma omp parallel for schedule(static)
     for (long g = 0; g < groups; ++g)
       group_force(uu, std::size_t(g));
   }
   Inversion inverted;
-  for (long c = 0; c < n; ++c)
-    if (cell_inverted_at[std::size_t(c)] >= 0) {
-      note_inverted(inverted, static_cast<unsigned>(c), cell_inverted_at[std::size_t(c)]);
-      std::fill_n(&cell_force[std::size_t(c) * kCellDofs], kCellDofs, 0.0);
+  for (long g = 0; g < groups; ++g) {
+    if (!group_inverted[std::size_t(g)])
+      continue;
+    for (int l = 0; l < group_size[std::size_t(g)]; ++l) {
+      const std::size_t c = group_cells[std::size_t(g) * detail::kLanes + std::size_t(l)];
+      if (cell_inverted_at[c] < 0)
+        continue;
+      note_inverted(inverted, static_cast<unsigned>(c), cell_inverted_at[c]);
+      for (int i = 0; i < kCellDofs; ++i)
+        grouped_cell_force[force_position(c, i)] = 0.0;
     }
+  }
   out.zero_out_ghost_values();
   const long entries = static_cast<long>(dof_share_start.size()) - 1;
 #pragma omp parallel for schedule(static)
   for (long k = 0; k < entries; ++k) {
     double sum = 0.0;
     for (unsigned e = dof_share_start[std::size_t(k)]; e < dof_share_start[std::size_t(k) + 1]; ++e)
-      sum += cell_force[dof_share[e]];
+      sum += grouped_cell_force[dof_share[e]];
     out.local_element(unsigned(k)) = sum;
   }
   out.compress(VectorOperation::add);
@@ -908,7 +931,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
   Impl::Inversion inverted;
   for (unsigned c : s.inside_cells) {
     m.gather_cell(m.u, c, ue);
-    const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_gradients[c * kGradientsPerCell],
+    const int bad = detail::cell_internal_force(m.materials[m.cell_material[c]], m.mean_dilatation, &m.cell_inverse_jacobians[c * kInverseJacobianPerCell],
                                                 &m.cell_jxw[c * kQuadPoints], ue, nullptr, 0.0, fe_);
     if (bad >= 0) {
       m.note_inverted(inverted, c, bad);

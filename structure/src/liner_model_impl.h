@@ -27,7 +27,7 @@ namespace tumbler::structure {
 
 using DistributedVector = dealii::LinearAlgebra::distributed::Vector<double>;
 using detail::kCellDofs;
-using detail::kGradientsPerCell;
+using detail::kInverseJacobianPerCell;
 using detail::kNodes;
 using detail::kQuadPoints;
 
@@ -78,8 +78,9 @@ class LinerModel::Impl {
   /// their ghost values updated.
   void cell_loop_force(const DistributedVector& u, const DistributedVector* v, double beta,
                        DistributedVector& f) const;
-  /// The internal forces of cell group g into cell_force (and cell_inverted_at): the group's cells
-  /// in SIMD lanes, or one by one when any of them inverts, to say where.
+  /// The internal forces of cell group g into grouped_cell_force (and group_inverted, and
+  /// cell_inverted_at for its cells when it is set): the group's cells in SIMD lanes, or one by one
+  /// when any of them inverts, to say where.
   void group_force(const DistributedVector& u, std::size_t g) const;
   void matrix_free_force(const DistributedVector& u, DistributedVector& f) const;
   /// FEValues assembly of the raw internal force (all DoFs, no constraints), for the check.
@@ -146,7 +147,7 @@ class LinerModel::Impl {
   // Owned cells, in the order of the cell loop.
   std::vector<unsigned> cell_local_dofs;    ///< 24 per cell, local indices in the vectors
   std::vector<dealii::types::global_dof_index> cell_global_dofs;  ///< 24 per cell
-  std::vector<double> cell_gradients;       ///< kGradientsPerCell per cell
+  std::vector<double> cell_inverse_jacobians;       ///< kInverseJacobianPerCell per cell
   std::vector<double> cell_jxw;             ///< 8 per cell
   std::vector<unsigned char> cell_material; ///< index into materials
   std::vector<Vector3> cell_center;         ///< reference centre
@@ -157,10 +158,21 @@ class LinerModel::Impl {
   /// repeating a cell, and their reference geometry lane by lane.
   std::vector<unsigned> group_cells;
   std::vector<unsigned char> group_size, group_material;
-  std::vector<detail::Lanes> group_gradients;  ///< kGradientsPerCell per group
+  std::vector<detail::Lanes> group_inverse_jacobians;  ///< kInverseJacobianPerCell per group
   std::vector<detail::Lanes> group_jxw;        ///< kQuadPoints per group
-  /// For each local vector entry k (owned, then ghost), the positions in cell_force of the cells'
-  /// shares, in cell order: dof_share[dof_share_start[k]] .. dof_share[dof_share_start[k + 1] - 1].
+  /// The groups' dof indices lane-major: group_local_dofs[(kCellDofs g + i) kLanes + l] is dof i
+  /// of the cell in lane l of group g.
+  std::vector<unsigned> group_local_dofs;
+  /// Owned cell c is lane cell_slot[c] % kLanes of group cell_slot[c] / kLanes (a padding repeat
+  /// is not its slot).
+  std::vector<unsigned> cell_slot;
+  /// Where force component i of owned cell c lies in grouped_cell_force.
+  std::size_t force_position(std::size_t c, int i) const {
+    const std::size_t slot = cell_slot[c];
+    return ((slot / detail::kLanes) * kCellDofs + std::size_t(i)) * detail::kLanes + slot % detail::kLanes;
+  }
+  /// For each local vector entry k (owned, then ghost), the positions in grouped_cell_force of the
+  /// cells' shares, in cell order: dof_share[dof_share_start[k]] .. dof_share[dof_share_start[k + 1] - 1].
   /// Each entry sums its shares in parallel in the order a serial scatter would add them.
   std::vector<unsigned> dof_share_start, dof_share;
   /// Running maxima of the cell von Mises stress and of |pressure| since the last reset [Pa].
@@ -203,9 +215,11 @@ class LinerModel::Impl {
   /// The frame's gravity R(-theta) g, kept with frame by set_frame (not per node and step).
   Vector3 frame_gravity{0.0, -9.81, 0.0};
   EnergyReport work;
-  /// cell_loop_force's scratch: each cell's 24 force components, and the quadrature point at
-  /// which it inverted (-1 when it did not).
-  mutable std::vector<double> cell_force;
+  /// cell_loop_force's scratch: the cells' 24 force components in the groups' lane-major layout
+  /// (force_position), whether a group had an inverted cell, and, for the cells of such a group,
+  /// the quadrature point at which each inverted (-1 when it did not).
+  mutable std::vector<double> grouped_cell_force;
+  mutable std::vector<unsigned char> group_inverted;
   mutable std::vector<int> cell_inverted_at;
   /// step()'s scratch: the four powers of each block of nodes, summed in block order.
   mutable std::vector<std::array<double, 4>> block_power;

@@ -131,7 +131,7 @@ PointProbeReading LinerModel::read_point_probe(unsigned index) const {
         values[3 + d] += probe.shape[a] * ue[3 * a + d];
     // The gauge's stretch |F d| with F of the interpolated u at the point itself (not the cell's
     // mean-dilatation Fbar: a gauge sees the displacement field).
-    const Mat3 F = detail::deformation_gradient(probe.gradients, 0, ue);
+    const Mat3 F = detail::point_deformation_gradient(probe.gradients, ue);
     double stretch2 = 0.0;
     for (int i = 0; i < 3; ++i) {
       double fd = 0.0;

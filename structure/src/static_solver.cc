@@ -101,10 +101,10 @@ void assemble(const LinerModel::Impl& m, const DistributedVector& u, Distributed
       dofs[i] = m.cell_global_dofs[c * kCellDofs + i];
     }
     const MaterialConstants& mat = m.materials[m.cell_material[c]];
-    const double* G = &m.cell_gradients[c * kGradientsPerCell];
+    const double* Jinv = &m.cell_inverse_jacobians[c * kInverseJacobianPerCell];
     const double* w = &m.cell_jxw[c * kQuadPoints];
-    const int bad = K != nullptr ? detail::cell_stiffness(mat, m.mean_dilatation, G, w, ue, ke, fe_)
-                                 : detail::cell_force(mat, m.mean_dilatation, G, w, ue, fe_);
+    const int bad = K != nullptr ? detail::cell_stiffness(mat, m.mean_dilatation, Jinv, w, ue, ke, fe_)
+                                 : detail::cell_force(mat, m.mean_dilatation, Jinv, w, ue, fe_);
     if (bad >= 0) {
       m.note_inverted(inverted, static_cast<unsigned>(c), bad);
       continue;

@@ -237,14 +237,14 @@ TEST_P(CellKernel, StiffnessIsTheDerivativeOfTheForceAndForceOfTheEnergy) {
   for (int a = 0; a < 8; ++a)
     for (int d = 0; d < 3; ++d)
       x[a][d] = ((a >> d) & 1) * (0.01 + 0.002 * d) + 0.0007 * std::sin(3.0 * a + d);
-  double G[detail::kGradientsPerCell], w[8], vol[8];
-  ASSERT_GT(detail::cell_geometry(x, G, w, vol), 0);
+  double Jinv[detail::kInverseJacobianPerCell], w[8], vol[8];
+  ASSERT_GT(detail::cell_geometry(x, Jinv, w, vol), 0);
   double u[24];
   for (int i = 0; i < 24; ++i)
     u[i] = 4e-4 * std::cos(1.7 * i);
   const MaterialConstants mat = make_constants(mat007_rubber(1.5e6));
   double K[576], f[24];
-  ASSERT_EQ(detail::cell_stiffness(mat, mean_dilatation, G, w, u, K, f), -1);
+  ASSERT_EQ(detail::cell_stiffness(mat, mean_dilatation, Jinv, w, u, K, f), -1);
   double kmax = 0;
   for (double k : K)
     kmax = std::max(kmax, std::abs(k));
@@ -255,8 +255,8 @@ TEST_P(CellKernel, StiffnessIsTheDerivativeOfTheForceAndForceOfTheEnergy) {
     std::copy(u, u + 24, um);
     up[j] += h;
     um[j] -= h;
-    detail::cell_force(mat, mean_dilatation, G, w, up, fp);
-    detail::cell_force(mat, mean_dilatation, G, w, um, fm);
+    detail::cell_force(mat, mean_dilatation, Jinv, w, up, fp);
+    detail::cell_force(mat, mean_dilatation, Jinv, w, um, fm);
     for (int i = 0; i < 24; ++i)
       EXPECT_NEAR(K[24 * i + j], (fp[i] - fm[i]) / (2 * h), 1e-6 * kmax) << i << ", " << j;
   }
@@ -268,13 +268,53 @@ TEST_P(CellKernel, StiffnessIsTheDerivativeOfTheForceAndForceOfTheEnergy) {
     up[j] += 1e-7;
     um[j] -= 1e-7;
     detail::CellStress sp, sm;
-    ASSERT_TRUE(detail::cell_stress(mat, mean_dilatation, G, w, up, &sp));
-    ASSERT_TRUE(detail::cell_stress(mat, mean_dilatation, G, w, um, &sm));
+    ASSERT_TRUE(detail::cell_stress(mat, mean_dilatation, Jinv, w, up, &sp));
+    ASSERT_TRUE(detail::cell_stress(mat, mean_dilatation, Jinv, w, um, &sm));
     EXPECT_NEAR(f[j], (sp.energy - sm.energy) / 2e-7, 1e-5 * std::abs(f[j]) + 1e-9) << j;
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Formulations, CellKernel, ::testing::Values(true, false));
+
+// The cell loop takes the deformation gradient at the Gauss points by sum factorization from the
+// inverse Jacobians, and its force by the transpose: both must equal the direct forms with the
+// shape gradients dN_a/dX at each Gauss point (reference_gradients), to round-off.
+TEST(CellKernelGradients, SumFactorizationEqualsTheShapeGradients) {
+  double x[8][3];
+  for (int a = 0; a < 8; ++a)
+    for (int d = 0; d < 3; ++d)
+      x[a][d] = ((a >> d) & 1) * (0.012 + 0.003 * d) + 0.0011 * std::sin(2.3 * a + 1.1 * d);
+  double Jinv[detail::kInverseJacobianPerCell], w[8], vol[8];
+  ASSERT_GT(detail::cell_geometry(x, Jinv, w, vol), 0);
+  double u[24];
+  for (int i = 0; i < 24; ++i)
+    u[i] = 3e-4 * std::cos(1.3 * i + 0.4) + 1e-4 * (i % 5);
+  Mat3 F[8], P[8];
+  detail::deformation_gradients(Jinv, u, F);
+  double f[24] = {}, f_direct[24] = {};
+  for (int q = 0; q < 8; ++q)
+    for (int k = 0; k < 9; ++k)
+      P[q].m[k] = std::sin(0.7 * k + 1.9 * q) * 1e5;  // any field: the transpose is linear
+  detail::add_stress_work(Jinv, w, P, f);
+  double scale = 0;
+  for (int q = 0; q < 8; ++q) {
+    double xi[3], G[24];
+    detail::gauss_point(q, xi);
+    detail::reference_gradients(x, xi, G);
+    const Mat3 F_direct = detail::point_deformation_gradient(G, u);
+    for (int k = 0; k < 9; ++k)
+      EXPECT_NEAR(F[q].m[k], F_direct.m[k], 1e-15) << "q " << q << " entry " << k;
+    for (int a = 0; a < 8; ++a)
+      for (int c = 0; c < 3; ++c)
+        for (int d = 0; d < 3; ++d)
+          f_direct[3 * a + c] += w[q] * P[q].m[3 * c + d] * G[3 * a + d];
+  }
+  for (double fi : f_direct)
+    scale = std::max(scale, std::abs(fi));
+  ASSERT_GT(scale, 0);
+  for (int i = 0; i < 24; ++i)
+    EXPECT_NEAR(f[i], f_direct[i], 1e-14 * scale) << i;
+}
 
 // The explicit loop runs the law on kLanes cells at once (cell_lanes.h): each lane must give its
 // own cell's force, whatever the law, the formulation and the other lanes' cells.
@@ -287,18 +327,18 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
   mixed.blatz_ko_f = 0.4;
   laws.push_back(neo);
   laws.push_back(mixed);
-  double G[kLanes][detail::kGradientsPerCell], w[kLanes][8], u[kLanes][24];
-  Lanes Gl[detail::kGradientsPerCell], wl[8], ul[24];
+  double Jinv[kLanes][detail::kInverseJacobianPerCell], w[kLanes][8], u[kLanes][24];
+  Lanes Jinvl[detail::kInverseJacobianPerCell], wl[8], ul[24];
   for (int l = 0; l < kLanes; ++l) {
     double x[8][3], vol[8];
     for (int a = 0; a < 8; ++a)
       for (int d = 0; d < 3; ++d)
         x[a][d] = ((a >> d) & 1) * (0.01 + 0.002 * d + 0.001 * l) + 0.0007 * std::sin(3.0 * a + d + 1.3 * l);
-    ASSERT_GT(detail::cell_geometry(x, G[l], w[l], vol), 0);
+    ASSERT_GT(detail::cell_geometry(x, Jinv[l], w[l], vol), 0);
     for (int i = 0; i < 24; ++i)
       u[l][i] = 4e-4 * std::cos(1.7 * i + 0.9 * l) * (1 + l);  // lane 0 small, the last large
-    for (int i = 0; i < detail::kGradientsPerCell; ++i)
-      Gl[i].set(l, G[l][i]);
+    for (int i = 0; i < detail::kInverseJacobianPerCell; ++i)
+      Jinvl[i].set(l, Jinv[l][i]);
     for (int q = 0; q < 8; ++q)
       wl[q].set(l, w[l][q]);
     for (int i = 0; i < 24; ++i)
@@ -308,10 +348,10 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
     for (bool mean_dilatation : {true, false}) {
       const MaterialConstants mat = make_constants(law);
       Lanes fl[24];
-      ASSERT_EQ(detail::cell_force(mat, mean_dilatation, Gl, wl, ul, fl), -1);
+      ASSERT_EQ(detail::cell_force(mat, mean_dilatation, Jinvl, wl, ul, fl), -1);
       for (int l = 0; l < kLanes; ++l) {
         double f[24];
-        ASSERT_EQ(detail::cell_force(mat, mean_dilatation, G[l], w[l], u[l], f), -1);
+        ASSERT_EQ(detail::cell_force(mat, mean_dilatation, Jinv[l], w[l], u[l], f), -1);
         double scale = 0;
         for (double fi : f)
           scale = std::max(scale, std::abs(fi));
@@ -324,7 +364,7 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
   for (int a = 0; a < 8; ++a)
     ul[3 * a].set(kLanes - 1, -0.05 * (a & 1));  // folds the last lane's cell through itself
   Lanes fl[24];
-  EXPECT_GE(detail::cell_force(make_constants(mat007_rubber(1.5e6)), true, Gl, wl, ul, fl), 0);
+  EXPECT_GE(detail::cell_force(make_constants(mat007_rubber(1.5e6)), true, Jinvl, wl, ul, fl), 0);
   // The cube root of the volume ratio lane by lane, the branch beyond |x - 1| < 0.25 included.
   Lanes x;
   for (int l = 0; l < kLanes; ++l)
