@@ -117,13 +117,20 @@ class LinerModel::Impl {
   /// Calls visit(c, stress) for every owned cell at uu (ghost values updated), the one place that
   /// evaluates the cell stresses for the measures and the output. Inverted cells are skipped and
   /// raised after the loop on every rank (collective).
+  /// The stresses are evaluated in parallel, then visited in cell order (so sums over them do
+  /// not depend on the thread count).
   template <class Visit>
   void for_each_cell_stress(const DistributedVector& uu, Visit&& visit) const {
+    const long n = static_cast<long>(cell_material.size());
+    cell_stress_scratch.resize(std::size_t(n));
+    cell_stress_valid.resize(std::size_t(n));
+#pragma omp parallel for schedule(static)
+    for (long c = 0; c < n; ++c)
+      cell_stress_valid[std::size_t(c)] = owned_cell_stress(uu, std::size_t(c), &cell_stress_scratch[std::size_t(c)]);
     Inversion inverted;
-    for (std::size_t c = 0; c < cell_material.size(); ++c) {
-      detail::CellStress cs;
-      if (owned_cell_stress(uu, c, &cs))
-        visit(c, cs);
+    for (std::size_t c = 0; c < std::size_t(n); ++c) {
+      if (cell_stress_valid[c])
+        visit(c, cell_stress_scratch[c]);
       else
         note_inverted(inverted, static_cast<unsigned>(c), -1);
     }
@@ -221,6 +228,9 @@ class LinerModel::Impl {
   mutable std::vector<double> grouped_cell_force;
   mutable std::vector<unsigned char> group_inverted;
   mutable std::vector<int> cell_inverted_at;
+  /// for_each_cell_stress's scratch: each cell's stress, and whether it could be evaluated.
+  mutable std::vector<detail::CellStress> cell_stress_scratch;
+  mutable std::vector<unsigned char> cell_stress_valid;
   /// step()'s scratch: the four powers of each block of nodes, summed in block order.
   mutable std::vector<std::array<double, 4>> block_power;
   mutable double strain_at_reset = 0.0;  ///< strain energy when the work counters were reset [J]

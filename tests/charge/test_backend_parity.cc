@@ -4,13 +4,18 @@
 // collisions each) positions agree within 1e-6 of the smallest radius, and the mill
 // torque and collision counts within 1e-6 relative. Differences come only from the
 // order of floating-point sums and nvcc's fused multiply-adds, amplified by the
-// chaos of a granular flow, hence the short run. Skips where no GPU exists.
+// chaos of a granular flow, hence the short run. Skips where no GPU exists. The same drum checks
+// that the CPU backend's run does not depend on its thread count.
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
+#include <cstdint>
 #include <random>
 
+#include "../../charge/src/cpu/cpu_execution.h"
 #include "charge_test_support.h"
 
 namespace tumbler::charge::test {
@@ -79,6 +84,50 @@ TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
   EXPECT_GT(ca, 1000u);
   EXPECT_NEAR(double(ca), double(cb), 1e-6 * double(ca) + 2);
   EXPECT_EQ(cpu->statistics().list_builds, gpu->statistics().list_builds);
+}
+
+// The CPU backend's particles each sum their own contacts, and its reductions (the wall torque)
+// add in fixed blocks: a run must be the same bit for bit on one thread and on two.
+TEST(CpuThreadCount, OneAndTwoThreadsGiveTheSameRunBitForBit) {
+  const ChargeSetup s = drum_case();
+  ParticleSnapshot snap[2];
+  double torque[2];
+  std::uint64_t builds[2];
+  const int threads_before = omp_get_max_threads();
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k + 1);
+    auto cpu = make_charge_solver(s, Backend::cpu);
+    cpu->set_shell_omega(3.0);
+    cpu->advance(3000);
+    snap[k] = cpu->snapshot();
+    torque[k] = cpu->take_mean_wall_torque();
+    builds[k] = cpu->statistics().list_builds;
+  }
+  omp_set_num_threads(threads_before);
+  ASSERT_NE(torque[0], 0.0);  // the heap has reached the drum
+  EXPECT_EQ(torque[0], torque[1]);
+  EXPECT_EQ(builds[0], builds[1]);
+  ASSERT_EQ(snap[0].position.size(), snap[1].position.size());
+  for (std::size_t i = 0; i < snap[0].position.size(); ++i) {
+    ASSERT_EQ(snap[0].position[i].x, snap[1].position[i].x) << i;
+    ASSERT_EQ(snap[0].position[i].y, snap[1].position[i].y) << i;
+    ASSERT_EQ(snap[0].position[i].z, snap[1].position[i].z) << i;
+  }
+}
+
+// The reduction itself: one value of 1e16 and a thousand ones, where the order of additions
+// decides what survives (1e16 + 1 rounds back to 1e16). Per-thread partial sums would keep the
+// second thread's ones; the fixed blocks give one answer for any thread count.
+TEST(CpuThreadCount, SumsDoNotDependOnTheThreadCount) {
+  const int n = 5000;
+  auto value = [](int i) { return i == 0 ? 1e16 : 1.0; };
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const double one = detail::CpuExecution::sum_of(n, value);
+  omp_set_num_threads(2);
+  const double two = detail::CpuExecution::sum_of(n, value);
+  omp_set_num_threads(threads_before);
+  EXPECT_EQ(one, two);
 }
 
 }  // namespace

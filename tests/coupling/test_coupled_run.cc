@@ -290,8 +290,8 @@ end
   // (settling 0.150, 0.151, 0.152 s), and the stiff rubber's mean must lie within the issue's
   // 2 deg (2% for the power) of the rigid mean, plus twice the standard error of the difference
   // of the two means, which the realizations' own spread estimates (with three realizations each,
-  // about a 90% test). The rigid runs take the machine's threads; a rigid run depends on the
-  // thread count (1 and 2 threads part at 0.035 s), so the realizations are those of this count.
+  // about a 90% test). The rigid runs take the machine's threads: a rigid run is the same bit
+  // for bit on any thread count (CpuThreadCount in test_backend_parity.cc).
   struct Realizations {
     std::vector<RunSummary> runs;
     std::pair<double, double> mean_and_variance_of_mean(double RunSummary::*field) const {

@@ -46,11 +46,24 @@ struct CpuExecution {
     for (int i = 0; i < n; ++i) f(i);
   }
 
+  /// The sum of f(0) .. f(n-1) in fixed blocks, each summed in order in parallel, then the block
+  /// sums in block order: the same additions whatever the thread count. (An OpenMP reduction
+  /// combines per-thread partial sums, so its round-off, and with it the wall torque, changed
+  /// with the thread count although the particles' motion does not.)
   template <class F>
   static double sum_of(int n, F f) {
+    constexpr int kBlock = 1024;
+    const int blocks = (n + kBlock - 1) / kBlock;
+    std::vector<double> partial(std::size_t(std::max(blocks, 0)), 0.0);
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < blocks; ++b) {
+      double s = 0;
+      const int end = std::min(n, (b + 1) * kBlock);
+      for (int i = b * kBlock; i < end; ++i) s += f(i);
+      partial[std::size_t(b)] = s;
+    }
     double s = 0;
-#pragma omp parallel for reduction(+ : s) schedule(static)
-    for (int i = 0; i < n; ++i) s += f(i);
+    for (double p : partial) s += p;
     return s;
   }
 
