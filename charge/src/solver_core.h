@@ -169,6 +169,7 @@ public:
   std::vector<Vec3> take_vertex_impulse() override {
     std::vector<Vec3> out;
     if (!setup_.record_vertex_impulse) return std::vector<Vec3>(wall_vertex_count_, Vec3{0, 0, 0});
+    flush_corner_impulses();
     vertex_impulse_.download(out);
     Vec3* j = vertex_impulse_.data();
     Exec::for_each(wall_vertex_count_, [=] TUMBLER_LAMBDA(int i) { j[i] = Vec3{0, 0, 0}; });
@@ -387,7 +388,7 @@ public:
     w.triangle = triangle_.data();
     w.triangle_material = triangle_material_.data();
     w.triangle_one_sided = setup_.wall_triangle_one_sided.empty() ? nullptr : triangle_one_sided_.data();
-    w.vertex_impulse = setup_.record_vertex_impulse ? vertex_impulse_.data() : nullptr;
+    w.corner_impulse = setup_.record_vertex_impulse ? corner_impulse_.data() : nullptr;
     w.wear = setup_.record_wall_wear ? wear_.data() : nullptr;
     w.bin_offset = bin_offset_.data();
     w.bin_triangle = bin_triangle_.data();
@@ -471,6 +472,8 @@ public:
   /// every contact's history over to the new lists.
   void rebuild_lists() {
     const bool first = stats_.list_builds == 0;
+    // The corner impulses belong to the entries of the lists about to be replaced.
+    if (setup_.record_vertex_impulse && !first) flush_corner_impulses();
     if (wall_bins_stale_) {
       build_wall_bins();
       wall_bins_stale_ = false;
@@ -506,6 +509,7 @@ public:
     old_wall_list_.swap(wall_list_);
     stats_.particle_list_entries = build_list(particle_list_, old_particle_list_, old_slot, false);
     stats_.wall_list_entries = build_list(wall_list_, old_wall_list_, old_slot, true);
+    if (setup_.record_vertex_impulse) map_corners_to_vertices(int(stats_.wall_list_entries));
     {
       const ParticleView p = p_.view(n_);
       const StepParameters s = step_;
@@ -517,6 +521,56 @@ public:
     Exec::write(flag_.data(), 0);
     lists_stale_ = false;
     ++stats_.list_builds;
+  }
+
+  /// After a wall-list build: the corners (3 per entry) grouped by wall vertex, each vertex's in
+  /// entry order (a stable sort), so that a flush sums them in an order no thread count changes;
+  /// and the corner impulses zeroed.
+  void map_corners_to_vertices(int entries) {
+    const int corners = 3 * entries;
+    corner_impulse_.resize(std::max(corners, 1));
+    corner_vertex_.resize(std::max(corners, 1));
+    vertex_corner_.resize(std::max(corners, 1));
+    vertex_corner_start_.resize(wall_vertex_count_ + 1);
+    walls_.corner_impulse = corner_impulse_.data();
+    Vec3* impulse = corner_impulse_.data();
+    int* keys = corner_vertex_.data();
+    int* items = vertex_corner_.data();
+    int* start = vertex_corner_start_.data();
+    const int* partner = wall_list_.partner.data();
+    const int* triangle = triangle_.data();
+    Exec::for_each(corners, [=] TUMBLER_LAMBDA(int k) {
+      keys[k] = triangle[3 * partner[k / 3] + k % 3];
+      items[k] = k;
+      impulse[k] = Vec3{0, 0, 0};
+    });
+    Exec::sort_by_key(keys, items, corners, wall_vertex_count_);
+    // start[v] = the first sorted corner of vertex v (corners in [start[v], start[v+1])).
+    const int vertices = wall_vertex_count_;
+    Exec::for_each(vertices + 1, [=] TUMBLER_LAMBDA(int v) {
+      int lo = 0, hi = corners;  // the first k with keys[k] >= v
+      while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        if (keys[mid] < v) lo = mid + 1;
+        else hi = mid;
+      }
+      start[v] = lo;
+    });
+  }
+
+  /// Adds the corner impulses onto their vertices, each vertex's in entry order, and zeroes them.
+  void flush_corner_impulses() {
+    const Vec3* impulse = corner_impulse_.data();
+    const int* items = vertex_corner_.data();
+    const int* start = vertex_corner_start_.data();
+    Vec3* j = vertex_impulse_.data();
+    Exec::for_each(wall_vertex_count_, [=] TUMBLER_LAMBDA(int v) {
+      Vec3 sum{0, 0, 0};
+      for (int k = start[v]; k < start[v + 1]; ++k) sum += impulse[items[k]];
+      j[v] += sum;
+    });
+    Vec3* zero = corner_impulse_.data();
+    Exec::for_each(3 * int(stats_.wall_list_entries), [=] TUMBLER_LAMBDA(int k) { zero[k] = Vec3{0, 0, 0}; });
   }
 
   /// Count, scan, write: one list in compressed rows.
@@ -596,6 +650,11 @@ public:
   bool wall_bins_stale_ = false;            ///< the walls moved more than bin_margin_ since the bins
   std::vector<int> host_triangle_;
   Buffer<Vec3> vertex_, vertex_velocity_, vertex_impulse_;
+  /// The wall-list entries' corner impulses (TriangleWallView::corner_impulse), each corner's
+  /// vertex, and the corners sorted by vertex: vertex v's are vertex_corner_[k] for k in
+  /// [vertex_corner_start_[v], vertex_corner_start_[v + 1]).
+  Buffer<Vec3> corner_impulse_;
+  Buffer<int> corner_vertex_, vertex_corner_, vertex_corner_start_;
   Buffer<double> wear_;  ///< [WallWearQuantity][triangle], when recorded
   Buffer<int> triangle_, triangle_material_, triangle_one_sided_, bin_offset_, bin_triangle_;
   TriangleWallView walls_{};

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "../../charge/src/cpu/cpu_execution.h"
 #include "charge_test_support.h"
@@ -86,13 +87,16 @@ TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
   EXPECT_EQ(cpu->statistics().list_builds, gpu->statistics().list_builds);
 }
 
-// The CPU backend's particles each sum their own contacts, and its reductions (the wall torque)
-// add in fixed blocks: a run must be the same bit for bit on one thread and on two.
+// The CPU backend's particles each sum their own contacts, its reductions (the wall torque) add
+// in fixed blocks, and the wall vertices sum their corners' impulses in entry order: a run, and
+// the load it puts on a liner, must be the same bit for bit on one thread and on two.
 TEST(CpuThreadCount, OneAndTwoThreadsGiveTheSameRunBitForBit) {
-  const ChargeSetup s = drum_case();
+  ChargeSetup s = drum_case();
+  s.record_vertex_impulse = true;  // the liner's load: each vertex sums its corners in entry order
   ParticleSnapshot snap[2];
   double torque[2];
   std::uint64_t builds[2];
+  std::vector<Vec3> impulse[2];
   const int threads_before = omp_get_max_threads();
   for (int k = 0; k < 2; ++k) {
     omp_set_num_threads(k + 1);
@@ -102,11 +106,21 @@ TEST(CpuThreadCount, OneAndTwoThreadsGiveTheSameRunBitForBit) {
     snap[k] = cpu->snapshot();
     torque[k] = cpu->take_mean_wall_torque();
     builds[k] = cpu->statistics().list_builds;
+    impulse[k] = cpu->take_vertex_impulse();
   }
   omp_set_num_threads(threads_before);
   ASSERT_NE(torque[0], 0.0);  // the heap has reached the drum
   EXPECT_EQ(torque[0], torque[1]);
   EXPECT_EQ(builds[0], builds[1]);
+  ASSERT_EQ(impulse[0].size(), impulse[1].size());
+  double largest = 0;
+  for (std::size_t v = 0; v < impulse[0].size(); ++v) {
+    largest = std::max(largest, double(norm(impulse[0][v])));
+    EXPECT_EQ(impulse[0][v].x, impulse[1][v].x) << v;
+    EXPECT_EQ(impulse[0][v].y, impulse[1][v].y) << v;
+    EXPECT_EQ(impulse[0][v].z, impulse[1][v].z) << v;
+  }
+  EXPECT_GT(largest, 0.0);
   ASSERT_EQ(snap[0].position.size(), snap[1].position.size());
   for (std::size_t i = 0; i < snap[0].position.size(); ++i) {
     ASSERT_EQ(snap[0].position[i].x, snap[1].position[i].x) << i;

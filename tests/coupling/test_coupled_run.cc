@@ -3,7 +3,6 @@
 // stiff rubber recovering the rigid run, and the coupled run's bad input.
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -315,15 +314,13 @@ end
     text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, settle);
     rigid.runs.push_back(run_mill(read_text(std::string("stiff_rigid_case_") + settling, text), false));
     ASSERT_TRUE(rigid.runs.back().toe_found);
-    // One thread for the coupled runs: the charge's impulse sums on the liner's vertices then add
-    // in one order, so each run is deterministic and the test gives the same verdict every time.
+    // The coupled runs take the machine's threads too: the liner's load sums its contacts in
+    // entry order and the cell loop its cells in cell order, so a coupled run is also the same
+    // bit for bit on any thread count, and the test gives the same verdict every time.
     text = stiff_text;
     text.replace(text.find("/stiff_rubber"), 13, std::string("/stiff_rubber_") + settling);
     text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, settle);
-    const int threads = omp_get_max_threads();
-    omp_set_num_threads(1);
     stiff.runs.push_back(run_mill(read_text(std::string("stiff_rubber_case_") + settling, text), false));
-    omp_set_num_threads(threads);
     ASSERT_TRUE(stiff.runs.back().toe_found);
     EXPECT_TRUE(stiff.runs.back().coupled);
   }

@@ -453,14 +453,15 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
     // The wall receives -f at `point` and the rolling couple's reaction: its torque about the
     // mill axis.
     p.wall_torque[i] += -(point.x * f.force.y - point.y * f.force.x) - f.rolling_torque.z;
-    if (w.vertex_impulse) {
+    if (w.corner_impulse) {
+      // Into this entry's own three corners (only this particle writes them): the solver sums
+      // them onto the vertices in entry order (flush_corner_impulses), not by atomics in
+      // whatever order the threads come, so the liner's load is the same on any thread count.
       const Vec3 j_shell = rotate_z(-s.dt * f.force, s.shell_cos, -s.shell_sin);
-      const real wt[3] = {cp.w0, cp.w1, cp.w2};
-      for (int m = 0; m < 3; ++m) {
-        atomic_add(&w.vertex_impulse[v[m]].x, wt[m] * j_shell.x);
-        atomic_add(&w.vertex_impulse[v[m]].y, wt[m] * j_shell.y);
-        atomic_add(&w.vertex_impulse[v[m]].z, wt[m] * j_shell.z);
-      }
+      Vec3* corner = &w.corner_impulse[3 * c[a].entry];
+      corner[0] += cp.w0 * j_shell;
+      corner[1] += cp.w1 * j_shell;
+      corner[2] += cp.w2 * j_shell;
     }
   }
 }

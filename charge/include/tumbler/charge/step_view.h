@@ -64,7 +64,10 @@ struct TriangleWallView {
   /// solid): a centre that got behind its plane over its face is pushed back out, not through.
   /// 0: a two-sided sheet (a baffle from STL). Null: all two-sided.
   int* triangle_one_sided;
-  Vec3* vertex_impulse;      ///< impulse received by each vertex, shell frame [N s]; may be null
+  /// Impulse received by the three corners of each wall-list entry's triangle since the last
+  /// flush, shell frame [N s]: 3 per entry (corner k of triangle partner[e] at 3 e + k). Null
+  /// when vertex impulses are not recorded.
+  Vec3* corner_impulse;
   /// Wear accumulators, [WallWearQuantity][triangle] (double whatever `real` is, since they
   /// sum many small increments); null when not recorded.
   double* wear;
