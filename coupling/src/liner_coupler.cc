@@ -360,9 +360,9 @@ void LinerCoupler::choose_exchange(MillModel& mm) {
     }
   }
   d.dt_s = d.n * d.dt_c;
-  // Scaled for a hair more than dt_s, so that round-off cannot put dt_s above the stable step.
-  d.added_mass =
-      d.dt_s > dt_unscaled ? model.scale_contact_surface_mass(d.dt_s * (1 + 1e-12), d.k_contact, d.c_contact) : 0.0;
+  // The model's stable mass carries its own hair of margin against round-off in the critical
+  // step's closed form (LinerModel::scale_contact_surface_mass), so dt_s is asked for as it is.
+  d.added_mass = d.dt_s > dt_unscaled ? model.scale_contact_surface_mass(d.dt_s, d.k_contact, d.c_contact) : 0.0;
   d.dt_stable = stable_step();
   model.set_time_step(d.dt_s, d.k_contact, d.c_contact);
   // The walls after the liner's (end walls, STL) stay where they are.
