@@ -442,7 +442,7 @@ void LinerModel::Impl::group_force(const DistributedVector& uu, std::size_t g) c
   // Some cell of the group inverts: each cell alone, to say which and where.
   for (int l = 0; l < group_size[g]; ++l) {
     const std::size_t c = group_cells[g * kLanes + std::size_t(l)];
-    double u1[kCellDofs], f1[kCellDofs];
+    double u1[kCellDofs], f1[kCellDofs] = {};  // an inverted cell returns before writing f1
     gather_cell(uu, c, u1);
     cell_inverted_at[c] = detail::cell_force(mat, mean_dilatation, &cell_inverse_jacobians[c * kInverseJacobianPerCell],
                                              &cell_jxw[c * kQuadPoints], u1, f1);
