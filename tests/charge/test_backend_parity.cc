@@ -87,6 +87,39 @@ TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
   EXPECT_EQ(cpu->statistics().list_builds, gpu->statistics().list_builds);
 }
 
+// The load a charge puts on a deforming liner: each wall vertex's impulse, summed from its
+// contacts' corners in wall-list entry order on both backends. After a short run (the drum above)
+// the vertices' impulses agree within 1e-6 of the largest, and their total within 1e-6 of itself
+// (the parity test's tolerance for the torque).
+TEST(VertexImpulseGpu, CpuAndCudaLoadTheWallAlike) {
+  if (!cuda_device_available()) GTEST_SKIP() << "no CUDA device: the parity test runs on the GPU machine";
+  ChargeSetup s = drum_case();
+  s.record_vertex_impulse = true;
+  auto cpu = make_charge_solver(s, Backend::cpu);
+  auto gpu = make_charge_solver(s, Backend::cuda);
+  std::vector<Vec3> a(s.wall_vertex.size(), Vec3{0, 0, 0}), b = a;
+  for (auto* solver : {cpu.get(), gpu.get()}) solver->set_shell_omega(3.0);
+  for (int block = 0; block < 30; ++block) {  // taken every 100 steps, as a coupler would
+    cpu->advance(100);
+    gpu->advance(100);
+    const std::vector<Vec3> ja = cpu->take_vertex_impulse(), jb = gpu->take_vertex_impulse();
+    for (std::size_t v = 0; v < a.size(); ++v) {
+      a[v] += ja[v];
+      b[v] += jb[v];
+    }
+  }
+  double largest = 0;
+  Vec3 ta{0, 0, 0}, tb{0, 0, 0};
+  for (std::size_t v = 0; v < a.size(); ++v) {
+    largest = std::max(largest, double(norm(a[v])));
+    ta += a[v];
+    tb += b[v];
+  }
+  ASSERT_GT(largest, 0.0);
+  for (std::size_t v = 0; v < a.size(); ++v) EXPECT_LT(double(norm(a[v] - b[v])), 1e-6 * largest) << v;
+  EXPECT_LT(double(norm(ta - tb)), 1e-6 * double(norm(ta)));
+}
+
 // The CPU backend's particles each sum their own contacts, its reductions (the wall torque) add
 // in fixed blocks, and the wall vertices sum their corners' impulses in entry order: a run, and
 // the load it puts on a liner, must be the same bit for bit on one thread and on two.
