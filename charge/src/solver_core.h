@@ -558,19 +558,21 @@ public:
     });
   }
 
-  /// Adds the corner impulses onto their vertices, each vertex's in entry order, and zeroes them.
+  /// Adds the corner impulses onto their vertices, each vertex's in entry order, and zeroes them
+  /// (every corner belongs to one vertex, so each vertex clears its own).
   void flush_corner_impulses() {
-    const Vec3* impulse = corner_impulse_.data();
+    Vec3* impulse = corner_impulse_.data();
     const int* items = vertex_corner_.data();
     const int* start = vertex_corner_start_.data();
     Vec3* j = vertex_impulse_.data();
     Exec::for_each(wall_vertex_count_, [=] TUMBLER_LAMBDA(int v) {
       Vec3 sum{0, 0, 0};
-      for (int k = start[v]; k < start[v + 1]; ++k) sum += impulse[items[k]];
+      for (int k = start[v]; k < start[v + 1]; ++k) {
+        sum += impulse[items[k]];
+        impulse[items[k]] = Vec3{0, 0, 0};
+      }
       j[v] += sum;
     });
-    Vec3* zero = corner_impulse_.data();
-    Exec::for_each(3 * int(stats_.wall_list_entries), [=] TUMBLER_LAMBDA(int k) { zero[k] = Vec3{0, 0, 0}; });
   }
 
   /// Count, scan, write: one list in compressed rows.
