@@ -6,7 +6,7 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 # ---------------------------------------------------------------------------
 # TUMBLER_CHARGE_ONLY: build only the particle library, its tests and its
 #   benchmark. Needs nothing but a C++17 compiler, OpenMP and (optionally)
-#   CUDA; this is the configuration used on the GPU machine, which has no
+#   CUDA; this is the configuration for a CUDA host that has no
 #   deal.II, VTK or parallel HDF5.
 # TUMBLER_CUDA: AUTO uses the CUDA toolkit when CMake finds nvcc, ON requires
 #   it, OFF builds the CPU backend only.
@@ -20,7 +20,7 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 #   OFF for a binary that must run on other x86-64 machines. Either way floating-point
 #   contraction is off (-ffp-contract=off), so that a cell's force in SIMD lanes is its
 #   scalar force bit for bit, and (with GCC's SLP vectoriser off, below) a native and a
-#   portable build give the same rigid runs bit for bit (measured; README, Quick start).
+#   portable build give the same rigid runs bit for bit (measured; docs/building.md).
 option(TUMBLER_CHARGE_ONLY "Build only the charge library, its tests and benchmark" OFF)
 set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
 set_property(CACHE TUMBLER_CUDA PROPERTY STRINGS AUTO ON OFF)
@@ -52,7 +52,7 @@ if(NOT TUMBLER_CUDA STREQUAL "OFF")
   check_language(CUDA)
   if(CMAKE_CUDA_COMPILER)
     if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-      # Hopper (H100/H200) is the GPU machine; override for other cards.
+      # Hopper (H100/H200) by default; override for other cards.
       set(CMAKE_CUDA_ARCHITECTURES 90)
     endif()
     enable_language(CUDA)
@@ -87,7 +87,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12's SLP vectoriser fuses a pair a*b - c*d, e*f + g*h into vfmaddsub/vfmsubadd even
   # with -ffp-contract=off wherever the target has FMA (AVX-512F carries it too), so a native
   # build rounded otherwise than a portable one. Without SLP the two builds give the same rigid runs
-  # bit for bit; the charge and liner benchmarks showed no cost (README, Quick start).
+  # bit for bit; the charge and liner benchmarks showed no cost (docs/building.md).
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-tree-slp-vectorize>)
 endif()
 if(TUMBLER_NATIVE)

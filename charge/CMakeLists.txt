@@ -1,4 +1,10 @@
 # The charge library: DEM on CPU (OpenMP) and CUDA. Needs no deal.II, HDF5 or VTK.
+# The execution policies (OpenMP and CUDA: buffers, for_each, sums, scans, sorts), header-only:
+# they know nothing of particles, so the charge and the liner's explicit step both run on them.
+add_library(tumbler_execution INTERFACE)
+target_include_directories(tumbler_execution INTERFACE execution/include)
+target_link_libraries(tumbler_execution INTERFACE OpenMP::OpenMP_CXX)
+
 add_library(tumbler_charge STATIC
   src/charge_solver.cc
   src/contact_calibration.cc
@@ -6,7 +12,7 @@ add_library(tumbler_charge STATIC
   src/lattice_fill.cc
 )
 target_include_directories(tumbler_charge PUBLIC include PRIVATE src)
-target_link_libraries(tumbler_charge PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(tumbler_charge PUBLIC tumbler_execution)
 if(TUMBLER_PRECISION STREQUAL "single")
   target_compile_definitions(tumbler_charge PUBLIC TUMBLER_PRECISION_SINGLE)
 endif()

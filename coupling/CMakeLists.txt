@@ -1,11 +1,19 @@
-# coupling/: the mill case and, beside the charge, the run program.
-# tumbler_mill (mill_case.cc) needs only the charge and meshes libraries, so the charge
-# benchmark can use it in a charge-only build on the GPU machine.
-add_library(tumbler_mill STATIC src/mill_case.cc src/angle_binned_signal.cc src/signature_features.cc)
-target_include_directories(tumbler_mill PUBLIC include)
-target_link_libraries(tumbler_mill PUBLIC tumbler_charge tumbler_meshes)
-
+# coupling/: the mill case and, beside the charge and the liner, the run program. One target and
+# one namespace per folder; dependencies read top-down:
+#   app (tumbler_app, the `tumbler` program)        tumbler::coupling::app
+#   io (tumbler_io: HDF5 result, VTK frames)        tumbler::coupling::io
+#   exchange (tumbler_exchange: the coupler)        tumbler::coupling::exchange
+#   analysis (tumbler_analysis: sensors, signals)   tumbler::coupling::analysis
+#   case (tumbler_case: parameters, mill model)     tumbler::coupling::cases ("case" is a keyword)
+# The mill model builder in case/ needs only the charge and meshes libraries, so the charge
+# benchmark can use it in the charge-only build; everything else needs deal.II, HDF5 and VTK.
 if(NOT TUMBLER_CHARGE_ONLY)
-  include(output.cmake)
-  include(program.cmake)
+  find_package(fmt REQUIRED)  # here, so that every folder below sees its target
+endif()
+add_subdirectory(case)
+if(NOT TUMBLER_CHARGE_ONLY)
+  add_subdirectory(analysis)
+  add_subdirectory(exchange)
+  add_subdirectory(io)
+  add_subdirectory(app)
 endif()

@@ -14,7 +14,8 @@ packages=(
   libvtk9-dev               # CommonCore, CommonDataModel, IOXML are used
   libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  numdiff
+  numdiff                   # tests/cases: the expected summaries
+  clang-format              # .ci/run checks the tree is formatted (.clang-format)
   liggghts                  # the benchmark runs LIGGGHTS 3.8 beside Tumbler (validation/perf)
   python3-numpy python3-h5py python3-matplotlib
 )

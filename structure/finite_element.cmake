@@ -5,7 +5,9 @@ include(${PROJECT_SOURCE_DIR}/cmake/deal_ii.cmake)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_library(tumbler_structure STATIC
-  ${CMAKE_CURRENT_LIST_DIR}/src/liner_model.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_setup.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_step.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_measures.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/static_solver.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/matrix_free_force.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_output.cc
@@ -18,5 +20,5 @@ target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumble
 # Eigen serves one 24x24 eigenvalue solve per cell at setup (the critical step), where SIMD does
 # not matter; unvectorized it also avoids GCC 12's false "uninitialized" warnings inside Eigen's
 # AVX-512 reductions in a native build.
-set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/liner_model.cc PROPERTIES
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/liner_model_setup.cc PROPERTIES
                             COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)

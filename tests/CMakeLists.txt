@@ -1,9 +1,17 @@
 include(GoogleTest)
-# Test labels: unit (fast, closed forms), case (short whole-case regressions),
-# gpu (needs a CUDA device; skips itself where none exists), validation (long, not in CI).
+# Test labels: unit (fast, closed forms), case (short whole-case regressions: the .prm/.output
+# pairs of tests/cases and the coupled runs), gpu (needs a CUDA device; skips itself where none
+# exists), validation (long, not in CI).
 add_subdirectory(charge)
 if(NOT TUMBLER_CHARGE_ONLY)
   add_subdirectory(meshes)
   add_subdirectory(structure)
   add_subdirectory(coupling)
+  add_subdirectory(cases)
+  # The case-file reference page is the program's own listing.
+  add_test(NAME docs.case_file_reference
+           COMMAND ${CMAKE_COMMAND} -DTUMBLER=$<TARGET_FILE:tumbler>
+                   -DPAGE=${PROJECT_SOURCE_DIR}/docs/case_file_reference.md
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_case_file_reference.cmake)
+  set_tests_properties(docs.case_file_reference PROPERTIES LABELS unit)
 endif()

@@ -3,7 +3,7 @@ add_subdirectory(perf)
 # Experiments that print what happens (no assertions), built only on request.
 if(NOT TUMBLER_CHARGE_ONLY)
   add_executable(small_ball_under_impact EXCLUDE_FROM_ALL experiments/small_ball_under_impact.cc)
-  target_link_libraries(small_ball_under_impact PRIVATE tumbler_case)
+  target_link_libraries(small_ball_under_impact PRIVATE tumbler_app)
 endif()
 
 # Long validation cases (label `validation`, never in CI's `unit|case|gpu`).

@@ -32,7 +32,8 @@ std::string cuda_device_name() {
 }
 
 std::unique_ptr<ChargeSolver> make_charge_solver(const ChargeSetup& setup, Backend backend) {
-  if (backend == Backend::cpu) return detail::make_cpu_charge_solver(setup);
+  if (backend == Backend::cpu)
+    return detail::make_cpu_charge_solver(setup);
 #if defined(TUMBLER_HAVE_CUDA)
   if (!detail::cuda_device_present())
     throw std::runtime_error("the CUDA backend was asked for, but no CUDA device is present");

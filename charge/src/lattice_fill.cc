@@ -19,9 +19,11 @@ std::vector<long long> class_counts(const std::vector<SizeClass>& classes, doubl
 }
 
 FillResult lattice_fill(const FillRequest& r) {
-  if (r.classes.empty()) throw std::invalid_argument("lattice_fill: no size classes");
+  if (r.classes.empty())
+    throw std::invalid_argument("lattice_fill: no size classes");
   double d_max = 0;
-  for (const SizeClass& c : r.classes) d_max = std::max(d_max, c.diameter);
+  for (const SizeClass& c : r.classes)
+    d_max = std::max(d_max, c.diameter);
   const double s = d_max * r.gap_factor;
   const int nx = int(std::floor((r.box_max.x - r.box_min.x) / s));
   const int ny = int(std::floor((r.box_max.y - r.box_min.y) / s));
@@ -35,7 +37,8 @@ FillResult lattice_fill(const FillRequest& r) {
       for (int i = 0; i < nx; ++i) {
         const Vec3 c{real(r.box_min.x + (i + 0.5) * s), real(r.box_min.y + (j + 0.5) * s),
                      real(r.box_min.z + (k + 0.5) * s)};
-        if (!r.fits || r.fits(c, enclosing)) sites.push_back(c);
+        if (!r.fits || r.fits(c, enclosing))
+          sites.push_back(c);
       }
 
   const std::vector<long long> count = class_counts(r.classes, r.total_mass);
@@ -49,8 +52,8 @@ FillResult lattice_fill(const FillRequest& r) {
   }
   if (site_class.size() > sites.size()) {
     std::ostringstream msg;
-    msg << "the charge does not fit: it needs " << site_class.size() << " lattice sites of "
-        << s << " m but the mill holds " << sites.size()
+    msg << "the charge does not fit: it needs " << site_class.size() << " lattice sites of " << s
+        << " m but the mill holds " << sites.size()
         << "; lower the filling or the largest diameter";
     throw std::invalid_argument(msg.str());
   }
@@ -72,10 +75,12 @@ FillResult lattice_fill(const FillRequest& r) {
     for (int a = 0; a < per_axis; ++a)
       for (int b = 0; b < per_axis; ++b)
         for (int e = 0; e < per_axis; ++e) {
-          if (out.count_per_class[k] == count[k]) continue;
+          if (out.count_per_class[k] == count[k])
+            continue;
           const double slack = std::max(0.0, 0.5 * (sub - c.diameter)) / std::sqrt(3.0);
           const double jx = slack * unit(rng), jy = slack * unit(rng), jz = slack * unit(rng);
-          const Vec3 x = sites[at] + Vec3{real((a + 0.5) * sub - 0.5 * s + jx), real((b + 0.5) * sub - 0.5 * s + jy),
+          const Vec3 x = sites[at] + Vec3{real((a + 0.5) * sub - 0.5 * s + jx),
+                                          real((b + 0.5) * sub - 0.5 * s + jy),
                                           real((e + 0.5) * sub - 0.5 * s + jz)};
           out.position.push_back(x);
           out.radius.push_back(real(0.5 * c.diameter));

@@ -17,12 +17,7 @@
 
 #include "tumbler/charge/charge_solver.h"
 #include "tumbler/charge/particle_step.h"
-
-#if defined(__CUDACC__)
-#define TUMBLER_LAMBDA __host__ __device__
-#else
-#define TUMBLER_LAMBDA
-#endif
+#include "tumbler/execution/host_device.h"
 
 namespace tumbler::charge::detail {
 
@@ -38,15 +33,26 @@ struct ParticleBuffers {
     for (auto* b : {&position, &velocity, &spin, &force, &torque, &position_at_build,
                     &shell_position_at_build})
       b->resize(n);
-    for (auto* b : {&radius, &mass, &inertia, &wall_torque}) b->resize(n);
+    for (auto* b : {&radius, &mass, &inertia, &wall_torque})
+      b->resize(n);
     material.resize(n);
     id.resize(n);
   }
   ParticleView view(int n) {
-    return ParticleView{position.data(), velocity.data(), spin.data(), force.data(),
-                        torque.data(), radius.data(), mass.data(), inertia.data(),
-                        material.data(), id.data(), position_at_build.data(),
-                        shell_position_at_build.data(), wall_torque.data(), n};
+    return ParticleView{position.data(),
+                        velocity.data(),
+                        spin.data(),
+                        force.data(),
+                        torque.data(),
+                        radius.data(),
+                        mass.data(),
+                        inertia.data(),
+                        material.data(),
+                        id.data(),
+                        position_at_build.data(),
+                        shell_position_at_build.data(),
+                        wall_torque.data(),
+                        n};
   }
 };
 
@@ -64,7 +70,7 @@ struct ListBuffers {
 
 template <class Exec>
 class SolverCore final : public ChargeSolver {
-public:
+ public:
   template <class T>
   using Buffer = typename Exec::template Buffer<T>;
 
@@ -100,7 +106,8 @@ public:
       set_angle(next_angle);
       ++stats_.steps;
       ++steps_since_torque_;
-      if (lists_stale_ || Exec::read(flag_.data()) != 0) rebuild_lists();
+      if (lists_stale_ || Exec::read(flag_.data()) != 0)
+        rebuild_lists();
       compute_forces();
     }
   }
@@ -112,7 +119,7 @@ public:
   double shell_omega() const override { return omega_; }
   double time() const override { return time_; }
   double time_step() const override { return setup_.time_step; }
-  Backend backend() const override { return Exec::backend; }
+  Backend backend() const override { return Exec::on_device ? Backend::cuda : Backend::cpu; }
   ChargeStatistics statistics() const override { return stats_; }
 
   ParticleSnapshot snapshot() const override {
@@ -162,13 +169,15 @@ public:
     Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { torque[i] = 0; });
     const std::int64_t steps = steps_since_torque_;
     steps_since_torque_ = 0;
-    if (steps_covered) *steps_covered = steps;
+    if (steps_covered)
+      *steps_covered = steps;
     return steps > 0 ? sum / double(steps) : 0.0;
   }
 
   std::vector<Vec3> take_vertex_impulse() override {
     std::vector<Vec3> out;
-    if (!setup_.record_vertex_impulse) return std::vector<Vec3>(wall_vertex_count_, Vec3{0, 0, 0});
+    if (!setup_.record_vertex_impulse)
+      return std::vector<Vec3>(wall_vertex_count_, Vec3{0, 0, 0});
     flush_corner_impulses();
     vertex_impulse_.download(out);
     Vec3* j = vertex_impulse_.data();
@@ -178,7 +187,8 @@ public:
 
   WallWear take_wall_wear() override {
     WallWear out;
-    if (!setup_.record_wall_wear) return out;
+    if (!setup_.record_wall_wear)
+      return out;
     std::vector<double> all;
     wear_.download(all);
     double* wear = wear_.data();
@@ -191,20 +201,7 @@ public:
 
   /// The vector of `out` that holds quantity q.
   static std::vector<double>& wear_field(WallWear& out, WallWearQuantity q) {
-    switch (q) {
-      case WallWearQuantity::normal_impulse: return out.normal_impulse;
-      case WallWearQuantity::shear_impulse: return out.shear_impulse;
-      case WallWearQuantity::normal_work: return out.normal_work;
-      case WallWearQuantity::shear_work: return out.shear_work;
-      case WallWearQuantity::normal_dissipation: return out.normal_dissipation;
-      case WallWearQuantity::shear_dissipation: return out.shear_dissipation;
-      case WallWearQuantity::impact_excess_energy: return out.impact_excess_energy;
-      case WallWearQuantity::impact_angle_energy: return out.impact_angle_energy;
-      case WallWearQuantity::impact_count: return out.impact_count;
-      case WallWearQuantity::sliding_load: return out.sliding_load;
-      case WallWearQuantity::behind_face_steps: return out.behind_face_steps;
-    }
-    throw std::logic_error("wear_field: unknown quantity");
+    return out.*wall_wear_field(q).member;
   }
 
   void set_wall_vertices(const std::vector<Vec3>& position,
@@ -220,8 +217,10 @@ public:
     // built; a deforming liner moves a fraction of a millimetre per exchange, so most exchanges
     // keep the lists. The bins (host-built, they only serve list builds) pad every triangle by
     // half the skin, so they too last until the wall has moved that far.
-    if (largest_wall_shift_from(host_vertex_at_bins_) > bin_margin_) wall_bins_stale_ = true;
-    if (largest_wall_shift_from(host_vertex_at_build_) > 0.5 * setup_.skin) lists_stale_ = true;
+    if (largest_wall_shift_from(host_vertex_at_bins_) > bin_margin_)
+      wall_bins_stale_ = true;
+    if (largest_wall_shift_from(host_vertex_at_build_) > 0.5 * setup_.skin)
+      lists_stale_ = true;
   }
 
   /// Largest distance a wall vertex has moved since `then` [m].
@@ -257,12 +256,17 @@ public:
     if (s.material_count <= 0 ||
         s.pair.size() != std::size_t(s.material_count) * std::size_t(s.material_count))
       throw std::invalid_argument("ChargeSetup: pair table does not match material_count");
-    if (!(s.time_step > 0)) throw std::invalid_argument("ChargeSetup: time_step must be > 0");
-    if (!(s.skin > 0)) throw std::invalid_argument("ChargeSetup: skin must be > 0");
-    if (s.wall_triangle.size() % 3 != 0 || s.wall_triangle.size() / 3 != s.wall_triangle_material.size())
+    if (!(s.time_step > 0))
+      throw std::invalid_argument("ChargeSetup: time_step must be > 0");
+    if (!(s.skin > 0))
+      throw std::invalid_argument("ChargeSetup: skin must be > 0");
+    if (s.wall_triangle.size() % 3 != 0 ||
+        s.wall_triangle.size() / 3 != s.wall_triangle_material.size())
       throw std::invalid_argument("ChargeSetup: wall triangles and materials differ");
-    if (!s.wall_triangle_one_sided.empty() && s.wall_triangle_one_sided.size() != s.wall_triangle_material.size())
-      throw std::invalid_argument("ChargeSetup: wall_triangle_one_sided must be empty or have one entry per triangle");
+    if (!s.wall_triangle_one_sided.empty() &&
+        s.wall_triangle_one_sided.size() != s.wall_triangle_material.size())
+      throw std::invalid_argument(
+          "ChargeSetup: wall_triangle_one_sided must be empty or have one entry per triangle");
     for (int v : s.wall_triangle)
       if (v < 0 || std::size_t(v) >= s.wall_vertex.size())
         throw std::invalid_argument("ChargeSetup: wall triangle refers to a missing vertex");
@@ -279,7 +283,8 @@ public:
       throw std::invalid_argument("ChargeSetup: a periodic z domain starts at z = 0");
     if (s.record_wall_wear && !(s.wear_impact_speed >= 0))
       throw std::invalid_argument("ChargeSetup: wear_impact_speed must be >= 0");
-    if (s.record_wall_wear && !(s.wear_peak_impact_angle_deg > 0 && s.wear_peak_impact_angle_deg <= 90))
+    if (s.record_wall_wear &&
+        !(s.wear_peak_impact_angle_deg > 0 && s.wear_peak_impact_angle_deg <= 90))
       throw std::invalid_argument("ChargeSetup: wear_peak_impact_angle_deg must be in (0, 90]");
   }
 
@@ -324,7 +329,8 @@ public:
     if (s.record_vertex_impulse)
       vertex_impulse_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
     if (s.record_wall_wear)
-      wear_.upload(std::vector<double>(std::size_t(wall_wear_quantity_count) * wall_triangle_count_, 0.0));
+      wear_.upload(
+          std::vector<double>(std::size_t(wall_wear_quantity_count) * wall_triangle_count_, 0.0));
     walls_.wear_impact_speed = real(s.wear_impact_speed);
     walls_.wear_peak_angle = real(s.wear_peak_impact_angle_deg * M_PI / 180.0);
     build_wall_bins();
@@ -358,7 +364,8 @@ public:
       w.bins_y = bins(lo.y, hi.y);
       w.bins_z = bins(lo.z, hi.z);
       const long long total = (long long)w.bins_x * w.bins_y * w.bins_z;
-      if (total > 50'000'000) throw std::invalid_argument("walls: too many triangle bins");
+      if (total > 50'000'000)
+        throw std::invalid_argument("walls: too many triangle bins");
       std::vector<std::vector<int>> members(total);
       for (int t = 0; t < wall_triangle_count_; ++t) {
         Vec3 a = host_vertex_[host_triangle_[3 * t]], b = a;
@@ -369,7 +376,9 @@ public:
         }
         a = a - Vec3{margin, margin, margin};
         b = b + Vec3{margin, margin, margin};
-        auto cell = [&](real v, real o, int nb) { return clamp_int(int(std::floor((v - o) / size)), 0, nb - 1); };
+        auto cell = [&](real v, real o, int nb) {
+          return clamp_int(int(std::floor((v - o) / size)), 0, nb - 1);
+        };
         for (int z = cell(a.z, lo.z, w.bins_z); z <= cell(b.z, lo.z, w.bins_z); ++z)
           for (int y = cell(a.y, lo.y, w.bins_y); y <= cell(b.y, lo.y, w.bins_y); ++y)
             for (int x = cell(a.x, lo.x, w.bins_x); x <= cell(b.x, lo.x, w.bins_x); ++x)
@@ -387,7 +396,8 @@ public:
     w.vertex_velocity = vertex_velocity_.data();
     w.triangle = triangle_.data();
     w.triangle_material = triangle_material_.data();
-    w.triangle_one_sided = setup_.wall_triangle_one_sided.empty() ? nullptr : triangle_one_sided_.data();
+    w.triangle_one_sided =
+        setup_.wall_triangle_one_sided.empty() ? nullptr : triangle_one_sided_.data();
     w.corner_impulse = setup_.record_vertex_impulse ? corner_impulse_.data() : nullptr;
     w.wear = setup_.record_wall_wear ? wear_.data() : nullptr;
     w.bin_offset = bin_offset_.data();
@@ -411,7 +421,8 @@ public:
           " m is shorter than three cells of the largest diameter plus skin (" +
           std::to_string(3 * size) + " m): the slice must be at least that long");
     const long long total = (long long)g.cells_x * g.cells_y * g.cells_z;
-    if (total > 200'000'000) throw std::invalid_argument("particle grid: too many cells");
+    if (total > 200'000'000)
+      throw std::invalid_argument("particle grid: too many cells");
     cell_count_ = int(total);
     cell_start_.resize(cell_count_);
     cell_end_.resize(cell_count_);
@@ -422,13 +433,19 @@ public:
   void setup_spectrum(const ChargeSetup& s) {
     const int types = s.material_count * (s.material_count + 1) / 2;
     spectrum_energy_.upload(std::vector<double>(std::size_t(types) * 2 * s.spectrum_bins, 0.0));
-    spectrum_count_.upload(std::vector<unsigned long long>(std::size_t(types) * 2 * s.spectrum_bins, 0));
+    spectrum_count_.upload(
+        std::vector<unsigned long long>(std::size_t(types) * 2 * s.spectrum_bins, 0));
     useful_energy_.upload(std::vector<double>(types, 0.0));
     useful_count_.upload(std::vector<unsigned long long>(types, 0));
-    spectrum_ = CollisionSpectrumView{spectrum_energy_.data(), spectrum_count_.data(),
-                                      useful_energy_.data(), useful_count_.data(),
-                                      std::log10(s.spectrum_min_energy), s.spectrum_bins_per_decade,
-                                      s.spectrum_bins, s.material_count, s.useful_impact_energy};
+    spectrum_ = CollisionSpectrumView{spectrum_energy_.data(),
+                                      spectrum_count_.data(),
+                                      useful_energy_.data(),
+                                      useful_count_.data(),
+                                      std::log10(s.spectrum_min_energy),
+                                      s.spectrum_bins_per_decade,
+                                      s.spectrum_bins,
+                                      s.material_count,
+                                      s.useful_impact_energy};
   }
 
   void set_angle(double a) {
@@ -445,7 +462,8 @@ public:
     const StepParameters s = step_;
     const NeighbourListView pl = particle_list_.view(), wl = wall_list_.view();
     const CollisionSpectrumView sp = spectrum_;
-    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, wl, sp); });
+    Exec::for_each(
+        n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, wl, sp); });
   }
 
   /// Leapfrog update of every slot, fused with the test of whether any slot moved more than
@@ -464,7 +482,8 @@ public:
     int* moved = flag_.data();
     Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
       integrate_particle(i, p, s, periodic, period);
-      if (displacement_since_build(i, p, next, periodic, period) > half_skin) *moved = 1;
+      if (displacement_since_build(i, p, next, periodic, period) > half_skin)
+        *moved = 1;
     });
   }
 
@@ -473,7 +492,8 @@ public:
   void rebuild_lists() {
     const bool first = stats_.list_builds == 0;
     // The corner impulses belong to the entries of the lists about to be replaced.
-    if (setup_.record_vertex_impulse && !first) flush_corner_impulses();
+    if (setup_.record_vertex_impulse && !first)
+      flush_corner_impulses();
     if (wall_bins_stale_) {
       build_wall_bins();
       wall_bins_stale_ = false;
@@ -500,8 +520,10 @@ public:
         end[c] = -1;
       });
       Exec::for_each(n_, [=] TUMBLER_LAMBDA(int k) {
-        if (k == 0 || keys[k] != keys[k - 1]) start[keys[k]] = k;
-        if (k == n - 1 || keys[k] != keys[k + 1]) end[keys[k]] = k + 1;
+        if (k == 0 || keys[k] != keys[k - 1])
+          start[keys[k]] = k;
+        if (k == n - 1 || keys[k] != keys[k + 1])
+          end[keys[k]] = k + 1;
       });
     }
     const int* old_slot = first ? nullptr : slots;
@@ -509,7 +531,8 @@ public:
     old_wall_list_.swap(wall_list_);
     stats_.particle_list_entries = build_list(particle_list_, old_particle_list_, old_slot, false);
     stats_.wall_list_entries = build_list(wall_list_, old_wall_list_, old_slot, true);
-    if (setup_.record_vertex_impulse) map_corners_to_vertices(int(stats_.wall_list_entries));
+    if (setup_.record_vertex_impulse)
+      map_corners_to_vertices(int(stats_.wall_list_entries));
     {
       const ParticleView p = p_.view(n_);
       const StepParameters s = step_;
@@ -551,8 +574,10 @@ public:
       int lo = 0, hi = corners;  // the first k with keys[k] >= v
       while (lo < hi) {
         const int mid = (lo + hi) / 2;
-        if (keys[mid] < v) lo = mid + 1;
-        else hi = mid;
+        if (keys[mid] < v)
+          lo = mid + 1;
+        else
+          hi = mid;
       }
       start[v] = lo;
     });
@@ -576,7 +601,9 @@ public:
   }
 
   /// Count, scan, write: one list in compressed rows.
-  std::int64_t build_list(ListBuffers<Exec>& list, ListBuffers<Exec>& old, const int* old_slot,
+  std::int64_t build_list(ListBuffers<Exec>& list,
+                          ListBuffers<Exec>& old,
+                          const int* old_slot,
                           bool walls) {
     list.offset.resize(n_ + 1);
     const ParticleView p = p_.view(n_);
@@ -591,12 +618,14 @@ public:
     Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
       const int c = walls ? build_wall_list(i, p, w, s, false, none, none, nullptr)
                           : build_particle_list(i, p, g, s, false, none, none, nullptr);
-      if (c < 0) *overflow = 1;
+      if (c < 0)
+        *overflow = 1;
       counts[i] = c < 0 ? 0 : c;
     });
     if (Exec::read(overflow))
-      throw std::runtime_error("a particle is near more than " + std::to_string(max_wall_entries) +
-                               " wall triangles: refine the particle size or coarsen the wall mesh");
+      throw std::runtime_error(
+          "a particle is near more than " + std::to_string(max_wall_entries) +
+          " wall triangles: refine the particle size or coarsen the wall mesh");
     const int total = Exec::exclusive_scan(counts, list.offset.data(), n_);
     list.partner.resize(std::max(total, 1));
     list.history.resize(std::max(total, 1));
@@ -649,7 +678,7 @@ public:
   std::vector<Vec3> host_vertex_at_build_;  ///< wall vertices when the lists were last built
   std::vector<Vec3> host_vertex_at_bins_;   ///< wall vertices when the bins were last built
   double bin_margin_ = 0;                   ///< padding of every triangle in the bins [m]
-  bool wall_bins_stale_ = false;            ///< the walls moved more than bin_margin_ since the bins
+  bool wall_bins_stale_ = false;  ///< the walls moved more than bin_margin_ since the bins
   std::vector<int> host_triangle_;
   Buffer<Vec3> vertex_, vertex_velocity_, vertex_impulse_;
   /// The wall-list entries' corner impulses (TriangleWallView::corner_impulse), each corner's

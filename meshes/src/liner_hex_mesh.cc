@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lifter_shape.h"
+#include "tumbler/meshes/angle_convention.h"
 #include "tumbler/meshes/profile_outline.h"
 
 namespace tumbler::meshes {
@@ -18,7 +19,6 @@ namespace {
 using detail::HalfOutlinePiece;
 using detail::Vec2;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 // Largest angular step of the plate nodes, as in make_outline, so coarse meshes stay round.
 constexpr double kMaxArcStep = 10.0 * kDeg;

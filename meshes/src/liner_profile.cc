@@ -13,7 +13,6 @@
 namespace tumbler::meshes {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 // A segment length this small against the mill is taken for a unit mistake rather than honoured
 // with an outline that would exhaust memory.
@@ -128,9 +127,12 @@ double chamfer_height(const LinerProfile& p) {
          std::tan(p.lifter_face_angle_deg * kDeg);
 }
 
-double lifter_center_sensor_angle_deg(const LinerProfile& p, unsigned k) {
-  const double spacing = p.lifter_count > 0 ? 360.0 / p.lifter_count : 0.0;
-  return wrap_degrees(p.first_lifter_angle_deg + k * spacing);
+double lifter_centre_sensor_angle_deg(const LinerProfile& p, unsigned k) {
+  return p.first_lifter_angle_deg + 360.0 * k / std::max(1u, p.lifter_count);
+}
+
+double lifter_centre_math_angle_rad(const LinerProfile& p, unsigned k) {
+  return (180.0 + lifter_centre_sensor_angle_deg(p, k)) * kPi / 180.0;
 }
 
 void check_profile(const LinerProfile& p) {

@@ -2,15 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "lifter_shape.h"
+#include "tumbler/meshes/angle_convention.h"
 
 namespace tumbler::meshes {
 namespace {
 
 using detail::Vec2;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 // Largest angular step of sampled arcs (plates and fillets), so that arcs keep their shape even
 // when max_segment_length is coarse compared with their radius.
@@ -87,7 +88,9 @@ LocalPath lifter_path(const LinerProfile& p) {
     const detail::CornerFillet fillet = detail::corner_fillet(shape, j + 1, cr);
     const Vec2& c = fillet.centre;
     const double turn_sign =
-        (b[0] - c[0]) * (fillet.end[1] - c[1]) - (b[1] - c[1]) * (fillet.end[0] - c[0]) > 0.0 ? 1.0 : -1.0;
+        (b[0] - c[0]) * (fillet.end[1] - c[1]) - (b[1] - c[1]) * (fillet.end[0] - c[0]) > 0.0
+            ? 1.0
+            : -1.0;
     const double start = std::atan2(b[1] - c[1], b[0] - c[0]);
     const double sweep = turn_sign * detail::turn_angle(shape, j + 1);
     const unsigned steps = arc_steps(cr, std::abs(sweep), l);
@@ -178,6 +181,26 @@ double perimeter(const ProfileOutline& o) {
   const auto& a = o.points.back();
   const auto& b = o.points.front();
   return o.arclength.back() + std::hypot(b[0] - a[0], b[1] - a[1]);
+}
+
+OutlinePoint nearest_outline_point(const ProfileOutline& o, double x, double y) {
+  const std::size_t n = o.points.size();
+  double best = std::numeric_limits<double>::max(), s_best = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& a = o.points[i];
+    const auto& b = o.points[(i + 1) % n];
+    const double ex = b[0] - a[0], ey = b[1] - a[1];
+    const double len2 = ex * ex + ey * ey;
+    const double t =
+        len2 > 0 ? std::clamp(((x - a[0]) * ex + (y - a[1]) * ey) / len2, 0.0, 1.0) : 0.0;
+    const double dx = a[0] + t * ex - x, dy = a[1] + t * ey - y;
+    const double d2 = dx * dx + dy * dy;
+    if (d2 < best) {
+      best = d2;
+      s_best = o.arclength[i] + t * std::sqrt(len2);
+    }
+  }
+  return {std::sqrt(best), s_best};
 }
 
 }  // namespace tumbler::meshes

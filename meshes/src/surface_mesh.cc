@@ -5,10 +5,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "tumbler/meshes/angle_convention.h"
+
 namespace tumbler::meshes {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxArcStep = 10.0 * kPi / 180.0;
 
 void check_tags(const SurfaceMesh& m, const char* which) {

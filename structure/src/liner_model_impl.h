@@ -19,8 +19,8 @@
 #include <memory>
 #include <vector>
 
-#include "hex_cell_kernel.h"
 #include "tumbler/structure/explicit_stability.h"
+#include "tumbler/structure/kernel/hex_cell_kernel.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::structure {
@@ -37,7 +37,8 @@ struct OwnedNode {
   unsigned dof[3];
   Vector3 X;
   double mass;
-  double cell_stiffness;  ///< C_i of explicit_stability.h: sum of lambda_e m_{e,i} over its cells [N/m]
+  double
+      cell_stiffness;  ///< C_i of explicit_stability.h: sum of lambda_e m_{e,i} over its cells [N/m]
   bool fixed[3];
 };
 
@@ -52,7 +53,7 @@ struct LifterSensor {
 /// others contribute zeros to the reading's sum.
 struct PointProbe {
   Vector3 point{};
-  Vector3 direction{};                ///< unit gauge direction
+  Vector3 direction{};  ///< unit gauge direction
   bool owned = false;
   unsigned cell = 0;                  ///< owned-cell index of the holding cell
   double shape[kNodes] = {};          ///< N_a at the point
@@ -61,8 +62,10 @@ struct PointProbe {
 
 class LinerModel::Impl {
  public:
-  Impl(const meshes::HexMesh& mesh, const std::array<MaterialParameters, 3>& materials,
-       const StructureOptions& options, MPI_Comm communicator);
+  Impl(const meshes::HexMesh& mesh,
+       const std::array<MaterialParameters, 3>& materials,
+       const StructureOptions& options,
+       MPI_Comm communicator);
 
   // --- setup
   void build_triangulation(const meshes::HexMesh& mesh);
@@ -76,16 +79,18 @@ class LinerModel::Impl {
   // --- evaluation
   /// f = f_int(u) [+ beta K v] over the owned cells, then compress(add). u (and v) must have
   /// their ghost values updated.
-  void cell_loop_force(const DistributedVector& u, const DistributedVector* v, double beta,
-                       DistributedVector& f) const;
+  void model_force_by_cell_loop(const DistributedVector& u,
+                                const DistributedVector* v,
+                                double beta,
+                                DistributedVector& f) const;
   /// The internal forces of cell group g into grouped_cell_force (and group_inverted, and
   /// cell_inverted_at for its cells when it is set): the group's cells in SIMD lanes, or one by one
   /// when any of them inverts, to say where.
-  void group_force(const DistributedVector& u, std::size_t g) const;
-  void matrix_free_force(const DistributedVector& u, DistributedVector& f) const;
+  void group_elastic_force(const DistributedVector& u, std::size_t g) const;
+  void model_force_matrix_free(const DistributedVector& u, DistributedVector& f) const;
   /// FEValues assembly of the raw internal force (all DoFs, no constraints), for the check.
-  void assembled_force(const DistributedVector& u, DistributedVector& f) const;
-  void internal_force(InternalForceMethod method, DistributedVector& f) const;
+  void model_force_assembled(const DistributedVector& u, DistributedVector& f) const;
+  void model_internal_force(InternalForceMethod method, DistributedVector& f) const;
   /// Strain energy of a displacement state [J].
   double strain_energy_of(const DistributedVector& u) const;
   /// Body acceleration of the frame at position x with velocity v (shell frame).
@@ -108,7 +113,10 @@ class LinerModel::Impl {
   double sum_over_ranks(double value) const;
   /// The largest of the ranks' values and the position that goes with it (MAXLOC, then the
   /// winning rank broadcasts its position); collective.
-  void largest_over_ranks(double local_value, const Vector3& local_at, double* value, Vector3* at) const;
+  void largest_over_ranks(double local_value,
+                          const Vector3& local_at,
+                          double* value,
+                          Vector3* at) const;
 
   /// The 24 nodal values of owned cell c (uu with its ghost values updated).
   void gather_cell(const DistributedVector& uu, std::size_t c, double* ue) const;
@@ -126,7 +134,8 @@ class LinerModel::Impl {
     cell_stress_valid.resize(std::size_t(n));
 #pragma omp parallel for schedule(static)
     for (long c = 0; c < n; ++c)
-      cell_stress_valid[std::size_t(c)] = owned_cell_stress(uu, std::size_t(c), &cell_stress_scratch[std::size_t(c)]);
+      cell_stress_valid[std::size_t(c)] =
+          owned_cell_stress(uu, std::size_t(c), &cell_stress_scratch[std::size_t(c)]);
     Inversion inverted;
     for (std::size_t c = 0; c < std::size_t(n); ++c) {
       if (cell_stress_valid[c])
@@ -152,21 +161,21 @@ class LinerModel::Impl {
   std::unique_ptr<dealii::MatrixFree<3, double>> matrix_free;
 
   // Owned cells, in the order of the cell loop.
-  std::vector<unsigned> cell_local_dofs;    ///< 24 per cell, local indices in the vectors
+  std::vector<unsigned> cell_local_dofs;  ///< 24 per cell, local indices in the vectors
   std::vector<dealii::types::global_dof_index> cell_global_dofs;  ///< 24 per cell
-  std::vector<double> cell_inverse_jacobians;       ///< kInverseJacobianPerCell per cell
-  std::vector<double> cell_jxw;             ///< 8 per cell
-  std::vector<unsigned char> cell_material; ///< index into materials
-  std::vector<Vector3> cell_center;         ///< reference centre
-  std::vector<std::uint32_t> cell_vertices;  ///< 8 mesh vertex indices per cell
-  std::vector<unsigned> cell_active_index;   ///< deal.II active_cell_index, for cell data output
+  std::vector<double> cell_inverse_jacobians;  ///< kInverseJacobianPerCell per cell
+  std::vector<double> cell_jxw;                ///< 8 per cell
+  std::vector<unsigned char> cell_material;    ///< index into materials
+  std::vector<Vector3> cell_center;            ///< reference centre
+  std::vector<std::uint32_t> cell_vertices;    ///< 8 mesh vertex indices per cell
+  std::vector<unsigned> cell_active_index;     ///< deal.II active_cell_index, for cell data output
   /// The same cells in groups of kLanes of one material (cell_lanes.h), for the explicit cell loop:
   /// group g holds cells group_cells[kLanes g + l], its last group per material padded by
   /// repeating a cell, and their reference geometry lane by lane.
   std::vector<unsigned> group_cells;
   std::vector<unsigned char> group_size, group_material;
   std::vector<detail::Lanes> group_inverse_jacobians;  ///< kInverseJacobianPerCell per group
-  std::vector<detail::Lanes> group_jxw;        ///< kQuadPoints per group
+  std::vector<detail::Lanes> group_jxw;                ///< kQuadPoints per group
   /// The groups' dof indices lane-major: group_local_dofs[(kCellDofs g + i) kLanes + l] is dof i
   /// of the cell in lane l of group g.
   std::vector<unsigned> group_local_dofs;
@@ -176,7 +185,8 @@ class LinerModel::Impl {
   /// Where force component i of owned cell c lies in grouped_cell_force.
   std::size_t force_position(std::size_t c, int i) const {
     const std::size_t slot = cell_slot[c];
-    return ((slot / detail::kLanes) * kCellDofs + std::size_t(i)) * detail::kLanes + slot % detail::kLanes;
+    return ((slot / detail::kLanes) * kCellDofs + std::size_t(i)) * detail::kLanes +
+           slot % detail::kLanes;
   }
   /// For each local vector entry k (owned, then ghost), the positions in grouped_cell_force of the
   /// cells' shares, in cell order: dof_share[dof_share_start[k]] .. dof_share[dof_share_start[k + 1] - 1].
@@ -185,36 +195,41 @@ class LinerModel::Impl {
   /// Running maxima of the cell von Mises stress and of |pressure| since the last reset [Pa].
   std::vector<double> cell_max_von_mises, cell_max_abs_pressure;
 
-  std::vector<OwnedNode> nodes;             ///< owned nodes
+  std::vector<OwnedNode> nodes;                   ///< owned nodes
   std::vector<std::int32_t> node_of_mesh_vertex;  ///< index into nodes, -1 when not owned here
   std::uint32_t mesh_vertex_count = 0;
-  std::vector<Vector3> mesh_vertices;       ///< reference positions of all mesh vertices
+  std::vector<Vector3> mesh_vertices;  ///< reference positions of all mesh vertices
   std::vector<std::uint8_t> vertex_on_bolted_face;
   double added_mass = 0.0;  ///< contact-surface mass scaling, summed over ranks [kg]
   /// The oscillator of a contact-surface node under a contact spring and dashpot.
   /// Node n's oscillator (explicit_stability.h); the contact spring and dashpot only on the
   /// contact surface.
-  NodeOscillator node_oscillator(const OwnedNode& node, bool with_contact, double contact_stiffness,
+  NodeOscillator node_oscillator(const OwnedNode& node,
+                                 bool with_contact,
+                                 double contact_stiffness,
                                  double contact_damping) const;
   /// The mass the contact-surface nodes lack for stability at dt (with time_step_safety), summed
   /// over the ranks, or infinity when a node inside is unstable at dt; with raise, the owned
   /// nodes to scale and their stable masses.
-  double surface_mass_deficit(double dt, double contact_stiffness, double contact_damping,
+  double surface_mass_deficit(double dt,
+                              double contact_stiffness,
+                              double contact_damping,
                               std::vector<std::pair<std::size_t, double>>* raise) const;
   /// eps * sqrt(sum over cells of (P-wave modulus * volume^(2/3))^2): the size of the round-off in
   /// an assembled force vector [N].
   double round_off_force = 0.0;
 
   ContactSurface surface;
-  std::vector<int> surface_node;            ///< per surface vertex: index into nodes or -1
-  std::vector<char> node_on_surface;        ///< per owned node: 1 on the contact surface
+  std::vector<int> surface_node;      ///< per surface vertex: index into nodes or -1
+  std::vector<char> node_on_surface;  ///< per owned node: 1 on the contact surface
   std::vector<double> surface_forces;
 
   // Explicit state.
   DistributedVector u, v, v_previous, f, f_external;
   double dt = 0.0, dt_previous = 0.0, t = 0.0;
   std::uint64_t steps_since_start = 0;  ///< steps since the velocity was last set
-  double last_power[4] = {0, 0, 0, 0};  ///< external, damping, body, internal power at the last step [W]
+  double last_power[4] = {0, 0, 0,
+                          0};  ///< external, damping, body, internal power at the last step [W]
   unsigned rank_count = 1;
   std::uint64_t steps = 0;
   bool started = false;  ///< false until the first step (which advances v by half a step)
@@ -222,7 +237,7 @@ class LinerModel::Impl {
   /// The frame's gravity R(-theta) g, kept with frame by set_frame (not per node and step).
   Vector3 frame_gravity{0.0, -9.81, 0.0};
   EnergyReport work;
-  /// cell_loop_force's scratch: the cells' 24 force components in the groups' lane-major layout
+  /// model_force_by_cell_loop's scratch: the cells' 24 force components in the groups' lane-major layout
   /// (force_position), whether a group had an inverted cell, and, for the cells of such a group,
   /// the quadrature point at which each inverted (-1 when it did not).
   mutable std::vector<double> grouped_cell_force;

@@ -15,11 +15,14 @@ namespace tumbler::structure {
 
 using namespace dealii;
 
-std::string LinerModel::write_vtu(const std::string& directory, const std::string& basename, unsigned frame) const {
+std::string LinerModel::write_vtu(const std::string& directory,
+                                  const std::string& basename,
+                                  unsigned frame) const {
   const Impl& m = *impl_;
   std::filesystem::create_directories(directory);
   const std::size_t n_cells = m.triangulation.n_active_cells();
-  Vector<float> von_mises(n_cells), pressure(n_cells), energy(n_cells), material(n_cells), rank(n_cells);
+  Vector<float> von_mises(n_cells), pressure(n_cells), energy(n_cells), material(n_cells),
+      rank(n_cells);
   Vector<float> max_von_mises(n_cells), max_abs_pressure(n_cells);
   m.u.update_ghost_values();
   m.v.update_ghost_values();
@@ -41,8 +44,10 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
   out.attach_dof_handler(m.dof_handler);
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector3(
       3, DataComponentInterpretation::component_is_part_of_vector);
-  out.add_data_vector(m.u, std::vector<std::string>(3, "displacement"), DataOut<3>::type_dof_data, vector3);
-  out.add_data_vector(m.v, std::vector<std::string>(3, "velocity"), DataOut<3>::type_dof_data, vector3);
+  out.add_data_vector(m.u, std::vector<std::string>(3, "displacement"), DataOut<3>::type_dof_data,
+                      vector3);
+  out.add_data_vector(m.v, std::vector<std::string>(3, "velocity"), DataOut<3>::type_dof_data,
+                      vector3);
   out.add_data_vector(von_mises, "von_mises", DataOut<3>::type_cell_data);
   out.add_data_vector(pressure, "pressure", DataOut<3>::type_cell_data);
   out.add_data_vector(energy, "strain_energy_density", DataOut<3>::type_cell_data);
@@ -54,7 +59,8 @@ std::string LinerModel::write_vtu(const std::string& directory, const std::strin
   return out.write_vtu_with_pvtu_record(directory + "/", basename, frame, m.comm, 4, 0);
 }
 
-void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& frames,
+void write_pvd(const std::string& path,
+               const std::vector<std::pair<double, std::string>>& frames,
                MPI_Comm communicator) {
   if (Utilities::MPI::this_mpi_process(communicator) != 0)
     return;

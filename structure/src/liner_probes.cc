@@ -35,15 +35,18 @@ Vector3 gauge_direction(const PointProbeDefinition& def) {
   const Vector3& d = def.direction;
   const double length = std::hypot(d[0], d[1], d[2]);
   if (!(length > 0.0) || !std::isfinite(length))
-    throw std::invalid_argument("point probe at " + point_text(def.point) + " m: the gauge direction " +
-                                point_text(d) + " is zero or not finite");
+    throw std::invalid_argument("point probe at " + point_text(def.point) +
+                                " m: the gauge direction " + point_text(d) +
+                                " is zero or not finite");
   return {d[0] / length, d[1] / length, d[2] / length};
 }
 
 /// The unit-cell coordinates of p in the cell (clamped onto the unit cube), or false when the cell
 /// does not hold p. A trilinear cell lies in the bounding box of its vertices (each point is a convex
 /// combination of the corners), so the box rules out most cells before the Newton inverse.
-bool locate_in_cell(const Mapping<3>& mapping, const DoFHandler<3>::active_cell_iterator& cell, const Point<3>& p,
+bool locate_in_cell(const Mapping<3>& mapping,
+                    const DoFHandler<3>::active_cell_iterator& cell,
+                    const Point<3>& p,
                     double xi[3]) {
   if (!cell->bounding_box().point_inside(p, kInsideTolerance))
     return false;

@@ -20,7 +20,9 @@ struct MatrixFreeForce {
   const LinerModel::Impl* model;
   mutable LinerModel::Impl::Inversion inverted;
 
-  void cell_operation(const MatrixFree<3, double>& mf, DistributedVector& dst, const DistributedVector& src,
+  void cell_operation(const MatrixFree<3, double>& mf,
+                      DistributedVector& dst,
+                      const DistributedVector& src,
                       const std::pair<unsigned, unsigned>& range) const {
     Evaluation phi(mf);
     constexpr unsigned lanes = VectorizedArray<double>::size();
@@ -43,7 +45,8 @@ struct MatrixFreeForce {
       for (unsigned lane = 0; lane < filled; ++lane) {
         const auto cell = mf.get_cell_iterator(batch, lane);
         const MaterialConstants& mat = model->materials[cell->material_id() - 1];
-        const int bad = detail::effective_stress(mat, model->mean_dilatation, F[lane], jxw[lane], P[lane]);
+        const int bad =
+            detail::effective_stress(mat, model->mean_dilatation, F[lane], jxw[lane], P[lane]);
         if (bad >= 0) {
           // Recorded, not thrown: cell_loop's ghost exchange must finish on every rank.
           if (inverted.cell < 0) {
@@ -85,7 +88,8 @@ void LinerModel::Impl::setup_matrix_free() {
   partitioner = matrix_free->get_vector_partitioner();
 }
 
-void LinerModel::Impl::matrix_free_force(const DistributedVector& uu, DistributedVector& out) const {
+void LinerModel::Impl::model_force_matrix_free(const DistributedVector& uu,
+                                               DistributedVector& out) const {
   MatrixFreeForce op{this, {}};
   matrix_free->cell_loop(&MatrixFreeForce::cell_operation, &op, out, uu, true);
   raise_if_inverted(op.inverted);

@@ -7,8 +7,8 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
-#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
@@ -39,7 +39,9 @@ Vector3 nodal_load(const LinerModel::Impl& m, const DistributedVector& u, const 
 
 /// The raw internal force by an FEValues assembly, independent of the cell kernel (full
 /// integration): every DoF, no constraints. The check of the cell loop and the matrix-free force.
-void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R) {
+void model_force_fe_values(const LinerModel::Impl& m,
+                           const DistributedVector& u,
+                           DistributedVector& R) {
   const QGauss<3> quadrature(2);
   FEValues<3> fev(m.mapping, m.fe, quadrature, update_gradients | update_JxW_values);
   const unsigned nq = quadrature.size(), nd = m.fe.n_dofs_per_cell();
@@ -71,7 +73,8 @@ void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector
       for (unsigned i = 0; i < nd; ++i) {
         const unsigned ci = m.fe.system_to_component_index(i).first;
         const Tensor<1, 3> gi = fev.shape_grad_component(i, q, ci);
-        Re(i) += fev.JxW(q) * (P.m[3 * ci] * gi[0] + P.m[3 * ci + 1] * gi[1] + P.m[3 * ci + 2] * gi[2]);
+        Re(i) +=
+            fev.JxW(q) * (P.m[3 * ci] * gi[0] + P.m[3 * ci + 1] * gi[1] + P.m[3 * ci + 2] * gi[2]);
       }
     }
     R.add(dofs, Re);
@@ -84,7 +87,9 @@ void assemble_fe_values_force(const LinerModel::Impl& m, const DistributedVector
 /// Residual R = f_int(u) - f_ext - f_body(u) and, when K is given, its tangent dR/du, from the
 /// cell kernel (the element tangent exact by dual numbers), with the Dirichlet conditions
 /// applied: constrained rows of R are zero.
-void assemble(const LinerModel::Impl& m, const DistributedVector& u, DistributedVector& R,
+void assemble(const LinerModel::Impl& m,
+              const DistributedVector& u,
+              DistributedVector& R,
               TrilinosWrappers::SparseMatrix* K) {
   std::vector<types::global_dof_index> dofs(kCellDofs);
   Vector<double> Re(kCellDofs);
@@ -103,8 +108,9 @@ void assemble(const LinerModel::Impl& m, const DistributedVector& u, Distributed
     const MaterialConstants& mat = m.materials[m.cell_material[c]];
     const double* Jinv = &m.cell_inverse_jacobians[c * kInverseJacobianPerCell];
     const double* w = &m.cell_jxw[c * kQuadPoints];
-    const int bad = K != nullptr ? detail::cell_stiffness(mat, m.mean_dilatation, Jinv, w, ue, ke, fe_)
-                                 : detail::cell_force(mat, m.mean_dilatation, Jinv, w, ue, fe_);
+    const int bad = K != nullptr
+                        ? detail::cell_stiffness(mat, m.mean_dilatation, Jinv, w, ue, ke, fe_)
+                        : detail::cell_elastic_force(mat, m.mean_dilatation, Jinv, w, ue, fe_);
     if (bad >= 0) {
       m.note_inverted(inverted, static_cast<unsigned>(c), bad);
       continue;
@@ -163,10 +169,13 @@ double load_norm(const LinerModel::Impl& m, const DistributedVector& u) {
 
 }  // namespace
 
-void LinerModel::Impl::assembled_force(const DistributedVector& uu, DistributedVector& out) const {
+void LinerModel::Impl::model_force_assembled(const DistributedVector& uu,
+                                             DistributedVector& out) const {
   if (mean_dilatation)
-    throw std::logic_error("the FEValues check assembles full integration only; set Structure element to full integration");
-  assemble_fe_values_force(*this, uu, out);
+    throw std::logic_error(
+        "the FEValues check assembles full integration only; set Structure element to full "
+        "integration");
+  model_force_fe_values(*this, uu, out);
 }
 
 StaticSolveReport LinerModel::solve_static() {
@@ -177,7 +186,8 @@ StaticSolveReport LinerModel::solve_static() {
   TrilinosWrappers::SparseMatrix K;
   K.reinit(m.owned_dofs, m.owned_dofs, dsp, m.comm);
 
-  DistributedVector R(m.partitioner), delta(m.partitioner), rhs(m.partitioner), trial(m.partitioner);
+  DistributedVector R(m.partitioner), delta(m.partitioner), rhs(m.partitioner),
+      trial(m.partitioner);
   StaticSolveReport report;
   m.u.update_ghost_values();
   assemble(m, m.u, R, &K);
@@ -195,7 +205,8 @@ StaticSolveReport LinerModel::solve_static() {
   // arithmetic allows, even if a smaller tolerance was asked for; the report says so.
   const double floor = 100.0 * m.round_off_force;
   int stalls = 0;
-  while (norm > goal && !report.stopped_at_round_off && report.iterations < m.options.newton_max_iterations) {
+  while (norm > goal && !report.stopped_at_round_off &&
+         report.iterations < m.options.newton_max_iterations) {
     const double previous = norm;
     rhs = R;
     rhs *= -1.0;
@@ -203,7 +214,8 @@ StaticSolveReport LinerModel::solve_static() {
     delta = 0.0;
     if (m.options.linear_solver == LinearSolverKind::direct) {
       SolverControl control(1, 0);
-      TrilinosWrappers::SolverDirect solver(control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Klu"));
+      TrilinosWrappers::SolverDirect solver(
+          control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Klu"));
       solver.solve(K, delta, rhs);
     } else {
       TrilinosWrappers::PreconditionAMG amg;
@@ -226,9 +238,10 @@ StaticSolveReport LinerModel::solve_static() {
         }
       } catch (const SolverControl::NoConvergence& e) {
         std::ostringstream msg;
-        msg << "static solve: the linear solver (Structure/Linear solver = cg-amg) did not converge in "
-            << e.last_step << " iterations (residual " << e.last_residual << ", goal " << control.tolerance()
-            << "); try Structure/Linear solver = direct";
+        msg << "static solve: the linear solver (Structure/Linear solver = cg-amg) did not "
+               "converge in "
+            << e.last_step << " iterations (residual " << e.last_residual << ", goal "
+            << control.tolerance() << "); try Structure/Linear solver = direct";
         throw std::runtime_error(msg.str());
       }
     }
@@ -259,8 +272,9 @@ StaticSolveReport LinerModel::solve_static() {
         }
         std::ostringstream msg;
         msg << "static solve: the line search found no step along the Newton direction that "
-            << (inverted ? "keeps every cell valid" : "lowers the residual") << " (Newton iteration "
-            << report.iterations + 1 << ", residual " << norm << " N); the load may exceed what the liner can "
+            << (inverted ? "keeps every cell valid" : "lowers the residual")
+            << " (Newton iteration " << report.iterations + 1 << ", residual " << norm
+            << " N); the load may exceed what the liner can "
             << "carry, or apply it in more increments (Liner load/Load steps)";
         throw std::runtime_error(msg.str());
       }
@@ -281,7 +295,8 @@ StaticSolveReport LinerModel::solve_static() {
   report.converged = norm <= goal || report.stopped_at_round_off;
   if (!report.converged) {
     std::ostringstream msg;
-    msg << "static solve did not converge in " << report.iterations << " Newton iterations: residual";
+    msg << "static solve did not converge in " << report.iterations
+        << " Newton iterations: residual";
     for (double r : report.residual_history)
       msg << ' ' << r;
     msg << " N, goal " << goal << " N (Structure/Newton tolerance " << m.options.newton_tolerance

@@ -6,7 +6,8 @@
 
 namespace tumbler::structure {
 
-std::vector<double> traction_forces(const meshes::HexMesh& mesh, const ContactSurface& surface,
+std::vector<double> traction_forces(const meshes::HexMesh& mesh,
+                                    const ContactSurface& surface,
                                     const std::function<bool(const meshes::BoundaryFace&)>& select,
                                     const TractionField& traction) {
   std::unordered_map<std::uint32_t, std::size_t> surface_index;
@@ -23,7 +24,8 @@ std::vector<double> traction_forces(const meshes::HexMesh& mesh, const ContactSu
       x[k] = mesh.vertices[face.vertices[k]];
       const auto it = surface_index.find(face.vertices[k]);
       if (it == surface_index.end())
-        throw std::invalid_argument("traction_forces: a contact face vertex is not on the model's surface");
+        throw std::invalid_argument(
+            "traction_forces: a contact face vertex is not on the model's surface");
       s[k] = it->second;
     }
     for (int qi = 0; qi < 2; ++qi)
@@ -37,7 +39,8 @@ std::vector<double> traction_forces(const meshes::HexMesh& mesh, const ContactSu
           tb[d] = (1 - a) * (x[2][d] - x[0][d]) + a * (x[3][d] - x[1][d]);
           X[d] = N[0] * x[0][d] + N[1] * x[1][d] + N[2] * x[2][d] + N[3] * x[3][d];
         }
-        const Vector3 cr{ta[1] * tb[2] - ta[2] * tb[1], ta[2] * tb[0] - ta[0] * tb[2], ta[0] * tb[1] - ta[1] * tb[0]};
+        const Vector3 cr{ta[1] * tb[2] - ta[2] * tb[1], ta[2] * tb[0] - ta[0] * tb[2],
+                         ta[0] * tb[1] - ta[1] * tb[0]};
         const double area = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
         if (!(area > 0))
           continue;

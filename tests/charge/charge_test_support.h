@@ -11,10 +11,14 @@ namespace tumbler::charge::test {
 
 /// One particle material (index 0) and one wall material (index 1), the same pair
 /// constants for every pair.
-inline ChargeSetup two_material_setup(NormalContactModel law, double restitution, double friction,
-                                      double youngs = 1e8, double linear_kn = 1e5,
-                                      double rolling = 0.0,
-                                      RollingResistanceModel rolling_model = RollingResistanceModel::none) {
+inline ChargeSetup two_material_setup(
+    NormalContactModel law,
+    double restitution,
+    double friction,
+    double youngs = 1e8,
+    double linear_kn = 1e5,
+    double rolling = 0.0,
+    RollingResistanceModel rolling_model = RollingResistanceModel::none) {
   std::vector<Material> materials(2);
   materials[0].name = "steel";
   materials[0].youngs_modulus = youngs;
@@ -34,8 +38,13 @@ inline ChargeSetup two_material_setup(NormalContactModel law, double restitution
   return s;
 }
 
-inline void add_particle(ChargeSetup& s, Vec3 x, Vec3 v, real radius, real density = 7800,
-                         Vec3 spin = Vec3{0, 0, 0}, int material = 0) {
+inline void add_particle(ChargeSetup& s,
+                         Vec3 x,
+                         Vec3 v,
+                         real radius,
+                         real density = 7800,
+                         Vec3 spin = Vec3{0, 0, 0},
+                         int material = 0) {
   s.position.push_back(x);
   s.velocity.push_back(v);
   s.spin.push_back(spin);
@@ -46,17 +55,25 @@ inline void add_particle(ChargeSetup& s, Vec3 x, Vec3 v, real radius, real densi
 
 /// A flat square wall in the plane y = y0, spanning [x0, x1] x [z0, z1], split into
 /// n x n squares of two triangles each (normal +y). Returns the first vertex index.
-inline int add_flat_wall(ChargeSetup& s, double y0, double x0, double x1, double z0, double z1,
-                         int n, int material = 1) {
+inline int add_flat_wall(ChargeSetup& s,
+                         double y0,
+                         double x0,
+                         double x1,
+                         double z0,
+                         double z1,
+                         int n,
+                         int material = 1) {
   const int base = int(s.wall_vertex.size());
   for (int k = 0; k <= n; ++k)
     for (int i = 0; i <= n; ++i)
-      s.wall_vertex.push_back(Vec3{real(x0 + (x1 - x0) * i / n), real(y0), real(z0 + (z1 - z0) * k / n)});
+      s.wall_vertex.push_back(
+          Vec3{real(x0 + (x1 - x0) * i / n), real(y0), real(z0 + (z1 - z0) * k / n)});
   auto at = [&](int i, int k) { return base + k * (n + 1) + i; };
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < n; ++i) {
       // counterclockwise seen from +y
-      for (int v : {at(i, k), at(i, k + 1), at(i + 1, k + 1), at(i, k), at(i + 1, k + 1), at(i + 1, k)})
+      for (int v :
+           {at(i, k), at(i, k + 1), at(i + 1, k + 1), at(i, k), at(i + 1, k + 1), at(i + 1, k)})
         s.wall_triangle.push_back(v);
       s.wall_triangle_material.push_back(material);
       s.wall_triangle_material.push_back(material);
@@ -64,6 +81,8 @@ inline int add_flat_wall(ChargeSetup& s, double y0, double x0, double x1, double
   return base;
 }
 
-inline double sphere_mass(double r, double rho = 7800) { return 4.0 / 3.0 * M_PI * r * r * r * rho; }
+inline double sphere_mass(double r, double rho = 7800) {
+  return 4.0 / 3.0 * M_PI * r * r * r * rho;
+}
 
 }  // namespace tumbler::charge::test

@@ -8,7 +8,6 @@
 // that the CPU backend's run does not depend on its thread count.
 
 #include <gtest/gtest.h>
-
 #include <omp.h>
 
 #include <cmath>
@@ -16,8 +15,8 @@
 #include <random>
 #include <vector>
 
-#include "../../charge/src/cpu/cpu_execution.h"
 #include "charge_test_support.h"
+#include "tumbler/execution/cpu_execution.h"
 
 namespace tumbler::charge::test {
 namespace {
@@ -35,11 +34,13 @@ ChargeSetup drum_case() {
   const int sides = 48;
   for (int k = 0; k < sides; ++k) {
     const double a = 2 * M_PI * k / sides;
-    for (double z : {0.0, L}) s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
+    for (double z : {0.0, L})
+      s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
   }
   for (int k = 0; k < sides; ++k) {
     const int a0 = 2 * k, a1 = 2 * k + 1, b0 = 2 * ((k + 1) % sides), b1 = b0 + 1;
-    for (int v : {a0, b0, b1, a0, b1, a1}) s.wall_triangle.push_back(v);
+    for (int v : {a0, b0, b1, a0, b1, a1})
+      s.wall_triangle.push_back(v);
     s.wall_triangle_material.push_back(1);
     s.wall_triangle_material.push_back(1);
   }
@@ -48,16 +49,21 @@ ChargeSetup drum_case() {
   int placed = 0;
   for (int k = 0; placed < 2000 && k < 100000; ++k) {
     const double x = -0.12 + 0.24 * u(rng), y = -0.12 + 0.24 * u(rng), z = L * u(rng);
-    if (x * x + y * y > 0.12 * 0.12) continue;
+    if (x * x + y * y > 0.12 * 0.12)
+      continue;
     bool clash = false;
     for (int j = 0; j < placed && !clash; ++j) {
       Vec3 d = s.position[j] - Vec3{real(x), real(y), real(z)};
-      if (d.z > L / 2) d.z -= L;
-      if (d.z < -L / 2) d.z += L;
+      if (d.z > L / 2)
+        d.z -= L;
+      if (d.z < -L / 2)
+        d.z += L;
       clash = norm(d) < 0.0085;
     }
-    if (clash) continue;
-    add_particle(s, Vec3{real(x), real(y), real(z)}, Vec3{real(u(rng) - 0.5), real(u(rng) - 0.5), real(u(rng) - 0.5)},
+    if (clash)
+      continue;
+    add_particle(s, Vec3{real(x), real(y), real(z)},
+                 Vec3{real(u(rng) - 0.5), real(u(rng) - 0.5), real(u(rng) - 0.5)},
                  real(0.0025 + 0.0015 * u(rng)));
     ++placed;
   }
@@ -65,23 +71,28 @@ ChargeSetup drum_case() {
 }
 
 TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
-  if (!cuda_device_available()) GTEST_SKIP() << "no CUDA device: the parity test runs on the GPU machine";
+  if (!cuda_device_available())
+    GTEST_SKIP() << "no CUDA device: the parity test runs on a CUDA host";
   const ChargeSetup s = drum_case();
   auto cpu = make_charge_solver(s, Backend::cpu);
   auto gpu = make_charge_solver(s, Backend::cuda);
-  for (auto* solver : {cpu.get(), gpu.get()}) solver->set_shell_omega(3.0);
+  for (auto* solver : {cpu.get(), gpu.get()})
+    solver->set_shell_omega(3.0);
   cpu->advance(3000);
   gpu->advance(3000);
   const ParticleSnapshot a = cpu->snapshot(), b = gpu->snapshot();
   double worst = 0;
-  for (std::size_t i = 0; i < a.position.size(); ++i) worst = std::max(worst, double(norm(a.position[i] - b.position[i])));
+  for (std::size_t i = 0; i < a.position.size(); ++i)
+    worst = std::max(worst, double(norm(a.position[i] - b.position[i])));
   EXPECT_LT(worst, 1e-6 * 0.0025);
   const double ta = cpu->take_mean_wall_torque(), tb = gpu->take_mean_wall_torque();
   EXPECT_NEAR(ta, tb, 1e-6 * std::abs(ta));
   const CollisionSpectrum sa = cpu->spectrum(), sb = gpu->spectrum();
   unsigned long long ca = 0, cb = 0;
-  for (auto c : sa.count) ca += c;
-  for (auto c : sb.count) cb += c;
+  for (auto c : sa.count)
+    ca += c;
+  for (auto c : sb.count)
+    cb += c;
   EXPECT_GT(ca, 1000u);
   EXPECT_NEAR(double(ca), double(cb), 1e-6 * double(ca) + 2);
   EXPECT_EQ(cpu->statistics().list_builds, gpu->statistics().list_builds);
@@ -92,13 +103,15 @@ TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
 // the vertices' impulses agree within 1e-6 of the largest, and their total within 1e-6 of itself
 // (the parity test's tolerance for the torque).
 TEST(VertexImpulseGpu, CpuAndCudaLoadTheWallAlike) {
-  if (!cuda_device_available()) GTEST_SKIP() << "no CUDA device: the parity test runs on the GPU machine";
+  if (!cuda_device_available())
+    GTEST_SKIP() << "no CUDA device: the parity test runs on a CUDA host";
   ChargeSetup s = drum_case();
   s.record_vertex_impulse = true;
   auto cpu = make_charge_solver(s, Backend::cpu);
   auto gpu = make_charge_solver(s, Backend::cuda);
   std::vector<Vec3> a(s.wall_vertex.size(), Vec3{0, 0, 0}), b = a;
-  for (auto* solver : {cpu.get(), gpu.get()}) solver->set_shell_omega(3.0);
+  for (auto* solver : {cpu.get(), gpu.get()})
+    solver->set_shell_omega(3.0);
   for (int block = 0; block < 30; ++block) {  // taken every 100 steps, as a coupler would
     cpu->advance(100);
     gpu->advance(100);
@@ -116,7 +129,8 @@ TEST(VertexImpulseGpu, CpuAndCudaLoadTheWallAlike) {
     tb += b[v];
   }
   ASSERT_GT(largest, 0.0);
-  for (std::size_t v = 0; v < a.size(); ++v) EXPECT_LT(double(norm(a[v] - b[v])), 1e-6 * largest) << v;
+  for (std::size_t v = 0; v < a.size(); ++v)
+    EXPECT_LT(double(norm(a[v] - b[v])), 1e-6 * largest) << v;
   EXPECT_LT(double(norm(ta - tb)), 1e-6 * double(norm(ta)));
 }
 
@@ -170,9 +184,9 @@ TEST(CpuThreadCount, SumsDoNotDependOnTheThreadCount) {
   auto value = [](int i) { return i == 0 ? 1e16 : 1.0; };
   const int threads_before = omp_get_max_threads();
   omp_set_num_threads(1);
-  const double one = detail::CpuExecution::sum_of(n, value);
+  const double one = execution::CpuExecution::sum_of(n, value);
   omp_set_num_threads(2);
-  const double two = detail::CpuExecution::sum_of(n, value);
+  const double two = execution::CpuExecution::sum_of(n, value);
   omp_set_num_threads(threads_before);
   EXPECT_EQ(one, two);
 }

@@ -21,10 +21,13 @@ namespace {
 void add_box(ChargeSetup& s, double L) {
   const int base = int(s.wall_vertex.size());
   for (int k = 0; k < 8; ++k)
-    s.wall_vertex.push_back(Vec3{real((k & 1) * L), real(((k >> 1) & 1) * L), real(((k >> 2) & 1) * L)});
-  const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+    s.wall_vertex.push_back(
+        Vec3{real((k & 1) * L), real(((k >> 1) & 1) * L), real(((k >> 2) & 1) * L)});
+  const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (const auto& q : quads) {
-    for (int v : {q[0], q[1], q[2], q[0], q[2], q[3]}) s.wall_triangle.push_back(base + v);
+    for (int v : {q[0], q[1], q[2], q[0], q[2], q[3]})
+      s.wall_triangle.push_back(base + v);
     s.wall_triangle_material.push_back(1);
     s.wall_triangle_material.push_back(1);
   }
@@ -40,13 +43,15 @@ double total_energy(const ChargeSetup& s, const ParticleSnapshot& p, double L) {
     for (std::size_t j = i + 1; j < n; ++j) {
       const double overlap = p.radius[i] + p.radius[j] - norm(p.position[j] - p.position[i]);
       const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-      if (overlap > 0) e += normal_elastic_energy(s.model.normal, s.pair[0], real(r_eff), real(overlap));
+      if (overlap > 0)
+        e += normal_elastic_energy(s.model.normal, s.pair[0], real(r_eff), real(overlap));
     }
     const double coords[3] = {p.position[i].x, p.position[i].y, p.position[i].z};
     for (double c : coords)
       for (double d : {c, L - c}) {
         const double overlap = p.radius[i] - d;
-        if (overlap > 0) e += normal_elastic_energy(s.model.normal, s.pair[1], p.radius[i], real(overlap));
+        if (overlap > 0)
+          e += normal_elastic_energy(s.model.normal, s.pair[1], p.radius[i], real(overlap));
       }
   }
   return e;
@@ -65,8 +70,9 @@ TEST(Conservation, ElasticBoxEnergyDriftBelowOneThousandth) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 4; ++k)
-        add_particle(s, Vec3{real(0.015 + 0.023 * i), real(0.015 + 0.023 * j), real(0.015 + 0.023 * k)},
-                     Vec3{real(v * u(rng)), real(v * u(rng)), real(v * u(rng))}, real(radius));
+        add_particle(
+            s, Vec3{real(0.015 + 0.023 * i), real(0.015 + 0.023 * j), real(0.015 + 0.023 * k)},
+            Vec3{real(v * u(rng)), real(v * u(rng)), real(v * u(rng))}, real(radius));
   const double m = sphere_mass(radius);
   const double t_c = contact_time(s.model, s.pair[0], radius / 2, m / 2, 2 * std::sqrt(3.0) * v);
   s.time_step = t_c / 40;
@@ -81,7 +87,8 @@ TEST(Conservation, ElasticBoxEnergyDriftBelowOneThousandth) {
   // Elastic, frictionless collisions dissipate nothing: the spectra must hold no energy.
   const CollisionSpectrum spectrum = solver->spectrum();
   double dissipated = 0;
-  for (double e : spectrum.energy) dissipated += e;
+  for (double e : spectrum.energy)
+    dissipated += e;
   EXPECT_EQ(dissipated, 0.0);
 }
 
@@ -99,7 +106,8 @@ TEST(Conservation, FreeCollisionsConserveMomentumToRoundOff) {
     for (int j = 0; j < 5; ++j)
       for (int k = 0; k < 5; ++k) {
         const Vec3 x{real(0.021 * (i - 2)), real(0.021 * (j - 2)), real(0.021 * (k - 2))};
-        add_particle(s, x, -30.0 * x + Vec3{real(0.1 * u(rng)), real(0.1 * u(rng)), real(0.1 * u(rng))},
+        add_particle(s, x,
+                     -30.0 * x + Vec3{real(0.1 * u(rng)), real(0.1 * u(rng)), real(0.1 * u(rng))},
                      real(0.006 + 0.003 * u(rng)), 7800,
                      Vec3{real(20 * u(rng)), real(20 * u(rng)), real(20 * u(rng))});
       }
@@ -130,7 +138,8 @@ TEST(Conservation, FreeCollisionsConserveMomentumToRoundOff) {
   EXPECT_LT(norm(l1 - l0), 1e-10 * sl);
   const CollisionSpectrum spectrum = solver->spectrum();
   unsigned long long collisions = 0;
-  for (auto c : spectrum.count) collisions += c;
+  for (auto c : spectrum.count)
+    collisions += c;
   EXPECT_GT(collisions, 50u);  // the cloud did collide
 }
 

@@ -1,4 +1,4 @@
-// Normal impacts against the closed forms of shared/reference/closed_forms.md:
+// Normal impacts against the closed forms of docs/physics_charge.md:
 //  - undamped Hertz: delta_max = (15 m* v0^2 / (16 E* sqrt(R*)))^(2/5),
 //    F_max = (4/3) E* sqrt(R*) delta_max^(3/2), t_c = 2.943 delta_max / v0, within 1%;
 //  - restitution of both laws for e = 0.3, 0.6, 0.9, within 1%;
@@ -20,8 +20,7 @@ struct ImpactRecord {
 };
 
 /// Two equal spheres approach head-on at relative speed v0 (or one sphere hits a wall).
-ImpactRecord run_impact(ChargeSetup s, bool against_wall, double radius, double v0,
-                        double dt) {
+ImpactRecord run_impact(ChargeSetup s, bool against_wall, double radius, double v0, double dt) {
   s.gravity = Vec3{0, 0, 0};
   s.time_step = dt;
   s.skin = 0.2 * radius;
@@ -30,7 +29,8 @@ ImpactRecord run_impact(ChargeSetup s, bool against_wall, double radius, double 
   const double gap = 0.05 * radius;
   if (against_wall) {
     add_flat_wall(s, 0.0, -0.1, 0.1, -0.1, 0.1, 2);
-    add_particle(s, Vec3{real(0.013), real(radius + gap), real(0.021)}, Vec3{0, real(-v0), 0}, real(radius));
+    add_particle(s, Vec3{real(0.013), real(radius + gap), real(0.021)}, Vec3{0, real(-v0), 0},
+                 real(radius));
   } else {
     add_particle(s, Vec3{real(-radius - gap / 2), 0, 0}, Vec3{real(v0 / 2), 0, 0}, real(radius));
     add_particle(s, Vec3{real(radius + gap / 2), 0, 0}, Vec3{real(-v0 / 2), 0, 0}, real(radius));
@@ -42,16 +42,16 @@ ImpactRecord run_impact(ChargeSetup s, bool against_wall, double radius, double 
   for (int step = 0; step < 400000; ++step) {
     solver->advance(1);
     const ParticleSnapshot p = solver->snapshot();
-    const double overlap = against_wall ? radius - p.position[0].y
-                                        : 2 * radius - (p.position[1].x - p.position[0].x);
+    const double overlap =
+        against_wall ? radius - p.position[0].y : 2 * radius - (p.position[1].x - p.position[0].x);
     if (overlap > 0) {
       started = true;
       ++steps_in_contact;
       rec.max_overlap = std::max(rec.max_overlap, overlap);
       rec.max_force = std::max(rec.max_force, double(norm(p.force[0])));
     } else if (started) {
-      rec.speed_after = against_wall ? p.velocity_now[0].y
-                                     : p.velocity_now[1].x - p.velocity_now[0].x;
+      rec.speed_after =
+          against_wall ? p.velocity_now[0].y : p.velocity_now[1].x - p.velocity_now[0].x;
       break;
     }
   }
@@ -90,14 +90,18 @@ TEST_P(HertzUndampedImpact, OverlapForceAndDurationMatchClosedForm) {
   const double t_c = 2.868 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v0), 0.2);
   const ImpactRecord r = run_impact(s, wall, radius, v0, t_c / 2000);
   EXPECT_NEAR(impact_overlap(s.model, s.pair[0], r_eff, m_eff, v0) / delta_max, 1.0, 1e-12);
-  EXPECT_EQ(impact_overlap(ContactModel{NormalContactModel::linear_spring_dashpot}, s.pair[0], r_eff, m_eff, v0), 0.0);
+  EXPECT_EQ(impact_overlap(ContactModel{NormalContactModel::linear_spring_dashpot}, s.pair[0],
+                           r_eff, m_eff, v0),
+            0.0);
   EXPECT_NEAR(r.max_overlap / delta_max, 1.0, 0.01);
   EXPECT_NEAR(r.max_force / f_max, 1.0, 0.01);
   EXPECT_NEAR(r.contact_time / t_c, 1.0, 0.01);
   EXPECT_NEAR(std::abs(r.speed_after) / v0, 1.0, 0.01);
 }
 
-INSTANTIATE_TEST_SUITE_P(SphereSphereAndSphereWall, HertzUndampedImpact, ::testing::Values(false, true),
+INSTANTIATE_TEST_SUITE_P(SphereSphereAndSphereWall,
+                         HertzUndampedImpact,
+                         ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "wall" : "sphere"; });
 
 struct RestitutionCase {
@@ -126,7 +130,8 @@ TEST_P(Restitution, ReboundSpeedRatioIsE) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    BothLaws, Restitution,
+    BothLaws,
+    Restitution,
     ::testing::Values(RestitutionCase{NormalContactModel::hertz_mindlin, 0.3, false},
                       RestitutionCase{NormalContactModel::hertz_mindlin, 0.6, false},
                       RestitutionCase{NormalContactModel::hertz_mindlin, 0.9, false},

@@ -30,7 +30,9 @@ ContactKinematics at(double delta, double vn, double vt) {
 }
 
 /// The force on a fresh contact (no history) after one step dt.
-ContactForce fresh_force(const ContactModel& model, const ContactPairParameters& p, const ContactKinematics& k,
+ContactForce fresh_force(const ContactModel& model,
+                         const ContactPairParameters& p,
+                         const ContactKinematics& k,
                          double dt) {
   ContactHistory h{};
   return contact_force(model, p, k, real(dt), h);
@@ -43,14 +45,17 @@ void expect_coefficients_are_the_law_slopes(NormalContactModel law) {
   const double delta = 2e-4, m = sphere_mass(radius);
   const ContactCoefficients c = contact_coefficients(model, p, real(radius), real(m), real(delta));
   const double dt = 1e-5;
-  auto fn = [&](double d, double vn) { return -double(fresh_force(model, p, at(d, vn, 0), dt).force.z); };
+  auto fn = [&](double d, double vn) {
+    return -double(fresh_force(model, p, at(d, vn, 0), dt).force.z);
+  };
 
   const double h = 1e-4 * delta;
   const double slope = (fn(delta + h, 0) - fn(delta - h, 0)) / (2 * h);
   EXPECT_NEAR(slope, double(c.normal_stiffness), 1e-6 * double(c.normal_stiffness));
 
   const double vn = 0.05;
-  EXPECT_NEAR((fn(delta, vn) - fn(delta, 0)) / vn, double(c.normal_damping), 1e-8 * double(c.normal_damping));
+  EXPECT_NEAR((fn(delta, vn) - fn(delta, 0)) / vn, double(c.normal_damping),
+              1e-8 * double(c.normal_damping));
 
   // A slow slip that sticks (mu F_n far above it).
   const double vt = 1e-6, dt1 = 1e-5, dt2 = 3e-5;
@@ -78,9 +83,12 @@ TEST(ContactCoefficients, HertzStiffnessIsThreeHalvesOfTheForceOverTheOverlap) {
   const ContactPairParameters p = two_material_setup(model.normal, 0.6, 0.9, 1e8, 3e5).pair[1];
   const double delta = 1e-4;
   const double K = 4.0 / 3.0 * double(p.effective_youngs_modulus) * std::sqrt(radius);
-  const ContactCoefficients c = contact_coefficients(model, p, real(radius), real(sphere_mass(radius)), real(delta));
-  EXPECT_NEAR(double(c.normal_stiffness), 1.5 * K * std::sqrt(delta), 1e-12 * double(c.normal_stiffness));
-  EXPECT_NEAR(double(c.tangential_stiffness), 8 * double(p.effective_shear_modulus) * std::sqrt(radius * delta),
+  const ContactCoefficients c =
+      contact_coefficients(model, p, real(radius), real(sphere_mass(radius)), real(delta));
+  EXPECT_NEAR(double(c.normal_stiffness), 1.5 * K * std::sqrt(delta),
+              1e-12 * double(c.normal_stiffness));
+  EXPECT_NEAR(double(c.tangential_stiffness),
+              8 * double(p.effective_shear_modulus) * std::sqrt(radius * delta),
               1e-12 * double(c.tangential_stiffness));
 }
 

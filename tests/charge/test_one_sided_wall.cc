@@ -7,7 +7,7 @@
 //  - A ball thrown at a soft one-sided wall fast enough for the undamped Hertz overlap to reach
 //    1.5 radii comes back with its speed, after reaching the closed-form overlap; thrown at the
 //    same wall as a two-sided sheet it goes through.
-//  - CPU and CUDA agree on such impacts (GPU machine only).
+//  - CPU and CUDA agree on such impacts (on a CUDA host only).
 
 #include <gtest/gtest.h>
 
@@ -25,7 +25,8 @@ namespace {
 const Vec3 ta{0, 0, 0}, tb{0, 0, 1}, tc{1, 0, 1};
 
 WallContact contact_at(Vec3 centre, real radius) {
-  return one_sided_contact(centre, radius, ta, tb, tc, closest_point_on_triangle(centre, ta, tb, tc));
+  return one_sided_contact(centre, radius, ta, tb, tc,
+                           closest_point_on_triangle(centre, ta, tb, tc));
 }
 
 TEST(OneSidedContact, InFrontOfTheFaceIsTheTwoSidedContact) {
@@ -142,7 +143,8 @@ TEST(OneSidedWall, WallWearCountsTheStepsTheCentreSpentBehindTheFace) {
   }
   const WallWear w = solver->take_wall_wear();
   double counted = 0;
-  for (double x : w.behind_face_steps) counted += x;
+  for (double x : w.behind_face_steps)
+    counted += x;
   // The count is taken where the force is, at the step's start: at most a step off at each end.
   ASSERT_GT(behind, 100);
   EXPECT_NEAR(counted, behind, 2.0);
@@ -158,7 +160,8 @@ TEST(OneSidedWall, TheSameBallGoesThroughATwoSidedSheet) {
 }
 
 TEST(OneSidedWallGpu, CpuAndCudaAgreeOnRammedBalls) {
-  if (!cuda_device_available()) GTEST_SKIP() << "no CUDA device: the parity test runs on the GPU machine";
+  if (!cuda_device_available())
+    GTEST_SKIP() << "no CUDA device: the parity test runs on a CUDA host";
   // Over a face, over a shared edge and over a vertex where six triangles meet.
   for (const auto& xz : {std::array<double, 2>{0.013, 0.007}, {0.05, 0.011}, {0.05, 0.05}}) {
     const RammedBall b = rammed_ball(true, xz[0], xz[1]);
@@ -169,7 +172,8 @@ TEST(OneSidedWallGpu, CpuAndCudaAgreeOnRammedBalls) {
     gpu->advance(steps);
     const ParticleSnapshot a = cpu->snapshot(), g = gpu->snapshot();
     EXPECT_LT(norm(a.position[0] - g.position[0]), 1e-9) << "at x = " << xz[0] << ", z = " << xz[1];
-    EXPECT_LT(norm(a.velocity[0] - g.velocity[0]), 1e-7 * b.speed) << "at x = " << xz[0] << ", z = " << xz[1];
+    EXPECT_LT(norm(a.velocity[0] - g.velocity[0]), 1e-7 * b.speed)
+        << "at x = " << xz[0] << ", z = " << xz[1];
     EXPECT_GT(a.velocity[0].y, 0.0);
   }
 }

@@ -48,7 +48,8 @@ TEST_P(SlidingToRolling, RollsAtFiveSeventhsOfTheStartSpeed) {
     solver->advance(1);
     const ParticleSnapshot p = solver->snapshot();
     const double slip = p.velocity_now[0].x + p.spin_now[0].z * radius;
-    if (slip < 1e-4 * v0) t_found = solver->time();
+    if (slip < 1e-4 * v0)
+      t_found = solver->time();
   }
   ASSERT_GT(t_found, 0) << "the sphere never stopped sliding";
   EXPECT_NEAR(t_found / t_roll, 1.0, 0.01);
@@ -58,7 +59,9 @@ TEST_P(SlidingToRolling, RollsAtFiveSeventhsOfTheStartSpeed) {
   EXPECT_NEAR(-p.spin_now[0].z * radius / (5.0 / 7.0 * v0), 1.0, 0.01);
 }
 
-double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+double total(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
+}
 
 TEST_P(SlidingToRolling, ConstantSlipOnAnInclineDissipatesMuMgCosThetaS) {
   const double radius = 0.01, mu = 0.1, g = 9.81, slip = 0.5;
@@ -112,11 +115,13 @@ TEST_P(SlidingToRolling, ConstantSlipOnAnInclineDissipatesMuMgCosThetaS) {
   EXPECT_NEAR((e1 - e2) / dissipated, 1.0, 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothLaws, SlidingToRolling,
+INSTANTIATE_TEST_SUITE_P(BothLaws,
+                         SlidingToRolling,
                          ::testing::Values(NormalContactModel::hertz_mindlin,
                                            NormalContactModel::linear_spring_dashpot),
                          [](const auto& info) {
-                           return info.param == NormalContactModel::hertz_mindlin ? "hertz" : "linear";
+                           return info.param == NormalContactModel::hertz_mindlin ? "hertz"
+                                                                                  : "linear";
                          });
 
 }  // namespace
@@ -176,7 +181,8 @@ TEST(RollingOnATurningWall, TheShellTakesTheReactionOfEveryTorqueOnTheBall) {
   solver->set_shell_omega(omega);
   const double m = sphere_mass(0.01), inertia = 0.4 * m * 0.01 * 0.01;
   auto angular_momentum = [&](const ParticleSnapshot& p) {
-    return m * (double(p.position[0].x) * p.velocity[0].y - double(p.position[0].y) * p.velocity[0].x) +
+    return m * (double(p.position[0].x) * p.velocity[0].y -
+                double(p.position[0].y) * p.velocity[0].x) +
            inertia * p.spin[0].z;
   };
   const double L0 = angular_momentum(solver->snapshot());

@@ -1,4 +1,4 @@
-// A wall made of many triangles must push like one smooth plane (DESIGN.md, "Charge: DEM"):
+// A wall made of many triangles must push like one smooth plane (docs/physics_charge.md):
 //  - the closest-point regions of a triangle (face, edge, vertex) are right;
 //  - a ball resting over a face, over a shared edge and over a vertex where six
 //    triangles meet feels mg within 0.5% (a double-counted contact would give 2-6 mg);
@@ -118,8 +118,10 @@ TEST(SmoothTriangleWall, ConcaveCornerIsTwoFaceContacts) {
   // A ball in the corner between a floor (y = 0) and a wall (x = 0) touches both faces.
   TriangleContactCandidate c[4];
   const Vec3 centre{real(0.009), real(0.009), 0};
-  const Vec3 floor_tris[2][3] = {{{0, 0, -1}, {0, 0, 1}, {1, 0, 1}}, {{0, 0, -1}, {1, 0, 1}, {1, 0, -1}}};
-  const Vec3 wall_tris[2][3] = {{{0, 0, -1}, {0, 1, -1}, {0, 1, 1}}, {{0, 0, -1}, {0, 1, 1}, {0, 0, 1}}};
+  const Vec3 floor_tris[2][3] = {{{0, 0, -1}, {0, 0, 1}, {1, 0, 1}},
+                                 {{0, 0, -1}, {1, 0, 1}, {1, 0, -1}}};
+  const Vec3 wall_tris[2][3] = {{{0, 0, -1}, {0, 1, -1}, {0, 1, 1}},
+                                {{0, 0, -1}, {0, 1, 1}, {0, 0, 1}}};
   int n = 0;
   for (const auto* set : {floor_tris, wall_tris})
     for (int k = 0; k < 2; ++k) {
@@ -143,7 +145,10 @@ TEST(SmoothTriangleWall, ConcaveCornerIsTwoFaceContacts) {
 }
 
 /// The contact candidates of a sphere centred at `centre` with each triangle of `tri`.
-void fill_candidates(TriangleContactCandidate* c, const Vec3& centre, const Vec3* const* tri, int count) {
+void fill_candidates(TriangleContactCandidate* c,
+                     const Vec3& centre,
+                     const Vec3* const* tri,
+                     int count) {
   for (int k = 0; k < count; ++k) {
     c[k].closest = closest_point_on_triangle(centre, tri[k][0], tri[k][1], tri[k][2]);
     const Vec3 r = c[k].closest.point - centre;

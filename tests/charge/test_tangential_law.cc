@@ -50,7 +50,9 @@ ContactKinematics kinematics(Vec3 n, double delta, double vn, Vec3 vt) {
   return k;
 }
 
-double normal_force(const ContactForce& f, Vec3 n) { return -dot(f.force, n); }
+double normal_force(const ContactForce& f, Vec3 n) {
+  return -dot(f.force, n);
+}
 
 TEST(TangentialLaw, FirstStepOfAHertzImpactStretchesTheSpringByLessThanTheSlip) {
   const NormalContactModel law = NormalContactModel::hertz_mindlin;
@@ -91,7 +93,8 @@ TEST_P(TangentialLawBothLaws, SteadySlidingDissipatesMuFnVt) {
     const double before = h.shear_dissipation;
     const ContactForce f = contact_force(model_of(law), p, k, real(dt), h);
     // The spring loads through its dashpot, with the time constant c_t / k_t (about 200 steps).
-    if (step < 9900) continue;
+    if (step < 9900)
+      continue;
     const double cap = mu * normal_force(f, n);
     EXPECT_NEAR(norm(f.tangential) / cap, 1.0, 1e-12);
     EXPECT_NEAR(dot(f.tangential, vt) / (norm(f.tangential) * norm(vt)), -1.0, 1e-12);
@@ -140,11 +143,13 @@ TEST_P(TangentialLawBothLaws, CollisionDissipationIsTheTangentialWork) {
   EXPECT_NEAR(h.shear_dissipation / work, 1.0, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothLaws, TangentialLawBothLaws,
+INSTANTIATE_TEST_SUITE_P(BothLaws,
+                         TangentialLawBothLaws,
                          ::testing::Values(NormalContactModel::hertz_mindlin,
                                            NormalContactModel::linear_spring_dashpot),
                          [](const auto& info) {
-                           return info.param == NormalContactModel::hertz_mindlin ? "hertz" : "linear";
+                           return info.param == NormalContactModel::hertz_mindlin ? "hertz"
+                                                                                  : "linear";
                          });
 
 }  // namespace

@@ -30,17 +30,12 @@
 namespace tumbler::charge::test {
 namespace {
 
-using WearField = std::vector<double> WallWear::*;
-const WearField wear_fields[] = {
-    &WallWear::normal_impulse,       &WallWear::shear_impulse,       &WallWear::normal_work,
-    &WallWear::shear_work,           &WallWear::normal_dissipation,  &WallWear::shear_dissipation,
-    &WallWear::impact_excess_energy, &WallWear::impact_angle_energy, &WallWear::impact_count,
-    &WallWear::sliding_load,         &WallWear::behind_face_steps};
-const char* const wear_names[] = {"normal_impulse", "shear_impulse", "normal_work", "shear_work",
-                                  "normal_dissipation", "shear_dissipation", "impact_excess_energy",
-                                  "impact_angle_energy", "impact_count", "sliding_load", "behind_face_steps"};
+// The wear measures as the one list of them defines them (charge_solver.h).
+static_assert(std::size(wall_wear_fields) == std::size_t(wall_wear_quantity_count));
 
-double total(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+double total(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
+}
 
 /// The ductile-erosion weight of WallWear, for an angle in degrees.
 double angle_weight(double alpha_deg, double alpha0_deg) {
@@ -70,7 +65,8 @@ ChargeSetup impact_case(double speed, double angle_deg, double friction, int ste
 }
 
 /// Runs an impact case until the ball has left the wall (two contact times after it reached it).
-std::unique_ptr<ChargeSolver> run_impact(const ChargeSetup& s, double normal_speed,
+std::unique_ptr<ChargeSolver> run_impact(const ChargeSetup& s,
+                                         double normal_speed,
                                          int steps = 2000) {
   auto solver = make_charge_solver(s, Backend::cpu);
   solver->advance(int((0.0002 / normal_speed) / s.time_step) + 2 * steps);
@@ -91,7 +87,8 @@ TEST(WallWear, HeadOnImpactMatchesItsClosedForms) {
   ASSERT_GT(rebound, 0) << "the ball did not rebound";
   ASSERT_GT(p.position[0].y, radius) << "the ball is still in contact";
   const WallWear w = solver->take_wall_wear();
-  for (const WearField f : wear_fields) ASSERT_EQ((w.*f).size(), 2u);
+  for (const WallWearField& f : wall_wear_fields)
+    ASSERT_EQ((w.*f.member).size(), 2u);
 
   EXPECT_EQ(total(w.impact_count), 1.0);
   EXPECT_EQ(*std::max_element(w.impact_count.begin(), w.impact_count.end()), 1.0);
@@ -199,7 +196,8 @@ TEST(WallWear, SlidingIntoRollingCreditsEveryTriangleItCrosses) {
 
   EXPECT_EQ(total(w.impact_count), 1.0);  // glides over edges are not impacts
   int credited = 0;
-  for (double j : w.normal_impulse) credited += j > 0;
+  for (double j : w.normal_impulse)
+    credited += j > 0;
   EXPECT_GE(credited, 8);  // it rolls over about five squares of two triangles
   EXPECT_NEAR(total(w.normal_impulse) / (m * g * solver->time()), 1.0, 1e-3);
   const double lost = e0 - kinetic_energy(p, 0);
@@ -218,7 +216,8 @@ TEST(WallWear, OffGivesEmptyVectors) {
   s.record_wall_wear = false;
   auto solver = run_impact(s, 1.0);
   const WallWear w = solver->take_wall_wear();
-  for (const WearField f : wear_fields) EXPECT_TRUE((w.*f).empty());
+  for (const WallWearField& f : wall_wear_fields)
+    EXPECT_TRUE((w.*f.member).empty());
 }
 
 TEST(WallWear, TakeZeroesTheAccumulators) {
@@ -228,9 +227,10 @@ TEST(WallWear, TakeZeroesTheAccumulators) {
   EXPECT_GT(total(first.normal_impulse), 0.0);
   const WallWear second = solver->take_wall_wear();
   for (int q = 0; q < wall_wear_quantity_count; ++q) {
-    const std::vector<double>& v = second.*wear_fields[q];
-    ASSERT_EQ(v.size(), 2u) << wear_names[q];
-    for (double x : v) EXPECT_EQ(x, 0.0) << wear_names[q];
+    const std::vector<double>& v = second.*wall_wear_fields[q].member;
+    ASSERT_EQ(v.size(), 2u) << wall_wear_fields[q].name;
+    for (double x : v)
+      EXPECT_EQ(x, 0.0) << wall_wear_fields[q].name;
   }
 }
 
@@ -248,11 +248,13 @@ ChargeSetup drum_case() {
   const int sides = 48;
   for (int k = 0; k < sides; ++k) {
     const double a = 2 * M_PI * k / sides;
-    for (double z : {0.0, L}) s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
+    for (double z : {0.0, L})
+      s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
   }
   for (int k = 0; k < sides; ++k) {
     const int a0 = 2 * k, a1 = 2 * k + 1, b0 = 2 * ((k + 1) % sides), b1 = b0 + 1;
-    for (int v : {a0, b0, b1, a0, b1, a1}) s.wall_triangle.push_back(v);
+    for (int v : {a0, b0, b1, a0, b1, a1})
+      s.wall_triangle.push_back(v);
     s.wall_triangle_material.push_back(1);
     s.wall_triangle_material.push_back(1);
   }
@@ -266,11 +268,14 @@ ChargeSetup drum_case() {
     bool clash = false;
     for (int j = 0; j < placed && !clash; ++j) {
       Vec3 d = s.position[j] - x;
-      if (d.z > L / 2) d.z -= L;
-      if (d.z < -L / 2) d.z += L;
+      if (d.z > L / 2)
+        d.z -= L;
+      if (d.z < -L / 2)
+        d.z += L;
       clash = norm(d) < 0.0085;
     }
-    if (clash) continue;
+    if (clash)
+      continue;
     add_particle(s, x, Vec3{real(2 * u(rng) - 1), real(2 * u(rng) - 1), real(2 * u(rng) - 1)},
                  real(0.0025 + 0.0015 * u(rng)));
     ++placed;
@@ -279,7 +284,8 @@ ChargeSetup drum_case() {
 }
 
 TEST(WallWearGpu, CpuAndCudaTotalsAgree) {
-  if (!cuda_device_available()) GTEST_SKIP() << "no CUDA device: the parity test runs on the GPU machine";
+  if (!cuda_device_available())
+    GTEST_SKIP() << "no CUDA device: the parity test runs on a CUDA host";
   const ChargeSetup s = drum_case();
   auto cpu = make_charge_solver(s, Backend::cpu);
   auto gpu = make_charge_solver(s, Backend::cuda);
@@ -290,9 +296,10 @@ TEST(WallWearGpu, CpuAndCudaTotalsAgree) {
   const WallWear a = cpu->take_wall_wear(), b = gpu->take_wall_wear();
   EXPECT_GT(total(a.impact_count), 20.0);  // the balls did reach the shell (53 do)
   for (int q = 0; q < wall_wear_quantity_count; ++q) {
-    const double ta = total(a.*wear_fields[q]), tb = total(b.*wear_fields[q]);
-    EXPECT_GT(ta, 0.0) << wear_names[q];
-    EXPECT_NEAR(ta, tb, 1e-6 * std::abs(ta)) << wear_names[q];
+    const double ta = total(a.*wall_wear_fields[q].member),
+                 tb = total(b.*wall_wear_fields[q].member);
+    EXPECT_GT(ta, 0.0) << wall_wear_fields[q].name;
+    EXPECT_NEAR(ta, tb, 1e-6 * std::abs(ta)) << wall_wear_fields[q].name;
   }
 }
 

@@ -2,25 +2,44 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/output_tests.cmake)
 
 # Case files and the tumbler program: bad input is rejected with the parameter and line.
 add_executable(test_case_input test_case_input.cc)
-target_link_libraries(test_case_input PRIVATE tumbler_case GTest::gtest_main)
+target_link_libraries(test_case_input PRIVATE tumbler_app GTest::gtest_main)
 target_compile_definitions(test_case_input PRIVATE TUMBLER_EXECUTABLE="$<TARGET_FILE:tumbler>")
 gtest_discover_tests(test_case_input PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(test_mill_case test_mill_case.cc test_charge_containment.cc)
-target_link_libraries(test_mill_case PRIVATE tumbler_case GTest::gtest_main)
-gtest_discover_tests(test_mill_case PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
+# The containment check behind every power sample.
+add_executable(test_charge_containment test_charge_containment.cc)
+target_link_libraries(test_charge_containment PRIVATE tumbler_analysis GTest::gtest_main)
+gtest_discover_tests(test_charge_containment PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The deformable liner's case subsections, `tumbler mesh` and `tumbler liner` (MPI main).
 add_executable(test_liner_command test_liner_command.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
-target_link_libraries(test_liner_command PRIVATE tumbler_case GTest::gtest)
-gtest_discover_tests(test_liner_command PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+target_link_libraries(test_liner_command PRIVATE tumbler_app GTest::gtest)
+gtest_discover_tests(test_liner_command TEST_FILTER "LinerCase.*" PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_liner_command TEST_FILTER "LinerCommand.*" PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
 
 # Lifter signals binned by angle and the signature's features (toe, shoulder, peaks, S1-S7).
 add_executable(test_signature test_signature.cc)
-target_link_libraries(test_signature PRIVATE tumbler_mill GTest::gtest_main)
+target_link_libraries(test_signature PRIVATE tumbler_analysis GTest::gtest_main)
 gtest_discover_tests(test_signature PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The two-way charge-liner coupling (MPI main: the liner model needs MPI).
 add_executable(test_coupled_run test_coupled_run.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
-target_link_libraries(test_coupled_run PRIVATE tumbler_case GTest::gtest)
+target_link_libraries(test_coupled_run PRIVATE tumbler_app GTest::gtest)
+target_compile_definitions(test_coupled_run PRIVATE TUMBLER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/coupled_run")
 gtest_discover_tests(test_coupled_run PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
+
+# A very stiff rubber recovers the rigid run: six mill runs, each its own test (one thread each,
+# so that `ctest -j` spreads them), then the comparison of their means.
+add_executable(test_stiff_rubber test_stiff_rubber.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
+target_link_libraries(test_stiff_rubber PRIVATE tumbler_app GTest::gtest)
+target_compile_definitions(test_stiff_rubber PRIVATE TUMBLER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/stiff_rubber")
+foreach(realization rigid_0_15 rigid_0_151 rigid_0_152 stiff_rubber_0_15 stiff_rubber_0_151 stiff_rubber_0_152)
+  add_test(NAME CoupledRun.StiffRubberRealization.${realization}
+           COMMAND test_stiff_rubber --gtest_filter=Realizations/StiffRubberRealization.RunsAndRecordsItsSummary/${realization})
+  set_tests_properties(CoupledRun.StiffRubberRealization.${realization} PROPERTIES
+                       LABELS case ENVIRONMENT OMP_NUM_THREADS=1 FIXTURES_SETUP stiff_rubber_runs TIMEOUT 1800)
+endforeach()
+add_test(NAME CoupledRun.VeryStiffRubberRecoversTheRigidRun
+         COMMAND test_stiff_rubber --gtest_filter=CoupledRun.VeryStiffRubberRecoversTheRigidRun)
+set_tests_properties(CoupledRun.VeryStiffRubberRecoversTheRigidRun PROPERTIES
+                     LABELS case FIXTURES_REQUIRED stiff_rubber_runs)

@@ -1,5 +1,5 @@
 // Bad case files are answered before any work starts, with the parameter, the allowed
-// values and the line, and leave no output behind (DESIGN.md, "The program").
+// values and the line, and leave no output behind (docs/case_files.md).
 
 #include <gtest/gtest.h>
 
@@ -7,11 +7,14 @@
 #include <filesystem>
 #include <fstream>
 
-#include "tumbler/coupling/case_parameters.h"
-#include "tumbler/coupling/mill_run.h"
+#include "tumbler/coupling/app/mill_run.h"
+#include "tumbler/coupling/case/case_parameters.h"
 
 namespace tumbler::coupling {
 namespace {
+
+using namespace cases;
+using namespace app;
 
 namespace fs = std::filesystem;
 
@@ -41,7 +44,8 @@ TEST(CaseInput, DefaultCaseParses) {
 }
 
 TEST(CaseInput, UnknownParameterNamesItAndTheLine) {
-  const std::string f = write_case("unknown.prm", "subsection Mill\n  set Diameter = 1.41\n  set Diamter = 2\nend\n");
+  const std::string f =
+      write_case("unknown.prm", "subsection Mill\n  set Diameter = 1.41\n  set Diamter = 2\nend\n");
   const std::string e = error_of(f);
   EXPECT_NE(e.find("Diamter"), std::string::npos) << e;
   EXPECT_NE(e.find("3"), std::string::npos) << e;
@@ -56,11 +60,14 @@ TEST(CaseInput, OutOfRangeValueNamesTheRange) {
 }
 
 TEST(CaseInput, OverlappingLiftersAreRejectedWithTheLine) {
-  const std::string dir = (fs::temp_directory_path() / "tumbler_case_input" / "out_overlap").string();
+  const std::string dir =
+      (fs::temp_directory_path() / "tumbler_case_input" / "out_overlap").string();
   fs::remove_all(dir);
-  const std::string f = write_case(
-      "overlap.prm", "subsection Liner\n  set Lifter count = 12\n  set Lifter base width = 0.5\n"
-                     "  set Lifter top width = 0.4\nend\nsubsection Output\n  set Directory = " + dir + "\nend\n");
+  const std::string f =
+      write_case("overlap.prm",
+                 "subsection Liner\n  set Lifter count = 12\n  set Lifter base width = 0.5\n"
+                 "  set Lifter top width = 0.4\nend\nsubsection Output\n  set Directory = " +
+                     dir + "\nend\n");
   const std::string e = error_of(f);
   EXPECT_NE(e.find("Liner/Lifter"), std::string::npos) << e;
   EXPECT_NE(e.find("overlap"), std::string::npos) << e;
@@ -69,17 +76,18 @@ TEST(CaseInput, OverlappingLiftersAreRejectedWithTheLine) {
 }
 
 TEST(CaseInput, BallsWiderThanTheGapAreRejected) {
-  const std::string f = write_case("gap.prm",
-                                   "subsection Charge\n  set Size classes = 0.3:1:steel\nend\n");
+  const std::string f =
+      write_case("gap.prm", "subsection Charge\n  set Size classes = 0.3:1:steel\nend\n");
   const std::string e = error_of(f);
   EXPECT_NE(e.find("Charge/Size classes"), std::string::npos) << e;
   EXPECT_NE(e.find("gap between lifters"), std::string::npos) << e;
 }
 
 TEST(CaseInput, FillThatDoesNotFitIsRejected) {
-  const std::string f = write_case("fill.prm",
-                                   "subsection Charge\n  set Filling = 0.6\n  set Bed porosity = 0.2\n"
-                                   "  set Size classes = 0.03:1:steel\nend\n");
+  const std::string f =
+      write_case("fill.prm",
+                 "subsection Charge\n  set Filling = 0.6\n  set Bed porosity = 0.2\n"
+                 "  set Size classes = 0.03:1:steel\nend\n");
   const std::string e = error_of(f);
   EXPECT_NE(e.find("Charge/Filling"), std::string::npos) << e;
   EXPECT_NE(e.find("does not fit"), std::string::npos) << e;
@@ -95,7 +103,8 @@ TEST(CaseInput, StepAboveTheStableOneGivesTheStableValue) {
 
 TEST(CaseInput, ProgramExitsWithTwoOnABadCase) {
   const std::string f = write_case("bad_exit.prm", "subsection Mill\n  set Nonsense = 1\nend\n");
-  const int status = std::system((std::string(TUMBLER_EXECUTABLE) + " run " + f + " > /dev/null 2>&1").c_str());
+  const int status =
+      std::system((std::string(TUMBLER_EXECUTABLE) + " run " + f + " > /dev/null 2>&1").c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
 }

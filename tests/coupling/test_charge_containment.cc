@@ -8,10 +8,12 @@
 #include <cmath>
 #include <limits>
 
-#include "tumbler/coupling/charge_containment.h"
+#include "tumbler/coupling/analysis/charge_containment.h"
 
 namespace tumbler::coupling {
 namespace {
+
+using namespace analysis;
 
 charge::ParticleSnapshot snapshot_of(std::initializer_list<charge::Vec3> positions) {
   charge::ParticleSnapshot p;
@@ -33,9 +35,12 @@ TEST(ChargeContainment, TheRegionIsTheLinerPlusOneLargestRadius) {
 TEST(ChargeContainment, FindsTheFirstParticleBeyondTheLiner) {
   const ChargeContainment r = charge_containment(0.705, 0.015, true, 0.1);
   // On the liner (a ball touching it, even deep in), and far along z in a periodic slice: inside.
-  EXPECT_EQ(first_particle_outside(snapshot_of({{0.70, 0, 0.05}, {0, -0.719, 0.05}, {0.3, 0.3, 5.0}}), r), -1);
+  EXPECT_EQ(
+      first_particle_outside(snapshot_of({{0.70, 0, 0.05}, {0, -0.719, 0.05}, {0.3, 0.3, 5.0}}), r),
+      -1);
   // Through the liner at 0.75 m from the axis: the second particle.
-  EXPECT_EQ(first_particle_outside(snapshot_of({{0.5, 0, 0.05}, {0.6, 0.45, 0.05}, {0.9, 0, 0}}), r), 1);
+  EXPECT_EQ(
+      first_particle_outside(snapshot_of({{0.5, 0, 0.05}, {0.6, 0.45, 0.05}, {0.9, 0, 0}}), r), 1);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(first_particle_outside(snapshot_of({{0.1, 0, 0}, {charge::real(nan), 0, 0}}), r), 1);
 }

@@ -11,74 +11,26 @@
 #include <fstream>
 #include <limits>
 
-#include "tumbler/coupling/case_parameters.h"
-#include "tumbler/coupling/liner_commands.h"
-#include "tumbler/coupling/liner_coupler.h"
-#include "tumbler/coupling/mill_run.h"
+#include "small_mill_case.h"
+#include "tumbler/coupling/app/liner_commands.h"
+#include "tumbler/coupling/app/mill_run.h"
+#include "tumbler/coupling/case/case_parameters.h"
+#include "tumbler/coupling/case/liner_mesh.h"
+#include "tumbler/coupling/exchange/liner_coupler.h"
 #include "tumbler/meshes/gmsh_io.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling {
 namespace {
 
+using namespace cases;
+using namespace analysis;
+using namespace exchange;
+using namespace app;
+using namespace test;
+
 namespace fs = std::filesystem;
 using charge::Vec3;
-
-fs::path test_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "tumbler_coupled_run" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-Case read_text(const std::string& name, const std::string& body) {
-  const fs::path file = test_dir(name) / "case.prm";
-  std::ofstream(file) << body;
-  return read_case(file.string());
-}
-
-/// A small mill, quick to run: D = 0.6 m, a 0.06 m periodic slice, 6 lifters 0.04 m high with
-/// lifter 0 at the bottom (sensor angle 90), 16 mm balls, a coarse rubber liner.
-std::string small_mill(const std::string& output, const std::string& extra = "") {
-  return R"(subsection Mill
-  set Diameter = 0.6
-  set Length = 0.06
-  set Fraction of critical speed = 0
-  set Settling time = 0.2
-  set Spin-up time = 0
-  set Revolutions = 0
-end
-subsection Liner
-  set Plate thickness = 0.02
-  set Lifter count = 6
-  set Lifter height = 0.04
-  set Lifter base width = 0.04
-  set Lifter top width = 0.02
-  set First lifter angle = 90
-end
-subsection Liner mesh
-  set Profile element size = 0.02
-  set Thickness element size = 0.01
-  set Axial element size = 0.03
-end
-subsection Charge
-  set Size classes = 0.016:1:steel
-  set Filling = 0.15
-end
-subsection Coupling
-  set Liner = deformable
-end
-subsection Sensors
-  set Strain gauge position = 0.015, 0.005
-  set Stress points = 0:-0.01
-end
-subsection Output
-  set Directory = )" + output + R"(
-  set Plots = false
-  set Frame interval = 0
-end
-)" + extra;
-}
 
 /// The charge system of a case against the coupler's surface (what run_mill builds).
 struct CoupledSystem {
@@ -92,7 +44,7 @@ CoupledSystem coupled_system(const Case& c) {
   const meshes::SurfaceMesh wall = s.coupler->charge_wall();
   s.model = build_mill_model(c.mill, &wall);
   s.model.setup.record_vertex_impulse = true;
-  s.coupler->choose_exchange(s.model);
+  s.coupler->apply(s.coupler->plan_exchange(s.model), s.model);
   return s;
 }
 
@@ -117,11 +69,12 @@ struct DropResult {
 };
 
 TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
-  const Case c = read_text("ball_drop", small_mill((fs::temp_directory_path() / "tumbler_coupled_run/ball_drop").string()));
+  const Case c =
+      read_text("ball_drop", small_mill((fs::path(TUMBLER_TEST_WORK_DIR) / "ball_drop").string()));
   CoupledSystem sys = coupled_system(c);
   const double r = 0.008, v = 1.0, R_top = 0.3 - 0.04;
   one_ball_above_bottom_lifter(sys.model.setup, R_top, r, v);
-  const int n = sys.coupler->charge_steps_per_exchange();
+  const int n = sys.coupler->plan().charge_steps_per_exchange;
   const double dt = sys.model.setup.time_step;
   const double ball_momentum = 4.0 / 3.0 * M_PI * r * r * r * 7800 * v;
 
@@ -160,8 +113,9 @@ TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
       const double scale = std::hypot(given[0], given[1], given[2]);
       for (int k = 0; k < 3; ++k)
         if (std::abs(dp[k] + given_so_far[k]) > tolerance_for(ball_momentum)) {
-          ADD_FAILURE() << "exchange " << e << ": the ball's momentum change " << dp[k] << " and the wall's impulse "
-                        << given_so_far[k] << " (component " << k << ") do not balance";
+          ADD_FAILURE() << "exchange " << e << ": the ball's momentum change " << dp[k]
+                        << " and the wall's impulse " << given_so_far[k] << " (component " << k
+                        << ") do not balance";
           return d;
         }
       if (scale > 0) {
@@ -177,10 +131,12 @@ TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
   };
   const DropResult rigid = drop(false);
   const DropResult soft = drop(true);
-  std::printf("  rigid: contact %d exchanges, peak %.1f N, rebound %.4f m/s; rubber: %d exchanges, peak %.1f N, "
-              "rebound %.4f m/s\n",
-              rigid.contact_exchanges, rigid.peak_force, rigid.rebound_speed, soft.contact_exchanges, soft.peak_force,
-              soft.rebound_speed);
+  std::printf(
+      "  rigid: contact %d exchanges, peak %.1f N, rebound %.4f m/s; rubber: %d exchanges, peak "
+      "%.1f N, "
+      "rebound %.4f m/s\n",
+      rigid.contact_exchanges, rigid.peak_force, rigid.rebound_speed, soft.contact_exchanges,
+      soft.peak_force, soft.rebound_speed);
   ASSERT_GT(rigid.rebound_speed, 0.0);
   ASSERT_GT(soft.rebound_speed, 0.0);
   // A softer wall is a softer spring in series with the contact: a longer impact. Its dashpot
@@ -191,14 +147,17 @@ TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
   const double brought = 0.5 * ball_momentum * v;
   const double kept = 0.5 * ball_momentum / v * soft.rebound_speed * soft.rebound_speed;
   const structure::EnergyReport e = sys.coupler->model().energies();
-  std::printf("  n = %d charge steps of %.3e s per exchange; ball brought %.4g J, kept %.4g J, rubber holds %.4g J\n",
-              n, dt, brought, kept, e.kinetic + e.strain);
+  std::printf(
+      "  n = %d charge steps of %.3e s per exchange; ball brought %.4g J, kept %.4g J, rubber "
+      "holds %.4g J\n",
+      n, dt, brought, kept, e.kinetic + e.strain);
   EXPECT_LE(kept + e.kinetic + e.strain, brought * (1 + 1e-3));
 }
 
 TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
-  const Case c = read_text("at_rest", small_mill((fs::temp_directory_path() / "tumbler_coupled_run/at_rest").string(),
-                                                 "subsection Structure\n  set Rayleigh alpha = 300\nend\n"));
+  const Case c =
+      read_text("at_rest", small_mill((fs::path(TUMBLER_TEST_WORK_DIR) / "at_rest").string(),
+                                      "subsection Structure\n  set Rayleigh alpha = 300\nend\n"));
   CoupledSystem sys = coupled_system(c);
   structure::LinerModel& liner = sys.coupler->model();
   // The liner under its own weight alone: the reaction it puts on the shell without charge.
@@ -209,7 +168,7 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
   const structure::Vector3 own_weight = liner.bolted_face_reaction();
 
   auto solver = charge::make_charge_solver(sys.model.setup, charge::Backend::cpu);
-  const int n = sys.coupler->charge_steps_per_exchange();
+  const int n = sys.coupler->plan().charge_steps_per_exchange;
   const double dt = sys.model.setup.time_step;
   const int settle = int(0.5 / (n * dt)), window = int(0.05 / (n * dt));
   std::vector<double> mean_forces(3 * liner.contact_surface().vertex_count(), 0.0);
@@ -234,8 +193,9 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
   for (double m : p.mass)
     weight += m * 9.81;
   const double carried = -(reaction[1] - own_weight[1]);
-  std::printf("  charge weight %.3f N, carried by the bolted face %.3f N (%.3f%%), sideways %.3g N\n", weight,
-              carried, 100 * (carried / weight - 1), reaction[0] - own_weight[0]);
+  std::printf(
+      "  charge weight %.3f N, carried by the bolted face %.3f N (%.3f%%), sideways %.3g N\n",
+      weight, carried, 100 * (carried / weight - 1), reaction[0] - own_weight[0]);
   EXPECT_NEAR(carried, weight, 0.005 * weight);
   EXPECT_NEAR(reaction[0] - own_weight[0], 0.0, 0.005 * weight);
 
@@ -257,89 +217,10 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
     largest = std::max(largest, std::sqrt(u2));
     worst = std::max(worst, std::sqrt(d2));
   }
-  std::printf("  largest static displacement %.4g mm; dynamic - static at most %.4g mm\n", 1e3 * largest, 1e3 * worst);
+  std::printf("  largest static displacement %.4g mm; dynamic - static at most %.4g mm\n",
+              1e3 * largest, 1e3 * worst);
   ASSERT_GT(largest, 0.0);
   EXPECT_LT(worst, 0.01 * largest);
-}
-
-TEST(CoupledRun, VeryStiffRubberRecoversTheRigidRun) {
-  const std::string turning = R"(subsection Mill
-  set Fraction of critical speed = 0.73
-  set Settling time = 0.15
-  set Spin-up time = 0.15
-  set Revolutions = 3
-end
-subsection Output
-  set Field interval = 0.005
-  set Sample interval = 0.005
-end
-subsection Charge
-  # Both runs at a step the coupled one allows without added mass (the structure's stable step
-  # with the contact spring and dashpot is 2.485e-5 s here), so that the rubber is all that
-  # differs.
-  set Time step = 2.45e-05
-end
-)";
-  const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run").string();
-  // The charge is chaotic: a run that differs from another by round-off (a power's last bit, a
-  // millisecond more settling) follows another trajectory, and over 3 revolutions of this small
-  // mill one realization's shoulder lies anywhere in about 5 deg (measured, settling 0.150 to
-  // 0.154 s: rigid 182.4-185.9 deg over 7 runs, stiff rubber 182.4-187.8 over 5). One run
-  // against another cannot then decide the issue's 2 deg. So each liner runs three realizations
-  // (settling 0.150, 0.151, 0.152 s), and the stiff rubber's mean must lie within the issue's
-  // 2 deg (2% for the power) of the rigid mean, plus twice the standard error of the difference
-  // of the two means, which the realizations' own spread estimates (with three realizations each,
-  // about a 90% test). The rigid runs take the machine's threads: a rigid run is the same bit
-  // for bit on any thread count (CpuThreadCount in test_backend_parity.cc).
-  struct Realizations {
-    std::vector<RunSummary> runs;
-    std::pair<double, double> mean_and_variance_of_mean(double RunSummary::*field) const {
-      double m = 0, v = 0;
-      for (const RunSummary& r : runs)
-        m += r.*field / double(runs.size());
-      for (const RunSummary& r : runs)
-        v += (r.*field - m) * (r.*field - m) / double(runs.size() - 1);
-      return {m, v / double(runs.size())};
-    }
-  };
-  Realizations rigid, stiff;
-  // 100x the shear modulus (and 25x the density, so that the structure's step only halves): the
-  // rubber deflects a hundredth as much as the real one.
-  const std::string stiff_text = small_mill(out + "/stiff_rubber") + turning +
-                                 "subsection Rubber\n  set Shear modulus = 1.5e8\n  set Density = 27500\nend\n";
-  for (const char* settling : {"0.15", "0.151", "0.152"}) {
-    const std::string settle = std::string("set Settling time = ") + settling;
-    std::string text = small_mill(out + "/stiff_rigid_" + settling) + turning;
-    text.replace(text.find("set Liner = deformable"), 22, "set Liner = rigid");
-    text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, settle);
-    rigid.runs.push_back(run_mill(read_text(std::string("stiff_rigid_case_") + settling, text), false));
-    ASSERT_TRUE(rigid.runs.back().toe_found);
-    // The coupled runs take the machine's threads too: the liner's load sums its contacts in
-    // entry order and the cell loop its cells in cell order, so a coupled run is also the same
-    // bit for bit on any thread count, and the test gives the same verdict every time.
-    text = stiff_text;
-    text.replace(text.find("/stiff_rubber"), 13, std::string("/stiff_rubber_") + settling);
-    text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24, settle);
-    stiff.runs.push_back(run_mill(read_text(std::string("stiff_rubber_case_") + settling, text), false));
-    ASSERT_TRUE(stiff.runs.back().toe_found);
-    EXPECT_TRUE(stiff.runs.back().coupled);
-  }
-  auto check = [&](const char* name, double RunSummary::*field, bool relative) {
-    const auto r = rigid.mean_and_variance_of_mean(field), b = stiff.mean_and_variance_of_mean(field);
-    const double tolerance = (relative ? 0.02 * r.first : 2.0) + 2.0 * std::sqrt(r.second + b.second);
-    std::printf("  %s: rigid mean %.2f (", name, r.first);
-    for (const RunSummary& x : rigid.runs)
-      std::printf(" %.1f", x.*field);
-    std::printf(" ), stiff rubber mean %.2f (", b.first);
-    for (const RunSummary& x : stiff.runs)
-      std::printf(" %.1f", x.*field);
-    std::printf(" ): difference %.2f, allowed %.2f\n", b.first - r.first, tolerance);
-    EXPECT_LE(std::abs(b.first - r.first), tolerance) << name;
-  };
-  check("power [W]", &RunSummary::mean_power_full_length_W, true);
-  check("toe [deg]", &RunSummary::toe_deg, false);
-  check("shoulder [deg]", &RunSummary::shoulder_deg, false);
-  EXPECT_TRUE(fs::exists(out + "/stiff_rubber_0.15/result.h5"));
 }
 
 std::string run_error(const Case& c) {
@@ -352,8 +233,10 @@ std::string run_error(const Case& c) {
 }
 
 TEST(CoupledRun, StructureStepAboveTheStableOneIsAnErrorWithTheStableValue) {
-  const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run/too_long").string();
-  const Case c = read_text("too_long", small_mill(out, "subsection Coupling\n  set Charge steps per exchange = 5000\nend\n"));
+  const std::string out = (fs::path(TUMBLER_TEST_WORK_DIR) / "too_long").string();
+  const Case c = read_text(
+      "too_long",
+      small_mill(out, "subsection Coupling\n  set Charge steps per exchange = 5000\nend\n"));
   const std::string e = run_error(c);
   EXPECT_NE(e.find("Coupling/Charge steps per exchange"), std::string::npos) << e;
   EXPECT_NE(e.find("above the stable step"), std::string::npos) << e;
@@ -363,7 +246,7 @@ TEST(CoupledRun, StructureStepAboveTheStableOneIsAnErrorWithTheStableValue) {
 }
 
 TEST(CoupledRun, BadSensorsAndMismatchedMeshesAreClearErrors) {
-  const std::string out = (fs::temp_directory_path() / "tumbler_coupled_run/bad").string();
+  const std::string out = (fs::path(TUMBLER_TEST_WORK_DIR) / "bad").string();
   // A lifter that does not exist: the case itself is bad.
   try {
     read_text("bad_lifter", small_mill(out, "subsection Sensors\n  set Lifters = 0, 7\nend\n"));
@@ -373,20 +256,26 @@ TEST(CoupledRun, BadSensorsAndMismatchedMeshesAreClearErrors) {
     EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
   }
   // A strain gauge in the air, beside the lifter.
-  std::string e = run_error(read_text("gauge_outside", small_mill(out, "subsection Sensors\n  set Strain gauge position = 0.05, 0.02\nend\n")));
+  std::string e = run_error(read_text(
+      "gauge_outside",
+      small_mill(out, "subsection Sensors\n  set Strain gauge position = 0.05, 0.02\nend\n")));
   EXPECT_NE(e.find("Sensors/Strain gauge position"), std::string::npos) << e;
   EXPECT_NE(e.find("outside the rubber"), std::string::npos) << e;
-  e = run_error(read_text("stress_outside", small_mill(out, "subsection Sensors\n  set Stress points = 0:0.2\nend\n")));
+  e = run_error(read_text(
+      "stress_outside", small_mill(out, "subsection Sensors\n  set Stress points = 0:0.2\nend\n")));
   EXPECT_NE(e.find("Sensors/Stress points"), std::string::npos) << e;
   // A .msh of another liner (lifters 0.03 m high) under this case's profile (0.04 m).
-  const Case other = read_text("other_liner", small_mill(out, "subsection Liner\n  set Lifter height = 0.03\nend\n"));
+  const Case other = read_text(
+      "other_liner", small_mill(out, "subsection Liner\n  set Lifter height = 0.03\nend\n"));
   const fs::path msh = test_dir("other_msh") / "other.msh";
   meshes::write_gmsh(build_liner_mesh(other), msh.string());
-  e = run_error(read_text("mismatch", small_mill(out, "subsection Liner mesh\n  set Gmsh file = " + msh.string() + "\nend\n")));
+  e = run_error(read_text("mismatch", small_mill(out, "subsection Liner mesh\n  set Gmsh file = " +
+                                                          msh.string() + "\nend\n")));
   EXPECT_NE(e.find("Liner mesh/Gmsh file"), std::string::npos) << e;
   EXPECT_NE(e.find("not the charge's wall"), std::string::npos) << e;
   // A periodic charge slice on free axial faces.
-  e = run_error(read_text("free_axial", small_mill(out, "subsection Structure\n  set Axial constraint = free\nend\n")));
+  e = run_error(read_text(
+      "free_axial", small_mill(out, "subsection Structure\n  set Axial constraint = free\nend\n")));
   EXPECT_NE(e.find("Structure/Axial constraint"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(out + "/result.h5"));
 }

@@ -8,11 +8,14 @@
 #include <filesystem>
 #include <fstream>
 
-#include "tumbler/coupling/case_parameters.h"
-#include "tumbler/coupling/liner_commands.h"
+#include "tumbler/coupling/app/liner_commands.h"
+#include "tumbler/coupling/case/case_parameters.h"
 
 namespace tumbler::coupling {
 namespace {
+
+using namespace cases;
+using namespace app;
 
 namespace fs = std::filesystem;
 
@@ -64,7 +67,8 @@ TEST(LinerCase, SensorOnALifterThatDoesNotExist) {
 }
 
 TEST(LinerCase, MeshControlsAndFilesAreChecked) {
-  std::string e = error_of("subsection Liner mesh\n  set Steel = insert\n  set Insert top = 0.09\nend\n");
+  std::string e =
+      error_of("subsection Liner mesh\n  set Steel = insert\n  set Insert top = 0.09\nend\n");
   EXPECT_NE(e.find("Liner mesh/Insert top"), std::string::npos) << e;
   EXPECT_NE(e.find(":3:"), std::string::npos) << e;
   e = error_of("subsection Liner mesh\n  set Gmsh file = /nonexistent/liner.msh\nend\n");
@@ -103,7 +107,9 @@ $Elements
 $EndElements
 )");
   // A bad case (exit 2), found when the case is read, with the parameter and its line.
-  const std::string e = error_of("# a .msh without a contact surface\nsubsection Liner mesh\n  set Gmsh file = " + msh + "\nend\n");
+  const std::string e = error_of(
+      "# a .msh without a contact surface\nsubsection Liner mesh\n  set Gmsh file = " + msh +
+      "\nend\n");
   EXPECT_NE(e.find("contact_surface"), std::string::npos) << e;
   EXPECT_NE(e.find("Liner mesh/Gmsh file"), std::string::npos) << e;
   EXPECT_NE(e.find(":3:"), std::string::npos) << e;
@@ -126,7 +132,8 @@ subsection Output
   const LinerRunSummary s = run_liner(c, false);
   EXPECT_LT(s.tip_deflection, 0.0);  // pushed on its leading face, against the rotation
   for (int d = 0; d < 3; ++d)
-    EXPECT_NEAR(s.bolted_reaction[d], s.applied_force[d], 1e-6 * std::hypot(s.applied_force[0], s.applied_force[1]));
+    EXPECT_NEAR(s.bolted_reaction[d], s.applied_force[d],
+                1e-6 * std::hypot(s.applied_force[0], s.applied_force[1]));
   EXPECT_GT(s.max_von_mises, 0.0);
   EXPECT_TRUE(fs::exists(dir / "liner.h5"));
   EXPECT_FALSE(fs::exists(dir / "liner.h5.partial"));
@@ -156,11 +163,13 @@ subsection Sensors
   set Lifters = 2
 end
 subsection Output
-  set Directory = )" + dir.string() + "\nend\n";
+  set Directory = )" + dir.string() +
+                           "\nend\n";
   const Case statics = read_case(write_case("line_static.prm", std::string(kCoarse) + load));
   const LinerRunSummary s = run_liner(statics, false);
   std::string dynamic_text = std::string(kCoarse) + load;
-  dynamic_text.replace(dynamic_text.find("set Lifter = 2"), 14, "set Lifter = 2\n  set Analysis = dynamic");
+  dynamic_text.replace(dynamic_text.find("set Lifter = 2"), 14,
+                       "set Lifter = 2\n  set Analysis = dynamic");
   const Case dynamics = read_case(write_case("line_dynamic.prm", dynamic_text));
   const LinerRunSummary d = run_liner(dynamics, false);
   EXPECT_GT(d.steps, 100u);

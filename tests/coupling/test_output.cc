@@ -1,9 +1,6 @@
 // Tumbler - tests of the run's output: the HDF5 result file (written under
 // a .partial name until finalize), VTK XML frames and collections, and the
 // plot script that turns a result file into PNGs.
-#include "tumbler/coupling/result_file.h"
-#include "tumbler/coupling/vtk_output.h"
-
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <sys/wait.h>
@@ -27,13 +24,17 @@
 #include <string>
 #include <vector>
 
+#include "tumbler/coupling/io/result_file.h"
+#include "tumbler/coupling/io/vtk_output.h"
+#include "tumbler/meshes/angle_convention.h"
+
 namespace fs = std::filesystem;
-using tumbler::coupling::ParticleFrame;
-using tumbler::coupling::ResultFile;
+using tumbler::coupling::io::ParticleFrame;
+using tumbler::coupling::io::ResultFile;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using tumbler::meshes::kPi;
 
 // A fresh directory per test, removed afterwards unless TUMBLER_TEST_KEEP is
 // set (then its path is printed, to look at the files).
@@ -41,9 +42,8 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("tumbler_output_" + std::to_string(::getpid()) + "_" + info->test_suite_name() +
-             "_" + info->name());
+    path_ = fs::temp_directory_path() / ("tumbler_output_" + std::to_string(::getpid()) + "_" +
+                                         info->test_suite_name() + "_" + info->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -344,7 +344,7 @@ TEST(VtkOutput, ParticlesRoundTrip) {
   frame.radius = {0.01, 0.02, 0.04};
   frame.material = {0, 1, 1};
   frame.id = {7, 8, 9};
-  tumbler::coupling::write_particles_vtp(path, frame);
+  tumbler::coupling::io::write_particles_vtp(path, frame);
   EXPECT_TRUE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".partial"));
 
@@ -354,14 +354,16 @@ TEST(VtkOutput, ParticlesRoundTrip) {
   for (vtkIdType i = 0; i < 3; ++i) {
     double p[3];
     poly->GetPoint(i, p);
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(p[k], frame.position[i][k]) << i << "," << k;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(p[k], frame.position[i][k]) << i << "," << k;
   }
   vtkPointData* pd = poly->GetPointData();
   vtkDataArray* vel = pd->GetArray("velocity");
   ASSERT_NE(vel, nullptr);
   EXPECT_EQ(vel->GetNumberOfComponents(), 3);
   for (vtkIdType i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(vel->GetComponent(i, k), frame.velocity[i][k]);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(vel->GetComponent(i, k), frame.velocity[i][k]);
   }
   vtkDataArray* diameter = pd->GetArray("diameter");
   vtkDataArray* radius = pd->GetArray("radius");
@@ -382,7 +384,7 @@ TEST(VtkOutput, ParticlesPositionsOnly) {
   const std::string path = dir / "p.vtp";
   ParticleFrame frame;
   frame.position = {{1.0, 2.0, 3.0}};
-  tumbler::coupling::write_particles_vtp(path, frame);
+  tumbler::coupling::io::write_particles_vtp(path, frame);
   auto poly = read_vtp(path);
   EXPECT_EQ(poly->GetNumberOfPoints(), 1);
   EXPECT_EQ(poly->GetPointData()->GetNumberOfArrays(), 0);
@@ -396,8 +398,8 @@ TEST(VtkOutput, SurfaceRoundTrip) {
   const std::vector<std::array<double, 3>> v = {
       {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}, {0.0, 1.0, 0.25}};
   const std::vector<std::array<int, 3>> tri = {{0, 1, 2}, {0, 2, 3}};
-  tumbler::coupling::write_surface_vtp(path, v, tri,
-                                       {{"wear_rate", {1.25e-9, 3.5e-9}}, {"pressure", {1.0, 2.0}}});
+  tumbler::coupling::io::write_surface_vtp(
+      path, v, tri, {{"wear_rate", {1.25e-9, 3.5e-9}}, {"pressure", {1.0, 2.0}}});
   EXPECT_FALSE(fs::exists(path + ".partial"));
   auto poly = read_vtp(path);
   ASSERT_EQ(poly->GetNumberOfPoints(), 4);
@@ -405,7 +407,8 @@ TEST(VtkOutput, SurfaceRoundTrip) {
   for (vtkIdType i = 0; i < 4; ++i) {
     double p[3];
     poly->GetPoint(i, p);
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(p[k], v[i][k]);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(p[k], v[i][k]);
   }
   vtkCellArray* polys = poly->GetPolys();
   for (vtkIdType c = 0; c < 2; ++c) {
@@ -413,7 +416,8 @@ TEST(VtkOutput, SurfaceRoundTrip) {
     const vtkIdType* pts = nullptr;
     polys->GetCellAtId(c, npts, pts);
     ASSERT_EQ(npts, 3);
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(pts[k], tri[c][k]);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(pts[k], tri[c][k]);
   }
   vtkDataArray* wear = poly->GetCellData()->GetArray("wear_rate");
   ASSERT_NE(wear, nullptr);
@@ -428,19 +432,22 @@ TEST(VtkOutput, BadInputThrows) {
   ParticleFrame frame;
   frame.position = {{0, 0, 0}, {1, 1, 1}};
   frame.radius = {0.1};
-  EXPECT_THROW(tumbler::coupling::write_particles_vtp(dir / "a.vtp", frame), std::runtime_error);
-  EXPECT_THROW(tumbler::coupling::write_surface_vtp(dir / "b.vtp", {{0, 0, 0}}, {{0, 1, 2}}, {}),
+  EXPECT_THROW(tumbler::coupling::io::write_particles_vtp(dir / "a.vtp", frame),
                std::runtime_error);
-  EXPECT_THROW(tumbler::coupling::write_surface_vtp(dir / "c.vtp", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
-                                                    {{0, 1, 2}}, {{"x", {1.0, 2.0}}}),
-               std::runtime_error);
+  EXPECT_THROW(
+      tumbler::coupling::io::write_surface_vtp(dir / "b.vtp", {{0, 0, 0}}, {{0, 1, 2}}, {}),
+      std::runtime_error);
+  EXPECT_THROW(
+      tumbler::coupling::io::write_surface_vtp(dir / "c.vtp", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+                                               {{0, 1, 2}}, {{"x", {1.0, 2.0}}}),
+      std::runtime_error);
   EXPECT_FALSE(fs::exists(dir / "a.vtp"));
   EXPECT_FALSE(fs::exists(dir / "b.vtp"));
   EXPECT_FALSE(fs::exists(dir / "c.vtp"));
   // An unwritable place throws too.
   frame.radius.clear();
   try {
-    tumbler::coupling::write_particles_vtp(dir / "no/such/dir/p.vtp", frame);
+    tumbler::coupling::io::write_particles_vtp(dir / "no/such/dir/p.vtp", frame);
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no/such/dir/p.vtp"), std::string::npos) << e.what();
@@ -453,9 +460,8 @@ TEST(VtkOutput, BadInputThrows) {
 TEST(VtkOutput, PvdHasOneDataSetPerFrame) {
   TempDir dir;
   const std::string path = dir / "particles.pvd";
-  tumbler::coupling::write_pvd(path, {{0.0, "frames/p_0.vtp"},
-                                      {0.05, "frames/p_1.vtp"},
-                                      {0.1, dir / "frames/p_2.vtp"}});
+  tumbler::coupling::io::write_pvd(
+      path, {{0.0, "frames/p_0.vtp"}, {0.05, "frames/p_1.vtp"}, {0.1, dir / "frames/p_2.vtp"}});
   EXPECT_FALSE(fs::exists(path + ".partial"));
   std::ifstream in(path);
   std::stringstream ss;
@@ -464,8 +470,8 @@ TEST(VtkOutput, PvdHasOneDataSetPerFrame) {
   EXPECT_NE(xml.find("type=\"Collection\""), std::string::npos);
   const std::regex dataset("<DataSet timestep=\"([^\"]*)\"[^>]*file=\"([^\"]*)\"");
   std::vector<std::pair<double, std::string>> found;
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), dataset); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), dataset);
+       it != std::sregex_iterator(); ++it) {
     found.emplace_back(std::stod((*it)[1].str()), (*it)[2].str());
   }
   ASSERT_EQ(found.size(), 3u) << xml;
@@ -477,12 +483,15 @@ TEST(VtkOutput, PvdHasOneDataSetPerFrame) {
 // --- plot script ------------------------------------------------------------
 
 bool have_python_with_h5py() {
-  if (::access("/usr/bin/python3", X_OK) != 0) return false;
+  if (::access("/usr/bin/python3", X_OK) != 0)
+    return false;
   return std::system("/usr/bin/python3 -c 'import h5py, numpy, matplotlib' >/dev/null 2>&1") == 0;
 }
 
 // Runs plot_run.py; returns its exit code, output in *log.
-int run_plot(const TempDir& dir, const std::string& file, const std::string& out,
+int run_plot(const TempDir& dir,
+             const std::string& file,
+             const std::string& out,
              std::string* log) {
   const std::string log_path = dir / "plot.log";
   const std::string cmd = "MPLCONFIGDIR='" + (dir / "mplconfig") + "' /usr/bin/python3 '" +
@@ -549,7 +558,8 @@ void write_fake_result(const std::string& path, bool with_charge_field, bool wit
   if (with_spectra) {
     const int bins = 24;
     std::vector<double> edges;
-    for (int i = 0; i <= bins; ++i) edges.push_back(1e-7 * std::pow(10.0, 8.0 * i / bins));
+    for (int i = 0; i <= bins; ++i)
+      edges.push_back(1e-7 * std::pow(10.0, 8.0 * i / bins));
     f.write_vector("/spectra/bin_edges", edges, "J");
     const double threshold = 1e-2;
     f.set_attribute("/spectra", "useful_threshold_J", threshold);
@@ -592,8 +602,10 @@ void write_fake_result(const std::string& path, bool with_charge_field, bool wit
   if (with_charge_field) {
     const std::size_t nr = 12, na = 72;
     std::vector<double> r_edges, a_edges, sf, vr, vt;
-    for (std::size_t i = 0; i <= nr; ++i) r_edges.push_back(0.5 * i / nr);
-    for (std::size_t j = 0; j <= na; ++j) a_edges.push_back(360.0 * j / na);
+    for (std::size_t i = 0; i <= nr; ++i)
+      r_edges.push_back(0.5 * i / nr);
+    for (std::size_t j = 0; j <= na; ++j)
+      a_edges.push_back(360.0 * j / na);
     const double toe = 45.0, shoulder = 215.0;
     for (std::size_t i = 0; i < nr; ++i) {
       const double r = 0.5 * (r_edges[i] + r_edges[i + 1]);
@@ -625,7 +637,8 @@ void write_fake_result(const std::string& path, bool with_charge_field, bool wit
 // without any collision) into non-empty power.png, spectra.png and
 // charge_field.png, exit code 0.
 TEST(PlotScript, WritesPngs) {
-  if (!have_python_with_h5py()) GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
+  if (!have_python_with_h5py())
+    GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
   TempDir dir;
   const std::string file = dir / "result.h5";
   write_fake_result(file, true, true);
@@ -642,7 +655,8 @@ TEST(PlotScript, WritesPngs) {
 
 // Without /charge_field only power.png and spectra.png are written.
 TEST(PlotScript, NoChargeFieldNoPolarPlot) {
-  if (!have_python_with_h5py()) GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
+  if (!have_python_with_h5py())
+    GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
   TempDir dir;
   const std::string file = dir / "result.h5";
   write_fake_result(file, false, true);
@@ -657,7 +671,8 @@ TEST(PlotScript, NoChargeFieldNoPolarPlot) {
 // A missing file, or a file without a required group (/spectra), gives exit
 // code 2 and a message naming what is missing.
 TEST(PlotScript, MissingInputExitsWithTwo) {
-  if (!have_python_with_h5py()) GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
+  if (!have_python_with_h5py())
+    GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
   TempDir dir;
   std::string log;
   EXPECT_EQ(run_plot(dir, dir / "nothing.h5", dir / "plots", &log), 2) << log;

@@ -2,7 +2,7 @@
 // revolutions) and extract_signature_features (toe, shoulder, peaks, S1-S7) on synthetic
 // signatures whose features are known: a smooth trapezoid entering the charge at the toe
 // and leaving it at the shoulder, with three lifter-bar peaks 30 deg apart, plus Gaussian
-// noise of 5% of the peak height. Angles as in shared/reference/pilot_mill.md.
+// noise of 5% of the peak height. Angles in the sensor convention (meshes/angle_convention.h).
 
 #include <gtest/gtest.h>
 
@@ -15,18 +15,17 @@
 #include <utility>
 #include <vector>
 
-#include "tumbler/coupling/angle_binned_signal.h"
-#include "tumbler/coupling/signature_features.h"
+#include "tumbler/coupling/analysis/angle_binned_signal.h"
+#include "tumbler/coupling/analysis/signature_features.h"
+#include "tumbler/meshes/angle_convention.h"
 
 namespace tumbler::coupling {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using namespace analysis;
 
-double wrap_degrees(double a) {
-  const double w = std::fmod(a, 360.0);
-  return w < 0 ? w + 360.0 : w;
-}
+using meshes::kPi;
+using meshes::wrap_degrees;
 
 /// |a - b| the short way round the circle.
 double angular_error(double a, double b) {

@@ -8,19 +8,25 @@
 #include <cstddef>
 #include <vector>
 
+#include "tumbler/meshes/angle_convention.h"
+
 namespace tumbler::meshes::test {
 
 using P2 = std::array<double, 2>;
 
 using V3 = std::array<double, 3>;
 
-inline V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline V3 sub(const V3& a, const V3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 inline V3 cross(const V3& a, const V3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-inline double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double dot(const V3& a, const V3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
-inline constexpr double kPi = 3.14159265358979323846;
+using meshes::kPi;
 inline constexpr double kDeg = kPi / 180.0;
 
 /// Shoelace area; positive for a counterclockwise polygon.

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "geometry_test_util.h"
 #include "tumbler/meshes/gmsh_io.h"
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
-#include "geometry_test_util.h"
 
 namespace tumbler::meshes {
 namespace {
@@ -46,7 +46,6 @@ std::string read_error(const std::string& path) {
   }
   return "";
 }
-
 
 /// det of the three edges leaving lexicographic corner (i, j, k) along +i, +j, +k.
 double det_at(const HexMesh& m, std::size_t c, int corner) {

@@ -28,11 +28,11 @@
 namespace tumbler::meshes {
 namespace {
 
+using test::cross;
+using test::dot;
 using test::kDeg;
 using test::kPi;
 using test::P2;
-using test::cross;
-using test::dot;
 using test::sub;
 using test::V3;
 using Key = std::array<std::uint32_t, 4>;

@@ -43,9 +43,9 @@ TEST(AngleConvention, WrapStaysBelow360) {
 // 13th would wrap back to 15.
 TEST(LinerProfile, LifterCentreAngles) {
   const LinerProfile p;
-  EXPECT_DOUBLE_EQ(lifter_center_sensor_angle_deg(p, 0), 15.0);
-  EXPECT_DOUBLE_EQ(lifter_center_sensor_angle_deg(p, 11), 345.0);
-  EXPECT_NEAR(lifter_center_sensor_angle_deg(p, 12), 15.0, 1e-12);
+  EXPECT_DOUBLE_EQ(wrap_degrees(lifter_centre_sensor_angle_deg(p, 0)), 15.0);
+  EXPECT_DOUBLE_EQ(wrap_degrees(lifter_centre_sensor_angle_deg(p, 11)), 345.0);
+  EXPECT_NEAR(wrap_degrees(lifter_centre_sensor_angle_deg(p, 12)), 15.0, 1e-12);
 }
 
 // hc = (base - top)/2 / tan(face angle) = 0.03 / tan 45 = 0.03 m for the default lifter.

@@ -23,8 +23,14 @@ struct BlockBoundaries {
 
 /// Box [0, L] x [0, W] x [0, H]. distortion > 0 moves interior nodes by up to that fraction of a
 /// cell size in a fixed pseudo-random pattern (the cells stay valid for distortion < 0.25).
-inline meshes::HexMesh block_mesh(double L, double W, double H, unsigned nx, unsigned ny, unsigned nz,
-                                  double distortion = 0.0, BlockBoundaries b = {},
+inline meshes::HexMesh block_mesh(double L,
+                                  double W,
+                                  double H,
+                                  unsigned nx,
+                                  unsigned ny,
+                                  unsigned nz,
+                                  double distortion = 0.0,
+                                  BlockBoundaries b = {},
                                   meshes::LinerMaterial material = meshes::LinerMaterial::lifter) {
   meshes::HexMesh mesh;
   auto id = [&](unsigned i, unsigned j, unsigned k) {
@@ -47,7 +53,8 @@ inline meshes::HexMesh block_mesh(double L, double W, double H, unsigned nx, uns
     for (unsigned j = 0; j < ny; ++j)
       for (unsigned i = 0; i < nx; ++i) {
         mesh.cells.push_back({id(i, j, k), id(i + 1, j, k), id(i, j + 1, k), id(i + 1, j + 1, k),
-                              id(i, j, k + 1), id(i + 1, j, k + 1), id(i, j + 1, k + 1), id(i + 1, j + 1, k + 1)});
+                              id(i, j, k + 1), id(i + 1, j, k + 1), id(i, j + 1, k + 1),
+                              id(i + 1, j + 1, k + 1)});
         mesh.cell_material.push_back(material);
         mesh.cell_lifter.push_back(0);
       }

@@ -38,7 +38,8 @@ NodeOscillator heavy_dashpot() {
 }
 
 TEST(ExplicitStability, CriticalStepSeparatesBoundedFromGrowingMotion) {
-  for (const NodeOscillator& o : {heavy_dashpot(), NodeOscillator{4e5, 0, 0, 8e5, 0}, NodeOscillator{0, 0, 0, 0, 50}}) {
+  for (const NodeOscillator& o :
+       {heavy_dashpot(), NodeOscillator{4e5, 0, 0, 8e5, 0}, NodeOscillator{0, 0, 0, 0, 50}}) {
     const double mass = 1e-3;
     const double dt = central_difference_critical_step(o, mass);
     ASSERT_TRUE(std::isfinite(dt) && dt > 0);
@@ -54,7 +55,8 @@ TEST(ExplicitStability, TheDashpotOnALightNodeLimitsTheStepBeforeTheSpring) {
   const double mass = 1e-3;
   // c dt / m <= 2 alone would allow 1.7e-5 s; with the spring and cells it is far less than the
   // spring's own bound.
-  EXPECT_LT(central_difference_critical_step(o, mass), 0.5 * central_difference_critical_step(spring_only, mass));
+  EXPECT_LT(central_difference_critical_step(o, mass),
+            0.5 * central_difference_critical_step(spring_only, mass));
 }
 
 TEST(ExplicitStability, StableMassHasTheGivenCriticalStep) {
@@ -73,7 +75,8 @@ TEST(ExplicitStability, AddedMassAlsoLightensTheCellsShare) {
   // stiffness C stays what it is while m grows (Irons' bound node by node).
   const NodeOscillator o = heavy_dashpot();
   const double own_mass = 1e-3;
-  const double cells_only = central_difference_critical_step(NodeOscillator{o.cell_stiffness, o.alpha, o.beta, 0, 0}, own_mass);
+  const double cells_only = central_difference_critical_step(
+      NodeOscillator{o.cell_stiffness, o.alpha, o.beta, 0, 0}, own_mass);
   const double dt = 1.5 * cells_only;
   const double m = central_difference_stable_mass(o, dt);
   ASSERT_TRUE(std::isfinite(m));

@@ -21,7 +21,9 @@ namespace tumbler::structure {
 namespace {
 
 /// Tip deflection of lifter 3 per newton of tangential load, for element size h.
-double compliance(double h, const MaterialParameters& rubber, double traction,
+double compliance(double h,
+                  const MaterialParameters& rubber,
+                  double traction,
                   ElementFormulation element = ElementFormulation::mean_dilatation) {
   meshes::LinerProfile profile;
   meshes::HexMeshControls c;
@@ -42,7 +44,8 @@ double compliance(double h, const MaterialParameters& rubber, double traction,
   const auto forces = traction_forces(
       mesh, model.contact_surface(),
       [&](const meshes::BoundaryFace& f) {
-        return f.lifter == static_cast<int>(k) && f.part == static_cast<int>(meshes::SurfacePart::top);
+        return f.lifter == static_cast<int>(k) &&
+               f.part == static_cast<int>(meshes::SurfacePart::top);
       },
       [&](const Vector3&, const Vector3&) {
         return Vector3{-traction * def.tangential[0], -traction * def.tangential[1], 0.0};
@@ -67,12 +70,15 @@ TEST(LifterCantilever, BlatzKoMatchesTheLinearElasticReferenceAndConverges) {
   // A load of 5 kPa shear over the top: tip strain of order 1e-3, small for the rubber.
   const double blatz_ko = compliance(h, mat007_rubber(mu), 5e3);
   const double blatz_ko_fine = compliance(h / 2, mat007_rubber(mu), 5e3);
-  const double full_integration = compliance(h, mat007_rubber(mu), 5e3, ElementFormulation::full_integration);
-  std::printf("lifter tip compliance [m/N]: h = %.4f %.6e, h/2 %.6e, h/4 %.6e; observed order %.2f; "
-              "extrapolated %.6e; Blatz-Ko at h %.6e (%.2f%% off), at h/2 %.6e (%.2f%% off); "
-              "full integration at h %.6e (%.2f%% off)\n",
-              h, c1, c2, c4, order, reference, blatz_ko, 100 * (blatz_ko / reference - 1), blatz_ko_fine,
-              100 * (blatz_ko_fine / reference - 1), full_integration, 100 * (full_integration / reference - 1));
+  const double full_integration =
+      compliance(h, mat007_rubber(mu), 5e3, ElementFormulation::full_integration);
+  std::printf(
+      "lifter tip compliance [m/N]: h = %.4f %.6e, h/2 %.6e, h/4 %.6e; observed order %.2f; "
+      "extrapolated %.6e; Blatz-Ko at h %.6e (%.2f%% off), at h/2 %.6e (%.2f%% off); "
+      "full integration at h %.6e (%.2f%% off)\n",
+      h, c1, c2, c4, order, reference, blatz_ko, 100 * (blatz_ko / reference - 1), blatz_ko_fine,
+      100 * (blatz_ko_fine / reference - 1), full_integration,
+      100 * (full_integration / reference - 1));
   RecordProperty("observed_order", std::to_string(order));
   EXPECT_LT(c1, 0.0);  // bends against the rotation, as pushed
   // Monotone convergence from the stiff side (trilinear elements are too stiff).

@@ -14,10 +14,10 @@
 #include <numeric>
 #include <sstream>
 
-#include "../../structure/src/hex_cell_kernel.h"
 #include "block_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
 #include "tumbler/meshes/profile_outline.h"
+#include "tumbler/structure/kernel/hex_cell_kernel.h"
 #include "tumbler/structure/liner_model.h"
 #include "tumbler/structure/surface_load.h"
 
@@ -27,7 +27,9 @@ namespace {
 using meshes::LinerBoundary;
 using testing::block_mesh;
 
-std::array<MaterialParameters, 3> all(const MaterialParameters& p) { return {p, p, steel()}; }
+std::array<MaterialParameters, 3> all(const MaterialParameters& p) {
+  return {p, p, steel()};
+}
 
 MaterialParameters rubber(double f, double nu) {
   MaterialParameters p;
@@ -43,7 +45,9 @@ MaterialParameters rubber(double f, double nu) {
 StructureOptions roller_options() {
   StructureOptions o;
   o.axial = AxialConstraint::free;
-  o.dirichlet = {{LinerBoundary::bolted_face, 1u}, {LinerBoundary::axial_front, 2u}, {LinerBoundary::axial_back, 4u}};
+  o.dirichlet = {{LinerBoundary::bolted_face, 1u},
+                 {LinerBoundary::axial_front, 2u},
+                 {LinerBoundary::axial_back, 4u}};
   o.newton_tolerance = 1e-13;
   return o;
 }
@@ -78,7 +82,9 @@ double uniaxial_nominal_stress(double mu, double f, double nu, double lambda) {
 
 /// The homogeneous uniaxial-stress displacement: stretch lambda along x, t across.
 std::function<Vector3(const Vector3&)> uniaxial_field(double lambda, double t) {
-  return [=](const Vector3& X) { return Vector3{(lambda - 1) * X[0], (t - 1) * X[1], (t - 1) * X[2]}; };
+  return [=](const Vector3& X) {
+    return Vector3{(lambda - 1) * X[0], (t - 1) * X[1], (t - 1) * X[2]};
+  };
 }
 
 class UniaxialBlock : public ::testing::TestWithParam<std::pair<double, double>> {};
@@ -94,11 +100,14 @@ TEST_P(UniaxialBlock, StretchAndLateralContractionMatchClosedForm) {
     const double t = std::pow(lambda, -nu);
     const double P = uniaxial_nominal_stress(mu, f, nu, lambda);
     const auto forces = traction_forces(
-        mesh, model.contact_surface(), [&](const meshes::BoundaryFace& face) {
+        mesh, model.contact_surface(),
+        [&](const meshes::BoundaryFace& face) {
           return std::abs(mesh.vertices[face.vertices[0]][0] - L) < 1e-12 &&
                  std::abs(mesh.vertices[face.vertices[3]][0] - L) < 1e-12;
         },
-        [&](const Vector3&, const Vector3&) { return Vector3{P, 0, 0}; });
+        [&](const Vector3&, const Vector3&) {
+          return Vector3{P, 0, 0};
+        });
     model.set_displacement([](const Vector3&) { return Vector3{0, 0, 0}; });
     // Load in steps: Blatz-Ko rubber stiffens steeply in compression.
     for (int s = 1; s <= 4; ++s) {
@@ -118,8 +127,10 @@ TEST_P(UniaxialBlock, StretchAndLateralContractionMatchClosedForm) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BlatzKo, UniaxialBlock,
-                         ::testing::Values(std::make_pair(1.0, 0.463), std::make_pair(0.0, 0.25),
+INSTANTIATE_TEST_SUITE_P(BlatzKo,
+                         UniaxialBlock,
+                         ::testing::Values(std::make_pair(1.0, 0.463),
+                                           std::make_pair(0.0, 0.25),
                                            std::make_pair(0.4, 0.3)));
 
 // ---- Patch test: a linear displacement field on a distorted mesh --------------------------------
@@ -144,8 +155,8 @@ TEST(PatchTest, HomogeneousDeformationLeavesInteriorNodesInEquilibrium) {
   ASSERT_GT(scale, 0);
   for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v) {
     const auto& X = mesh.vertices[v];
-    const bool interior = X[0] > 1e-9 && X[0] < 1 - 1e-9 && X[1] > 1e-9 && X[1] < 0.7 - 1e-9 && X[2] > 1e-9 &&
-                          X[2] < 0.6 - 1e-9;
+    const bool interior = X[0] > 1e-9 && X[0] < 1 - 1e-9 && X[1] > 1e-9 && X[1] < 0.7 - 1e-9 &&
+                          X[2] > 1e-9 && X[2] < 0.6 - 1e-9;
     if (interior) {
       for (int d = 0; d < 3; ++d)
         EXPECT_NEAR(f[3 * v + d], 0.0, 1e-12 * scale) << "vertex " << v;
@@ -166,7 +177,9 @@ TEST(CellKernelMath, RatioCubeRootIsStdCbrtToRoundOff) {
   EXPECT_EQ(detail::ratio_cube_root(1.0), 1.0);
   for (double x = 0.5; x < 2.0; x += 1.37e-4) {
     const double exact = std::cbrt(x);
-    EXPECT_NEAR(detail::ratio_cube_root(x), exact, 4 * std::numeric_limits<double>::epsilon() * exact) << x;
+    EXPECT_NEAR(detail::ratio_cube_root(x), exact,
+                4 * std::numeric_limits<double>::epsilon() * exact)
+        << x;
   }
   // The dual pass keeps the derivative (cbrt x)' = 1 / (3 x^(2/3)).
   const Dual<double> y = detail::ratio_cube_root(Dual<double>(1.1, 1.0));
@@ -200,7 +213,8 @@ TEST(InternalForce, CellLoopMatrixFreeAndAssembledResidualAgree) {
   o.element = ElementFormulation::full_integration;  // what the FEValues assembly integrates
   LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
   model.set_displacement([](const Vector3& X) {
-    return Vector3{2e-3 * std::sin(7 * X[1]) + 1e-3 * X[2], -1.5e-3 * std::cos(5 * X[0]), 1e-3 * X[0] * X[1]};
+    return Vector3{2e-3 * std::sin(7 * X[1]) + 1e-3 * X[2], -1.5e-3 * std::cos(5 * X[0]),
+                   1e-3 * X[0] * X[1]};
   });
   const auto a = model.internal_force(InternalForceMethod::cell_loop);
   const auto b = model.internal_force(InternalForceMethod::matrix_free);
@@ -217,7 +231,8 @@ TEST(InternalForce, MeanDilatationCellLoopAndMatrixFreeAgree) {
   const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
   LinerModel model(mesh, all(mat007_rubber(1.5e6)), StructureOptions{}, MPI_COMM_WORLD);
   model.set_displacement([](const Vector3& X) {
-    return Vector3{2e-3 * std::sin(7 * X[1]) + 1e-3 * X[2], -1.5e-3 * std::cos(5 * X[0]), 1e-3 * X[0] * X[1]};
+    return Vector3{2e-3 * std::sin(7 * X[1]) + 1e-3 * X[2], -1.5e-3 * std::cos(5 * X[0]),
+                   1e-3 * X[0] * X[1]};
   });
   const auto a = model.internal_force(InternalForceMethod::cell_loop);
   const auto b = model.internal_force(InternalForceMethod::matrix_free);
@@ -255,8 +270,8 @@ TEST_P(CellKernel, StiffnessIsTheDerivativeOfTheForceAndForceOfTheEnergy) {
     std::copy(u, u + 24, um);
     up[j] += h;
     um[j] -= h;
-    detail::cell_force(mat, mean_dilatation, Jinv, w, up, fp);
-    detail::cell_force(mat, mean_dilatation, Jinv, w, um, fm);
+    detail::cell_elastic_force(mat, mean_dilatation, Jinv, w, up, fp);
+    detail::cell_elastic_force(mat, mean_dilatation, Jinv, w, um, fm);
     for (int i = 0; i < 24; ++i)
       EXPECT_NEAR(K[24 * i + j], (fp[i] - fm[i]) / (2 * h), 1e-6 * kmax) << i << ", " << j;
   }
@@ -333,7 +348,8 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
     double x[8][3], vol[8];
     for (int a = 0; a < 8; ++a)
       for (int d = 0; d < 3; ++d)
-        x[a][d] = ((a >> d) & 1) * (0.01 + 0.002 * d + 0.001 * l) + 0.0007 * std::sin(3.0 * a + d + 1.3 * l);
+        x[a][d] = ((a >> d) & 1) * (0.01 + 0.002 * d + 0.001 * l) +
+                  0.0007 * std::sin(3.0 * a + d + 1.3 * l);
     ASSERT_GT(detail::cell_geometry(x, Jinv[l], w[l], vol), 0);
     for (int i = 0; i < 24; ++i)
       u[l][i] = 4e-4 * std::cos(1.7 * i + 0.9 * l) * (1 + l);  // lane 0 small, the last large
@@ -348,23 +364,25 @@ TEST(CellKernelLanes, EachLaneGivesItsOwnCellsForce) {
     for (bool mean_dilatation : {true, false}) {
       const MaterialConstants mat = make_constants(law);
       Lanes fl[24];
-      ASSERT_EQ(detail::cell_force(mat, mean_dilatation, Jinvl, wl, ul, fl), -1);
+      ASSERT_EQ(detail::cell_elastic_force(mat, mean_dilatation, Jinvl, wl, ul, fl), -1);
       for (int l = 0; l < kLanes; ++l) {
         double f[24];
-        ASSERT_EQ(detail::cell_force(mat, mean_dilatation, Jinv[l], w[l], u[l], f), -1);
+        ASSERT_EQ(detail::cell_elastic_force(mat, mean_dilatation, Jinv[l], w[l], u[l], f), -1);
         double scale = 0;
         for (double fi : f)
           scale = std::max(scale, std::abs(fi));
         ASSERT_GT(scale, 0);
         for (int i = 0; i < 24; ++i)
-          EXPECT_NEAR(fl[i][l], f[i], 1e-14 * scale) << to_string(law.model) << " f " << law.blatz_ko_f << " lane " << l;
+          EXPECT_NEAR(fl[i][l], f[i], 1e-14 * scale)
+              << to_string(law.model) << " f " << law.blatz_ko_f << " lane " << l;
       }
     }
   // One inverted cell rejects the group, which the loop then evaluates cell by cell.
   for (int a = 0; a < 8; ++a)
     ul[3 * a].set(kLanes - 1, -0.05 * (a & 1));  // folds the last lane's cell through itself
   Lanes fl[24];
-  EXPECT_GE(detail::cell_force(make_constants(mat007_rubber(1.5e6)), true, Jinvl, wl, ul, fl), 0);
+  EXPECT_GE(
+      detail::cell_elastic_force(make_constants(mat007_rubber(1.5e6)), true, Jinvl, wl, ul, fl), 0);
   // The cube root of the volume ratio lane by lane, the branch beyond |x - 1| < 0.25 included.
   Lanes x;
   for (int l = 0; l < kLanes; ++l)
@@ -385,7 +403,9 @@ TEST(InternalForce, InvertedCellIsAnErrorThatSaysWhere) {
   const meshes::HexMesh mesh = block_mesh(1, 1, 1, 2, 2, 2);
   LinerModel model(mesh, all(mat007_rubber(1.5e6)), roller_options(), MPI_COMM_WORLD);
   // Fold the block through itself beyond x = 0.5.
-  model.set_displacement([](const Vector3& X) { return Vector3{X[0] > 0.6 ? -1.5 * X[0] : 0.0, 0, 0}; });
+  model.set_displacement([](const Vector3& X) {
+    return Vector3{X[0] > 0.6 ? -1.5 * X[0] : 0.0, 0, 0};
+  });
   try {
     model.internal_force(InternalForceMethod::cell_loop);
     FAIL() << "no error for an inverted cell";
@@ -404,7 +424,9 @@ TEST(ExplicitDynamics, UndampedEnergyDriftIsBelowHalfAPercentOver1e4Steps) {
   o.dirichlet = {{LinerBoundary::axial_back, 7u}};  // clamped at z = 0
   LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
   model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
-  model.set_velocity([](const Vector3& X) { return Vector3{2.0 * X[2] / 0.2, 0.5 * X[2] / 0.2, 0}; });
+  model.set_velocity([](const Vector3& X) {
+    return Vector3{2.0 * X[2] / 0.2, 0.5 * X[2] / 0.2, 0};
+  });
   model.set_time_step(0.9 * model.critical_time_step());
   const double e0 = model.energies().kinetic;
   ASSERT_GT(e0, 0);
@@ -422,21 +444,32 @@ TEST(ExplicitDynamics, UndampedEnergyDriftIsBelowHalfAPercentOver1e4Steps) {
 
 /// A rubber column clamped at z = 0 with a tangential load on its top, static and damped dynamic.
 struct Column {
-  meshes::HexMesh mesh = block_mesh(0.1, 0.1, 0.2, 3, 3, 6, 0.0,
-                                    testing::BlockBoundaries{LinerBoundary::contact_surface, LinerBoundary::contact_surface,
-                                                             LinerBoundary::contact_surface, LinerBoundary::contact_surface,
-                                                             LinerBoundary::bolted_face, LinerBoundary::contact_surface});
+  meshes::HexMesh mesh = block_mesh(
+      0.1,
+      0.1,
+      0.2,
+      3,
+      3,
+      6,
+      0.0,
+      testing::BlockBoundaries{LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                               LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                               LinerBoundary::bolted_face, LinerBoundary::contact_surface});
   std::vector<double> top_load(const LinerModel& model, double fx) const {
     return traction_forces(
         mesh, model.contact_surface(),
         [&](const meshes::BoundaryFace& f) {
-          return std::abs(mesh.vertices[f.vertices[0]][2] - 0.2) < 1e-12 && std::abs(mesh.vertices[f.vertices[3]][2] - 0.2) < 1e-12;
+          return std::abs(mesh.vertices[f.vertices[0]][2] - 0.2) < 1e-12 &&
+                 std::abs(mesh.vertices[f.vertices[3]][2] - 0.2) < 1e-12;
         },
-        [&](const Vector3&, const Vector3&) { return Vector3{fx / 0.01, 0, 0}; });
+        [&](const Vector3&, const Vector3&) {
+          return Vector3{fx / 0.01, 0, 0};
+        });
   }
   std::uint32_t tip() const {
     for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v)
-      if (std::abs(mesh.vertices[v][0] - 0.1) < 1e-12 && std::abs(mesh.vertices[v][1] - 0.1) < 1e-12 &&
+      if (std::abs(mesh.vertices[v][0] - 0.1) < 1e-12 &&
+          std::abs(mesh.vertices[v][1] - 0.1) < 1e-12 &&
           std::abs(mesh.vertices[v][2] - 0.2) < 1e-12)
         return v;
     return 0;
@@ -464,7 +497,8 @@ TEST(ExplicitDynamics, DampedStepLoadSettlesOnTheStaticNewtonAnswer) {
   EXPECT_NEAR(dynamics.vertex_displacement(col.tip())[0], reference, 0.01 * reference);
   // Energy balance of the damped run: work in = stored + kinetic + dissipated.
   const EnergyReport e = dynamics.energies();
-  EXPECT_NEAR(e.external_work, e.strain + e.kinetic + e.damping_dissipation, 0.01 * e.external_work);
+  EXPECT_NEAR(e.external_work, e.strain + e.kinetic + e.damping_dissipation,
+              0.01 * e.external_work);
 }
 
 TEST(ExplicitDynamics, TurningFrameDeflectsAsTheStaticSolveWithTheSameBodyForces) {
@@ -513,7 +547,9 @@ TEST(ExplicitDynamics, TimeStepAboveTheStableOneIsAnErrorWithTheStableValue) {
   o1.time_step_safety = 1.0;
   LinerModel m(col.mesh, all(mat007_rubber(1.5e6)), o1, MPI_COMM_WORLD);
   m.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
-  m.set_velocity([](const Vector3& X) { return Vector3{0.01 * std::sin(40 * X[0] + 17 * X[1]) * X[2], 0, 0}; });
+  m.set_velocity([](const Vector3& X) {
+    return Vector3{0.01 * std::sin(40 * X[0] + 17 * X[1]) * X[2], 0, 0};
+  });
   m.set_time_step(critical);
   const double e0 = m.energies().kinetic;
   for (int s = 0; s < 3000; ++s)
@@ -525,11 +561,11 @@ TEST(ExplicitDynamics, TimeStepAboveTheStableOneIsAnErrorWithTheStableValue) {
 TEST(ExplicitDynamics, NodeWiseIronsBoundIsRigorousOnADistortedColumn) {
   // Cells of unequal size give unequal lambda_e; the node-wise bound max_i C_i / m_i must still
   // hold the largest mode: at exactly the critical step (safety 1) the column stays bounded.
-  const meshes::HexMesh mesh =
-      block_mesh(0.1, 0.1, 0.2, 3, 3, 6, 0.35,
-                 testing::BlockBoundaries{LinerBoundary::contact_surface, LinerBoundary::contact_surface,
-                                          LinerBoundary::contact_surface, LinerBoundary::contact_surface,
-                                          LinerBoundary::bolted_face, LinerBoundary::contact_surface});
+  const meshes::HexMesh mesh = block_mesh(
+      0.1, 0.1, 0.2, 3, 3, 6, 0.35,
+      testing::BlockBoundaries{LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                               LinerBoundary::contact_surface, LinerBoundary::contact_surface,
+                               LinerBoundary::bolted_face, LinerBoundary::contact_surface});
   StructureOptions o;
   o.axial = AxialConstraint::free;
   o.time_step_safety = 1.0;
@@ -554,10 +590,12 @@ TEST(ExplicitDynamics, ContactSurfaceMassScalingMakesTheStepStableWithTheContact
   o.axial = AxialConstraint::free;
   LinerModel model(col.mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
   const double k = 8e5, c = 120;
-  const double with_spring = model.critical_time_step(k), with_dashpot = model.critical_time_step(k, c);
+  const double with_spring = model.critical_time_step(k),
+               with_dashpot = model.critical_time_step(k, c);
   EXPECT_LT(with_dashpot, with_spring);
   // A step between the contact-loaded one and the cells' own: the surface needs mass.
-  const double dt = 0.5 * (o.time_step_safety * with_dashpot + o.time_step_safety * model.critical_time_step());
+  const double dt =
+      0.5 * (o.time_step_safety * with_dashpot + o.time_step_safety * model.critical_time_step());
   EXPECT_THROW(model.set_time_step(dt, k, c), TimeStepError);
   const double needed = model.contact_surface_mass_needed(dt, k, c), before = model.mass();
   ASSERT_TRUE(std::isfinite(needed));
@@ -572,7 +610,8 @@ TEST(ExplicitDynamics, ContactSurfaceMassScalingMakesTheStepStableWithTheContact
   EXPECT_NEAR(model.contact_surface_mass_needed(dt, k, c), 0.0, 1e-15 * before);
   // Above what the cells inside allow no surface mass will do; after the first step the masses
   // are fixed.
-  EXPECT_TRUE(std::isinf(model.contact_surface_mass_needed(1.01 * model.critical_time_step() , k, c)));
+  EXPECT_TRUE(
+      std::isinf(model.contact_surface_mass_needed(1.01 * model.critical_time_step(), k, c)));
   model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
   model.step();
   EXPECT_THROW(model.scale_contact_surface_mass(dt, k, c), std::logic_error);
@@ -586,7 +625,8 @@ TEST(Measures, SectionForceAndBoltedReactionCarryTheLoadOnALifter) {
   LinerModel model(mesh, all(mat007_rubber(1.5e6)), StructureOptions{}, MPI_COMM_WORLD);
   model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
   const unsigned k = 3;
-  const unsigned sensor = model.add_lifter_sensor(lifter_sensor_definition(profile, k, 0.025, 0.02));
+  const unsigned sensor =
+      model.add_lifter_sensor(lifter_sensor_definition(profile, k, 0.025, 0.02));
   // A uniform pressure of 20 kPa on lifter k's leading faces (side and chamfer).
   const auto forces = traction_forces(
       mesh, model.contact_surface(),
@@ -595,7 +635,9 @@ TEST(Measures, SectionForceAndBoltedReactionCarryTheLoadOnALifter) {
                (f.part == static_cast<int>(meshes::SurfacePart::leading_side) ||
                 f.part == static_cast<int>(meshes::SurfacePart::leading_chamfer));
       },
-      [](const Vector3&, const Vector3& n) { return Vector3{-2e4 * n[0], -2e4 * n[1], -2e4 * n[2]}; });
+      [](const Vector3&, const Vector3& n) {
+        return Vector3{-2e4 * n[0], -2e4 * n[1], -2e4 * n[2]};
+      });
   const Vector3 load = total_force(forces);
   ASSERT_GT(std::hypot(load[0], load[1]), 10.0);
   model.set_surface_forces(forces);
@@ -627,7 +669,8 @@ TEST_P(UniaxialProbes, UniaxialStretchReadsTheGaugeStrainsAndTheClosedFormCauchy
   StructureOptions o = roller_options();
   o.element = GetParam();
   LinerModel model(mesh, all(rubber(f, nu)), o, MPI_COMM_WORLD);
-  const Vector3 at{0.37, 0.21, 0.13};  // inside a distorted cell: F comes from its own trilinear map
+  const Vector3 at{0.37, 0.21,
+                   0.13};  // inside a distorted cell: F comes from its own trilinear map
   const unsigned along = model.add_point_probe({at, {1, 0, 0}});
   const unsigned across = model.add_point_probe({at, {0, 2, 0}});  // normalised by the model
   const unsigned diagonal = model.add_point_probe({at, {1, 1, 0}});
@@ -653,8 +696,10 @@ TEST_P(UniaxialProbes, UniaxialStretchReadsTheGaugeStrainsAndTheClosedFormCauchy
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Formulations, UniaxialProbes,
-                         ::testing::Values(ElementFormulation::mean_dilatation, ElementFormulation::full_integration));
+INSTANTIATE_TEST_SUITE_P(Formulations,
+                         UniaxialProbes,
+                         ::testing::Values(ElementFormulation::mean_dilatation,
+                                           ElementFormulation::full_integration));
 
 TEST(PointProbes, NonUniformFieldIsReadAtThePointItself) {
   // u_x = a X Y is trilinear, so the box cells interpolate it exactly: F at the point, not a cell
@@ -663,7 +708,8 @@ TEST(PointProbes, NonUniformFieldIsReadAtThePointItself) {
   LinerModel model(mesh, all(rubber(1.0, 0.463)), roller_options(), MPI_COMM_WORLD);
   const double a = 0.1;
   const Vector3 at{0.37, 0.21, 0.13};
-  const unsigned along = model.add_point_probe({at, {1, 0, 0}}), across = model.add_point_probe({at, {0, 1, 0}});
+  const unsigned along = model.add_point_probe({at, {1, 0, 0}}),
+                 across = model.add_point_probe({at, {0, 1, 0}});
   model.set_displacement([a](const Vector3& X) { return Vector3{a * X[0] * X[1], 0, 0}; });
   const PointProbeReading x = model.read_point_probe(along), y = model.read_point_probe(across);
   EXPECT_NEAR(x.strain, a * at[1], 1e-12);
@@ -697,7 +743,8 @@ TEST(PointProbes, PointOutsideTheRubberOrInSteelOrWithoutDirectionIsAnError) {
   EXPECT_NE(zero.find("direction"), std::string::npos) << zero;
   // The tolerance is about 1e-9 of a cell: 4e-12 of a cell outside the corner is in, 4e-7 is out.
   EXPECT_EQ(probe_error(model, {{-1e-12, 0.0, 0.0}, {1, 0, 0}}), "no error");
-  EXPECT_NE(probe_error(model, {{-1e-7, 0.0, 0.0}, {1, 0, 0}}).find("outside the rubber"), std::string::npos);
+  EXPECT_NE(probe_error(model, {{-1e-7, 0.0, 0.0}, {1, 0, 0}}).find("outside the rubber"),
+            std::string::npos);
   // On the rubber-steel interface the rubber cell holds the point.
   EXPECT_EQ(probe_error(model, {{0.5, 0.2, 0.1}, {0, 1, 0}}), "no error");
   EXPECT_THROW(model.read_point_probe(99), std::out_of_range);
@@ -753,10 +800,12 @@ TEST(BadInput, MaterialAndMeshErrorsNameTheParameter) {
   // A liner held nowhere floats free: an error naming the bolted face.
   StructureOptions floating;
   floating.dirichlet = {{LinerBoundary::axial_front, 0u}};
-  EXPECT_THROW(LinerModel(mesh, all(rubber(1, 0.463)), floating, MPI_COMM_WORLD), std::invalid_argument);
+  EXPECT_THROW(LinerModel(mesh, all(rubber(1, 0.463)), floating, MPI_COMM_WORLD),
+               std::invalid_argument);
   meshes::HexMesh wrong = mesh;
   wrong.cell_material[0] = static_cast<meshes::LinerMaterial>(7);
-  EXPECT_THROW(LinerModel(wrong, all(rubber(1, 0.463)), StructureOptions{}, MPI_COMM_WORLD), std::invalid_argument);
+  EXPECT_THROW(LinerModel(wrong, all(rubber(1, 0.463)), StructureOptions{}, MPI_COMM_WORLD),
+               std::invalid_argument);
   StructureOptions o;
   o.time_step_safety = 1.5;
   EXPECT_THROW(LinerModel(mesh, all(rubber(1, 0.463)), o, MPI_COMM_WORLD), std::invalid_argument);

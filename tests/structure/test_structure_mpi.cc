@@ -32,7 +32,9 @@ std::vector<double> lifter_pressure(const meshes::HexMesh& mesh, const LinerMode
       [](const meshes::BoundaryFace& f) {
         return f.lifter == 2 && f.part == static_cast<int>(meshes::SurfacePart::leading_side);
       },
-      [](const Vector3&, const Vector3& n) { return Vector3{-5e4 * n[0], -5e4 * n[1], -5e4 * n[2]}; });
+      [](const Vector3&, const Vector3& n) {
+        return Vector3{-5e4 * n[0], -5e4 * n[1], -5e4 * n[2]};
+      });
 }
 
 double relative_difference(const LinerModel& a, const LinerModel& b, std::size_t vertices) {
@@ -95,14 +97,16 @@ TEST(Distributed, StaticSolveAndExplicitStepsMatchOneRank) {
     sv = std::max(sv, std::abs(pw[i]));
   }
   EXPECT_LT(dv, 1e-10 * sv);
-  const LifterSensorDefinition def = lifter_sensor_definition(meshes::LinerProfile{}, 2, 0.025, 0.02);
+  const LifterSensorDefinition def =
+      lifter_sensor_definition(meshes::LinerProfile{}, 2, 0.025, 0.02);
   const auto a = split.read_lifter_sensor(split.add_lifter_sensor(def));
   const auto b = whole.read_lifter_sensor(whole.add_lifter_sensor(def));
   EXPECT_NEAR(a.deflection, b.deflection, 1e-10 * std::abs(b.deflection));
   EXPECT_NEAR(a.section_tangential, b.section_tangential, 1e-9 * std::abs(b.section_tangential));
 
   // A strain gauge inside lifter 2, between its tip and base, away from the cell faces.
-  const Vector3 inside{0.47 * def.tip[0] + 0.53 * def.base[0], 0.47 * def.tip[1] + 0.53 * def.base[1], 0.0213};
+  const Vector3 inside{0.47 * def.tip[0] + 0.53 * def.base[0],
+                       0.47 * def.tip[1] + 0.53 * def.base[1], 0.0213};
   const PointProbeDefinition gauge{inside, def.tangential};
   const PointProbeReading pa = split.read_point_probe(split.add_point_probe(gauge));
   const PointProbeReading pb = whole.read_point_probe(whole.add_point_probe(gauge));
@@ -113,7 +117,8 @@ TEST(Distributed, StaticSolveAndExplicitStepsMatchOneRank) {
   for (int d = 0; d < 3; ++d)
     EXPECT_NEAR(pa.displacement[d], pb.displacement[d], 1e-10 * std::abs(b.deflection));
   auto same_on_every_rank = [](double x) {
-    return dealii::Utilities::MPI::min(x, MPI_COMM_WORLD) == dealii::Utilities::MPI::max(x, MPI_COMM_WORLD);
+    return dealii::Utilities::MPI::min(x, MPI_COMM_WORLD) ==
+           dealii::Utilities::MPI::max(x, MPI_COMM_WORLD);
   };
   EXPECT_TRUE(same_on_every_rank(pa.strain));
   EXPECT_TRUE(same_on_every_rank(pa.von_mises));

@@ -1,8 +1,19 @@
+# Every JSON line names the build it came from (and the host's processor).
+if(TUMBLER_NATIVE)
+  set(_host_code native)
+else()
+  set(_host_code portable)
+endif()
+set(TUMBLER_BUILD_LABEL
+    "${CMAKE_BUILD_TYPE} ${_host_code} ${TUMBLER_PRECISION} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} cuda=${TUMBLER_HAVE_CUDA}")
+
 # Benchmarks print rates as JSON lines; they are never timed tests.
 add_executable(charge_benchmark charge_benchmark.cc)
-target_link_libraries(charge_benchmark PRIVATE tumbler_mill)
+target_link_libraries(charge_benchmark PRIVATE tumbler_case)
+target_compile_definitions(charge_benchmark PRIVATE TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")
 
 if(NOT TUMBLER_CHARGE_ONLY)
   add_executable(liner_benchmark liner_benchmark.cc)
   target_link_libraries(liner_benchmark PRIVATE tumbler_structure OpenMP::OpenMP_CXX)
+  target_compile_definitions(liner_benchmark PRIVATE TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")
 endif()

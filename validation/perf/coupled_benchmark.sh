@@ -50,7 +50,10 @@ t = f["/time_series/time"][:]
 wall = float(perf["wall_seconds"])
 parts = {k: float(perf[k]) for k in ("charge_seconds", "structure_seconds", "exchange_seconds") if k in perf}
 total = sum(parts.values()) if parts else wall
-out = {"benchmark": "coupled_mill", "liner": sys.argv[2], "backend": str(case["backend"]),
+host = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")),
+            "unknown processor")
+out = {"benchmark": "coupled_mill", "host": host, "version": str(case["tumbler_version"]),
+       "precision": str(case["precision"]), "liner": sys.argv[2], "backend": str(case["backend"]),
        "device": str(case["device"]), "particles": int(case["particles"]),
        "time_step_s": float(case["time_step_s"]), "simulated_s": float(t[-1]),
        "revolutions_at_full_speed": float(sys.argv[3]), "wall_seconds": wall,

@@ -8,7 +8,6 @@
 //   mpirun -np 2 liner_benchmark ...   (rates are then per rank)
 
 #include <deal.II/base/mpi.h>
-
 #include <omp.h>
 
 #include <chrono>
@@ -17,6 +16,7 @@
 #include <cstring>
 #include <string>
 
+#include "benchmark_labels.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
 #include "tumbler/structure/liner_model.h"
 
@@ -35,16 +35,22 @@ int main(int argc, char** argv) {
   meshes::HexMeshControls c;
   c.z1 = 0.1;
   unsigned repetitions = 50;
-  std::string machine = "unnamed";
+  std::string machine = benchmark::host_processor();
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     const double v = std::atof(argv[i + 1]);
-    if (a == "--length") c.z1 = v;
-    else if (a == "--profile-size") c.profile_element_size = v;
-    else if (a == "--thickness-size") c.thickness_element_size = v;
-    else if (a == "--axial-size") c.axial_element_size = v;
-    else if (a == "--repetitions") repetitions = unsigned(v);
-    else if (a == "--machine") machine = argv[i + 1];
+    if (a == "--length")
+      c.z1 = v;
+    else if (a == "--profile-size")
+      c.profile_element_size = v;
+    else if (a == "--thickness-size")
+      c.thickness_element_size = v;
+    else if (a == "--axial-size")
+      c.axial_element_size = v;
+    else if (a == "--repetitions")
+      repetitions = unsigned(v);
+    else if (a == "--machine")
+      machine = argv[i + 1];
     else {
       std::fprintf(stderr, "liner_benchmark: unknown option %s\n", a.c_str());
       return 2;
@@ -52,11 +58,13 @@ int main(int argc, char** argv) {
   }
   const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, c);
   structure::StructureOptions o;
-  structure::LinerModel model(mesh, {structure::mat007_rubber(1.5e6), structure::mat007_rubber(1.5e6), structure::steel()},
-                              o, MPI_COMM_WORLD);
+  structure::LinerModel model(
+      mesh, {structure::mat007_rubber(1.5e6), structure::mat007_rubber(1.5e6), structure::steel()},
+      o, MPI_COMM_WORLD);
   // A smooth deformation of a few millimetres, so the law works on a general F.
   model.set_displacement([](const structure::Vector3& X) {
-    return structure::Vector3{2e-3 * std::sin(9 * X[1]), -2e-3 * std::cos(7 * X[0]), 1e-4 * std::sin(30 * X[2])};
+    return structure::Vector3{2e-3 * std::sin(9 * X[1]), -2e-3 * std::cos(7 * X[0]),
+                              1e-4 * std::sin(30 * X[2])};
   });
   const unsigned ranks = model.rank_count();
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
@@ -67,25 +75,31 @@ int main(int argc, char** argv) {
   auto report = [&](const char* what, double seconds, unsigned reps, int threads) {
     const double rate = dofs * reps / seconds;
     if (root)
-      std::printf("{\"benchmark\": \"liner_explicit\", \"machine\": \"%s\", \"measure\": \"%s\", \"cells\": %llu, "
-                  "\"dofs\": %.0f, \"length_m\": %g, \"ranks\": %u, \"threads\": %d, \"repetitions\": %u, "
-                  "\"seconds\": %.4f, \"dof_steps_per_s\": %.4e, \"dof_steps_per_s_per_core\": %.4e}\n",
-                  machine.c_str(), what, static_cast<unsigned long long>(model.cell_count()), dofs, c.z1, ranks, threads,
-                  reps, seconds, rate, rate / (ranks * threads));
+      std::printf(
+          "{\"benchmark\": \"liner_explicit\", \"build\": \"%s\", \"machine\": \"%s\", "
+          "\"measure\": \"%s\", \"cells\": %llu, "
+          "\"dofs\": %.0f, \"length_m\": %g, \"ranks\": %u, \"threads\": %d, \"repetitions\": %u, "
+          "\"seconds\": %.4f, \"dof_steps_per_s\": %.4e, \"dof_steps_per_s_per_core\": %.4e}\n",
+          benchmark::build_label(), machine.c_str(), what,
+          static_cast<unsigned long long>(model.cell_count()), dofs, c.z1, ranks, threads, reps,
+          seconds, rate, rate / (ranks * threads));
   };
-  for (auto method : {structure::InternalForceMethod::cell_loop, structure::InternalForceMethod::matrix_free}) {
+  for (auto method :
+       {structure::InternalForceMethod::cell_loop, structure::InternalForceMethod::matrix_free}) {
     model.evaluate_internal_force(method, 2);  // warm up
     MPI_Barrier(MPI_COMM_WORLD);
     const auto t0 = std::chrono::steady_clock::now();
     model.evaluate_internal_force(method, repetitions);
     MPI_Barrier(MPI_COMM_WORLD);
     const bool cell_loop = method == structure::InternalForceMethod::cell_loop;
-    report(cell_loop ? "internal force, cell loop" : "internal force, matrix-free", seconds_since(t0), repetitions,
-           cell_loop ? cell_loop_threads : 1);
+    report(cell_loop ? "internal force, cell loop" : "internal force, matrix-free",
+           seconds_since(t0), repetitions, cell_loop ? cell_loop_threads : 1);
   }
   // The steps start from rest on the undeformed liner (the deformation above is no equilibrium:
   // stepping from it inverts cells within about 50 steps) and turn with gravity.
-  model.set_displacement([](const structure::Vector3&) { return structure::Vector3{0.0, 0.0, 0.0}; });
+  model.set_displacement([](const structure::Vector3&) {
+    return structure::Vector3{0.0, 0.0, 0.0};
+  });
   model.set_frame(structure::FrameState{0.0, 2.7, 0.0, {0.0, -9.81, 0.0}});
   model.set_time_step(0.9 * model.critical_time_step());
   MPI_Barrier(MPI_COMM_WORLD);

@@ -1,14 +1,16 @@
 #!/usr/bin/python3
 """Pilot-mill coupled validation: compares the two-way coupled run with the deformable rubber
-liner and the same case with a rigid liner against the measurements and the LS-DYNA SPH-FEM
-model of shared/reference/pilot_mill.md and the two power estimates of the rigid validation.
+liner and the same case with a rigid liner against the pilot mill's published figures
+(validation/reference/pilot_mill.json: the measurements and the LS-DYNA SPH-FEM model) and the
+two power estimates of the rigid validation.
 
     compare.py DEFORMABLE.h5 RIGID.h5 [--out DIR] [--lifter K]
 
 Prints every number it compares, writes the same text to DIR/last_result.txt and draws
 DIR/validation.png (the deformable and rigid signatures with the measured angles). Exit code
 0 when the checks below pass, 1 when one fails, 2 on missing or unreadable input (a missing
-file, or a missing /power, /charge_field or, in the deformable run, /sensors/lifter_K).
+file, or a missing /power, /charge_field or, in the deformable run, /sensors/lifter_K, or the
+reference).
 
 The table: feature | measured | LS-DYNA SPH-FEM | Tumbler deformable | Tumbler rigid, with
   - toe, shoulder, largest peak and peak spacing of the lifter signature (the features the
@@ -37,27 +39,28 @@ import math
 import os
 import sys
 
-MEASURED = {"toe": 69.0, "shoulder": 202.0, "largest peak": 105.0, "peak spacing": 30.0}
-LS_DYNA = {"toe": 65.0, "shoulder": 190.0, "largest peak": 105.0, "peak spacing": 30.0,
-           "peak force kN": 8.0}
-FULL_LENGTH = 1.22
 
 
 class InputError(Exception):
     """A result file or a part of it that the comparison needs is missing (exit code 2)."""
 
 
-def rigid_estimates():
-    """Morrell's C-model and the torque-arm estimate, from the rigid validation's compare.py."""
+def rigid_compare():
+    """The rigid validation's compare.py as a module: the power estimates and the reader of the
+    reference (../reference/pilot_mill.json, the same file from either script's folder)."""
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pilot_mill_rigid", "compare.py")
     spec = importlib.util.spec_from_file_location("pilot_mill_rigid_compare", path)
     module = importlib.util.module_from_spec(spec)
     sys.dont_write_bytecode = True  # no __pycache__ in the source tree
     spec.loader.exec_module(module)
-    D, L, J, phi = 1.41, FULL_LENGTH, 0.25, 0.73
-    rho = 7.8 * (1 - 0.4)
-    p_morrell = module.morrell_c_model(D, L, J, phi, rho)[0]
-    arm = [module.torque_arm(D, L, J, phi, rho * 1e3, al)[0] for al in (35.0, 45.0)]
+    return module
+
+
+def rigid_estimates(rigid, pilot):
+    """Morrell's C-model and the torque-arm estimate (35 and 45 degrees), full length [kW]."""
+    D, L, J, phi, rho = pilot.D, pilot.L, pilot.J, pilot.phi, pilot.rho_charge_t_m3
+    p_morrell = rigid.morrell_c_model(D, L, J, phi, rho)[0]
+    arm = [rigid.torque_arm(D, L, J, phi, rho * 1e3, al)[0] for al in (35.0, 45.0)]
     return p_morrell, arm
 
 
@@ -235,12 +238,17 @@ def main():
         print("compare.py: %s (run with /usr/bin/python3)" % exc)
         return 2
 
-    p_morrell, arm = rigid_estimates()
+    rigid = rigid_compare()
+    pilot = rigid.load_reference()
+    if pilot is None:
+        return 2
+    measured = {k: f.value for k, f in pilot.measured.items()}
+    ls_dyna = {k: f.value for k, f in pilot.ls_dyna.items()}
+    p_morrell, arm = rigid_estimates(rigid, pilot)
     lines = []
     out = lines.append
 
-    out("Pilot mill, two-way coupled: 1.41 m x 1.22 m (0.1 m slice scaled), J = 25%, 73% critical, "
-        "graded 10/20/30 mm steel")
+    out("Pilot mill, two-way coupled: %s, graded 10/20/30 mm steel" % pilot.mill_text())
     rubber = ["%s %s" % (label, d["case"].get("Rubber/" + key, "default"))
               for label, key in (("model", "Model"), ("mu", "Shear modulus"), ("nu", "Poisson's ratio"),
                                  ("f", "Blatz-Ko f"))]
@@ -260,13 +268,13 @@ def main():
         out("  %s: %s" % (name, ", ".join(desc)))
 
     rows = [
-        ("toe angle, lifter signature [deg]", cell(MEASURED["toe"], "%.0f"), cell(LS_DYNA["toe"], "%.0f"),
+        ("toe angle, lifter signature [deg]", pilot.measured["toe"].text(), pilot.ls_dyna["toe"].text(),
          cell(feature(d, "toe_deg")), cell(feature(r, "toe_deg"))),
-        ("shoulder angle, lifter signature [deg]", cell(MEASURED["shoulder"], "%.0f"),
-         cell(LS_DYNA["shoulder"], "%.0f"), cell(feature(d, "shoulder_deg")), cell(feature(r, "shoulder_deg"))),
-        ("largest peak [deg]", "~%.0f" % MEASURED["largest peak"], "~%.0f" % LS_DYNA["largest peak"],
+        ("shoulder angle, lifter signature [deg]", pilot.measured["shoulder"].text(),
+         pilot.ls_dyna["shoulder"].text(), cell(feature(d, "shoulder_deg")), cell(feature(r, "shoulder_deg"))),
+        ("largest peak [deg]", pilot.measured["largest peak"].text(), pilot.ls_dyna["largest peak"].text(),
          cell(feature(d, "largest_peak_deg")), cell(feature(r, "largest_peak_deg"))),
-        ("peak spacing [deg]", cell(MEASURED["peak spacing"], "%.0f"), cell(LS_DYNA["peak spacing"], "%.0f"),
+        ("peak spacing [deg]", pilot.measured["peak spacing"].text(), pilot.ls_dyna["peak spacing"].text(),
          cell(feature(d, "peak_spacing_deg")), cell(feature(r, "peak_spacing_deg"))),
     ]
 
@@ -276,15 +284,15 @@ def main():
         return "%.2f at %.1f deg" % (x[key], x[deg_key])
 
     rows += [
-        ("peak lifter force, 1.22 m, mean curve [kN]", "-", "~%.1f" % LS_DYNA["peak force kN"],
+        ("peak lifter force, %.3g m, mean curve [kN]" % pilot.L, "-", pilot.ls_dyna["peak force kN"].text("%.1f"),
          force_cell(d, "peak_mean_kN", "peak_mean_deg"), force_cell(r, "peak_mean_kN", "peak_mean_deg")),
         ("  largest single sample [kN]", "-", "-",
          force_cell(d, "peak_sample_kN", "peak_sample_deg"), force_cell(r, "peak_sample_kN", "peak_sample_deg")),
         ("net power, full length [kW]", "%.0f-%.0f (est.)" % (min(p_morrell, arm[0]), max(p_morrell, arm[1])), "-", cell(d["power_kW"], "%.2f"), cell(r["power_kW"], "%.2f")),
-        ("toe, time-averaged charge [deg]", cell(MEASURED["toe"], "%.0f"), cell(LS_DYNA["toe"], "%.0f"),
+        ("toe, time-averaged charge [deg]", pilot.measured["toe"].text(), pilot.ls_dyna["toe"].text(),
          cell(d["cf_toe"]), cell(r["cf_toe"])),
-        ("shoulder, time-averaged charge [deg]", cell(MEASURED["shoulder"], "%.0f"),
-         cell(LS_DYNA["shoulder"], "%.0f"), cell(d["cf_shoulder"]), cell(r["cf_shoulder"])),
+        ("shoulder, time-averaged charge [deg]", pilot.measured["shoulder"].text(),
+         pilot.ls_dyna["shoulder"].text(), cell(d["cf_shoulder"]), cell(r["cf_shoulder"])),
     ]
     header = ("feature", "measured", "LS-DYNA SPH-FEM", "Tumbler deformable", "Tumbler rigid")
     widths = [max(len(row[i]) for row in rows + [header]) for i in range(5)]
@@ -322,8 +330,8 @@ def main():
         for what, key, ref in (("toe", "toe_deg", "toe"), ("shoulder", "shoulder_deg", "shoulder")):
             v = feature(x, key)
             if v is not None:
-                out("  %s %s - measured: %+.1f deg (- LS-DYNA: %+.1f deg)" % (name, what, v - MEASURED[ref],
-                                                                               v - LS_DYNA[ref]))
+                out("  %s %s - measured: %+.1f deg (- LS-DYNA: %+.1f deg)" % (name, what, v - measured[ref],
+                                                                               v - ls_dyna[ref]))
     if feature(d, "toe_deg") is not None and feature(r, "toe_deg") is not None:
         out("  deformable - rigid: toe %+.1f deg, shoulder %s deg" % (
             feature(d, "toe_deg") - feature(r, "toe_deg"),
@@ -352,7 +360,7 @@ def main():
             failures.append("%s net power %s kW outside the estimates' band" % (name, cell(x["power_kW"], "%.2f")))
 
     try:
-        out("wrote %s" % plot(d, r, a.out, p_morrell, arm))
+        out("wrote %s" % plot(d, r, a.out, p_morrell, arm, pilot))
     except ImportError:
         out("(matplotlib missing: no plot)")
     out("FAIL: " + "; ".join(failures) if failures else "PASS")
@@ -365,12 +373,13 @@ def main():
     return 1 if failures else 0
 
 
-def plot(d, r, out_dir, p_morrell, arm):
+def plot(d, r, out_dir, p_morrell, arm, pilot):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
+    measured, model = pilot.measured, pilot.ls_dyna
     fig = plt.figure(figsize=(15, 9))
     grid = fig.add_gridspec(2, 2, width_ratios=[2.2, 1], hspace=0.35, wspace=0.25)
     ax_d = fig.add_subplot(grid[0, 0])
@@ -403,18 +412,23 @@ def plot(d, r, out_dir, p_morrell, arm):
         s = k * (x["contact_force_spread"] if x["contact_force_spread"] is not None else np.zeros_like(m))
         ax_f.fill_between(x["angle"], m - s, m + s, color=colour, alpha=0.2, lw=0)
         ax_f.plot(x["angle"], m, color=colour, lw=1.4, label="Tumbler %s: mean ± spread" % name)
-    ax_f.axhline(LS_DYNA["peak force kN"], color="0.25", ls=":", lw=1.3, label="LS-DYNA peak ~8.0 kN")
-    ax_f.set_ylabel("force on the lifter, 1.22 m [kN]")
+    peak_force = model["peak force kN"]
+    ax_f.axhline(peak_force.value, color="0.25", ls=":", lw=1.3,
+                 label="LS-DYNA peak %s kN" % peak_force.text("%.1f"))
+    ax_f.set_ylabel("force on the lifter, %.3g m [kN]" % pilot.L)
     ax_f.set_xlabel("lifter angle [deg], 0 at 9 o'clock, growing with the rotation")
     ax_f.set_xlim(0, 360)
     ax_f.set_xticks(np.arange(0, 361, 30))
+    measured_label = "measured: toe %s, shoulder %s, peak %s" % tuple(
+        measured[key].text() for key in ("toe", "shoulder", "largest peak"))
+    model_label = "LS-DYNA: toe %s, shoulder %s" % (model["toe"].text(), model["shoulder"].text())
     for j, ax in enumerate((ax_d, ax_f)):
         for key in ("toe", "shoulder", "largest peak"):
-            ax.axvline(MEASURED[key], color="black", ls="--", lw=1.1,
-                       label="measured: toe 69, shoulder 202, peak ~105" if key == "toe" else None)
+            ax.axvline(measured[key].value, color="black", ls="--", lw=1.1,
+                       label=measured_label if key == "toe" else None)
         for key in ("toe", "shoulder"):
-            ax.axvline(LS_DYNA[key], color="0.3", ls=":", lw=1.3,
-                       label="LS-DYNA: toe 65, shoulder 190" if key == "toe" else None)
+            ax.axvline(model[key].value, color="0.3", ls=":", lw=1.3,
+                       label=model_label if key == "toe" else None)
         for name, x, colour in runs:
             for key in ("toe_deg", "shoulder_deg"):
                 v = feature(x, key)
@@ -427,7 +441,7 @@ def plot(d, r, out_dir, p_morrell, arm):
     # Angles against the measurement.
     keys = [("toe", "toe_deg", "cf_toe"), ("shoulder", "shoulder_deg", "cf_shoulder"),
             ("largest peak", "largest_peak_deg", None)]
-    series = [("LS-DYNA SPH-FEM", [LS_DYNA[k] for k, _, _ in keys], "0.55", None),
+    series = [("LS-DYNA SPH-FEM", [model[k].value for k, _, _ in keys], "0.55", None),
               ("deformable, signature", [feature(d, f) for _, f, _ in keys], "tab:blue", None),
               ("rigid, signature", [feature(r, f) for _, f, _ in keys], "tab:red", None),
               ("deformable, charge field", [d[c] if c else None for _, _, c in keys], "tab:blue", "//"),
@@ -435,7 +449,7 @@ def plot(d, r, out_dir, p_morrell, arm):
     width = 0.16
     for i, (label, vals, colour, hatch) in enumerate(series):
         xs = [j + (i - 2) * width for j in range(len(keys))]
-        v = [np.nan if x is None else x - MEASURED[k] for x, (k, _, _) in zip(vals, keys)]
+        v = [np.nan if x is None else x - measured[k].value for x, (k, _, _) in zip(vals, keys)]
         ax_a.bar(xs, v, width, color=colour if hatch is None else "white", edgecolor=colour, hatch=hatch,
                  label=label)
         for xi, vi in zip(xs, v):
@@ -444,8 +458,7 @@ def plot(d, r, out_dir, p_morrell, arm):
                               ha="center", fontsize=6.5)
     ax_a.axhline(0.0, color="black", lw=1.0)
     ax_a.set_xticks(range(len(keys)))
-    ax_a.set_xticklabels(["%s\n(measured %s%.0f)" % (k, "~" if k == "largest peak" else "", MEASURED[k])
-                          for k, _, _ in keys])
+    ax_a.set_xticklabels(["%s\n(measured %s)" % (k, measured[k].text()) for k, _, _ in keys])
     ax_a.set_ylabel("angle - measured [deg]")
     ax_a.set_title("Angles against the measurement")
     ax_a.legend(fontsize=7, loc="best", framealpha=0.9)
@@ -461,7 +474,7 @@ def plot(d, r, out_dir, p_morrell, arm):
     ax_p.axhspan(arm[0], arm[1], color="grey", alpha=0.2, label="torque arm, 35-45 deg")
     ax_p.set_xlabel("revolution")
     ax_p.xaxis.get_major_locator().set_params(integer=True)
-    ax_p.set_ylabel("net power, 1.22 m [kW]")
+    ax_p.set_ylabel("net power, %.3g m [kW]" % pilot.L)
     ax_p.set_title("Power draw per revolution")
     ax_p.legend(fontsize=7.5)
     ax_p.grid(True, alpha=0.3)

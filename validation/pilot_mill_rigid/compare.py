@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """Pilot-mill rigid-liner validation: compares two Tumbler runs (Young's modulus E and 2E)
-with the measurements of shared/reference/pilot_mill.md and two power estimates.
+with the pilot mill's published figures (validation/reference/pilot_mill.json: the
+measurements and the LS-DYNA SPH-FEM model) and two power estimates.
 
     compare.py RESULT_E.h5 RESULT_2E.h5 [--out DIR]
 
 Prints every number it compares and writes validation.png. Exit code 0 when the checks
-below pass, 1 when one fails, 2 on missing input.
+below pass, 1 when one fails, 2 on missing input (a result file or the reference).
 
 Checks:
   - doubling E moves the full-length net power by less than 2% and toe/shoulder by less
@@ -14,7 +15,8 @@ Checks:
 Toe and shoulder against the measurements are printed, not checked: the reference says
 DEM and the LS-DYNA model both miss them by a few degrees.
 
-Power estimates (full 1.22 m length, J = 25%, 73% critical, steel balls, 40% voids):
+Power estimates (full 1.22 m length, J = 25%, 73% critical, steel balls, 40% voids; the mill,
+the ball density and the voids are read from the reference):
   Morrell C-model (Morrell 1996): empirical toe and shoulder angles, an inner charge
     surface from the charge's time in flight, a linear velocity profile through the
     charge; the charge-motion power is the potential-energy term plus the kinetic term.
@@ -26,12 +28,70 @@ Power estimates (full 1.22 m length, J = 25%, 73% critical, steel balls, 40% voi
 """
 
 import argparse
+import json
 import math
 import os
 import sys
 
-MEASURED = {"toe": 69.0, "shoulder": 202.0}
-LS_DYNA = {"toe": 65.0, "shoulder": 190.0}
+REFERENCE_FILE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                               "..", "reference", "pilot_mill.json"))
+# feature name -> key of the reference's "measured" and "ls_dyna_sph_fem" groups
+FEATURE_KEYS = (("toe", "toe_deg"), ("shoulder", "shoulder_deg"), ("largest peak", "largest_peak_deg"),
+                ("peak spacing", "peak_spacing_deg"), ("peak force kN", "peak_lifter_contact_force_kN"))
+
+
+class Figure:
+    """One published number; approximate when it was published as 'about' or '~'."""
+
+    def __init__(self, entry):
+        self.value = float(entry["value"])
+        self.approximate = bool(entry.get("approximate", False))
+
+    def text(self, fmt="%.0f"):
+        """The number in fmt, with a leading '~' when approximate."""
+        return ("~" if self.approximate else "") + fmt % self.value
+
+
+class PilotReference:
+    """The pilot mill's published figures (validation/reference/pilot_mill.json): the mill, the
+    charge of the power estimates, and {feature: Figure} of the measured lifter signature and of
+    the LS-DYNA SPH-FEM model."""
+
+    def __init__(self, path=REFERENCE_FILE):
+        with open(path, encoding="utf-8") as fh:
+            data = json.load(fh)
+        mill = data["mill"]
+        basis = data["power_estimates"]["basis"]
+        self.D = Figure(mill["internal_diameter_m"]).value
+        self.L = Figure(mill["internal_length_m"]).value
+        self.J = Figure(mill["filling_J"]).value
+        self.phi = Figure(mill["fraction_of_critical_speed"]).value
+        self.rho_charge_t_m3 = Figure(mill["ball_density_kg_m3"]).value / 1000 * (1 - Figure(basis["charge_voids"]).value)
+        self.measured = self.features(data["measured"])
+        self.ls_dyna = self.features(data["ls_dyna_sph_fem"])
+
+    @staticmethod
+    def features(group):
+        return {name: Figure(group[key]) for name, key in FEATURE_KEYS if key in group}
+
+    def mill_text(self):
+        """Like "1.41 m x 1.22 m (0.1 m slice scaled), J = 25%, 73% critical"."""
+        return "%.3g m x %.3g m (0.1 m slice scaled), J = %.0f%%, %.0f%% critical" % (
+            self.D, self.L, 100 * self.J, 100 * self.phi)
+
+
+def load_reference():
+    """The reference, or None after saying why it cannot be read."""
+    try:
+        return PilotReference()
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+    except KeyError as exc:
+        reason = f"no entry {exc}"
+    except (ValueError, TypeError) as exc:
+        reason = str(exc)
+    print(f"compare.py: cannot read the reference {REFERENCE_FILE}: {reason}")
+    return None
 
 
 def morrell_c_model(D, L, J, phi, rho_charge_t_m3, d_ball=0.02, g=9.81):
@@ -93,14 +153,18 @@ def main():
         if not os.path.exists(p):
             print(f"compare.py: missing {p} (did the run finish? a .partial file means it did not)")
             return 2
+    ref = load_reference()
+    if ref is None:
+        return 2
+    measured = {k: f.value for k, f in ref.measured.items()}
+    ls_dyna = {k: f.value for k, f in ref.ls_dyna.items()}
     e1, e2 = read(a.result_e), read(a.result_2e)
-    D, L, J, phi = 1.41, 1.22, 0.25, 0.73
-    rho = 7.8 * (1 - 0.4)
+    D, L, J, phi, rho = ref.D, ref.L, ref.J, ref.phi, ref.rho_charge_t_m3
     p_morrell, th_t, th_s, w = morrell_c_model(D, L, J, phi, rho)
     arm = [torque_arm(D, L, J, phi, rho * 1e3, al) for al in (35.0, 45.0)]
     sensor = lambda math_rad: (math.degrees(math_rad) + 180.0) % 360.0
 
-    print("Pilot mill, rigid liner: 1.41 m x 1.22 m (0.1 m slice scaled), J = 25%, 73% critical, graded 10/20/30 mm steel")
+    print(f"Pilot mill, rigid liner: {ref.mill_text()}, graded 10/20/30 mm steel")
     print(f"  particles {e1['particles']}, dt {e1['dt']:.3e} s (E) / {e2['dt']:.3e} s (2E)")
     print("Power estimates (full length):")
     print(f"  Morrell C-model: N = {w['N_rev_s']*60:.2f} rpm, toe {sensor(th_t):.1f} deg, shoulder {sensor(th_s):.1f} deg (sensor convention),")
@@ -110,8 +174,9 @@ def main():
     for name, r in (("E = 1e8 Pa", e1), ("E = 2e8 Pa", e2)):
         revs = ", ".join(f"{p:.2f}" for p in r["revolution_mean_kW"])
         print(f"  {name}: net power {r['power_kW']:.2f} kW (per revolution: {revs}), toe {r['toe']:.1f} deg, shoulder {r['shoulder']:.1f} deg")
-    print(f"  measured on the pilot mill: toe {MEASURED['toe']:.0f}, shoulder {MEASURED['shoulder']:.0f}; LS-DYNA SPH-FEM: toe {LS_DYNA['toe']:.0f}, shoulder {LS_DYNA['shoulder']:.0f}")
-    print(f"  toe - measured: {e1['toe'] - MEASURED['toe']:+.1f} deg, shoulder - measured: {e1['shoulder'] - MEASURED['shoulder']:+.1f} deg")
+    print(f"  measured on the pilot mill: toe {ref.measured['toe'].text()}, shoulder {ref.measured['shoulder'].text()}; "
+          f"LS-DYNA SPH-FEM: toe {ref.ls_dyna['toe'].text()}, shoulder {ref.ls_dyna['shoulder'].text()}")
+    print(f"  toe - measured: {e1['toe'] - measured['toe']:+.1f} deg, shoulder - measured: {e1['shoulder'] - measured['shoulder']:+.1f} deg")
 
     failures = []
     dp = abs(e2["power_kW"] / e1["power_kW"] - 1)
@@ -135,14 +200,14 @@ def main():
             ax[0].plot(r["time"], r["power"] / 1e3, lw=0.7, label=f"{name}: mean {r['power_kW']:.1f} kW")
         ax[0].axhline(p_morrell, color="k", ls="--", label=f"Morrell C-model {p_morrell:.1f} kW")
         ax[0].axhspan(arm[0][0], arm[1][0], color="grey", alpha=0.2, label="torque arm, 35-45 deg")
-        ax[0].set_xlabel("time [s]"); ax[0].set_ylabel("net power, 1.22 m [kW]"); ax[0].legend(fontsize=8)
+        ax[0].set_xlabel("time [s]"); ax[0].set_ylabel(f"net power, {L:.3g} m [kW]"); ax[0].legend(fontsize=8)
         ax[0].set_title("Power draw")
         labels = ["toe", "shoulder"]
         x = range(2)
         ax[1].bar([i - 0.3 for i in x], [e1["toe"], e1["shoulder"]], 0.2, label="Tumbler E")
         ax[1].bar([i - 0.1 for i in x], [e2["toe"], e2["shoulder"]], 0.2, label="Tumbler 2E")
-        ax[1].bar([i + 0.1 for i in x], [MEASURED["toe"], MEASURED["shoulder"]], 0.2, label="measured")
-        ax[1].bar([i + 0.3 for i in x], [LS_DYNA["toe"], LS_DYNA["shoulder"]], 0.2, label="LS-DYNA SPH-FEM")
+        ax[1].bar([i + 0.1 for i in x], [measured["toe"], measured["shoulder"]], 0.2, label="measured")
+        ax[1].bar([i + 0.3 for i in x], [ls_dyna["toe"], ls_dyna["shoulder"]], 0.2, label="LS-DYNA SPH-FEM")
         ax[1].set_xticks(list(x)); ax[1].set_xticklabels(labels); ax[1].set_ylabel("angle [deg], 0 at 9 o'clock, growing with rotation")
         ax[1].legend(fontsize=8); ax[1].set_title("Toe and shoulder of the charge")
         fig.tight_layout()

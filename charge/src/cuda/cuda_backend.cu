@@ -1,13 +1,13 @@
 /// @file cuda_backend.cu
 /// The CUDA backend: the solver core over kernel launches.
 
-#include "cuda/cuda_execution.cuh"
 #include "solver_core.h"
+#include "tumbler/execution/cuda_execution.cuh"
 
 namespace tumbler::charge::detail {
 
 std::unique_ptr<ChargeSolver> make_cuda_charge_solver(const ChargeSetup& setup) {
-  return std::make_unique<SolverCore<CudaExecution>>(setup);
+  return std::make_unique<SolverCore<execution::CudaExecution>>(setup);
 }
 
 bool cuda_device_present() {

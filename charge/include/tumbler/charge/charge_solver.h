@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tumbler/charge/contact_model.h"
+#include "tumbler/charge/step_view.h"
 #include "tumbler/charge/vec3.h"
 
 namespace tumbler::charge {
@@ -28,41 +29,41 @@ struct ChargeSetup {
   std::vector<ContactPairParameters> pair;  ///< [material_count^2], see make_pair_table
   int material_count = 0;
   Vec3 gravity{0, real(-9.81), 0};
-  double time_step = 0;        ///< [s]
-  double skin = 0;             ///< Verlet skin [m]; lists are rebuilt when a particle moved skin/2
+  double time_step = 0;  ///< [s]
+  double skin = 0;       ///< Verlet skin [m]; lists are rebuilt when a particle moved skin/2
   double contact_tolerance = 1e-9;  ///< coincidence of contact points in the smooth-wall rule [m]
 
   // Domain of the particle cell grid (inertial frame). Particles outside are still found,
   // in the boundary cells, only more slowly.
   Vec3 domain_min{0, 0, 0}, domain_max{1, 1, 1};
-  bool periodic_z = false;     ///< z wraps on [0, domain_max.z); domain_min.z must be 0
+  bool periodic_z = false;  ///< z wraps on [0, domain_max.z); domain_min.z must be 0
 
   // Particles.
   std::vector<Vec3> position, velocity, spin;
   std::vector<real> radius;
-  std::vector<real> density;   ///< per particle [kg/m^3]
+  std::vector<real> density;  ///< per particle [kg/m^3]
   std::vector<int> material;
 
   // Triangle walls in the shell frame.
   std::vector<Vec3> wall_vertex;
-  std::vector<int> wall_triangle;           ///< 3 vertex indices per triangle
+  std::vector<int> wall_triangle;  ///< 3 vertex indices per triangle
   std::vector<int> wall_triangle_material;
   /// Per triangle, 1: the face of a solid (liner, end wall) whose normal (e1 x e2 in vertex
   /// order) points out of it, so a particle pushed behind its plane comes back out; 0: a
   /// two-sided sheet. Empty: every triangle two-sided.
   std::vector<int> wall_triangle_one_sided;
-  bool record_vertex_impulse = false;       ///< accumulate the impulse on every wall vertex
+  bool record_vertex_impulse = false;  ///< accumulate the impulse on every wall vertex
 
   // Wear of the walls (see WallWear).
-  bool record_wall_wear = false;            ///< accumulate the wear measures of every wall triangle
-  double wear_impact_speed = 0.1;           ///< v0 of WallWear::impact_excess_energy [m/s]
-  double wear_peak_impact_angle_deg = 22;   ///< alpha0 of WallWear::impact_angle_energy [deg]
+  bool record_wall_wear = false;           ///< accumulate the wear measures of every wall triangle
+  double wear_impact_speed = 0.1;          ///< v0 of WallWear::impact_excess_energy [m/s]
+  double wear_peak_impact_angle_deg = 22;  ///< alpha0 of WallWear::impact_angle_energy [deg]
 
   // Collision spectra.
-  double spectrum_min_energy = 1e-10;       ///< lower edge of the first bin [J]
+  double spectrum_min_energy = 1e-10;  ///< lower edge of the first bin [J]
   double spectrum_bins_per_decade = 10;
-  int spectrum_bins = 130;                  ///< up to 1e3 J with the defaults
-  double useful_impact_energy = 2.5e-5;     ///< [J]
+  int spectrum_bins = 130;               ///< up to 1e3 J with the defaults
+  double useful_impact_energy = 2.5e-5;  ///< [J]
 };
 
 /// Particle state copied back to the host, in persistent-id order.
@@ -105,21 +106,56 @@ struct CollisionSpectrum {
 /// 0 at grazing incidence, 0.186 at normal incidence for alpha0 = 22 deg.
 /// Each vector has one entry per triangle; all are empty when record_wall_wear is off.
 struct WallWear {
-  std::vector<double> normal_impulse;        ///< sum |F_n| dt [N s] (time-averaged pressure = this / (area * T))
-  std::vector<double> shear_impulse;         ///< sum |F_t| dt [N s]
-  std::vector<double> normal_work;           ///< sum |F_n . v_rel| dt, absolute normal power [J]
-  std::vector<double> shear_work;            ///< sum |F_t . v_rel| dt, absolute tangential power [J]
-  std::vector<double> normal_dissipation;    ///< normal damping dissipation [J] (impact damage)
-  std::vector<double> shear_dissipation;     ///< friction + tangential damping (+rolling) dissipation [J] (abrasion)
-  std::vector<double> impact_excess_energy;  ///< per new contact: (1/2) m max(0, v_n^2 - v0^2), v0 = wear_impact_speed [J]
-  std::vector<double> impact_angle_energy;   ///< per new contact: (1/2) m |v|^2 w(alpha) [J]
-  std::vector<double> impact_count;          ///< new contacts (collisions begun) on the triangle
-  std::vector<double> sliding_load;          ///< sum |F_n| |v_t| dt, Archard's integral [N m]
+  std::vector<double>
+      normal_impulse;  ///< sum |F_n| dt [N s] (time-averaged pressure = this / (area * T))
+  std::vector<double> shear_impulse;       ///< sum |F_t| dt [N s]
+  std::vector<double> normal_work;         ///< sum |F_n . v_rel| dt, absolute normal power [J]
+  std::vector<double> shear_work;          ///< sum |F_t . v_rel| dt, absolute tangential power [J]
+  std::vector<double> normal_dissipation;  ///< normal damping dissipation [J] (impact damage)
+  std::vector<double>
+      shear_dissipation;  ///< friction + tangential damping (+rolling) dissipation [J] (abrasion)
+  std::vector<double>
+      impact_excess_energy;  ///< per new contact: (1/2) m max(0, v_n^2 - v0^2), v0 = wear_impact_speed [J]
+  std::vector<double> impact_angle_energy;  ///< per new contact: (1/2) m |v|^2 w(alpha) [J]
+  std::vector<double> impact_count;         ///< new contacts (collisions begun) on the triangle
+  std::vector<double> sliding_load;         ///< sum |F_n| |v_t| dt, Archard's integral [N m]
   /// Steps of contacts whose particle's centre was behind the (one-sided) face's plane, pushed
   /// back out of the solid with an overlap above its radius: how often a ball was rammed that
   /// deep into the rubber.
   std::vector<double> behind_face_steps;
 };
+
+/// One wear measure: its WallWearQuantity (its slot in the charge's accumulators), its name in
+/// result files, its unit and its member of WallWear. wall_wear_fields is the one list of the
+/// measures: the charge's accumulators, a run's totals, the result file and the tests use it.
+struct WallWearField {
+  WallWearQuantity quantity;
+  const char* name;
+  const char* unit;
+  std::vector<double> WallWear::*member;
+};
+
+inline constexpr WallWearField wall_wear_fields[wall_wear_quantity_count] = {
+    {WallWearQuantity::normal_impulse, "normal_impulse", "N s", &WallWear::normal_impulse},
+    {WallWearQuantity::shear_impulse, "shear_impulse", "N s", &WallWear::shear_impulse},
+    {WallWearQuantity::normal_work, "normal_work", "J", &WallWear::normal_work},
+    {WallWearQuantity::shear_work, "shear_work", "J", &WallWear::shear_work},
+    {WallWearQuantity::normal_dissipation, "normal_dissipation", "J",
+     &WallWear::normal_dissipation},
+    {WallWearQuantity::shear_dissipation, "shear_dissipation", "J", &WallWear::shear_dissipation},
+    {WallWearQuantity::impact_excess_energy, "impact_excess_energy", "J",
+     &WallWear::impact_excess_energy},
+    {WallWearQuantity::impact_angle_energy, "impact_angle_energy", "J",
+     &WallWear::impact_angle_energy},
+    {WallWearQuantity::impact_count, "impact_count", "1", &WallWear::impact_count},
+    {WallWearQuantity::sliding_load, "sliding_load", "N m", &WallWear::sliding_load},
+    {WallWearQuantity::behind_face_steps, "behind_face_steps", "1", &WallWear::behind_face_steps},
+};
+
+/// The field of quantity q (wall_wear_fields is in WallWearQuantity order).
+constexpr const WallWearField& wall_wear_field(WallWearQuantity q) {
+  return wall_wear_fields[int(q)];
+}
 
 /// Counters a run reports.
 struct ChargeStatistics {
@@ -130,7 +166,7 @@ struct ChargeStatistics {
 };
 
 class ChargeSolver {
-public:
+ public:
   virtual ~ChargeSolver() = default;
 
   /// Advances `steps` time steps. The shell turns at its current omega; its angle grows

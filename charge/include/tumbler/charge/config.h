@@ -1,18 +1,9 @@
 #pragma once
 /// @file config.h
-/// Build-wide definitions of the charge library: the host-device marker that lets
-/// one physics function serve both backends, and the floating-point type.
+/// Build-wide definitions of the charge library: the floating-point type (and, from the
+/// execution policies, the host-device marker that lets one physics function serve both backends).
 
-#if defined(__CUDACC__)
-/// Marks a function callable from host and device code. Every per-particle,
-/// per-pair and per-wall law is written once with this marker; the CPU backend
-/// and the CUDA backend both call it (DESIGN.md, "One physics, two backends").
-#define TUMBLER_HD __host__ __device__
-#define TUMBLER_HD_INLINE __host__ __device__ __forceinline__
-#else
-#define TUMBLER_HD
-#define TUMBLER_HD_INLINE inline __attribute__((always_inline))
-#endif
+#include "tumbler/execution/host_device.h"
 
 namespace tumbler::charge {
 

@@ -29,23 +29,32 @@ DimensionlessHertzImpact solve_dimensionless_hertz_impact(double gamma);
 double hertz_damping_for_restitution(double e);
 
 /// Duration of a head-on impact at speed v0 of a pair with effective radius R* and mass m*.
-double contact_time(const ContactModel& model, const ContactPairParameters& p,
-                    double effective_radius, double effective_mass, double impact_speed);
+double contact_time(const ContactModel& model,
+                    const ContactPairParameters& p,
+                    double effective_radius,
+                    double effective_mass,
+                    double impact_speed);
 
 /// Largest overlap of an undamped head-on impact at speed v0 of a pair with effective radius R*
 /// and mass m*: (5 m* v0^2 / (4 K))^(2/5), K = (4/3) E* sqrt(R*), for Hertz; 0 for the linear law,
 /// whose stiffness and dashpot do not depend on the overlap. (The dashpot only makes it smaller.)
-double impact_overlap(const ContactModel& model, const ContactPairParameters& p, double effective_radius,
-                      double effective_mass, double impact_speed);
+double impact_overlap(const ContactModel& model,
+                      const ContactPairParameters& p,
+                      double effective_radius,
+                      double effective_mass,
+                      double impact_speed);
 
 /// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766) of a sphere.
-double rayleigh_time_step(double radius, double density, double youngs_modulus, double poisson_ratio);
+double rayleigh_time_step(double radius,
+                          double density,
+                          double youngs_modulus,
+                          double poisson_ratio);
 
 /// A material of particles or walls.
 struct Material {
   std::string name;
-  double density = 7800;         ///< [kg/m^3] (unused for walls)
-  double youngs_modulus = 1e8;   ///< [Pa] (reduced, as mill DEM does, to keep the step practical)
+  double density = 7800;        ///< [kg/m^3] (unused for walls)
+  double youngs_modulus = 1e8;  ///< [Pa] (reduced, as mill DEM does, to keep the step practical)
   double poisson_ratio = 0.3;
   bool is_wall = false;
 };

@@ -12,12 +12,13 @@ namespace tumbler::charge {
 
 /// Kinematics of one contact seen from particle i.
 struct ContactKinematics {
-  Vec3 normal;              ///< unit vector from i's centre towards the contact partner
-  real overlap;             ///< delta > 0 [m]
-  Vec3 relative_velocity;   ///< velocity of i's surface point minus the partner's, at the contact [m/s]
-  Vec3 relative_spin;       ///< omega_i - omega_partner [rad/s]
-  real effective_radius;    ///< R* [m]
-  real effective_mass;      ///< m* [kg]
+  Vec3 normal;   ///< unit vector from i's centre towards the contact partner
+  real overlap;  ///< delta > 0 [m]
+  Vec3
+      relative_velocity;  ///< velocity of i's surface point minus the partner's, at the contact [m/s]
+  Vec3 relative_spin;     ///< omega_i - omega_partner [rad/s]
+  real effective_radius;  ///< R* [m]
+  real effective_mass;    ///< m* [kg]
 };
 
 /// Force and rolling torque on particle i. The torque from the tangential force about i's
@@ -29,8 +30,10 @@ struct ContactForce {
 };
 
 /// Stored elastic energy of a Hertz contact, (2/5) K delta^(5/2), or of a linear one, k delta^2 / 2.
-TUMBLER_HD_INLINE real normal_elastic_energy(NormalContactModel model, const ContactPairParameters& p,
-                                             real effective_radius, real overlap) {
+TUMBLER_HD_INLINE real normal_elastic_energy(NormalContactModel model,
+                                             const ContactPairParameters& p,
+                                             real effective_radius,
+                                             real overlap) {
   if (model == NormalContactModel::hertz_mindlin) {
     const real k = real(4) / real(3) * p.effective_youngs_modulus * std::sqrt(effective_radius);
     return real(0.4) * k * overlap * overlap * std::sqrt(overlap);
@@ -42,16 +45,18 @@ TUMBLER_HD_INLINE real normal_elastic_energy(NormalContactModel model, const Con
 /// tangential spring follows the contact plane as the pair rotates.
 TUMBLER_HD_INLINE Vec3 project_to_contact_plane(Vec3 v, Vec3 n) {
   const real before = norm2(v);
-  if (before == real(0)) return v;
+  if (before == real(0))
+    return v;
   Vec3 t = v - dot(v, n) * n;
   const real after = norm2(t);
   return after > real(0) ? std::sqrt(before / after) * t : Vec3{0, 0, 0};
 }
 
 /// The law's stiffnesses and dashpots at overlap delta, for the force below and for whoever must
-/// know what a contact loads its partner with (the liner's stable step: liner_coupler.cc).
+/// know what a contact loads its partner with (the liner's stable step: exchange_plan.cc).
 struct ContactCoefficients {
-  real normal_stiffness;      ///< tangent dF_n/d delta: (3/2) K sqrt(delta) = 2 E* sqrt(R* delta), or k_n [N/m]
+  /// Tangent dF_n/d delta: (3/2) K sqrt(delta) = 2 E* sqrt(R* delta), or k_n [N/m].
+  real normal_stiffness;
   real normal_damping;        ///< c_n: gamma sqrt(K m*) delta^(1/4), or 2 zeta sqrt(m* k_n) [N s/m]
   real tangential_stiffness;  ///< k_t: 8 G* sqrt(R* delta), or ratio k_n [N/m]
   real tangential_damping;    ///< c_t = 2 zeta sqrt(m* k_t) [N s/m]
@@ -59,7 +64,8 @@ struct ContactCoefficients {
 
 TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& model,
                                                            const ContactPairParameters& p,
-                                                           real effective_radius, real effective_mass,
+                                                           real effective_radius,
+                                                           real effective_mass,
                                                            real delta) {
   ContactCoefficients c;
   const real m = effective_mass;
@@ -136,7 +142,8 @@ TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& m
 ///    as above).
 TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
                                              const ContactPairParameters& p,
-                                             const ContactKinematics& k, real dt,
+                                             const ContactKinematics& k,
+                                             real dt,
                                              ContactHistory& h) {
   const Vec3 n = k.normal;
   const real delta = k.overlap;
@@ -160,7 +167,8 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
     const real kh = real(4) / real(3) * p.effective_youngs_modulus * std::sqrt(k.effective_radius);
     const real f_elastic = kh * delta * std::sqrt(delta);
     fn = f_elastic + cc.normal_damping * vn;
-    if (fn < real(0)) fn = real(0);
+    if (fn < real(0))
+      fn = real(0);
     h.normal_dissipation += (fn - f_elastic) * vn * dt;
   } else {
     fn = p.normal_stiffness * delta + cc.normal_damping * vn;
@@ -195,8 +203,8 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
                  ? real(8) * p.effective_shear_modulus * std::sqrt(k.effective_radius * delta_old)
                  : real(0);
   }
-  h.shear_dissipation += -dot(ft, vt) * dt -
-                         real(0.5) * (kt * norm2(xi_new) - kt_old * norm2(xi_old));
+  h.shear_dissipation +=
+      -dot(ft, vt) * dt - real(0.5) * (kt * norm2(xi_new) - kt_old * norm2(xi_old));
 
   // --- rolling ---
   Vec3 mr{0, 0, 0};

@@ -31,7 +31,7 @@ enum class RollingResistanceModel : int {
   elastic_plastic = 2,
 };
 
-/// Per-material-pair constants, precomputed once (DESIGN.md: per pair tables).
+/// Per-material-pair constants, precomputed once (one table per pair type).
 struct ContactPairParameters {
   real effective_youngs_modulus;    ///< E* = 1/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j) [Pa]
   real effective_shear_modulus;     ///< G* = 1/(2(2-nu_i)(1+nu_i)/E_i + ...) [Pa]
@@ -51,12 +51,13 @@ struct ContactModel {
 
 /// State a contact carries from step to step. Zero-initialised for a new contact.
 struct ContactHistory {
-  Vec3 tangential_spring;    ///< accumulated tangential displacement xi [m]
-  Vec3 rolling_torque;       ///< elastic-plastic rolling spring torque [N m]
-  real normal_dissipation;   ///< energy dissipated so far in the normal dashpot [J]
-  real shear_dissipation;    ///< energy dissipated so far by friction, tangential dashpot and rolling [J]
-  real impact_speed;         ///< normal approach speed when the contact began [m/s]
-  int active;                ///< 1 while in contact, 0 otherwise
+  Vec3 tangential_spring;   ///< accumulated tangential displacement xi [m]
+  Vec3 rolling_torque;      ///< elastic-plastic rolling spring torque [N m]
+  real normal_dissipation;  ///< energy dissipated so far in the normal dashpot [J]
+  real
+      shear_dissipation;  ///< energy dissipated so far by friction, tangential dashpot and rolling [J]
+  real impact_speed;      ///< normal approach speed when the contact began [m/s]
+  int active;             ///< 1 while in contact, 0 otherwise
 };
 
 }  // namespace tumbler::charge

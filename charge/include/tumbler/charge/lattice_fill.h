@@ -20,8 +20,9 @@ struct SizeClass {
 
 struct FillRequest {
   std::vector<SizeClass> classes;
-  double total_mass = 0;   ///< [kg]
-  Vec3 box_min{0, 0, 0}, box_max{0, 0, 0};  ///< region of the lattice sites (z: [0, L) when periodic)
+  double total_mass = 0;  ///< [kg]
+  Vec3 box_min{0, 0, 0},
+      box_max{0, 0, 0};  ///< region of the lattice sites (z: [0, L) when periodic)
   /// True when a sphere of the given radius at the given centre is clear of every wall.
   std::function<bool(const Vec3& centre, double radius)> fits;
   unsigned seed = 1;

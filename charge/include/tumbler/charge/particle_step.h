@@ -49,13 +49,18 @@ TUMBLER_HD_INLINE void atomic_add(float* target, float value) {
 #endif
 }
 
-TUMBLER_HD_INLINE int clamp_int(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }
+TUMBLER_HD_INLINE int clamp_int(int v, int lo, int hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
 
 /// Shortest periodic image of a z difference.
 TUMBLER_HD_INLINE real periodic_delta(real d, int periodic, real period) {
-  if (!periodic) return d;
-  if (d > real(0.5) * period) return d - period;
-  if (d < real(-0.5) * period) return d + period;
+  if (!periodic)
+    return d;
+  if (d > real(0.5) * period)
+    return d - period;
+  if (d < real(-0.5) * period)
+    return d + period;
   return d;
 }
 
@@ -66,7 +71,8 @@ TUMBLER_HD_INLINE void cell_coordinates(const CellGridView& g, Vec3 p, int& cx, 
   if (g.periodic_z) {
     cz = clamp_int(static_cast<int>(std::floor(p.z * g.cells_z / g.period_z)), 0, g.cells_z - 1);
   } else {
-    cz = clamp_int(static_cast<int>(std::floor((p.z - g.origin.z) / g.cell_size)), 0, g.cells_z - 1);
+    cz =
+        clamp_int(static_cast<int>(std::floor((p.z - g.origin.z) / g.cell_size)), 0, g.cells_z - 1);
   }
 }
 
@@ -83,14 +89,18 @@ TUMBLER_HD_INLINE Vec3 to_shell_frame(const StepParameters& s, Vec3 p) {
 
 /// Adds one finished collision to the spectra (normal and shear energy binned separately;
 /// a zero energy is not binned).
-TUMBLER_HD_INLINE void record_collision(const CollisionSpectrumView& sp, int pair_type,
-                                        real normal_energy, real shear_energy) {
-  if (sp.energy == nullptr) return;
+TUMBLER_HD_INLINE void record_collision(const CollisionSpectrumView& sp,
+                                        int pair_type,
+                                        real normal_energy,
+                                        real shear_energy) {
+  if (sp.energy == nullptr)
+    return;
   const real e[2] = {normal_energy, shear_energy};
   for (int kind = 0; kind < 2; ++kind) {
-    if (!(e[kind] > real(0))) continue;
-    int bin = static_cast<int>(std::floor((std::log10(double(e[kind])) - sp.log10_min_energy) *
-                                          sp.bins_per_decade));
+    if (!(e[kind] > real(0)))
+      continue;
+    int bin = static_cast<int>(
+        std::floor((std::log10(double(e[kind])) - sp.log10_min_energy) * sp.bins_per_decade));
     bin = clamp_int(bin, 0, sp.bins - 1);
     const int at = (pair_type * 2 + kind) * sp.bins + bin;
     atomic_add(&sp.energy[at], double(e[kind]));
@@ -116,7 +126,8 @@ struct WallContactStart {
 
 TUMBLER_HD_INLINE WallContactStart wall_contact_start(const ContactHistory& h) {
   // contact_force() starts the sums of a new contact at zero, whatever they held.
-  if (!h.active) return WallContactStart{real(0), real(0), 1};
+  if (!h.active)
+    return WallContactStart{real(0), real(0), 1};
   return WallContactStart{h.normal_dissipation, h.shear_dissipation, 0};
 }
 
@@ -130,13 +141,14 @@ TUMBLER_HD_INLINE real impact_angle_weight(real alpha, real alpha0) {
 TUMBLER_HD_INLINE void add_wear(const TriangleWallView& w, WallWearQuantity q, int t, real value) {
   // Zero increments (a frictionless wall's shear terms, an elastic contact's dissipation)
   // skip the atomic: triangles under a bed are shared by many particles.
-  if (value != real(0)) atomic_add(&w.wear[std::size_t(q) * w.triangle_count + t], double(value));
+  if (value != real(0))
+    atomic_add(&w.wear[std::size_t(q) * w.triangle_count + t], double(value));
 }
 
 /// Credits triangle t with a collision that begins with relative velocity v_rel and
 /// approach speed vn.
-TUMBLER_HD_INLINE void record_wall_impact(const TriangleWallView& w, int t, Vec3 v_rel, real vn,
-                                          real mass) {
+TUMBLER_HD_INLINE void record_wall_impact(
+    const TriangleWallView& w, int t, Vec3 v_rel, real vn, real mass) {
   const real approach = vn > real(0) ? vn : real(0);
   const real v0 = w.wear_impact_speed;
   const real excess = approach * approach - v0 * v0;
@@ -153,9 +165,14 @@ TUMBLER_HD_INLINE void record_wall_impact(const TriangleWallView& w, int t, Vec3
 
 /// Credits triangle t with one step of an accepted contact: k and f are its kinematics and
 /// force, h its history after contact_force(), start what h held before.
-TUMBLER_HD_INLINE void record_wall_wear(const TriangleWallView& w, int t, const ContactKinematics& k,
-                                        const ContactForce& f, const ContactHistory& h,
-                                        const WallContactStart& start, real mass, real dt) {
+TUMBLER_HD_INLINE void record_wall_wear(const TriangleWallView& w,
+                                        int t,
+                                        const ContactKinematics& k,
+                                        const ContactForce& f,
+                                        const ContactHistory& h,
+                                        const WallContactStart& start,
+                                        real mass,
+                                        real dt) {
   const Vec3 fn = f.force - f.tangential;
   const real vn = dot(k.relative_velocity, k.normal);
   const real vt = norm(k.relative_velocity - vn * k.normal);
@@ -167,10 +184,13 @@ TUMBLER_HD_INLINE void record_wall_wear(const TriangleWallView& w, int t, const 
            std::abs(dot(f.tangential, k.relative_velocity)) * dt);
   add_wear(w, WallWearQuantity::normal_dissipation, t,
            h.normal_dissipation - start.normal_dissipation);
-  add_wear(w, WallWearQuantity::shear_dissipation, t, h.shear_dissipation - start.shear_dissipation);
+  add_wear(w, WallWearQuantity::shear_dissipation, t,
+           h.shear_dissipation - start.shear_dissipation);
   add_wear(w, WallWearQuantity::sliding_load, t, fn_mag * vt * dt);
-  if (k.overlap > k.effective_radius) add_wear(w, WallWearQuantity::behind_face_steps, t, real(1));
-  if (start.began) record_wall_impact(w, t, k.relative_velocity, vn, mass);
+  if (k.overlap > k.effective_radius)
+    add_wear(w, WallWearQuantity::behind_face_steps, t, real(1));
+  if (start.began)
+    record_wall_impact(w, t, k.relative_velocity, vn, mass);
 }
 
 // ---------------------------------------------------------------------------
@@ -178,11 +198,14 @@ TUMBLER_HD_INLINE void record_wall_wear(const TriangleWallView& w, int t, const 
 // ---------------------------------------------------------------------------
 
 /// History of the pair (old_i, old_j) in the previous lists, or null if it had none.
-TUMBLER_HD_INLINE const ContactHistory* find_history(const NeighbourListView& old, int old_i,
+TUMBLER_HD_INLINE const ContactHistory* find_history(const NeighbourListView& old,
+                                                     int old_i,
                                                      int old_partner) {
-  if (old.offset == nullptr) return nullptr;
+  if (old.offset == nullptr)
+    return nullptr;
   for (int e = old.offset[old_i]; e < old.offset[old_i + 1]; ++e)
-    if (old.partner[e] == old_partner) return &old.history[e];
+    if (old.partner[e] == old_partner)
+      return &old.history[e];
   return nullptr;
 }
 
@@ -190,10 +213,14 @@ TUMBLER_HD_INLINE const ContactHistory* find_history(const NeighbourListView& ol
 /// every j != i whose surface is within `skin` of i's. Entries are written from
 /// list.offset[i]; their history is carried over from the previous lists, where
 /// old_slot maps a new slot to the slot it had when `old` was built.
-TUMBLER_HD_INLINE int build_particle_list(int i, const ParticleView& p, const CellGridView& g,
-                                          const StepParameters& s, bool write,
+TUMBLER_HD_INLINE int build_particle_list(int i,
+                                          const ParticleView& p,
+                                          const CellGridView& g,
+                                          const StepParameters& s,
+                                          bool write,
                                           const NeighbourListView& list,
-                                          const NeighbourListView& old, const int* old_slot) {
+                                          const NeighbourListView& old,
+                                          const int* old_slot) {
   const Vec3 xi = p.position[i];
   const real ri = p.radius[i];
   int cx, cy, cz;
@@ -209,19 +236,24 @@ TUMBLER_HD_INLINE int build_particle_list(int i, const ParticleView& p, const Ce
     }
     for (int dy = -1; dy <= 1; ++dy) {
       const int y = cy + dy;
-      if (y < 0 || y >= g.cells_y) continue;
+      if (y < 0 || y >= g.cells_y)
+        continue;
       for (int dx = -1; dx <= 1; ++dx) {
         const int x = cx + dx;
-        if (x < 0 || x >= g.cells_x) continue;
+        if (x < 0 || x >= g.cells_x)
+          continue;
         const int c = (z * g.cells_y + y) * g.cells_x + x;
         const int start = g.cell_start[c];
-        if (start < 0) continue;
+        if (start < 0)
+          continue;
         for (int j = start; j < g.cell_end[c]; ++j) {
-          if (j == i) continue;
+          if (j == i)
+            continue;
           Vec3 r = p.position[j] - xi;
           r.z = periodic_delta(r.z, g.periodic_z, g.period_z);
           const real reach = ri + p.radius[j] + s.skin;
-          if (norm2(r) >= reach * reach) continue;
+          if (norm2(r) >= reach * reach)
+            continue;
           if (write) {
             list.partner[at] = j;
             const ContactHistory* h =
@@ -243,19 +275,30 @@ TUMBLER_HD_INLINE int build_particle_list(int i, const ParticleView& p, const Ce
 
 /// Counts or writes the wall-list entries of slot i: triangles within `skin` of its surface.
 /// Returns -1 when more than max_wall_entries triangles are near (the caller reports it).
-TUMBLER_HD_INLINE int build_wall_list(int i, const ParticleView& p, const TriangleWallView& w,
-                                      const StepParameters& s, bool write,
+TUMBLER_HD_INLINE int build_wall_list(int i,
+                                      const ParticleView& p,
+                                      const TriangleWallView& w,
+                                      const StepParameters& s,
+                                      bool write,
                                       const NeighbourListView& list,
-                                      const NeighbourListView& old, const int* old_slot) {
-  if (w.triangle_count == 0) return 0;
+                                      const NeighbourListView& old,
+                                      const int* old_slot) {
+  if (w.triangle_count == 0)
+    return 0;
   const Vec3 q = to_shell_frame(s, p.position[i]);
   const real reach = p.radius[i] + s.skin;
-  const int x0 = clamp_int(int(std::floor((q.x - reach - w.bin_origin.x) / w.bin_size)), 0, w.bins_x - 1);
-  const int x1 = clamp_int(int(std::floor((q.x + reach - w.bin_origin.x) / w.bin_size)), 0, w.bins_x - 1);
-  const int y0 = clamp_int(int(std::floor((q.y - reach - w.bin_origin.y) / w.bin_size)), 0, w.bins_y - 1);
-  const int y1 = clamp_int(int(std::floor((q.y + reach - w.bin_origin.y) / w.bin_size)), 0, w.bins_y - 1);
-  const int z0 = clamp_int(int(std::floor((q.z - reach - w.bin_origin.z) / w.bin_size)), 0, w.bins_z - 1);
-  const int z1 = clamp_int(int(std::floor((q.z + reach - w.bin_origin.z) / w.bin_size)), 0, w.bins_z - 1);
+  const int x0 =
+      clamp_int(int(std::floor((q.x - reach - w.bin_origin.x) / w.bin_size)), 0, w.bins_x - 1);
+  const int x1 =
+      clamp_int(int(std::floor((q.x + reach - w.bin_origin.x) / w.bin_size)), 0, w.bins_x - 1);
+  const int y0 =
+      clamp_int(int(std::floor((q.y - reach - w.bin_origin.y) / w.bin_size)), 0, w.bins_y - 1);
+  const int y1 =
+      clamp_int(int(std::floor((q.y + reach - w.bin_origin.y) / w.bin_size)), 0, w.bins_y - 1);
+  const int z0 =
+      clamp_int(int(std::floor((q.z - reach - w.bin_origin.z) / w.bin_size)), 0, w.bins_z - 1);
+  const int z1 =
+      clamp_int(int(std::floor((q.z + reach - w.bin_origin.z) / w.bin_size)), 0, w.bins_z - 1);
   int found[max_wall_entries];
   int n = 0;
   for (int z = z0; z <= z1; ++z)
@@ -265,13 +308,17 @@ TUMBLER_HD_INLINE int build_wall_list(int i, const ParticleView& p, const Triang
         for (int k = w.bin_offset[b]; k < w.bin_offset[b + 1]; ++k) {
           const int t = w.bin_triangle[k];
           bool seen = false;
-          for (int m = 0; m < n && !seen; ++m) seen = found[m] == t;
-          if (seen) continue;
+          for (int m = 0; m < n && !seen; ++m)
+            seen = found[m] == t;
+          if (seen)
+            continue;
           const int* v = &w.triangle[3 * t];
           const TriangleClosestPoint cp =
               closest_point_on_triangle(q, w.vertex[v[0]], w.vertex[v[1]], w.vertex[v[2]]);
-          if (norm2(cp.point - q) >= reach * reach) continue;
-          if (n == max_wall_entries) return -1;
+          if (norm2(cp.point - q) >= reach * reach)
+            continue;
+          if (n == max_wall_entries)
+            return -1;
           found[n++] = t;
         }
       }
@@ -291,8 +338,8 @@ TUMBLER_HD_INLINE int build_wall_list(int i, const ParticleView& p, const Triang
 }
 
 /// Largest distance slot i moved, in either frame, since its lists were built.
-TUMBLER_HD_INLINE real displacement_since_build(int i, const ParticleView& p, const StepParameters& s,
-                                                int periodic_z, real period_z) {
+TUMBLER_HD_INLINE real displacement_since_build(
+    int i, const ParticleView& p, const StepParameters& s, int periodic_z, real period_z) {
   Vec3 d = p.position[i] - p.position_at_build[i];
   d.z = periodic_delta(d.z, periodic_z, period_z);
   Vec3 e = to_shell_frame(s, p.position[i]) - p.shell_position_at_build[i];
@@ -308,11 +355,14 @@ TUMBLER_HD_INLINE real displacement_since_build(int i, const ParticleView& p, co
 /// Gravity and all particle-particle contact forces on slot i. Pairs are evaluated once
 /// from each side with exactly mirrored arithmetic, so the two forces are exact negatives
 /// and no atomics are needed.
-TUMBLER_HD_INLINE void particle_particle_forces(int i, const ParticleView& p, const CellGridView& g,
+TUMBLER_HD_INLINE void particle_particle_forces(int i,
+                                                const ParticleView& p,
+                                                const CellGridView& g,
                                                 const StepParameters& s,
                                                 const NeighbourListView& list,
                                                 const CollisionSpectrumView& spectrum,
-                                                Vec3& force, Vec3& torque) {
+                                                Vec3& force,
+                                                Vec3& torque) {
   const Vec3 xi = p.position[i];
   const Vec3 vi = p.velocity[i];
   const Vec3 wi = p.spin[i];
@@ -359,12 +409,17 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i, const ParticleView& p, co
 /// All triangle-wall contact forces on slot i, with the smooth-wall rule, the hand-over of
 /// a contact's history from one triangle to the next, the mill torque and (when asked) the
 /// impulse on the triangle vertices and the wear of the triangles.
-TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const TriangleWallView& w,
-                                            const StepParameters& s, const NeighbourListView& list,
-                                            const CollisionSpectrumView& spectrum, Vec3& force,
+TUMBLER_HD_INLINE void particle_wall_forces(int i,
+                                            const ParticleView& p,
+                                            const TriangleWallView& w,
+                                            const StepParameters& s,
+                                            const NeighbourListView& list,
+                                            const CollisionSpectrumView& spectrum,
+                                            Vec3& force,
                                             Vec3& torque) {
   const int first = list.offset[i], last = list.offset[i + 1];
-  if (first == last) return;
+  if (first == last)
+    return;
   const Vec3 xi = p.position[i];
   const Vec3 q = to_shell_frame(s, xi);
   const real ri = p.radius[i];
@@ -377,9 +432,11 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
     const int* v = &w.triangle[3 * t];
     const Vec3 a = w.vertex[v[0]], b = w.vertex[v[1]], cc = w.vertex[v[2]];
     const TriangleClosestPoint cp = closest_point_on_triangle(q, a, b, cc);
-    const WallContact o = w.triangle_one_sided && w.triangle_one_sided[t] ? one_sided_contact(q, ri, a, b, cc, cp)
-                                                                           : two_sided_contact(q, ri, cp);
-    if (!o.touching) continue;
+    const WallContact o = w.triangle_one_sided && w.triangle_one_sided[t]
+                              ? one_sided_contact(q, ri, a, b, cc, cp)
+                              : two_sided_contact(q, ri, cp);
+    if (!o.touching)
+      continue;
     c[nc].normal = o.normal;
     c[nc].distance = o.distance;
     c[nc].closest = cp;
@@ -392,12 +449,16 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
   // A contact that is new on this triangle takes over the history of one that just ended
   // on another triangle: the same collision gliding across a shared edge.
   for (int a = 0; a < nc; ++a) {
-    if (!c[a].accepted || list.history[c[a].entry].active) continue;
+    if (!c[a].accepted || list.history[c[a].entry].active)
+      continue;
     for (int e = first; e < last; ++e) {
-      if (!list.history[e].active) continue;
+      if (!list.history[e].active)
+        continue;
       bool still = false;
-      for (int b = 0; b < nc && !still; ++b) still = c[b].accepted && c[b].entry == e;
-      if (still) continue;
+      for (int b = 0; b < nc && !still; ++b)
+        still = c[b].accepted && c[b].entry == e;
+      if (still)
+        continue;
       list.history[c[a].entry] = list.history[e];
       list.history[e].active = 0;
       break;
@@ -405,10 +466,13 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
   }
   // Collisions that ended.
   for (int e = first; e < last; ++e) {
-    if (!list.history[e].active) continue;
+    if (!list.history[e].active)
+      continue;
     bool still = false;
-    for (int b = 0; b < nc && !still; ++b) still = c[b].accepted && c[b].entry == e;
-    if (still) continue;
+    for (int b = 0; b < nc && !still; ++b)
+      still = c[b].accepted && c[b].entry == e;
+    if (still)
+      continue;
     ContactHistory& h = list.history[e];
     record_collision(spectrum,
                      pair_type_index(mat_i, w.triangle_material[list.partner[e]], s.material_count),
@@ -419,7 +483,8 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
   const Vec3 vi = p.velocity[i];
   const Vec3 wi = p.spin[i];
   for (int a = 0; a < nc; ++a) {
-    if (!c[a].accepted) continue;
+    if (!c[a].accepted)
+      continue;
     const int t = list.partner[c[a].entry];
     const int* v = &w.triangle[3 * t];
     const TriangleClosestPoint& cp = c[a].closest;
@@ -447,7 +512,8 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
     const WallContactStart start = w.wear ? wall_contact_start(h) : WallContactStart{};
     const ContactForce f =
         contact_force(s.model, s.pair[mat_i * s.material_count + mat_w], k, s.dt, h);
-    if (w.wear) record_wall_wear(w, t, k, f, h, start, p.mass[i], s.dt);
+    if (w.wear)
+      record_wall_wear(w, t, k, f, h, start, p.mass[i], s.dt);
     force += f.force;
     torque += lever * cross(normal, f.tangential) + f.rolling_torque;
     // The wall receives -f at `point` and the rolling couple's reaction: its torque about the
@@ -467,8 +533,11 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i, const ParticleView& p, const 
 }
 
 /// Gravity plus every contact on slot i; stores the totals in force[i], torque[i].
-TUMBLER_HD_INLINE void compute_particle_forces(int i, const ParticleView& p, const CellGridView& g,
-                                               const TriangleWallView& w, const StepParameters& s,
+TUMBLER_HD_INLINE void compute_particle_forces(int i,
+                                               const ParticleView& p,
+                                               const CellGridView& g,
+                                               const TriangleWallView& w,
+                                               const StepParameters& s,
                                                const NeighbourListView& particle_list,
                                                const NeighbourListView& wall_list,
                                                const CollisionSpectrumView& spectrum) {
@@ -482,14 +551,16 @@ TUMBLER_HD_INLINE void compute_particle_forces(int i, const ParticleView& p, con
 
 /// Leapfrog (symplectic Euler) update of slot i:
 /// v(t+dt/2) = v(t-dt/2) + dt F(t)/m, x(t+dt) = x(t) + dt v(t+dt/2); the same for spin.
-TUMBLER_HD_INLINE void integrate_particle(int i, const ParticleView& p, const StepParameters& s,
-                                          int periodic_z, real period_z) {
+TUMBLER_HD_INLINE void integrate_particle(
+    int i, const ParticleView& p, const StepParameters& s, int periodic_z, real period_z) {
   const Vec3 v = p.velocity[i] + (s.dt / p.mass[i]) * p.force[i];
   const Vec3 w = p.spin[i] + (s.dt / p.inertia[i]) * p.torque[i];
   Vec3 x = p.position[i] + s.dt * v;
   if (periodic_z) {
-    if (x.z >= period_z) x.z -= period_z;
-    if (x.z < real(0)) x.z += period_z;
+    if (x.z >= period_z)
+      x.z -= period_z;
+    if (x.z < real(0))
+      x.z += period_z;
   }
   p.velocity[i] = v;
   p.spin[i] = w;

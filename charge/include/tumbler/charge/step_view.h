@@ -11,28 +11,29 @@ namespace tumbler::charge {
 
 /// Particle fields, one array each (structure of arrays; index = particle slot).
 struct ParticleView {
-  Vec3* position;        ///< centre, inertial frame [m]
-  Vec3* velocity;        ///< at the half step (leapfrog) [m/s]
-  Vec3* spin;            ///< angular velocity at the half step [rad/s]
-  Vec3* force;           ///< total force of the current step [N]
-  Vec3* torque;          ///< total torque of the current step [N m]
-  real* radius;          ///< [m]
-  real* mass;            ///< [kg]
-  real* inertia;         ///< moment of inertia (2/5) m r^2 of a solid sphere [kg m^2]
-  int* material;         ///< index into the material table
-  int* id;               ///< persistent identity (slots are reordered by the cell sort)
+  Vec3* position;                 ///< centre, inertial frame [m]
+  Vec3* velocity;                 ///< at the half step (leapfrog) [m/s]
+  Vec3* spin;                     ///< angular velocity at the half step [rad/s]
+  Vec3* force;                    ///< total force of the current step [N]
+  Vec3* torque;                   ///< total torque of the current step [N m]
+  real* radius;                   ///< [m]
+  real* mass;                     ///< [kg]
+  real* inertia;                  ///< moment of inertia (2/5) m r^2 of a solid sphere [kg m^2]
+  int* material;                  ///< index into the material table
+  int* id;                        ///< persistent identity (slots are reordered by the cell sort)
   Vec3* position_at_build;        ///< inertial position when the lists were built
   Vec3* shell_position_at_build;  ///< shell-frame position when the lists were built
-  real* wall_torque;     ///< z torque about the axis of this particle's wall forces on the walls, summed over steps [N m]
+  real*
+      wall_torque;  ///< z torque about the axis of this particle's wall forces on the walls, summed over steps [N m]
   int count;
 };
 
 /// Verlet lists in compressed rows: entries offset[i] .. offset[i+1]-1 belong to particle i.
 /// Each entry carries the history of its contact, so a step updates it in place.
 struct NeighbourListView {
-  int* offset;               ///< count + 1
-  int* partner;              ///< particle slot (particle list) or triangle index (wall list)
-  ContactHistory* history;   ///< one per entry
+  int* offset;              ///< count + 1
+  int* partner;             ///< particle slot (particle list) or triangle index (wall list)
+  ContactHistory* history;  ///< one per entry
 };
 
 /// The wear and contact-stress measures accumulated per wall triangle (ChargeSetup::
@@ -56,10 +57,10 @@ inline constexpr int wall_wear_quantity_count = 11;
 /// Triangle walls, stored in the frame turning with the shell (the mill's liners, lifters and
 /// end walls are bolted to it; a wall that does not turn uses omega = 0).
 struct TriangleWallView {
-  Vec3* vertex;              ///< current vertex positions, shell frame [m]
-  Vec3* vertex_velocity;     ///< vertex velocities relative to the shell frame (deforming liner) [m/s]
-  int* triangle;             ///< three vertex indices per triangle
-  int* triangle_material;    ///< material of each triangle
+  Vec3* vertex;           ///< current vertex positions, shell frame [m]
+  Vec3* vertex_velocity;  ///< vertex velocities relative to the shell frame (deforming liner) [m/s]
+  int* triangle;          ///< three vertex indices per triangle
+  int* triangle_material;  ///< material of each triangle
   /// Per triangle, 1 where a solid lies behind it (its normal (b - a) x (c - a) points out of the
   /// solid): a centre that got behind its plane over its face is pushed back out, not through.
   /// 0: a two-sided sheet (a baffle from STL). Null: all two-sided.
@@ -71,13 +72,13 @@ struct TriangleWallView {
   /// Wear accumulators, [WallWearQuantity][triangle] (double whatever `real` is, since they
   /// sum many small increments); null when not recorded.
   double* wear;
-  real wear_impact_speed;    ///< v0 of impact_excess_energy [m/s]
-  real wear_peak_angle;      ///< alpha0 of the impact-angle weight [rad]
+  real wear_impact_speed;  ///< v0 of impact_excess_energy [m/s]
+  real wear_peak_angle;    ///< alpha0 of the impact-angle weight [rad]
   int triangle_count;
   int vertex_count;
   // Uniform bins over the triangles (shell frame) for building the wall lists.
-  int* bin_offset;           ///< bin_count + 1
-  int* bin_triangle;         ///< triangles of each bin
+  int* bin_offset;    ///< bin_count + 1
+  int* bin_triangle;  ///< triangles of each bin
   Vec3 bin_origin;
   real bin_size;
   int bins_x, bins_y, bins_z;
@@ -85,27 +86,27 @@ struct TriangleWallView {
 
 /// Uniform cell grid over the particles (inertial frame) for building the particle lists.
 struct CellGridView {
-  int* cell_start;    ///< first sorted slot of each cell, or -1 if empty
-  int* cell_end;      ///< one past the last
+  int* cell_start;  ///< first sorted slot of each cell, or -1 if empty
+  int* cell_end;    ///< one past the last
   Vec3 origin;
   real cell_size;
   int cells_x, cells_y, cells_z;
-  int periodic_z;     ///< 1: z wraps with period `period_z`, origin.z = 0
+  int periodic_z;  ///< 1: z wraps with period `period_z`, origin.z = 0
   real period_z;
 };
 
 /// Log-binned spectra of the energy dissipated per collision, by pair type.
 /// Layout: [pair_type][kind][bin], kind 0 = normal, 1 = shear.
 struct CollisionSpectrumView {
-  double* energy;                   ///< summed dissipated energy of the collisions in a bin [J]
-  unsigned long long* count;        ///< number of collisions in a bin
-  double* useful_energy;            ///< [pair_type]: normal energy of collisions above the threshold
-  unsigned long long* useful_count; ///< [pair_type]
-  double log10_min_energy;          ///< lower edge of bin 0
+  double* energy;             ///< summed dissipated energy of the collisions in a bin [J]
+  unsigned long long* count;  ///< number of collisions in a bin
+  double* useful_energy;      ///< [pair_type]: normal energy of collisions above the threshold
+  unsigned long long* useful_count;  ///< [pair_type]
+  double log10_min_energy;           ///< lower edge of bin 0
   double bins_per_decade;
   int bins;
-  int material_count;               ///< particle and wall materials together
-  double useful_threshold;          ///< normal dissipated energy of a useful impact [J]
+  int material_count;       ///< particle and wall materials together
+  double useful_threshold;  ///< normal dissipated energy of a useful impact [J]
 };
 
 /// Everything of one step that is not an array.

@@ -12,9 +12,9 @@ enum class TriangleFeature : int { face = 0, edge = 1, vertex = 2 };
 
 /// Closest point of a triangle to a point.
 struct TriangleClosestPoint {
-  Vec3 point;              ///< closest point on the triangle
-  real w0, w1, w2;         ///< its barycentric weights (sum 1, all >= 0)
-  TriangleFeature feature; ///< interior, an edge, or a vertex
+  Vec3 point;               ///< closest point on the triangle
+  real w0, w1, w2;          ///< its barycentric weights (sum 1, all >= 0)
+  TriangleFeature feature;  ///< interior, an edge, or a vertex
 };
 
 /// Closest point on triangle (a, b, c) to p by Voronoi regions of the vertices, edges and
@@ -22,10 +22,12 @@ struct TriangleClosestPoint {
 TUMBLER_HD_INLINE TriangleClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const real d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return {a, 1, 0, 0, TriangleFeature::vertex};
+  if (d1 <= 0 && d2 <= 0)
+    return {a, 1, 0, 0, TriangleFeature::vertex};
   const Vec3 bp = p - b;
   const real d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return {b, 0, 1, 0, TriangleFeature::vertex};
+  if (d3 >= 0 && d4 <= d3)
+    return {b, 0, 1, 0, TriangleFeature::vertex};
   const real vc = d1 * d4 - d3 * d2;
   if (vc <= 0 && d1 >= 0 && d3 <= 0) {
     const real v = d1 / (d1 - d3);
@@ -33,7 +35,8 @@ TUMBLER_HD_INLINE TriangleClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a,
   }
   const Vec3 cp = p - c;
   const real d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return {c, 0, 0, 1, TriangleFeature::vertex};
+  if (d6 >= 0 && d5 <= d6)
+    return {c, 0, 0, 1, TriangleFeature::vertex};
   const real vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) {
     const real w = d2 / (d2 - d6);
@@ -51,17 +54,20 @@ TUMBLER_HD_INLINE TriangleClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a,
 
 /// A sphere's contact with one triangle, before the smooth-wall rule.
 struct WallContact {
-  int touching;  ///< 0: no contact
-  Vec3 normal;   ///< unit, from the centre toward where the push comes from (-push direction)
-  real distance; ///< centre's distance in front of the surface; < 0 behind it
+  int touching;   ///< 0: no contact
+  Vec3 normal;    ///< unit, from the centre toward where the push comes from (-push direction)
+  real distance;  ///< centre's distance in front of the surface; < 0 behind it
 };
 
 /// The two-sided rule (a sheet, or a one-sided wall's convex corner): the closest point pushes
 /// the centre away from itself when it is closer than the radius.
-TUMBLER_HD_INLINE WallContact two_sided_contact(Vec3 centre, real radius, const TriangleClosestPoint& closest) {
+TUMBLER_HD_INLINE WallContact two_sided_contact(Vec3 centre,
+                                                real radius,
+                                                const TriangleClosestPoint& closest) {
   const Vec3 r = closest.point - centre;
   const real d2 = norm2(r);
-  if (d2 >= radius * radius || d2 == real(0)) return {0, Vec3{0, 0, 0}, 0};
+  if (d2 >= radius * radius || d2 == real(0))
+    return {0, Vec3{0, 0, 0}, 0};
   const real d = std::sqrt(d2);
   return {1, (real(1) / d) * r, d};
 }
@@ -82,15 +88,17 @@ TUMBLER_HD_INLINE WallContact two_sided_contact(Vec3 centre, real radius, const 
 ///    drops this candidate, its point lying in the face's plane.
 /// Deeper than r is not a contact: the wall lists reach r plus the skin, and the far face of a
 /// thin part must not catch a ball in front of its near face.
-TUMBLER_HD_INLINE WallContact one_sided_contact(Vec3 centre, real radius, Vec3 a, Vec3 b, Vec3 c,
-                                                const TriangleClosestPoint& closest) {
+TUMBLER_HD_INLINE WallContact one_sided_contact(
+    Vec3 centre, real radius, Vec3 a, Vec3 b, Vec3 c, const TriangleClosestPoint& closest) {
   const Vec3 n_raw = cross(b - a, c - a);
   const real n_len = std::sqrt(norm2(n_raw));
-  if (!(n_len > real(0))) return {0, Vec3{0, 0, 0}, 0};  // degenerate triangle: no face to push from
+  if (!(n_len > real(0)))
+    return {0, Vec3{0, 0, 0}, 0};  // degenerate triangle: no face to push from
   const Vec3 n = (real(1) / n_len) * n_raw;
   const real h = dot(centre - a, n);
   if (closest.feature == TriangleFeature::face) {
-    if (h >= radius || h <= -radius) return {0, Vec3{0, 0, 0}, 0};
+    if (h >= radius || h <= -radius)
+      return {0, Vec3{0, 0, 0}, 0};
     return {1, real(-1) * n, h};
   }
   WallContact edge = two_sided_contact(centre, radius, closest);
@@ -105,10 +113,10 @@ TUMBLER_HD_INLINE WallContact one_sided_contact(Vec3 centre, real radius, Vec3 a
 /// A sphere-triangle contact candidate, before the smooth-wall rule is applied.
 struct TriangleContactCandidate {
   TriangleClosestPoint closest;
-  Vec3 normal;       ///< unit vector from the sphere's centre to the closest point
-  real distance;     ///< centre to closest point
-  int entry;         ///< index of the wall-list entry (triangle) it came from
-  int accepted;      ///< set by select_smooth_wall_contacts
+  Vec3 normal;    ///< unit vector from the sphere's centre to the closest point
+  real distance;  ///< centre to closest point
+  int entry;      ///< index of the wall-list entry (triangle) it came from
+  int accepted;   ///< set by select_smooth_wall_contacts
 };
 
 /// Chooses which candidate contacts of one sphere are real, so that a wall made of many
@@ -134,21 +142,28 @@ struct TriangleContactCandidate {
 /// corner a liner is built with).
 constexpr double smooth_wall_max_bend_cos = 0.99619469809174553;
 
-TUMBLER_HD_INLINE void select_smooth_wall_contacts(TriangleContactCandidate* c, int count, real tol) {
+TUMBLER_HD_INLINE void select_smooth_wall_contacts(TriangleContactCandidate* c,
+                                                   int count,
+                                                   real tol) {
   for (int pass = 0; pass < 3; ++pass) {
     const TriangleFeature feature = static_cast<TriangleFeature>(pass);
     for (int a = 0; a < count; ++a) {
-      if (c[a].closest.feature != feature) continue;
+      if (c[a].closest.feature != feature)
+        continue;
       int keep = 1;
       for (int b = 0; b < count && keep; ++b) {
-        if (!c[b].accepted) continue;
-        if (norm2(c[a].closest.point - c[b].closest.point) <= tol * tol) keep = 0;
-        if (feature != TriangleFeature::face && dot(c[a].normal, c[b].normal) >= real(smooth_wall_max_bend_cos))
+        if (!c[b].accepted)
+          continue;
+        if (norm2(c[a].closest.point - c[b].closest.point) <= tol * tol)
+          keep = 0;
+        if (feature != TriangleFeature::face &&
+            dot(c[a].normal, c[b].normal) >= real(smooth_wall_max_bend_cos))
           keep = 0;
         if (feature != TriangleFeature::face && c[b].closest.feature == TriangleFeature::face) {
           // Plane of the accepted face, oriented towards the sphere (its normal is -c[b].normal).
           const real height = dot(c[a].closest.point - c[b].closest.point, c[b].normal);
-          if (height >= -tol) keep = 0;
+          if (height >= -tol)
+            keep = 0;
         }
       }
       c[a].accepted = keep;

@@ -12,12 +12,24 @@ struct Vec3 {
   real x, y, z;
 };
 
-TUMBLER_HD_INLINE Vec3 make_vec3(real x, real y, real z) { return Vec3{x, y, z}; }
-TUMBLER_HD_INLINE Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-TUMBLER_HD_INLINE Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-TUMBLER_HD_INLINE Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
-TUMBLER_HD_INLINE Vec3 operator*(real s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
-TUMBLER_HD_INLINE Vec3 operator*(Vec3 a, real s) { return {s * a.x, s * a.y, s * a.z}; }
+TUMBLER_HD_INLINE Vec3 make_vec3(real x, real y, real z) {
+  return Vec3{x, y, z};
+}
+TUMBLER_HD_INLINE Vec3 operator+(Vec3 a, Vec3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+TUMBLER_HD_INLINE Vec3 operator-(Vec3 a, Vec3 b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+TUMBLER_HD_INLINE Vec3 operator-(Vec3 a) {
+  return {-a.x, -a.y, -a.z};
+}
+TUMBLER_HD_INLINE Vec3 operator*(real s, Vec3 a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+TUMBLER_HD_INLINE Vec3 operator*(Vec3 a, real s) {
+  return {s * a.x, s * a.y, s * a.z};
+}
 TUMBLER_HD_INLINE Vec3& operator+=(Vec3& a, Vec3 b) {
   a.x += b.x;
   a.y += b.y;
@@ -30,12 +42,18 @@ TUMBLER_HD_INLINE Vec3& operator-=(Vec3& a, Vec3 b) {
   a.z -= b.z;
   return a;
 }
-TUMBLER_HD_INLINE real dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+TUMBLER_HD_INLINE real dot(Vec3 a, Vec3 b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 TUMBLER_HD_INLINE Vec3 cross(Vec3 a, Vec3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-TUMBLER_HD_INLINE real norm2(Vec3 a) { return dot(a, a); }
-TUMBLER_HD_INLINE real norm(Vec3 a) { return std::sqrt(dot(a, a)); }
+TUMBLER_HD_INLINE real norm2(Vec3 a) {
+  return dot(a, a);
+}
+TUMBLER_HD_INLINE real norm(Vec3 a) {
+  return std::sqrt(dot(a, a));
+}
 
 /// Rotation of a vector about the z axis by an angle whose cosine and sine are given.
 TUMBLER_HD_INLINE Vec3 rotate_z(Vec3 a, real c, real s) {

@@ -18,6 +18,9 @@
 
 namespace tumbler::meshes {
 
+/// pi, the one definition the project's geometry, sensors and tests use.
+inline constexpr double kPi = 3.14159265358979323846;
+
 /// An angle in degrees wrapped to [0, 360). NaN stays NaN.
 inline double wrap_degrees(double a) {
   double w = std::fmod(a, 360.0);

@@ -109,7 +109,7 @@ HexMesh make_liner_hex_mesh(const LinerProfile& profile, const HexMeshControls& 
 /// The sensor points of lifter k in the shell frame at axial position z: [0] its tip (u = 0,
 /// v = H, the centre of the top) and [1] its true base (u = 0, v = 0, on the plate surface under
 /// the lifter's centre line), the two nodes whose relative displacement is the lifter's deflection
-/// in pilot_mill.md. Both are vertices of make_liner_hex_mesh's mesh when z is on a layer.
+/// in docs/validation.md. Both are vertices of make_liner_hex_mesh's mesh when z is on a layer.
 /// Throws std::out_of_range for k >= lifter_count; calls check_profile.
 std::array<std::array<double, 3>, 2> lifter_tip_and_base(const LinerProfile& profile,
                                                          unsigned k,

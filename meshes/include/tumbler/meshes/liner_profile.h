@@ -72,8 +72,12 @@ void check_profile(const LinerProfile& profile);
 /// Chamfer height hc = (base - top)/2 / tan(face angle) [m]; 0 when top == base. No checks.
 double chamfer_height(const LinerProfile& profile);
 
-/// Sensor angle [deg, in [0, 360)] of lifter k's centre line. No checks.
-double lifter_center_sensor_angle_deg(const LinerProfile& profile, unsigned k);
+/// Sensor angle [deg] of lifter k's centre line at shell angle 0, not wrapped (angle_convention.h
+/// wraps): first_lifter_angle_deg + 360 k / lifter_count (a count of 0 counts as 1). No checks.
+double lifter_centre_sensor_angle_deg(const LinerProfile& profile, unsigned k);
+
+/// Math angle [rad] of the same centre line (from +x, counterclockwise): the sensor angle + 180 deg.
+double lifter_centre_math_angle_rad(const LinerProfile& profile, unsigned k);
 
 /// The opening between two adjacent lifters at the plate: the straight distance between where the
 /// leading side of one lifter and the trailing side of the next meet the plate circle,

@@ -49,6 +49,13 @@ struct ProfileOutline {
 /// angular steps of at most 10 deg. Calls check_profile first.
 ProfileOutline make_outline(const LinerProfile& profile);
 
+/// The point of a profile outline nearest to (x, y) in the cross-section.
+struct OutlinePoint {
+  double distance = 0;   ///< from (x, y) [m]
+  double arclength = 0;  ///< along the outline from its first point [m]
+};
+OutlinePoint nearest_outline_point(const ProfileOutline& outline, double x, double y);
+
 /// Total length of the closed outline, including the closing segment.
 double perimeter(const ProfileOutline& outline);
 

@@ -10,8 +10,8 @@
 
 #include <cmath>
 
+#include "tumbler/structure/kernel/volume_power.h"
 #include "tumbler/structure/mat3.h"
-#include "tumbler/structure/volume_power.h"
 
 namespace tumbler::structure {
 

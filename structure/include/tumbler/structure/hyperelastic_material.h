@@ -20,8 +20,8 @@
 #include <string>
 
 #include "tumbler/structure/dual_number.h"
+#include "tumbler/structure/kernel/volume_power.h"
 #include "tumbler/structure/mat3.h"
-#include "tumbler/structure/volume_power.h"
 
 namespace tumbler::structure {
 
@@ -127,7 +127,8 @@ struct VolumetricFactor {
 
 /// k(J) of the law (formulas at first_piola); one pow (Blatz-Ko) or one log (neo-Hookean).
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE VolumetricFactor<T> volumetric_factor(const MaterialConstants& c, const T& J) {
+TUMBLER_STRUCTURE_HD_INLINE VolumetricFactor<T> volumetric_factor(const MaterialConstants& c,
+                                                                  const T& J) {
   using std::log;
   switch (c.model) {
     case MaterialModel::blatz_ko: {
@@ -152,8 +153,11 @@ TUMBLER_STRUCTURE_HD_INLINE VolumetricFactor<T> volumetric_factor(const Material
 /// The stress from F, its cofactor K = cof F and the volumetric factor of det F (which the
 /// caller has checked to be positive).
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE void first_piola_from(const MaterialConstants& c, const Mat3T<T>& F, const Mat3T<T>& K,
-                                                  const VolumetricFactor<T>& v, Mat3T<T>* P) {
+TUMBLER_STRUCTURE_HD_INLINE void first_piola_from(const MaterialConstants& c,
+                                                  const Mat3T<T>& F,
+                                                  const Mat3T<T>& K,
+                                                  const VolumetricFactor<T>& v,
+                                                  Mat3T<T>* P) {
   switch (c.model) {
     case MaterialModel::blatz_ko: {
       const double mf = c.f * c.mu, mg = c.mu - mf;  // f mu, (1 - f) mu
@@ -230,8 +234,8 @@ TUMBLER_STRUCTURE_HD_INLINE bool strain_energy(const MaterialConstants& c,
       if (c.f != 1.0) {
         // (mu/2) [(tr C^-1 - 3) + (J^(2 beta) - 1) / beta],  tr C^-1 = |F^-1|^2 = |cof F|^2 / J^2
         const T trCinv = double_contraction(K, K) / (J * J);
-        w = w +
-            (1.0 - c.f) * (0.5 * c.mu) * ((trCinv - 3.0) + (volume_power(J, 2.0 * c.beta) - 1.0) / c.beta);
+        w = w + (1.0 - c.f) * (0.5 * c.mu) *
+                    ((trCinv - 3.0) + (volume_power(J, 2.0 * c.beta) - 1.0) / c.beta);
       }
       *W = w;
       return true;

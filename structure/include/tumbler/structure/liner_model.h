@@ -61,7 +61,7 @@ const char* to_string(ElementFormulation);
 /// Linear solver of the Newton steps.
 enum class LinearSolverKind {
   direct,  ///< Trilinos Amesos (KLU): exact; about 2.5x slower than cg_amg on the 54k-DoF pilot slice
-  cg_amg   ///< conjugate gradients with Trilinos ML algebraic multigrid (translation modes given)
+  cg_amg  ///< conjugate gradients with Trilinos ML algebraic multigrid (translation modes given)
 };
 const char* to_string(LinearSolverKind);
 
@@ -92,9 +92,9 @@ struct StructureOptions {
 
 /// Motion of the shell frame and gravity.
 struct FrameState {
-  double angle = 0.0;       ///< theta [rad], counterclockwise
-  double omega = 0.0;       ///< [rad/s]
-  double omega_dot = 0.0;   ///< [rad/s^2]
+  double angle = 0.0;                ///< theta [rad], counterclockwise
+  double omega = 0.0;                ///< [rad/s]
+  double omega_dot = 0.0;            ///< [rad/s^2]
   Vector3 gravity{0.0, -9.81, 0.0};  ///< in the inertial frame [m/s^2]
 };
 
@@ -104,39 +104,41 @@ struct ContactSurface {
   std::vector<std::uint32_t> mesh_vertex;         ///< per surface vertex: its HexMesh vertex
   std::vector<Vector3> reference_position;        ///< per surface vertex, shell frame [m]
   std::vector<std::array<std::uint64_t, 3>> dof;  ///< per surface vertex: global DoF of x, y, z
-  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< surface-vertex indices; normal into the mill
-  std::vector<std::uint32_t> triangle_face;       ///< per triangle: index into HexMesh::faces
+  std::vector<std::array<std::uint32_t, 3>>
+      triangles;                             ///< surface-vertex indices; normal into the mill
+  std::vector<std::uint32_t> triangle_face;  ///< per triangle: index into HexMesh::faces
   std::size_t vertex_count() const { return mesh_vertex.size(); }
 };
 
-/// The sensor of one lifter (pilot_mill.md): two nodes, at the tip and the true base of the lifter,
+/// The sensor of one lifter, as the pilot mill's instrumented lifter measures it: two nodes, at the tip and the true base of the lifter,
 /// and a section through the liner behind it.
 struct LifterSensorDefinition {
   unsigned lifter = 0;
-  Vector3 tip{}, base{};       ///< points in the shell frame; the nearest mesh vertices are used
-  Vector3 tangential{};        ///< unit vector along which the deflection is measured (e_t of the lifter)
-  Vector3 radial_inward{};     ///< unit vector along the lifter's centre line, toward the axis
+  Vector3 tip{}, base{};  ///< points in the shell frame; the nearest mesh vertices are used
+  Vector3 tangential{};  ///< unit vector along which the deflection is measured (e_t of the lifter)
+  Vector3 radial_inward{};  ///< unit vector along the lifter's centre line, toward the axis
   /// Section plane behind the lifter: the mesh's node layer at this radius [m] under the lifter's
   /// footprint; the force is what the rubber inside (radius < section radius) puts on the rest.
   double section_radius = 0.0;
-  double footprint_half_angle = 0.0;  ///< [rad] half the angle the section spans about the lifter's centre line
-  double lifter_angle = 0.0;          ///< math angle of the lifter's centre line [rad]
+  double footprint_half_angle =
+      0.0;  ///< [rad] half the angle the section spans about the lifter's centre line
+  double lifter_angle = 0.0;  ///< math angle of the lifter's centre line [rad]
 };
 
 struct LifterSensorReading {
-  double deflection = 0.0;             ///< (u_tip - u_base) . tangential [m]
+  double deflection = 0.0;  ///< (u_tip - u_base) . tangential [m]
   Vector3 tip_displacement{}, base_displacement{};
-  Vector3 section_force{};             ///< shell frame [N]
-  double section_tangential = 0.0;     ///< section force along tangential [N]
-  double section_radial = 0.0;         ///< along radial_inward [N]
+  Vector3 section_force{};          ///< shell frame [N]
+  double section_tangential = 0.0;  ///< section force along tangential [N]
+  double section_radial = 0.0;      ///< along radial_inward [N]
   std::size_t section_nodes = 0;
 };
 
 struct StressSummary {
-  double max_von_mises = 0.0;          ///< largest cell-average Cauchy von Mises stress [Pa]
-  Vector3 max_von_mises_at{};          ///< reference centre of that cell [m]
+  double max_von_mises = 0.0;              ///< largest cell-average Cauchy von Mises stress [Pa]
+  Vector3 max_von_mises_at{};              ///< reference centre of that cell [m]
   double max_strain_energy_density = 0.0;  ///< [J/m^3]
-  double strain_energy = 0.0;          ///< [J]
+  double strain_energy = 0.0;              ///< [J]
 };
 
 /// A virtual strain gauge / stress probe at a point of the rubber (shell frame, reference
@@ -159,11 +161,11 @@ struct PointProbeReading {
 /// Energies at the last completed integer step t_n = time() - time_step() (after a step the
 /// state holds u^{n+1} and v^{n+1/2}; both energies are evaluated at step n).
 struct EnergyReport {
-  double kinetic = 0.0;          ///< (1/2) v^T M v, v^n = (v^{n-1/2} + v^{n+1/2}) / 2 [J]
-  double strain = 0.0;           ///< integral of W [J]
-  double external_work = 0.0;    ///< work of the surface forces since the last reset [J]
+  double kinetic = 0.0;              ///< (1/2) v^T M v, v^n = (v^{n-1/2} + v^{n+1/2}) / 2 [J]
+  double strain = 0.0;               ///< integral of W [J]
+  double external_work = 0.0;        ///< work of the surface forces since the last reset [J]
   double damping_dissipation = 0.0;  ///< work of the Rayleigh forces since the last reset [J]
-  double body_force_work = 0.0;  ///< work of the frame's body forces since the last reset [J]
+  double body_force_work = 0.0;      ///< work of the frame's body forces since the last reset [J]
 };
 
 struct StaticSolveReport {
@@ -190,7 +192,8 @@ class InvertedElementError : public std::runtime_error {
 /// A time step above the stable one; the message gives the stable value.
 class TimeStepError : public std::invalid_argument {
  public:
-  TimeStepError(const std::string& message, double stable) : std::invalid_argument(message), stable_(stable) {}
+  TimeStepError(const std::string& message, double stable)
+      : std::invalid_argument(message), stable_(stable) {}
   double stable() const noexcept { return stable_; }
 
  private:
@@ -226,18 +229,21 @@ class LinerModel {
                             double contact_damping_per_vertex = 0.0) const;
   /// Sets the explicit step. Throws TimeStepError, naming the stable step
   /// (time_step_safety * critical_time_step(k, c)), when dt exceeds it.
-  void set_time_step(double dt, double contact_stiffness_per_vertex = 0.0,
+  void set_time_step(double dt,
+                     double contact_stiffness_per_vertex = 0.0,
                      double contact_damping_per_vertex = 0.0);
   /// Selective mass scaling of the contact surface: the mass [kg] that must be added to the
   /// contact-surface vertices, each the least that makes it stable at dt (with
   /// time_step_safety) under the contact spring and dashpot; infinity when the cells alone
   /// forbid dt. Nothing changes.
-  double contact_surface_mass_needed(double dt, double contact_stiffness_per_vertex,
+  double contact_surface_mass_needed(double dt,
+                                     double contact_stiffness_per_vertex,
                                      double contact_damping_per_vertex) const;
   /// Adds that mass to the contact-surface vertices (before the first step only: it changes the
   /// lumped mass matrix, so momentum, body forces and kinetic energy all use the scaled mass).
   /// Returns the mass added [kg].
-  double scale_contact_surface_mass(double dt, double contact_stiffness_per_vertex,
+  double scale_contact_surface_mass(double dt,
+                                    double contact_stiffness_per_vertex,
                                     double contact_damping_per_vertex);
   /// The lumped mass of the model [kg], added mass included, and the mass added so far [kg].
   double mass() const;
@@ -298,8 +304,8 @@ class LinerModel {
   /// The probe's reading at the current state, the same on every rank. Collective.
   PointProbeReading read_point_probe(unsigned probe) const;
   /// Running per-cell maxima of the cell von Mises and of the pressure magnitude |p| since the last
-  /// reset, updated from the current state when called (the coupler calls it at its sample
-  /// interval). Over all cells, steel included, like stress_summary. Collective.
+  /// reset, updated from the current state when called (a run's lifter sensors call it at their
+  /// sample interval). Over all cells, steel included, like stress_summary. Collective.
   void update_stress_maxima();
   void reset_stress_maxima();
   /// Largest tracked von Mises over the liner since the reset, and the reference centre of its
@@ -317,7 +323,9 @@ class LinerModel {
   /// Writes the liner's current state as VTU (one piece per rank plus a .pvtu record): displacement and velocity (nodal), von Mises, pressure, strain energy
   /// density, the tracked maxima max_von_mises and max_abs_pressure (zero when never updated),
   /// material and rank (per cell). Returns the file name to list in a .pvd record.
-  std::string write_vtu(const std::string& directory, const std::string& basename, unsigned frame) const;
+  std::string write_vtu(const std::string& directory,
+                        const std::string& basename,
+                        unsigned frame) const;
 
   class Impl;
 
@@ -328,11 +336,14 @@ class LinerModel {
 /// The sensor of lifter k of a profile-generated liner: tip and true base at axial position z, the
 /// lifter's tangential and radial directions, and the section at the node layer nearest to
 /// liner_radius + section_depth under the lifter's base.
-LifterSensorDefinition lifter_sensor_definition(const meshes::LinerProfile& profile, unsigned k, double z,
+LifterSensorDefinition lifter_sensor_definition(const meshes::LinerProfile& profile,
+                                                unsigned k,
+                                                double z,
                                                 double section_depth);
 
 /// Writes a ParaView .pvd collection of (time, file) pairs; rank 0 writes, the others return.
-void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& frames,
+void write_pvd(const std::string& path,
+               const std::vector<std::pair<double, std::string>>& frames,
                MPI_Comm communicator = MPI_COMM_WORLD);
 
 }  // namespace tumbler::structure

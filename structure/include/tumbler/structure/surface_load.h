@@ -19,7 +19,8 @@ using TractionField = std::function<Vector3(const Vector3& X, const Vector3& n)>
 /// 3 values per surface vertex of `surface`; faces that are not contact faces, or that `select`
 /// rejects, carry no load. The outward normal is (x1 - x0) x (x2 - x0) of the face's lexicographic
 /// vertex order, normalised (the HexMesh convention).
-std::vector<double> traction_forces(const meshes::HexMesh& mesh, const ContactSurface& surface,
+std::vector<double> traction_forces(const meshes::HexMesh& mesh,
+                                    const ContactSurface& surface,
                                     const std::function<bool(const meshes::BoundaryFace&)>& select,
                                     const TractionField& traction);
 

@@ -1,0 +1,111 @@
+#pragma once
+/// @file cpu_execution.h
+/// Execution policy of the CPU backend: host buffers and OpenMP loops.
+
+#include <omp.h>
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include "tumbler/execution/host_device.h"
+
+namespace tumbler::execution {
+
+/// A host array with the interface the solver core expects of any backend's buffer.
+template <class T>
+class HostBuffer {
+ public:
+  HostBuffer() = default;
+  HostBuffer(const HostBuffer&) = delete;
+  HostBuffer& operator=(const HostBuffer&) = delete;
+  HostBuffer(HostBuffer&&) noexcept = default;
+  HostBuffer& operator=(HostBuffer&&) noexcept = default;
+
+  void resize(std::size_t n) { data_.resize(n); }
+  void upload(const std::vector<T>& v) { data_ = v; }
+  void download(std::vector<T>& v) const { v = data_; }
+  T* data() { return data_.data(); }
+  const T* data() const { return data_.data(); }
+  std::size_t size() const { return data_.size(); }
+  void swap(HostBuffer& o) { data_.swap(o.data_); }
+
+ private:
+  std::vector<T> data_;
+};
+
+struct CpuExecution {
+  static constexpr bool on_device = false;  ///< whether buffers live in GPU memory
+  template <class T>
+  using Buffer = HostBuffer<T>;
+
+  template <class F>
+  static void for_each(int n, F f) {
+    // Static schedule: particles are sorted by cell, so neighbouring slots cost about the same.
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i)
+      f(i);
+  }
+
+  /// The sum of f(0) .. f(n-1) in fixed blocks, each summed in order in parallel, then the block
+  /// sums in block order: the same additions whatever the thread count. (An OpenMP reduction
+  /// combines per-thread partial sums, so its round-off, and with it the wall torque, changed
+  /// with the thread count although the particles' motion does not.)
+  template <class F>
+  static double sum_of(int n, F f) {
+    constexpr int kBlock = 1024;
+    const int blocks = (n + kBlock - 1) / kBlock;
+    std::vector<double> partial(std::size_t(std::max(blocks, 0)), 0.0);
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < blocks; ++b) {
+      double s = 0;
+      const int end = std::min(n, (b + 1) * kBlock);
+      for (int i = b * kBlock; i < end; ++i)
+        s += f(i);
+      partial[std::size_t(b)] = s;
+    }
+    double s = 0;
+    for (double p : partial)
+      s += p;
+    return s;
+  }
+
+  /// offsets[0] = 0, offsets[i+1] = offsets[i] + counts[i]; returns the total.
+  static int exclusive_scan(const int* counts, int* offsets, int n) {
+    long long total = 0;
+    for (int i = 0; i < n; ++i) {
+      offsets[i] = int(total);
+      total += counts[i];
+    }
+    offsets[n] = int(total);
+    return int(total);
+  }
+
+  /// Stable counting sort of (key, value) pairs with keys in [0, key_range).
+  static void sort_by_key(int* keys, int* values, int n, int key_range) {
+    std::vector<int> start(std::size_t(key_range) + 1, 0);
+    for (int i = 0; i < n; ++i)
+      ++start[keys[i] + 1];
+    for (int c = 0; c < key_range; ++c)
+      start[c + 1] += start[c];
+    std::vector<int> k(n), v(n);
+    for (int i = 0; i < n; ++i) {
+      const int at = start[keys[i]]++;
+      k[at] = keys[i];
+      v[at] = values[i];
+    }
+    std::copy(k.begin(), k.end(), keys);
+    std::copy(v.begin(), v.end(), values);
+  }
+
+  template <class T>
+  static T read(const T* p) {
+    return *p;
+  }
+  template <class T>
+  static void write(T* p, T v) {
+    *p = v;
+  }
+};
+
+}  // namespace tumbler::execution

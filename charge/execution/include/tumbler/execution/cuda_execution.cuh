@@ -1,0 +1,143 @@
+#pragma once
+/// @file cuda_execution.cuh
+/// Execution policy of the CUDA backend: plain device allocations (never managed
+/// memory), one thread per item, thrust for scans, sorts and reductions.
+
+#include <cuda_runtime.h>
+#include <thrust/execution_policy.h>
+#include <thrust/iterator/counting_iterator.h>
+#include <thrust/scan.h>
+#include <thrust/sort.h>
+#include <thrust/transform_reduce.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tumbler/execution/host_device.h"
+
+/// Throws on a CUDA error, naming the call and where it was made.
+#define TUMBLER_CUDA_CHECK(call)                                                                 \
+  do {                                                                                           \
+    const cudaError_t tumbler_error = (call);                                                    \
+    if (tumbler_error != cudaSuccess)                                                            \
+      throw std::runtime_error(std::string("CUDA error in ") + #call + " at " + __FILE__ + ":" + \
+                               std::to_string(__LINE__) + ": " +                                 \
+                               cudaGetErrorString(tumbler_error));                               \
+  } while (0)
+
+namespace tumbler::execution {
+
+template <class T>
+class DeviceBuffer {
+ public:
+  DeviceBuffer() = default;
+  DeviceBuffer(const DeviceBuffer&) = delete;
+  DeviceBuffer& operator=(const DeviceBuffer&) = delete;
+  DeviceBuffer(DeviceBuffer&& o) noexcept { swap(o); }
+  DeviceBuffer& operator=(DeviceBuffer&& o) noexcept {
+    swap(o);
+    return *this;
+  }
+  ~DeviceBuffer() {
+    if (ptr_)
+      cudaFree(ptr_);
+  }
+
+  /// Sets the size; contents are not preserved when the capacity grows.
+  void resize(std::size_t n) {
+    if (n > capacity_) {
+      if (ptr_)
+        TUMBLER_CUDA_CHECK(cudaFree(ptr_));
+      ptr_ = nullptr;
+      const std::size_t grown = n + n / 4;  // room for lists that grow a little between builds
+      TUMBLER_CUDA_CHECK(cudaMalloc(&ptr_, grown * sizeof(T)));
+      capacity_ = grown;
+    }
+    size_ = n;
+  }
+  void upload(const std::vector<T>& v) {
+    resize(v.size());
+    if (!v.empty())
+      TUMBLER_CUDA_CHECK(cudaMemcpy(ptr_, v.data(), v.size() * sizeof(T), cudaMemcpyHostToDevice));
+  }
+  void download(std::vector<T>& v) const {
+    v.resize(size_);
+    if (size_)
+      TUMBLER_CUDA_CHECK(cudaMemcpy(v.data(), ptr_, size_ * sizeof(T), cudaMemcpyDeviceToHost));
+  }
+  T* data() { return ptr_; }
+  const T* data() const { return ptr_; }
+  std::size_t size() const { return size_; }
+  void swap(DeviceBuffer& o) {
+    std::swap(ptr_, o.ptr_);
+    std::swap(size_, o.size_);
+    std::swap(capacity_, o.capacity_);
+  }
+
+ private:
+  T* ptr_ = nullptr;
+  std::size_t size_ = 0, capacity_ = 0;
+};
+
+template <class F>
+__global__ void for_each_kernel(int n, F f) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n)
+    f(i);
+}
+
+struct CudaExecution {
+  static constexpr bool on_device = true;  ///< whether buffers live in GPU memory
+  template <class T>
+  using Buffer = DeviceBuffer<T>;
+  static constexpr int block = 128;
+
+  template <class F>
+  static void for_each(int n, F f) {
+    if (n <= 0)
+      return;
+    for_each_kernel<<<(n + block - 1) / block, block>>>(n, f);
+    TUMBLER_CUDA_CHECK(cudaGetLastError());
+  }
+
+  template <class F>
+  static double sum_of(int n, F f) {
+    if (n <= 0)
+      return 0.0;
+    return thrust::transform_reduce(thrust::device, thrust::counting_iterator<int>(0),
+                                    thrust::counting_iterator<int>(n), f, 0.0,
+                                    thrust::plus<double>());
+  }
+
+  static int exclusive_scan(const int* counts, int* offsets, int n) {
+    thrust::exclusive_scan(thrust::device, counts, counts + n, offsets);
+    int last_offset = 0, last_count = 0;
+    if (n > 0) {
+      TUMBLER_CUDA_CHECK(
+          cudaMemcpy(&last_offset, offsets + n - 1, sizeof(int), cudaMemcpyDeviceToHost));
+      TUMBLER_CUDA_CHECK(
+          cudaMemcpy(&last_count, counts + n - 1, sizeof(int), cudaMemcpyDeviceToHost));
+    }
+    const int total = last_offset + last_count;
+    TUMBLER_CUDA_CHECK(cudaMemcpy(offsets + n, &total, sizeof(int), cudaMemcpyHostToDevice));
+    return total;
+  }
+
+  static void sort_by_key(int* keys, int* values, int n, int /*key_range*/) {
+    thrust::stable_sort_by_key(thrust::device, keys, keys + n, values);
+  }
+
+  template <class T>
+  static T read(const T* p) {
+    T v;
+    TUMBLER_CUDA_CHECK(cudaMemcpy(&v, p, sizeof(T), cudaMemcpyDeviceToHost));
+    return v;
+  }
+  template <class T>
+  static void write(T* p, T v) {
+    TUMBLER_CUDA_CHECK(cudaMemcpy(p, &v, sizeof(T), cudaMemcpyHostToDevice));
+  }
+};
+
+}  // namespace tumbler::execution

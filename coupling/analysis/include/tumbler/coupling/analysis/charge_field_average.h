@@ -1,0 +1,49 @@
+#pragma once
+/// @file charge_field_average.h
+/// Time- and axially-averaged solid fraction and velocity of the charge on a polar grid
+/// (inertial frame), and the toe and shoulder angles read off it.
+///
+/// Angles are in the sensor convention (meshes/angle_convention.h): 0 at the
+/// 9 o'clock position, growing with the mill's (counterclockwise) rotation, so 6 o'clock
+/// is 90 and 3 o'clock is 180.
+
+#include <vector>
+
+#include "tumbler/charge/charge_solver.h"
+
+namespace tumbler::coupling::analysis {
+
+class ChargeFieldAverage {
+ public:
+  /// Grid of `radial_bins` rings on [0, outer_radius] and `angular_bins` sectors; `length` is
+  /// the simulated length over which the field is averaged axially.
+  ChargeFieldAverage(double outer_radius, double length, int radial_bins, int angular_bins);
+
+  /// Adds one sample: each particle's volume goes to the cell of its centre.
+  void add(const charge::ParticleSnapshot& p);
+
+  int samples() const { return samples_; }
+  const std::vector<double>& radius_edges() const { return r_edges_; }
+  const std::vector<double>& angle_edges_deg() const { return a_edges_; }
+  /// [radial][angular], row major.
+  std::vector<double> solid_fraction() const;
+  std::vector<double> radial_velocity() const;
+  std::vector<double> tangential_velocity() const;
+
+  struct ToeShoulder {
+    double toe_deg, shoulder_deg;
+    bool found;
+  };
+  /// Reads the toe and shoulder off the angular profile of the solid fraction in the ring
+  /// [r_inner, r_outer] (a band just inside the lifter tips): the charge is the arc around
+  /// the profile's maximum where the solid fraction exceeds half of it; the toe is the
+  /// arc's start and the shoulder its end, both interpolated between sectors.
+  ToeShoulder toe_and_shoulder(double r_inner, double r_outer) const;
+
+ private:
+  double outer_, length_;
+  int nr_, na_, samples_ = 0;
+  std::vector<double> r_edges_, a_edges_, volume_, vr_, vt_;
+};
+
+}  // namespace tumbler::coupling::analysis

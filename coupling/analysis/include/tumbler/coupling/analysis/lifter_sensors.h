@@ -1,0 +1,119 @@
+#pragma once
+/// @file lifter_sensors.h
+/// What an instrumented liner records in a coupled run: per sensor lifter its deflection (tip
+/// minus true base, tangential), the contact force on its faces, the section force behind it and
+/// a strain gauge in its rubber, each as a time series and binned against the lifter angle; the
+/// stress probes; the largest von Mises stress over time and per revolution at full speed.
+///
+/// Angles follow the sensor convention (meshes/angle_convention.h): 0 at 9 o'clock, growing
+/// with the rotation, so a lifter passes the bottom at 90.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "tumbler/charge/vec3.h"
+#include "tumbler/coupling/analysis/angle_binned_signal.h"
+#include "tumbler/coupling/analysis/signature_features.h"
+#include "tumbler/coupling/case/case_parameters.h"
+#include "tumbler/meshes/hex_mesh.h"
+
+namespace tumbler::structure {
+class LinerModel;
+}
+
+namespace tumbler::coupling::analysis {
+
+using Point3 = std::array<double, 3>;
+
+/// A lifter's own frame (shell frame): e_r outward along its centre line, e_t along the rotation.
+struct LifterFrame {
+  Point3 er, et;
+  double sensor_angle_deg;  ///< at shell angle 0, sensor convention, not wrapped
+};
+
+LifterFrame lifter_frame(const meshes::LinerProfile& profile, unsigned lifter);
+
+/// The point (u, v) of a lifter's frame (u along e_t, v up from the plate surface) at axial z.
+Point3 lifter_point(const meshes::LinerProfile& profile,
+                    const LifterFrame& frame,
+                    std::array<double, 2> uv,
+                    double z);
+
+/// What one sensor lifter records.
+struct LifterRecord {
+  unsigned lifter = 0;
+  LifterFrame frame{};
+  unsigned sensor = 0, gauge = 0;       ///< the model's lifter sensor and strain-gauge probe
+  std::vector<std::uint32_t> vertices;  ///< contact-surface vertices of the lifter's faces
+  Point3 impulse{0, 0, 0};              ///< on the lifter since the last sample [N s]
+  double impulse_time = 0;
+  std::vector<double> time, angle, revolution, deflection, force, force_t, force_r, section_t,
+      section_r, strain;
+  AngleBinnedSignal deflection_bins, force_bins, section_bins, strain_bins;
+};
+
+/// A stress probe at a point of the first sensor lifter.
+struct StressProbe {
+  Point3 point{};
+  unsigned probe = 0;
+  std::vector<double> von_mises, pressure, strain;
+};
+
+/// A lifter's signature over its steady passages: the -deflection's per-angle statistics and
+/// its features.
+struct LifterSignature {
+  int first_revolution =
+      0;  ///< of AngleBinnedSignal's count (passages of the lifter through 0 deg)
+  AngleProfile deflection;
+  SignatureFeatures features;  ///< of -deflection's per-angle mean (loaded is positive)
+};
+
+/// Features of the first sensor lifter's signature (for summaries and tests).
+struct SignatureSummary {
+  bool found = false;
+  double toe_deg = 0, shoulder_deg = 0, largest_peak_deg = 0, peak_spacing_deg = 0;
+  double peak_contact_force =
+      0;                       ///< largest per-angle mean of the lifter's contact force (slice) [N]
+  double peak_deflection = 0;  ///< largest per-angle mean of -deflection [m]
+};
+
+class LinerSensors {
+ public:
+  /// Registers the sensors of the case's Sensors subsection on `model` (built on `mesh`). Throws
+  /// CaseError naming the parameter for a sensor point outside the rubber.
+  LinerSensors(const cases::Case& c, const meshes::HexMesh& mesh, structure::LinerModel& model);
+
+  /// Adds one exchange's vertex impulses (contact-surface vertex i, shell frame [N s]) over
+  /// `duration` [s] to each lifter's contact force.
+  void record_impulse(const std::vector<charge::Vec3>& impulse, double duration);
+  /// From now on the run is at full speed (shell angle `shell_angle` [rad]): signatures are
+  /// binned and the stress maxima start afresh.
+  void start_steady_state(double shell_angle);
+  /// Records every sensor and probe at the current state.
+  void sample(double time, double shell_angle);
+
+  const std::vector<LifterRecord>& lifters() const { return lifters_; }
+  const std::vector<StressProbe>& probes() const { return probes_; }
+  const std::vector<double>& stress_time() const { return stress_time_; }
+  const std::vector<double>& max_von_mises() const { return max_von_mises_; }
+  const std::vector<double>& revolution_max_von_mises() const { return revolution_max_von_mises_; }
+  const structure::LinerModel& model() const { return model_; }
+
+  /// The signature of one lifter's record from its second full passage at full speed on (or the
+  /// first, or any there is).
+  LifterSignature signature(const LifterRecord& record) const;
+  SignatureSummary signature_summary() const;
+
+ private:
+  int first_steady_revolution(const LifterRecord& r) const;
+
+  structure::LinerModel& model_;
+  std::vector<LifterRecord> lifters_;
+  std::vector<StressProbe> probes_;
+  std::vector<double> stress_time_, max_von_mises_, revolution_max_von_mises_;
+  double steady_angle_ = -1;  ///< shell angle at full speed [rad]; < 0 before
+  int revolution_of_max_ = -1;
+};
+
+}  // namespace tumbler::coupling::analysis

@@ -1,0 +1,36 @@
+#pragma once
+/// @file mill_run.h
+/// A mill run: settle, spin up, turn; measure power, collision spectra, the averaged charge field
+/// and the energy balance, and with a deformable liner the lifter sensors, liner stress and wear;
+/// write the HDF5 result, ParaView frames and plots.
+
+#include <string>
+#include <vector>
+
+#include "tumbler/coupling/analysis/lifter_sensors.h"
+#include "tumbler/coupling/case/case_parameters.h"
+#include "tumbler/coupling/exchange/liner_coupler.h"
+
+namespace tumbler::coupling::app {
+
+struct RunSummary {
+  std::string result_file;
+  double mean_power_full_length_W = 0;  ///< from the 2nd revolution on (all if fewer)
+  double toe_deg = 0, shoulder_deg = 0;
+  bool toe_found = false;
+  long long particles = 0;
+  double particle_steps_per_second = 0;
+  // A deformable liner's run:
+  bool coupled = false;
+  int charge_steps_per_exchange = 0;
+  double structure_time_step = 0;
+  exchange::CouplingTimers timers;
+  analysis::SignatureSummary signature;
+  std::vector<double> energy_relative_residual;  ///< per completed revolution
+};
+
+/// Builds the model (throws CaseInputError naming file, line and parameter before any
+/// file is written) and runs it. `progress`: draw a progress bar on stderr.
+RunSummary run_mill(const cases::Case& c, bool progress);
+
+}  // namespace tumbler::coupling::app

@@ -1,0 +1,456 @@
+#include "tumbler/coupling/app/mill_run.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "tumbler/coupling/analysis/charge_containment.h"
+#include "tumbler/coupling/analysis/charge_field_average.h"
+#include "tumbler/coupling/analysis/energy_ledger.h"
+#include "tumbler/coupling/analysis/power_record.h"
+#include "tumbler/coupling/analysis/wear_totals.h"
+#include "tumbler/coupling/app/plot_module.h"
+#include "tumbler/coupling/app/run_schedule.h"
+#include "tumbler/coupling/case/case_error.h"
+#include "tumbler/coupling/case/liner_mesh.h"
+#include "tumbler/coupling/io/result_file.h"
+#include "tumbler/coupling/io/run_frames.h"
+#include "tumbler/coupling/io/run_results.h"
+#include "tumbler/meshes/angle_convention.h"
+
+#ifndef TUMBLER_VERSION
+#define TUMBLER_VERSION "0"
+#endif
+
+namespace tumbler::coupling::app {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using meshes::kPi;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// A CaseError of the model as the case file's error: file, line, parameter, message.
+cases::CaseInputError case_input_error(const cases::Case& c, const cases::CaseError& e) {
+  const int line = cases::find_parameter_line(c.text, e.parameter());
+  return cases::CaseInputError(c.source + (line ? ":" + std::to_string(line) : std::string()) +
+                               ": " + e.parameter() + ": " + e.what());
+}
+
+int mpi_rank_count() {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
+/// Progress on one terminal line: revolutions, simulated time, rate, time left.
+void draw_progress(double done_fraction, double revolutions, double t, double rate, double left_s) {
+  const int width = 30;
+  const int filled = int(done_fraction * width);
+  std::fprintf(stderr,
+               "\r[%s%s] %5.1f%%  rev %5.2f  t %7.3f s  %.3g particle-steps/s  left %4.0f s ",
+               std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+               100 * done_fraction, revolutions, t, rate, left_s);
+  std::fflush(stderr);
+}
+
+/// What the liner is in a run: the deformable model coupled to the charge, or its contact surface
+/// as a rigid wall. Built and checked before any file is written.
+struct Liner {
+  std::unique_ptr<exchange::LinerCoupler> coupler;  ///< null for a rigid liner
+  meshes::SurfaceMesh wall;
+};
+
+/// Everything a mill run holds, phase by phase (step-44's Solid::run(): build, schedule, loop,
+/// write). Build checks the case before anything is written.
+class MillRun {
+ public:
+  MillRun(const cases::Case& c, bool progress);
+  RunSummary run();
+
+ private:
+  // build
+  void build_model();
+  void print_setup() const;
+  // loop
+  void loop();
+  void advance(long long steps, const RunSchedule::ShellSpeed& speed);
+  void start_full_speed();
+  void take_power_sample(long long power_steps, double omega, bool full_speed);
+  void write_frame();
+  analysis::EnergyLedger::State energy_state() const;
+  // write
+  RunSummary write();
+  void write_coupled_results(RunSummary& s, double steady_duration);
+  void print_summary(const RunSummary& s, double seconds) const;
+
+  const cases::Case& c_;
+  const bool progress_;
+  Liner liner_;
+  cases::MillModel m_;
+  charge::Backend backend_ = charge::Backend::cpu;
+  std::unique_ptr<charge::ChargeSolver> solver_;
+  std::unique_ptr<analysis::LinerSensors> sensors_;
+  std::unique_ptr<analysis::WearTotals> wear_;
+  std::optional<RunSchedule> schedule_;
+  std::unique_ptr<io::ResultFile> result_;
+  std::optional<io::RunFrames> frames_;
+  std::optional<analysis::PowerRecord> power_;
+  std::optional<analysis::ChargeFieldAverage> field_;
+  std::optional<analysis::EnergyLedger> ledger_;
+  analysis::ChargeContainment containment_;
+  double drive_work_ = 0;  ///< slice [J]
+  double angle_at_ramp_end_ = 0;
+  int revolution_index_ = 0;
+  long long sample_ = 0;
+  bool steady_ = false;
+  Clock::time_point wall_start_, steady_wall_start_;
+};
+
+MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progress) {
+  if (c.coupling.deformable && mpi_rank_count() > 1)
+    throw cases::CaseInputError(
+        c.source +
+        ": Coupling/Liner: a coupled run uses one MPI rank (the charge is not "
+        "distributed); run it without mpirun");
+  try {
+    build_model();
+  } catch (const cases::CaseError& e) {
+    throw case_input_error(c, e);
+  }
+  if (c.run.backend == "cuda" || (c.run.backend == "auto" && charge::cuda_device_available()))
+    backend_ = charge::Backend::cuda;
+  schedule_.emplace(c, m_.setup.time_step, m_.omega,
+                    liner_.coupler ? liner_.coupler->plan().charge_steps_per_exchange : 1,
+                    bool(liner_.coupler));
+  print_setup();
+}
+
+void MillRun::build_model() {
+  if (c_.coupling.deformable) {
+    liner_.coupler = std::make_unique<exchange::LinerCoupler>(c_);
+    liner_.wall = liner_.coupler->charge_wall();
+  } else {
+    liner_.wall = cases::rigid_liner_wall(c_);
+  }
+  m_ = cases::build_mill_model(c_.mill, &liner_.wall);
+  if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
+    coupler->apply(coupler->plan_exchange(m_), m_);
+    sensors_ = std::make_unique<analysis::LinerSensors>(c_, coupler->mesh(), coupler->model());
+    wear_ = std::make_unique<analysis::WearTotals>(
+        analysis::map_surface_triangles(liner_.wall, coupler->mesh(), c_.mill.profile),
+        c_.coupling.wear);
+  }
+  m_.setup.useful_impact_energy = c_.run.useful_impact_energy;
+  m_.setup.record_vertex_impulse = bool(liner_.coupler);
+  m_.setup.record_wall_wear = bool(liner_.coupler);
+  m_.setup.wear_impact_speed = c_.coupling.wear.impact_speed_threshold;
+  m_.setup.wear_peak_impact_angle_deg = c_.coupling.wear.peak_impact_angle_deg;
+}
+
+void MillRun::print_setup() const {
+  const double dt = m_.setup.time_step;
+  const double R = c_.mill.profile.liner_radius;
+  const bool cuda = backend_ == charge::Backend::cuda;
+  std::printf("Tumbler %s: %s\n", TUMBLER_VERSION, c_.source.c_str());
+  std::printf(
+      "  mill: D = %.3f m, slice %.3f m of %.3f m, %u lifters, J = %.2f, %.0f%% of critical "
+      "(N_c = %.2f rpm, %.2f rpm, omega = %.3f rad/s)\n",
+      2 * R, c_.mill.slice_length, c_.mill.full_length, c_.mill.profile.lifter_count,
+      c_.mill.filling, 100 * c_.mill.fraction_of_critical, m_.critical_speed_rpm,
+      m_.omega * 60 / (2 * kPi), m_.omega);
+  std::printf("  charge: %zu particles, %.2f kg in the slice; walls: %zu triangles\n",
+              m_.setup.position.size(), m_.charge_mass, m_.walls.triangle_count());
+  std::printf(
+      "  time step %.3e s = shortest contact time %.3e s / %.1f (impact speed %.2f m/s); "
+      "stable limit %.3e s; Rayleigh step %.3e s (dt = %.2f of it)\n",
+      dt, m_.shortest_contact_time, m_.shortest_contact_time / dt, m_.impact_speed,
+      m_.stable_time_step, m_.rayleigh_time_step, dt / m_.rayleigh_time_step);
+  std::printf("  backend %s%s, precision %s\n", cuda ? "cuda " : "cpu",
+              cuda ? charge::cuda_device_name().c_str() : "", charge::precision_name);
+  const exchange::LinerCoupler* coupler = liner_.coupler.get();
+  if (!coupler) {
+    std::printf("  rigid liner: the liner mesh's contact surface, undeformed\n");
+    return;
+  }
+  const exchange::ExchangePlan& plan = coupler->plan();
+  std::printf(
+      "  deformable liner: %llu hexahedra, %llu DoFs, %s; structure step %.3e s (stable %.3e s "
+      "with a "
+      "contact spring of %.3g N/m and dashpot of %.3g N s/m per surface vertex): %d charge step(s) "
+      "per "
+      "exchange\n",
+      (unsigned long long)coupler->cell_count(), (unsigned long long)coupler->dof_count(),
+      c_.mill.periodic ? "periodic charge slice on a plane-strain liner slice"
+                       : "end walls on a liner of the same length",
+      plan.structure_time_step, coupler->stable_structure_time_step(), plan.contact_stiffness,
+      plan.contact_damping, plan.charge_steps_per_exchange);
+  std::printf("  exchange: %s\n", plan.why.c_str());
+  if (coupler->added_mass() > 0)
+    std::printf(
+        "  selective mass scaling: %.4g kg added to the contact-surface vertices, %.2f%% of the "
+        "liner's "
+        "%.4g kg (Coupling/Added mass limit %.2f%%)\n",
+        coupler->added_mass(), 100 * coupler->added_mass() / plan.liner_mass, plan.liner_mass,
+        100 * c_.coupling.added_mass_limit);
+  if (plan.charge_step_reduced())
+    std::printf(
+        "  the charge steps at %.3e s, the largest step the structure allows within Coupling/Added "
+        "mass "
+        "limit: its own step was longer; a coarser liner mesh (Liner mesh) or a larger limit would "
+        "allow "
+        "a longer one\n",
+        dt);
+}
+
+RunSummary MillRun::run() {
+  // Output only after every check passed.
+  const fs::path dir = c_.run.output_directory;
+  fs::create_directories(dir);
+  result_ = std::make_unique<io::ResultFile>((dir / "result.h5").string());
+  const bool cuda = backend_ == charge::Backend::cuda;
+  io::write_case(
+      *result_, c_, TUMBLER_VERSION,
+      {cuda ? "cuda" : "cpu", cuda ? charge::cuda_device_name() : "cpu", charge::precision_name},
+      m_.setup.time_step, m_.setup.position.size(), bool(liner_.coupler));
+  frames_.emplace(dir.string());
+  solver_ = charge::make_charge_solver(m_.setup, backend_);
+  power_.emplace(c_.mill.full_length / c_.mill.slice_length);
+  field_.emplace(c_.mill.profile.liner_radius, c_.mill.slice_length, c_.run.radial_bins,
+                 c_.run.angular_bins);
+  ledger_.emplace(m_.setup.gravity);
+  // Every sample checks that no particle has gone through the liner (charge_containment.h).
+  double wall_radius = 0, largest_radius = 0;
+  for (const auto& v : m_.walls.vertices)
+    wall_radius = std::max(wall_radius, std::hypot(double(v[0]), double(v[1])));
+  for (const charge::real r : m_.setup.radius)
+    largest_radius = std::max(largest_radius, double(r));
+  containment_ = analysis::charge_containment(wall_radius, largest_radius, c_.mill.periodic,
+                                              c_.mill.slice_length);
+  loop();
+  return write();
+}
+
+void MillRun::loop() {
+  const RunSchedule& sch = *schedule_;
+  const long long total = sch.total_steps();
+  const bool coupled = bool(liner_.coupler);
+  wall_start_ = steady_wall_start_ = Clock::now();
+  long long step = 0, next_power = sch.power_sample_steps(),
+            next_sensor = sch.sensor_sample_steps();
+  while (step < total) {
+    const RunSchedule::ShellSpeed speed = sch.shell_speed(solver_->time());
+    const long long target = std::min({next_power, coupled ? next_sensor : total, total});
+    advance(target - step, speed);
+    step = target;
+    const bool full_speed = solver_->time() > sch.ramp_end();
+    if (full_speed && !steady_)
+      start_full_speed();
+    if (coupled && step == next_sensor) {
+      sensors_->sample(solver_->time(), solver_->shell_angle());
+      next_sensor += sch.sensor_sample_steps();
+    }
+    if (step != next_power && step != total)
+      continue;
+    const long long power_steps = step - (next_power - sch.power_sample_steps());
+    next_power += sch.power_sample_steps();
+    ++sample_;
+    take_power_sample(power_steps, speed.omega, full_speed);
+    if (progress_) {
+      const double seconds = seconds_since(wall_start_);
+      const double rate =
+          double(m_.setup.position.size()) * solver_->statistics().steps / std::max(seconds, 1e-9);
+      const double frac = double(step) / double(total);
+      draw_progress(frac, solver_->shell_angle() / (2 * kPi), solver_->time(), rate,
+                    seconds / std::max(frac, 1e-9) * (1 - frac));
+    }
+  }
+  if (progress_)
+    std::fprintf(stderr, "\n");
+}
+
+/// `steps` charge steps at the shell speed `speed`: whole exchanges with the deformable liner,
+/// each one's impulses on the lifters recorded for the sensors.
+void MillRun::advance(long long steps, const RunSchedule::ShellSpeed& speed) {
+  solver_->set_shell_omega(speed.omega);
+  exchange::LinerCoupler* coupler = liner_.coupler.get();
+  if (!coupler) {
+    solver_->advance(int(steps));
+    return;
+  }
+  const double dt_s = coupler->plan().structure_time_step;
+  for (long long k = 0; k < steps / schedule_->quantum(); ++k) {
+    coupler->exchange(*solver_, speed.omega, speed.omega_dot);
+    sensors_->record_impulse(coupler->last_vertex_impulse(), dt_s);
+  }
+}
+
+void MillRun::start_full_speed() {
+  steady_ = true;
+  steady_wall_start_ = Clock::now();
+  angle_at_ramp_end_ = solver_->shell_angle();
+  ledger_->start(energy_state());
+  if (liner_.coupler) {
+    solver_->take_wall_wear();  // wear is counted at full speed only
+    wear_->restart();
+    sensors_->start_steady_state(angle_at_ramp_end_);
+  }
+}
+
+void MillRun::take_power_sample(long long power_steps, double omega, bool full_speed) {
+  const double dt = m_.setup.time_step;
+  const double T = solver_->take_mean_wall_torque();
+  const double P = power_->add(solver_->time(), solver_->shell_angle() / (2 * kPi), T, omega);
+  drive_work_ += P * power_steps * dt;
+  const charge::ParticleSnapshot now = solver_->snapshot();
+  if (const long long lost = analysis::first_particle_outside(now, containment_); lost >= 0)
+    throw std::runtime_error(
+        analysis::lost_particle_message(now, lost, containment_, solver_->time()));
+  if (full_speed) {
+    power_->add_to_revolution(P, power_steps, dt);
+    const int rev = int((solver_->shell_angle() - angle_at_ramp_end_) / (2 * kPi));
+    if (rev > revolution_index_) {
+      power_->close_revolution();
+      revolution_index_ = rev;
+      ledger_->close_revolution(energy_state());
+    }
+    if (schedule_->field_sample(sample_))
+      field_->add(now);
+  }
+  if (schedule_->frame_sample(sample_)) {
+    frames_->write_particles(solver_->time(), now);
+    write_frame();
+  }
+}
+
+void MillRun::write_frame() {
+  if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
+    wear_->add(solver_->take_wall_wear());
+    frames_->write_deformable_liner(solver_->time(), coupler->model(), liner_.wall, *wear_);
+  } else {
+    frames_->write_rigid_liner(solver_->time(), m_.walls, solver_->shell_angle());
+  }
+}
+
+analysis::EnergyLedger::State MillRun::energy_state() const {
+  analysis::EnergyLedger::State e = ledger_->charge_state(*solver_);
+  e.drive_work = drive_work_;
+  if (liner_.coupler) {
+    const exchange::LinerEnergy l = liner_.coupler->energy();
+    e.liner_stored = l.stored;
+    e.liner_work = l.charge_work;
+    e.rubber_dissipation = l.rubber_dissipation;
+    e.liner_body_work = l.body_force_work;
+  }
+  return e;
+}
+
+RunSummary MillRun::write() {
+  const double seconds = seconds_since(wall_start_);
+  RunSummary s;
+  s.particles = (long long)m_.setup.position.size();
+  s.particle_steps_per_second =
+      double(s.particles) * solver_->statistics().steps / std::max(seconds, 1e-9);
+  if (power_->revolution_time() > 0.5 * 2 * kPi / std::max(m_.omega, 1e-12)) {
+    power_->close_revolution();
+    ledger_->close_revolution(energy_state());  // the last, partial revolution
+  }
+  s.mean_power_full_length_W =
+      power_->mean_full_length_power(schedule_->ramp_end(), angle_at_ramp_end_);
+  io::ResultFile& result = *result_;
+  io::write_power(result, *power_, s.mean_power_full_length_W, c_.mill);
+  io::write_spectra(result, solver_->spectrum(), m_.material_names);
+
+  // Averaged charge field and toe/shoulder in the band just inside the lifter tips.
+  double d_mean = 0;
+  for (const auto& k : c_.mill.classes)
+    d_mean += k.mass_fraction * k.diameter;
+  const double tip = c_.mill.profile.liner_radius - c_.mill.profile.lifter_height;
+  const analysis::ChargeFieldAverage::ToeShoulder ts =
+      field_->toe_and_shoulder(tip - 3 * d_mean, tip);
+  s.toe_deg = ts.toe_deg;
+  s.shoulder_deg = ts.shoulder_deg;
+  s.toe_found = ts.found && field_->samples() > 0;
+  io::write_charge_field(result, *field_, ts);
+  result.set_attribute("/performance", "particle_steps_per_s", s.particle_steps_per_second);
+  result.set_attribute("/performance", "wall_seconds", seconds);
+  result.set_attribute("/performance", "steady_wall_seconds",
+                       steady_ ? seconds_since(steady_wall_start_) : 0.0);
+  io::write_energy_ledger(result, *ledger_);
+  if (liner_.coupler)
+    write_coupled_results(s, steady_ ? solver_->time() - schedule_->ramp_end() : 0.0);
+  for (const analysis::EnergyLedger::Revolution& r : ledger_->revolutions())
+    s.energy_relative_residual.push_back(r.relative_residual);
+  frames_->write_collections();
+  s.result_file = result.finalize();
+  print_summary(s, seconds);
+  if (c_.run.plots)
+    run_plot_module(s.result_file, c_.run.output_directory);
+  return s;
+}
+
+void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
+  const exchange::LinerCoupler& coupler = *liner_.coupler;
+  wear_->add(solver_->take_wall_wear());
+  const double scale = c_.mill.full_length / c_.mill.slice_length;
+  io::write_sensors(*result_, *sensors_, scale);
+  io::write_liner_stress(*result_, *sensors_);
+  io::write_wear(*result_, *wear_, steady_duration);
+  io::write_exchange(*result_, coupler, c_.mill.periodic);
+  for (const analysis::LifterRecord& r : sensors_->lifters()) {
+    const analysis::LifterSignature sig = sensors_->signature(r);
+    const analysis::SignatureFeatures& f = sig.features;
+    if (f.found)
+      std::printf(
+          "  lifter %u signature (revolutions from %d, %d used): toe %.1f deg, shoulder %.1f deg, "
+          "largest "
+          "peak %.1f deg (%.3f mm), peak spacing %.1f deg\n",
+          r.lifter, sig.first_revolution, sig.deflection.revolutions_used, f.toe_deg,
+          f.shoulder_deg, f.largest_peak_deg, 1e3 * f.largest_peak_height, f.peak_spacing_deg);
+    else
+      std::printf("  lifter %u signature: no features (%s)\n", r.lifter, f.message.c_str());
+  }
+  const exchange::CouplingTimers tm = coupler.timers();
+  s.timers = tm;
+  s.coupled = true;
+  s.charge_steps_per_exchange = coupler.plan().charge_steps_per_exchange;
+  s.structure_time_step = coupler.plan().structure_time_step;
+  s.signature = sensors_->signature_summary();
+  std::printf("  contact-steps with a ball's centre behind a liner face, at full speed: %.0f\n",
+              wear_->behind_face_contact_steps());
+  std::printf("  wall time: charge %.1f s, structure %.1f s, exchange %.1f s (%.1f%%)\n", tm.charge,
+              tm.structure, tm.exchange,
+              100 * tm.exchange / std::max(tm.charge + tm.structure + tm.exchange, 1e-12));
+}
+
+void MillRun::print_summary(const RunSummary& s, double seconds) const {
+  const double scale = c_.mill.full_length / c_.mill.slice_length;
+  std::printf("  mean net power, full length: %.2f kW (slice %.3f kW)\n",
+              s.mean_power_full_length_W / 1e3, s.mean_power_full_length_W / scale / 1e3);
+  if (s.toe_found)
+    std::printf(
+        "  toe %.1f deg, shoulder %.1f deg (sensor convention: 0 at 9 o'clock, growing with "
+        "rotation)\n",
+        s.toe_deg, s.shoulder_deg);
+  std::printf("  %.3g particle-steps/s over %.1f s wall time\n", s.particle_steps_per_second,
+              seconds);
+  std::printf("  wrote %s\n", s.result_file.c_str());
+}
+
+}  // namespace
+
+RunSummary run_mill(const cases::Case& c, bool progress) {
+  return MillRun(c, progress).run();
+}
+
+}  // namespace tumbler::coupling::app

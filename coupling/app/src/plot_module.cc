@@ -1,0 +1,54 @@
+#include "tumbler/coupling/app/plot_module.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <system_error>
+
+namespace tumbler::coupling::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPython = "/usr/bin/python3";
+
+/// A path quoted for the shell.
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s)
+    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+}  // namespace
+
+std::string find_plot_module() {
+  std::error_code error;
+  const fs::path program = fs::read_symlink("/proc/self/exe", error);
+  if (error)
+    return "";
+  const fs::path dir = program.parent_path();
+  for (const fs::path& candidate :
+       {dir / "share/tumbler/plot/plot_run.py", dir / "../share/tumbler/plot/plot_run.py"})
+    if (fs::exists(candidate, error))
+      return fs::weakly_canonical(candidate, error).string();
+  return "";
+}
+
+void run_plot_module(const std::string& result_file, const std::string& directory) {
+  if (!fs::exists(kPython))
+    return;
+  const std::string script = find_plot_module();
+  if (script.empty()) {
+    std::printf(
+        "  (no plots: the plotting module is not installed beside the program; the HDF5 result is "
+        "complete)\n");
+    return;
+  }
+  const std::string cmd = std::string(kPython) + " " + quoted(script) + " " + quoted(result_file) +
+                          " --out " + quoted(directory);
+  if (std::system(cmd.c_str()) != 0)
+    std::printf("  (plotting failed; the HDF5 result is complete)\n");
+}
+
+}  // namespace tumbler::coupling::app

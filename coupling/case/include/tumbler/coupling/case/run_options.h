@@ -1,0 +1,29 @@
+#pragma once
+/// @file run_options.h
+/// The case file's Output subsection: what a run does besides the physics.
+
+#include <string>
+
+namespace dealii {
+class ParameterHandler;
+}
+
+namespace tumbler::coupling::cases {
+
+/// What a run does besides the physics.
+struct RunOptions {
+  std::string backend = "auto";  ///< cpu, cuda or auto (cuda when a device exists)
+  std::string output_directory = "tumbler-output";
+  double sample_interval = 0.01;  ///< torque/power sample [s]
+  double field_interval = 0.01;   ///< polar-grid sample [s]
+  double frame_interval = 0.1;    ///< ParaView frame [s]; 0: none
+  int radial_bins = 24, angular_bins = 72;
+  bool plots = true;
+  double useful_impact_energy = 2.5e-5;  ///< [J]
+};
+
+void declare_output(dealii::ParameterHandler& prm);
+/// Reads Output (Charge/Backend is read with the Charge subsection, into the same struct).
+void parse_output(dealii::ParameterHandler& prm, RunOptions& run);
+
+}  // namespace tumbler::coupling::cases

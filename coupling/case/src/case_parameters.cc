@@ -1,0 +1,198 @@
+#include "tumbler/coupling/case/case_parameters.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "tumbler/coupling/case/case_error.h"
+#include "tumbler/coupling/case/case_value_text.h"
+#include "tumbler/meshes/gmsh_io.h"
+
+namespace tumbler::coupling::cases {
+namespace {
+
+using dealii::ParameterHandler;
+using detail::str;
+
+void declare(ParameterHandler& prm) {
+  declare_mill(prm);
+  declare_liner_profile(prm);
+  declare_charge(prm);
+  declare_output(prm);
+  declare_liner_structure(prm);
+  declare_coupling(prm);
+}
+
+/// Checks of the liner's structure parameters that need the profile.
+void check_liner_structure(const MillCase& c, const LinerStructureCase& s) {
+  const unsigned n = c.profile.lifter_count;
+  auto lifter_range = [&](const char* parameter, unsigned k) {
+    if (k >= n)
+      throw CaseError(parameter, "lifter " + std::to_string(k) + " does not exist: the liner has " +
+                                     std::to_string(n) + " lifters, numbered 0 to " +
+                                     std::to_string(int(n) - 1));
+  };
+  if (n > 0) {
+    for (unsigned k : s.sensor_lifters)
+      lifter_range("Sensors/Lifters", k);
+    lifter_range("Liner load/Lifter", s.load.lifter);
+  }
+  if (s.section_depth > c.profile.plate_thickness)
+    throw CaseError("Sensors/Section depth", str(s.section_depth) +
+                                                 " m is deeper than the plate (Liner/Plate "
+                                                 "thickness = " +
+                                                 str(c.profile.plate_thickness) +
+                                                 " m); allowed [0, " +
+                                                 str(c.profile.plate_thickness) + "]");
+  if (!s.gmsh_file.empty()) {
+    std::ifstream f(s.gmsh_file);
+    if (!f)
+      throw CaseError("Liner mesh/Gmsh file", "cannot open '" + s.gmsh_file + "'");
+    // Read it once here, so that a file with a missing group or a wrong cell is a bad case
+    // (exit 2, with the case line) before any work starts.
+    try {
+      meshes::read_gmsh(s.gmsh_file);
+    } catch (const std::exception& e) {
+      throw CaseError("Liner mesh/Gmsh file", e.what());
+    }
+    return;
+  }
+  try {
+    meshes::check_controls(c.profile, s.mesh);
+  } catch (const meshes::MeshError& e) {
+    const std::string where = e.parameter() == "Length"
+                                  ? std::string(s.full_length ? "Mill/Full length" : "Mill/Length")
+                                  : "Liner mesh/" + e.parameter();
+    throw CaseError(where, e.what());
+  } catch (const meshes::ProfileError& e) {
+    throw CaseError("Liner/" + e.parameter(), e.what());
+  }
+}
+
+Case parse(ParameterHandler& prm) {
+  Case k;
+  MillCase& c = k.mill;
+  c = pilot_mill_case();
+  parse_mill(prm, c);
+  parse_liner_profile(prm, c);
+  parse_charge(prm, c, k.run);
+  parse_output(prm, k.run);
+  k.structure = parse_liner_structure(prm, c.slice_length, c.full_length);
+  check_liner_structure(c, k.structure);
+  k.coupling = parse_coupling(prm);
+  return k;
+}
+
+}  // namespace
+
+std::string default_case_text() {
+  return R"(# Tumbler's embedded default: the pilot mill (docs/validation.md) with
+# rigid liners, short and coarse (a few minutes on two cores). Every other parameter
+# takes its default; `tumbler print-parameters` lists them all.
+subsection Mill
+  set Length = 0.1
+  set Settling time = 0.3
+  set Spin-up time = 0.3
+  set Revolutions = 1
+end
+subsection Charge
+  # Coarse: the 20 and 30 mm classes only, so the default run stays short.
+  set Size classes = 0.020:0.5:steel, 0.030:0.5:steel
+end
+subsection Output
+  set Directory = tumbler-output
+  set Frame interval = 0.1
+end
+)";
+}
+
+int find_parameter_line(const std::string& text, const std::string& parameter_path) {
+  std::vector<std::string> want;
+  std::stringstream sp(parameter_path);
+  for (std::string part; std::getline(sp, part, '/');)
+    want.push_back(part);
+  if (want.empty())
+    return 0;
+  const std::string name = want.back();
+  want.pop_back();
+  std::vector<std::string> at;
+  std::stringstream in(text);
+  int line_no = 0;
+  auto trim = [](std::string x) {
+    const auto hash = x.find('#');
+    if (hash != std::string::npos)
+      x.erase(hash);
+    x.erase(0, x.find_first_not_of(" \t"));
+    x.erase(x.find_last_not_of(" \t\r") + 1);
+    return x;
+  };
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const std::string t = trim(line);
+    if (t.rfind("subsection ", 0) == 0) {
+      at.push_back(trim(t.substr(11)));
+    } else if (t == "end") {
+      if (!at.empty())
+        at.pop_back();
+    } else if (t.rfind("set ", 0) == 0 && at == want) {
+      const auto eq = t.find('=');
+      if (eq != std::string::npos && trim(t.substr(4, eq - 4)) == name)
+        return line_no;
+    }
+  }
+  return 0;
+}
+
+Case read_case(const std::string& path) {
+  ParameterHandler prm;
+  declare(prm);
+  std::string text, source;
+  if (path.empty()) {
+    text = default_case_text();
+    source = "embedded default";
+  } else {
+    std::ifstream f(path);
+    if (!f)
+      throw CaseInputError("cannot open the case file '" + path + "'");
+    std::stringstream buffer;
+    buffer << f.rdbuf();
+    text = buffer.str();
+    source = path;
+  }
+  try {
+    std::istringstream in(text);
+    prm.parse_input(in, source, "", false);  // unknown entries are errors
+  } catch (const dealii::ExceptionBase& e) {
+    std::ostringstream msg;
+    e.print_info(msg);
+    std::string m = msg.str();
+    while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+      m.pop_back();
+    while (!m.empty() && (m.front() == '\n' || m.front() == ' '))
+      m.erase(0, 1);
+    throw CaseInputError(source + ": " + m);
+  }
+  Case k;
+  try {
+    k = parse(prm);
+  } catch (const CaseError& e) {
+    const int line = find_parameter_line(text, e.parameter());
+    throw CaseInputError(source + (line ? ":" + std::to_string(line) : std::string()) + ": " +
+                         e.parameter() + ": " + e.what());
+  }
+  k.text = text;
+  k.source = source;
+  return k;
+}
+
+std::string describe_parameters() {
+  ParameterHandler prm;
+  declare(prm);
+  std::ostringstream out;
+  prm.print_parameters(out, ParameterHandler::OutputStyle::PRM);
+  return out.str();
+}
+
+}  // namespace tumbler::coupling::cases

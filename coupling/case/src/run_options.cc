@@ -1,0 +1,49 @@
+#include "tumbler/coupling/case/run_options.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+#include "tumbler/coupling/case/case_value_text.h"
+
+namespace tumbler::coupling::cases {
+
+using dealii::ParameterHandler;
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
+using Anything = dealii::Patterns::Anything;
+
+void declare_output(ParameterHandler& prm) {
+  using detail::str;
+  const RunOptions r;
+  prm.enter_subsection("Output");
+  prm.declare_entry("Directory", r.output_directory, Anything(), "Created if missing.");
+  prm.declare_entry("Sample interval", str(r.sample_interval), Double(1e-6, 100),
+                    "Torque and power [s].");
+  prm.declare_entry("Field interval", str(r.field_interval), Double(1e-6, 100),
+                    "Polar-grid averaging [s].");
+  prm.declare_entry("Frame interval", str(r.frame_interval), Double(0, 1e6),
+                    "ParaView frames [s]; 0: none.");
+  prm.declare_entry("Radial bins", std::to_string(r.radial_bins), Integer(2, 1000), "");
+  prm.declare_entry("Angular bins", std::to_string(r.angular_bins), Integer(8, 3600), "");
+  prm.declare_entry("Useful impact energy", str(r.useful_impact_energy), Double(0, 1e6), "[J]");
+  prm.declare_entry("Plots", "true", Bool(),
+                    "PNG plots from the HDF5 file (needs /usr/bin/python3).");
+  prm.leave_subsection();
+}
+
+void parse_output(ParameterHandler& prm, RunOptions& r) {
+  prm.enter_subsection("Output");
+  r.output_directory = prm.get("Directory");
+  r.sample_interval = prm.get_double("Sample interval");
+  r.field_interval = prm.get_double("Field interval");
+  r.frame_interval = prm.get_double("Frame interval");
+  r.radial_bins = prm.get_integer("Radial bins");
+  r.angular_bins = prm.get_integer("Angular bins");
+  r.useful_impact_energy = prm.get_double("Useful impact energy");
+  r.plots = prm.get_bool("Plots");
+  prm.leave_subsection();
+}
+
+}  // namespace tumbler::coupling::cases

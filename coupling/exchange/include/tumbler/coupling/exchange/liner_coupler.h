@@ -1,0 +1,114 @@
+#pragma once
+/// @file liner_coupler.h
+/// The two-way exchange between the DEM charge and the finite-element rubber liner.
+///
+/// The exchange (docs/physics_coupling.md). The charge lives in the inertial frame,
+/// the liner in the frame turning with the shell. Each exchange:
+///  1. the liner's contact surface goes to the charge: vertex positions X + u^n and velocities
+///     v^{n-1/2} relative to the shell frame (the charge adds the frame's rotation itself);
+///  2. the charge runs n steps against it and returns the impulse J_i it put on every surface
+///     vertex (each contact force split to its triangle's vertices by barycentric weights);
+///  3. the liner takes F_i = J_i / (n dt_c) as nodal forces and advances one central-difference
+///     step of dt_s = n dt_c.
+/// So the liner receives exactly the impulse the charge gave (momentum is conserved across the
+/// interface every exchange), lagged by at most one exchange. n comes from plan_exchange
+/// (exchange_plan.h); m = 1 always: holding a contact force over several structure steps let
+/// the surface nodes' contact mode grow until cells inverted.
+///
+/// Axial treatment: a periodic charge slice meets a plane-strain liner slice (u_z = 0 on both
+/// axial faces, a slice of a long liner loaded alike along the axis); a charge between end walls
+/// meets a liner of the same length whose axial faces are as Structure/Axial says.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "tumbler/charge/charge_solver.h"
+#include "tumbler/coupling/case/case_parameters.h"
+#include "tumbler/coupling/exchange/exchange_plan.h"
+#include "tumbler/meshes/hex_mesh.h"
+#include "tumbler/meshes/surface_mesh.h"
+
+namespace tumbler::structure {
+class LinerModel;
+}
+
+namespace tumbler::coupling::exchange {
+
+/// Wall time spent in each part of the coupled step [s].
+struct CouplingTimers {
+  double charge = 0, structure = 0, exchange = 0;
+};
+
+/// The liner's side of the energy balance, cumulative since the run began [J].
+struct LinerEnergy {
+  double stored = 0;              ///< kinetic + strain energy now
+  double charge_work = 0;         ///< work of the charge's forces on the liner's deformation
+  double rubber_dissipation = 0;  ///< Rayleigh damping
+  double body_force_work = 0;     ///< gravity and the turning frame's forces
+};
+
+/// The momentum of one exchange, shell frame [N s]: what the charge put on the surface (sum of
+/// the vertex impulses) and what the liner took (sum of nodal forces times the structure step).
+/// They agree to round-off.
+struct ExchangeImpulse {
+  std::array<double, 3> given_by_charge{}, received_by_liner{};
+};
+
+class LinerCoupler {
+ public:
+  /// Builds the liner's mesh and model. Throws CaseError naming the parameter: a mesh whose
+  /// contact surface is not the charge's wall (off the Liner profile, or not spanning the Mill's
+  /// length), an axial treatment that does not match the charge's.
+  explicit LinerCoupler(const cases::Case& c);
+  ~LinerCoupler();
+  LinerCoupler(const LinerCoupler&) = delete;
+  LinerCoupler& operator=(const LinerCoupler&) = delete;
+
+  /// The contact surface as the charge's wall (vertex i = surface vertex i), shell frame.
+  const meshes::SurfaceMesh& charge_wall() const { return wall_; }
+  const meshes::HexMesh& mesh() const { return mesh_; }
+
+  /// The plan for the charge of `model` (exchange_plan.h); changes nothing.
+  ExchangePlan plan_exchange(const cases::MillModel& model) const;
+  /// Applies a plan: the charge of `model` steps at the plan's dt_c, the contact surface gets
+  /// the mass the plan's dt_s needs, the liner steps at dt_s; the walls after the liner's in
+  /// `model` (end walls, STL walls) stay where they are.
+  void apply(const ExchangePlan& plan, cases::MillModel& model);
+  const ExchangePlan& plan() const { return plan_; }
+  double stable_structure_time_step() const { return stable_time_step_; }  ///< with added mass
+  double added_mass() const { return added_mass_; }  ///< on the contact surface [kg]
+  std::uint64_t dof_count() const;
+  std::uint64_t cell_count() const;
+
+  /// One exchange (steps 1-3 above) at shell angular velocity omega and acceleration omega_dot.
+  void exchange(charge::ChargeSolver& solver, double omega, double omega_dot);
+  /// The impulse the charge put on each contact-surface vertex in the last exchange [N s].
+  const std::vector<charge::Vec3>& last_vertex_impulse() const { return impulse_; }
+  ExchangeImpulse last_exchange() const { return last_; }
+
+  LinerEnergy energy() const;
+  CouplingTimers timers() const { return timers_; }
+
+  /// The liner model itself, for sensors, output and measures beyond the exchange.
+  structure::LinerModel& model() { return *model_; }
+  const structure::LinerModel& model() const { return *model_; }
+
+ private:
+  meshes::HexMesh mesh_;
+  std::unique_ptr<structure::LinerModel> model_;
+  meshes::SurfaceMesh wall_;
+  cases::Case case_;
+  ExchangePlan plan_;
+  double stable_time_step_ = 0, added_mass_ = 0;
+  std::array<double, 3> gravity_{0.0, -9.81, 0.0};  ///< the charge's, inertial frame
+  std::vector<charge::Vec3> positions_, velocities_, impulse_;
+  std::vector<double> forces_;
+  std::vector<charge::Vec3>
+      fixed_vertices_;  ///< end walls and STL walls after the liner's vertices
+  CouplingTimers timers_;
+  ExchangeImpulse last_;
+};
+
+}  // namespace tumbler::coupling::exchange

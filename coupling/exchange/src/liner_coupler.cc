@@ -1,0 +1,135 @@
+#include "tumbler/coupling/exchange/liner_coupler.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "tumbler/coupling/case/case_error.h"
+#include "tumbler/coupling/case/liner_mesh.h"
+#include "tumbler/structure/liner_model.h"
+
+namespace tumbler::coupling::exchange {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+meshes::SurfaceMesh surface_of(const structure::ContactSurface& s) {
+  meshes::SurfaceMesh m;
+  for (const structure::Vector3& x : s.reference_position)
+    m.vertices.push_back({x[0], x[1], x[2]});
+  m.triangles = s.triangles;
+  for (std::uint32_t f : s.triangle_face)
+    m.triangle_tag.push_back(std::int32_t(f));
+  return m;
+}
+
+}  // namespace
+
+LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh(c)), case_(c) {
+  const structure::StructureOptions& options = c.structure.options;
+  if (c.mill.periodic && options.axial != structure::AxialConstraint::plane_strain)
+    throw cases::CaseError(
+        "Structure/Axial constraint",
+        "a periodic charge slice (Mill/Axial boundary = periodic) needs a plane-strain "
+        "liner slice (Structure/Axial = plane strain): free axial faces would let the "
+        "slice's ends bulge where the periodic charge has none");
+  model_ = std::make_unique<structure::LinerModel>(mesh_, c.structure.materials, options,
+                                                   MPI_COMM_WORLD);
+  wall_ = surface_of(model_->contact_surface());
+  cases::check_surface_matches_charge_wall(wall_, c);
+}
+
+LinerCoupler::~LinerCoupler() = default;
+
+std::uint64_t LinerCoupler::dof_count() const {
+  return model_->dof_count();
+}
+std::uint64_t LinerCoupler::cell_count() const {
+  return model_->cell_count();
+}
+
+ExchangePlan LinerCoupler::plan_exchange(const cases::MillModel& model) const {
+  return exchange::plan_exchange(case_, model, *model_);
+}
+
+void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {
+  plan_ = plan;
+  mm.setup.time_step = plan.charge_time_step;
+  gravity_ = {mm.setup.gravity.x, mm.setup.gravity.y, mm.setup.gravity.z};
+  const double k = plan.contact_stiffness, c = plan.contact_damping;
+  // The model's stable mass carries its own hair of margin against round-off in the critical
+  // step's closed form (LinerModel::scale_contact_surface_mass), so dt_s is asked for as it is.
+  added_mass_ =
+      plan.adds_mass() ? model_->scale_contact_surface_mass(plan.structure_time_step, k, c) : 0.0;
+  stable_time_step_ = case_.structure.options.time_step_safety * model_->critical_time_step(k, c);
+  model_->set_time_step(plan.structure_time_step, k, c);
+  const std::size_t liner_vertices = wall_.vertex_count();
+  fixed_vertices_.assign(mm.setup.wall_vertex.begin() + std::ptrdiff_t(liner_vertices),
+                         mm.setup.wall_vertex.end());
+}
+
+void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double omega_dot) {
+  auto t0 = Clock::now();
+  const std::vector<double> x = model_->surface_positions();
+  const std::vector<double> v = model_->surface_velocities();
+  const std::size_t nv = wall_.vertex_count();
+  positions_.resize(nv + fixed_vertices_.size());
+  velocities_.assign(positions_.size(), charge::Vec3{0, 0, 0});
+  for (std::size_t i = 0; i < nv; ++i) {
+    positions_[i] = charge::Vec3{charge::real(x[3 * i]), charge::real(x[3 * i + 1]),
+                                 charge::real(x[3 * i + 2])};
+    velocities_[i] = charge::Vec3{charge::real(v[3 * i]), charge::real(v[3 * i + 1]),
+                                  charge::real(v[3 * i + 2])};
+  }
+  std::copy(fixed_vertices_.begin(), fixed_vertices_.end(),
+            positions_.begin() + std::ptrdiff_t(nv));
+  solver.set_wall_vertices(positions_, velocities_);
+  const double angle0 = solver.shell_angle();
+  timers_.exchange += seconds_since(t0);
+
+  t0 = Clock::now();
+  solver.advance(plan_.charge_steps_per_exchange);
+  timers_.charge += seconds_since(t0);
+
+  t0 = Clock::now();
+  impulse_ = solver.take_vertex_impulse();
+  const double duration = plan_.structure_time_step;
+  forces_.resize(3 * nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    forces_[3 * i] = impulse_[i].x / duration;
+    forces_[3 * i + 1] = impulse_[i].y / duration;
+    forces_[3 * i + 2] = impulse_[i].z / duration;
+  }
+  model_->set_surface_forces(forces_);
+  last_ = ExchangeImpulse{};
+  for (std::size_t i = 0; i < nv; ++i) {
+    last_.given_by_charge[0] += impulse_[i].x;
+    last_.given_by_charge[1] += impulse_[i].y;
+    last_.given_by_charge[2] += impulse_[i].z;
+    for (int k = 0; k < 3; ++k)
+      last_.received_by_liner[k] += forces_[3 * i + k] * plan_.structure_time_step;
+  }
+  timers_.exchange += seconds_since(t0);
+
+  t0 = Clock::now();
+  structure::FrameState frame;
+  frame.omega = omega;
+  frame.omega_dot = omega_dot;
+  frame.gravity = gravity_;
+  frame.angle = angle0;
+  model_->set_frame(frame);
+  model_->step();
+  timers_.structure += seconds_since(t0);
+}
+
+LinerEnergy LinerCoupler::energy() const {
+  const structure::EnergyReport e = model_->energies();
+  return {e.kinetic + e.strain, e.external_work, e.damping_dissipation, e.body_force_work};
+}
+
+}  // namespace tumbler::coupling::exchange

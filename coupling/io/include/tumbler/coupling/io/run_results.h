@@ -1,0 +1,61 @@
+#pragma once
+/// @file run_results.h
+/// The writing of a mill run's results into its HDF5 result file (the layout is documented in
+/// docs/outputs.md): the case, the power record, collision spectra, the averaged charge field,
+/// the energy ledger and, for a coupled run, the exchange, lifter sensors, liner stress and wear.
+
+#include <string>
+#include <vector>
+
+#include "tumbler/charge/charge_solver.h"
+#include "tumbler/coupling/analysis/charge_field_average.h"
+#include "tumbler/coupling/analysis/energy_ledger.h"
+#include "tumbler/coupling/analysis/lifter_sensors.h"
+#include "tumbler/coupling/analysis/power_record.h"
+#include "tumbler/coupling/analysis/wear_totals.h"
+#include "tumbler/coupling/case/case_parameters.h"
+#include "tumbler/coupling/exchange/liner_coupler.h"
+#include "tumbler/coupling/io/result_file.h"
+
+namespace tumbler::coupling::io {
+
+/// Where a run ran: the charge's backend ("cpu" or "cuda"), its device and precision.
+struct RunPlatform {
+  std::string backend, device, precision;
+};
+
+/// /case: the case text and what the run was (version, platform, step, particle count, liner).
+void write_case(ResultFile& result,
+                const cases::Case& c,
+                const std::string& version,
+                const RunPlatform& platform,
+                double time_step,
+                std::size_t particles,
+                bool deformable);
+/// /time_series and /power (mean_net_power_W: the record's mean from the 2nd revolution on).
+void write_power(ResultFile& result,
+                 const analysis::PowerRecord& power,
+                 double mean_net_power_W,
+                 const cases::MillCase& mill);
+/// /spectra: per pair type (materials a <= b) the normal and shear collision energy spectra.
+void write_spectra(ResultFile& result,
+                   const charge::CollisionSpectrum& spectrum,
+                   const std::vector<std::string>& material_names);
+/// /charge_field: the averaged solid fraction and velocities on the polar grid, toe and shoulder.
+void write_charge_field(ResultFile& result,
+                        const analysis::ChargeFieldAverage& field,
+                        const analysis::ChargeFieldAverage::ToeShoulder& toe_shoulder);
+/// /energy: the energy ledger per completed revolution.
+void write_energy_ledger(ResultFile& result, const analysis::EnergyLedger& ledger);
+/// /coupling and the exchange's wall times in /performance.
+void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, bool periodic);
+/// /sensors: every sensor lifter's record, its by-angle statistics and signature features.
+void write_sensors(ResultFile& result,
+                   const analysis::LinerSensors& sensors,
+                   double scale_to_full_length);
+/// /liner_stress: the largest von Mises stress over time and per revolution, and the probes.
+void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensors);
+/// /wear: per contact-surface triangle over `steady_duration` [s] at full speed.
+void write_wear(ResultFile& result, const analysis::WearTotals& wear, double steady_duration);
+
+}  // namespace tumbler::coupling::io

@@ -1,0 +1,297 @@
+// What the liner model measures: lifter sensors, point probes, stresses, reactions and energies.
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/component_mask.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "liner_model_impl.h"
+#include "tumbler/meshes/liner_hex_mesh.h"
+
+namespace tumbler::structure {
+
+using namespace dealii;
+
+// ---- Measures ----------------------------------------------------------------------------------
+
+unsigned LinerModel::add_lifter_sensor(const LifterSensorDefinition& def) {
+  Impl& m = *impl_;
+  LifterSensor sensor;
+  sensor.definition = def;
+  // Typical cell size, to judge whether a sensor point lies in the rubber.
+  double local_size = 0.0;
+  for (std::size_t c = 0; c < m.cell_jxw.size() / kQuadPoints; ++c) {
+    double vol = 0.0;
+    for (int q = 0; q < kQuadPoints; ++q)
+      vol += m.cell_jxw[c * kQuadPoints + q];
+    local_size = std::max(local_size, std::cbrt(vol));
+  }
+  const double size = Utilities::MPI::max(local_size, m.comm);
+  auto nearest = [&](const Vector3& p, const char* what) {
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t at = 0;
+    for (std::uint32_t i = 0; i < m.mesh_vertex_count; ++i) {
+      const auto& x = m.mesh_vertices[i];
+      const double d = std::hypot(x[0] - p[0], x[1] - p[1], x[2] - p[2]);
+      if (d < best) {
+        best = d;
+        at = i;
+      }
+    }
+    if (best > 2.0 * size) {
+      std::ostringstream msg;
+      msg << "Sensors/Lifter: lifter sensor " << def.lifter << ": the " << what << " point ("
+          << p[0] << ", " << p[1] << ", " << p[2] << ") m is " << best
+          << " m from the nearest mesh vertex, more than two cell sizes (" << 2.0 * size
+          << " m): it is not in the rubber";
+      throw std::invalid_argument(msg.str());
+    }
+    return at;
+  };
+  sensor.tip_vertex = nearest(def.tip, "tip");
+  // The base node in the tip node's axial layer, so both come from the same cross-section.
+  sensor.base_vertex =
+      nearest(Vector3{def.base[0], def.base[1], m.mesh_vertices[sensor.tip_vertex][2]}, "base");
+
+  // Section: the node layer closest to the section radius under the lifter's footprint.
+  auto radius = [](const Vector3& x) { return std::hypot(x[0], x[1]); };
+  auto in_footprint = [&](const Vector3& x) {
+    double da = std::atan2(x[1], x[0]) - def.lifter_angle;
+    da = std::remainder(da, 2.0 * M_PI);
+    return std::abs(da) <= def.footprint_half_angle * (1.0 + 1e-9) + 1e-12;
+  };
+  double layer = std::numeric_limits<double>::infinity(), gap = layer;
+  for (std::uint32_t i = 0; i < m.mesh_vertex_count; ++i) {
+    const auto& x = m.mesh_vertices[i];
+    if (!in_footprint(x))
+      continue;
+    const double g = std::abs(radius(x) - def.section_radius);
+    if (g < gap) {
+      gap = g;
+      layer = radius(x);
+    }
+  }
+  const double tol = 1e-6 * std::max(1.0, std::abs(layer));
+  std::vector<char> on_section(m.mesh_vertex_count, 0);
+  for (std::uint32_t i = 0; i < m.mesh_vertex_count; ++i) {
+    const auto& x = m.mesh_vertices[i];
+    if (in_footprint(x) && std::abs(radius(x) - layer) <= tol) {
+      on_section[i] = 1;
+      sensor.section_vertices.push_back(i);
+    }
+  }
+  if (sensor.section_vertices.empty())
+    throw std::invalid_argument("Sensors/Section depth: lifter sensor " +
+                                std::to_string(def.lifter) +
+                                ": the section behind the lifter catches no mesh node");
+  // Inside cells: owned cells with every vertex at or inside the layer and a vertex on it.
+  std::size_t c = 0;
+  for (const auto& cell : m.dof_handler.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    bool inside = true, touches = false;
+    for (unsigned a = 0; a < kNodes; ++a) {
+      const Point<3> p = cell->vertex(a);
+      if (std::hypot(p[0], p[1]) > layer + tol)
+        inside = false;
+      if (on_section[cell->vertex_index(a)])
+        touches = true;
+    }
+    // Only cells behind the lifter: a plate cell beside the footprint that touches its edge node
+    // carries force sideways through the plate, not through the section.
+    if (inside && touches && in_footprint(m.cell_center[c]))
+      sensor.inside_cells.push_back(static_cast<unsigned>(c));
+    ++c;
+  }
+  m.sensors.push_back(sensor);
+  return static_cast<unsigned>(m.sensors.size() - 1);
+}
+
+LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
+  const Impl& m = *impl_;
+  if (index >= m.sensors.size())
+    throw std::out_of_range("read_lifter_sensor: no sensor " + std::to_string(index));
+  const LifterSensor& s = m.sensors[index];
+  LifterSensorReading r;
+  r.tip_displacement = vertex_displacement(s.tip_vertex);
+  r.base_displacement = vertex_displacement(s.base_vertex);
+  for (unsigned d = 0; d < 3; ++d)
+    r.deflection += (r.tip_displacement[d] - r.base_displacement[d]) * s.definition.tangential[d];
+
+  // The force the inside cells put on the section nodes: minus their internal forces there.
+  std::vector<double> force(3, 0.0);
+  m.u.update_ghost_values();
+  double ue[kCellDofs], fe_[kCellDofs];
+  Impl::Inversion inverted;
+  for (unsigned c : s.inside_cells) {
+    m.gather_cell(m.u, c, ue);
+    const int bad =
+        detail::cell_damped_force(m.materials[m.cell_material[c]], m.mean_dilatation,
+                                  &m.cell_inverse_jacobians[c * kInverseJacobianPerCell],
+                                  &m.cell_jxw[c * kQuadPoints], ue, nullptr, 0.0, fe_);
+    if (bad >= 0) {
+      m.note_inverted(inverted, c, bad);
+      continue;
+    }
+    for (int a = 0; a < kNodes; ++a)
+      if (std::binary_search(s.section_vertices.begin(), s.section_vertices.end(),
+                             m.cell_vertices[c * kNodes + a]))
+        for (unsigned d = 0; d < 3; ++d)
+          force[d] -= fe_[3 * a + d];
+  }
+  m.raise_if_inverted(inverted);
+  m.sum_over_ranks(force);
+  r.section_force = {force[0], force[1], force[2]};
+  for (unsigned d = 0; d < 3; ++d) {
+    r.section_tangential += force[d] * s.definition.tangential[d];
+    r.section_radial += force[d] * s.definition.radial_inward[d];
+  }
+  r.section_nodes = s.section_vertices.size();
+  return r;
+}
+
+Vector3 LinerModel::bolted_face_reaction() const {
+  const Impl& m = *impl_;
+  DistributedVector element_force(m.partitioner);
+  m.u.update_ghost_values();
+  if (m.options.rayleigh_beta > 0.0) {
+    // The bolts also carry the stiffness-proportional damping force the step applies.
+    m.v.update_ghost_values();
+    m.model_force_by_cell_loop(m.u, &m.v, m.options.rayleigh_beta, element_force);
+  } else {
+    m.model_force_by_cell_loop(m.u, nullptr, 0.0, element_force);
+  }
+  // On a bolted node the rubber pushes on the shell with its elements' force, -f_int, plus the
+  // body and surface forces of the node's own lumped mass, which the bolt must also carry.
+  double r[3] = {0, 0, 0};
+  for (std::uint32_t vtx = 0; vtx < m.mesh_vertex_count; ++vtx) {
+    const int n = m.node_of_mesh_vertex[vtx];
+    if (n < 0 || !m.vertex_on_bolted_face[vtx])
+      continue;
+    const OwnedNode& node = m.nodes[n];
+    Vector3 x, vel{0, 0, 0};
+    for (unsigned d = 0; d < 3; ++d)
+      x[d] = node.X[d] + m.u.local_element(node.dof[d]);
+    const Vector3 b = m.body_acceleration(x, vel);
+    // Only held components carry a reaction; a free one moves with its node.
+    for (unsigned d = 0; d < 3; ++d)
+      if (node.fixed[d])
+        r[d] += -element_force.local_element(node.dof[d]) + node.mass * b[d] +
+                m.f_external.local_element(node.dof[d]);
+  }
+  return {m.sum_over_ranks(r[0]), m.sum_over_ranks(r[1]), m.sum_over_ranks(r[2])};
+}
+
+StressSummary LinerModel::stress_summary() const {
+  const Impl& m = *impl_;
+  m.u.update_ghost_values();
+  double best = -1.0, energy = 0.0, max_w = 0.0;
+  Vector3 at{0, 0, 0};
+  m.for_each_cell_stress(m.u, [&](std::size_t c, const detail::CellStress& cs) {
+    energy += cs.energy;
+    max_w = std::max(max_w, cs.energy_density);
+    if (cs.von_mises > best) {
+      best = cs.von_mises;
+      at = m.cell_center[c];
+    }
+  });
+  StressSummary s;
+  m.largest_over_ranks(best, at, &s.max_von_mises, &s.max_von_mises_at);
+  s.strain_energy = m.sum_over_ranks(energy);
+  s.max_strain_energy_density = Utilities::MPI::max(max_w, m.comm);
+  return s;
+}
+
+double LinerModel::Impl::strain_energy_of(const DistributedVector& uu) const {
+  uu.update_ghost_values();
+  double energy = 0.0;
+  for_each_cell_stress(uu, [&](std::size_t, const detail::CellStress& cs) { energy += cs.energy; });
+  return sum_over_ranks(energy);
+}
+
+EnergyReport LinerModel::energies() const {
+  const Impl& m = *impl_;
+  EnergyReport e = m.work;
+  // Internal work accumulated in work.strain; the stored strain energy is computed afresh, and the
+  // difference between the two is what stiffness-proportional damping dissipated.
+  // The counters run half a step past t_n: take that half step of every power back.
+  const double back = m.started ? 0.5 * m.dt : 0.0;
+  e.external_work -= back * m.last_power[0];
+  e.damping_dissipation -= back * m.last_power[1];
+  e.body_force_work -= back * m.last_power[2];
+  const double internal_work = m.work.strain - back * m.last_power[3];
+  // After a step the state holds u^{n+1} and v^{n+1/2}; the energies are those of step n, with
+  // u^n = u^{n+1} - dt v^{n+1/2} and v^n the mean of the two half-step velocities, so that the
+  // kinetic and the strain energy belong to the same instant.
+  if (m.strain_reset_pending) {
+    m.strain_reset_pending = false;
+    m.strain_at_reset = m.strain_energy_of(m.u);
+  }
+  if (m.started) {
+    DistributedVector un(m.u);
+    un.add(-m.dt, m.v);
+    e.strain = m.strain_energy_of(un);
+  } else {
+    e.strain = m.strain_energy_of(m.u);
+  }
+  double kinetic = 0.0;
+  for (const OwnedNode& node : m.nodes)
+    for (unsigned d = 0; d < 3; ++d) {
+      // v^n: the mean of the half-step velocities; right after the first step, v^0 itself.
+      const double vn =
+          !m.started ? m.v.local_element(node.dof[d])
+          : m.steps_since_start == 1
+              ? m.v_previous.local_element(node.dof[d])
+              : 0.5 * (m.v.local_element(node.dof[d]) + m.v_previous.local_element(node.dof[d]));
+      kinetic += 0.5 * node.mass * vn * vn;
+    }
+  e.kinetic = m.sum_over_ranks(kinetic);
+  e.damping_dissipation += internal_work - (e.strain - m.strain_at_reset);
+  return e;
+}
+
+void LinerModel::reset_work_counters() {
+  impl_->work = EnergyReport{};
+  for (double& p : impl_->last_power)
+    p = 0.0;
+  impl_->strain_reset_pending = false;
+  impl_->strain_at_reset = energies().strain;
+}
+
+LifterSensorDefinition lifter_sensor_definition(const meshes::LinerProfile& profile,
+                                                unsigned k,
+                                                double z,
+                                                double section_depth) {
+  meshes::check_profile(profile);
+  if (k >= profile.lifter_count)
+    throw std::invalid_argument("Sensors/Lifter: lifter " + std::to_string(k) +
+                                " does not exist; the liner has " +
+                                std::to_string(profile.lifter_count) + " lifters (0 to " +
+                                std::to_string(static_cast<int>(profile.lifter_count) - 1) + ")");
+  if (!(section_depth >= 0.0 && section_depth <= profile.plate_thickness))
+    throw std::invalid_argument(
+        "Sensors/Section depth: " + std::to_string(section_depth) +
+        " m is not in [0, plate thickness = " + std::to_string(profile.plate_thickness) + "] m");
+  LifterSensorDefinition d;
+  d.lifter = k;
+  const auto points = meshes::lifter_tip_and_base(profile, k, z);
+  d.tip = points[0];
+  d.base = points[1];
+  d.lifter_angle = meshes::lifter_centre_math_angle_rad(profile, k);
+  d.tangential = {-std::sin(d.lifter_angle), std::cos(d.lifter_angle), 0.0};
+  d.radial_inward = {-std::cos(d.lifter_angle), -std::sin(d.lifter_angle), 0.0};
+  d.section_radius = profile.liner_radius + section_depth;
+  d.footprint_half_angle = std::asin(0.5 * profile.lifter_base_width / profile.liner_radius);
+  return d;
+}
+
+}  // namespace tumbler::structure

@@ -1,0 +1,76 @@
+#pragma once
+// The small mill of the coupled-run tests, as case-file text, and where those tests write.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tumbler/coupling/case/case_parameters.h"
+
+#ifndef TUMBLER_TEST_WORK_DIR
+#error "TUMBLER_TEST_WORK_DIR: the build-tree folder the tests write under"
+#endif
+
+namespace tumbler::coupling::test {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder for one test's files, under the build tree.
+inline fs::path test_dir(const std::string& name) {
+  const fs::path dir = fs::path(TUMBLER_TEST_WORK_DIR) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+inline cases::Case read_text(const std::string& name, const std::string& body) {
+  const fs::path file = test_dir(name) / "case.prm";
+  std::ofstream(file) << body;
+  return cases::read_case(file.string());
+}
+
+/// A small mill, quick to run: D = 0.6 m, a 0.06 m periodic slice, 6 lifters 0.04 m high with
+/// lifter 0 at the bottom (sensor angle 90), 16 mm balls, a coarse rubber liner.
+inline std::string small_mill(const std::string& output, const std::string& extra = "") {
+  return R"(subsection Mill
+  set Diameter = 0.6
+  set Length = 0.06
+  set Fraction of critical speed = 0
+  set Settling time = 0.2
+  set Spin-up time = 0
+  set Revolutions = 0
+end
+subsection Liner
+  set Plate thickness = 0.02
+  set Lifter count = 6
+  set Lifter height = 0.04
+  set Lifter base width = 0.04
+  set Lifter top width = 0.02
+  set First lifter angle = 90
+end
+subsection Liner mesh
+  set Profile element size = 0.02
+  set Thickness element size = 0.01
+  set Axial element size = 0.03
+end
+subsection Charge
+  set Size classes = 0.016:1:steel
+  set Filling = 0.15
+end
+subsection Coupling
+  set Liner = deformable
+end
+subsection Sensors
+  set Strain gauge position = 0.015, 0.005
+  set Stress points = 0:-0.01
+end
+subsection Output
+  set Directory = )" +
+         output + R"(
+  set Plots = false
+  set Frame interval = 0
+end
+)" + extra;
+}
+
+}  // namespace tumbler::coupling::test
