@@ -32,9 +32,10 @@ std::vector<std::string> split_list(const std::string& value) {
   return out;
 }
 
-}  // namespace
+// One declare and one parse per subsection: Rubber, Insert, Liner mesh, Structure, Liner load,
+// Sensors.
 
-void declare_liner_structure(ParameterHandler& prm) {
+void declare_rubber(ParameterHandler& prm) {
   const structure::MaterialParameters rubber = structure::mat007_rubber(1.5e6);
   prm.enter_subsection("Rubber");
   prm.declare_entry("Model", "blatz-ko", Selection("blatz-ko|neo-hookean"),
@@ -52,7 +53,9 @@ void declare_liner_structure(ParameterHandler& prm) {
                     "1: the *MAT_007 rubber form; 0 with nu = 0.25: the classic foam form.");
   prm.declare_entry("Density", str(rubber.density), Double(100, 30000), "[kg/m^3]");
   prm.leave_subsection();
+}
 
+void declare_insert(ParameterHandler& prm) {
   const structure::MaterialParameters st = structure::steel();
   prm.enter_subsection("Insert");
   prm.declare_entry("Young's modulus", str(2 * st.shear_modulus * (1 + st.poisson_ratio)),
@@ -61,7 +64,9 @@ void declare_liner_structure(ParameterHandler& prm) {
   prm.declare_entry("Poisson's ratio", str(st.poisson_ratio), Double(0, 0.49), "");
   prm.declare_entry("Density", str(st.density), Double(100, 30000), "[kg/m^3]");
   prm.leave_subsection();
+}
 
+void declare_liner_mesh(ParameterHandler& prm) {
   const meshes::HexMeshControls c;
   prm.enter_subsection("Liner mesh");
   prm.declare_entry(
@@ -86,7 +91,9 @@ void declare_liner_structure(ParameterHandler& prm) {
   prm.declare_entry("Cap thickness", str(c.cap_thickness), Double(0, 5),
                     "Down from the lifter top [m].");
   prm.leave_subsection();
+}
 
+void declare_structure_options(ParameterHandler& prm) {
   const structure::StructureOptions o;
   prm.enter_subsection("Structure");
   prm.declare_entry(
@@ -110,7 +117,9 @@ void declare_liner_structure(ParameterHandler& prm) {
   prm.declare_entry("Newton iterations", std::to_string(o.newton_max_iterations), Integer(1, 1000),
                     "");
   prm.leave_subsection();
+}
 
+void declare_liner_load(ParameterHandler& prm) {
   const LinerLoadCase l;
   prm.enter_subsection("Liner load");
   prm.declare_entry("Analysis", "static", Selection("static|dynamic"),
@@ -138,7 +147,9 @@ void declare_liner_structure(ParameterHandler& prm) {
   prm.declare_entry("Sample interval", str(l.sample_interval), Double(1e-8, 1e3),
                     "Dynamic: time series [s].");
   prm.leave_subsection();
+}
 
+void declare_sensors(ParameterHandler& prm) {
   prm.enter_subsection("Sensors");
   prm.declare_entry(
       "Lifters", "0", List(Integer(0, 100000), 1),
@@ -164,10 +175,7 @@ void declare_liner_structure(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-LinerStructureCase parse_liner_structure(ParameterHandler& prm,
-                                         double slice_length,
-                                         double full_length) {
-  LinerStructureCase s;
+structure::MaterialParameters parse_rubber(ParameterHandler& prm) {
   prm.enter_subsection("Rubber");
   structure::MaterialParameters r;
   r.model = prm.get("Model") == "neo-hookean" ? structure::MaterialModel::neo_hookean
@@ -182,14 +190,23 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
   } catch (const structure::MaterialError& e) {
     throw CaseError(e.parameter(), e.what());
   }
+  return r;
+}
+
+structure::MaterialParameters parse_insert(ParameterHandler& prm) {
   prm.enter_subsection("Insert");
   structure::MaterialParameters st = structure::steel();
   st.poisson_ratio = prm.get_double("Poisson's ratio");
   st.shear_modulus = prm.get_double("Young's modulus") / (2 * (1 + st.poisson_ratio));
   st.density = prm.get_double("Density");
   prm.leave_subsection();
-  s.materials = {r, r, st};
+  return st;
+}
 
+void parse_liner_mesh(ParameterHandler& prm,
+                      double slice_length,
+                      double full_length,
+                      LinerStructureCase& s) {
   prm.enter_subsection("Liner mesh");
   s.gmsh_file = prm.get("Gmsh file");
   s.mesh.profile_element_size = prm.get_double("Profile element size");
@@ -207,9 +224,10 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
   s.mesh.z0 = 0.0;
   s.mesh.z1 = s.full_length ? full_length : slice_length;
   prm.leave_subsection();
+}
 
+void parse_structure_options(ParameterHandler& prm, structure::StructureOptions& o) {
   prm.enter_subsection("Structure");
-  structure::StructureOptions& o = s.options;
   o.time_step_safety = prm.get_double("Time step safety");
   o.rayleigh_alpha = prm.get_double("Rayleigh alpha");
   o.rayleigh_beta = prm.get_double("Rayleigh beta");
@@ -223,9 +241,10 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
   o.newton_tolerance = prm.get_double("Newton tolerance");
   o.newton_max_iterations = unsigned(prm.get_integer("Newton iterations"));
   prm.leave_subsection();
+}
 
+void parse_liner_load(ParameterHandler& prm, LinerLoadCase& l) {
   prm.enter_subsection("Liner load");
-  LinerLoadCase& l = s.load;
   l.analysis = prm.get("Analysis") == "dynamic" ? LinerLoadCase::Analysis::dynamic
                                                 : LinerLoadCase::Analysis::static_solve;
   l.kind = prm.get("Load") == "line load" ? LinerLoadCase::Kind::line_load
@@ -249,7 +268,9 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
     throw CaseError("Liner load/Face",
                     "a line load acts on the top edge of the leading or trailing side; "
                     "choose leading or trailing (top is for a pressure)");
+}
 
+void parse_sensors(ParameterHandler& prm, LinerStructureCase& s) {
   prm.enter_subsection("Sensors");
   s.sensor_lifters.clear();
   for (const std::string& item : split_list(prm.get("Lifters")))
@@ -273,6 +294,29 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
   }
   s.sample_angle_deg = prm.get_double("Sample angle");
   prm.leave_subsection();
+}
+
+}  // namespace
+
+void declare_liner_structure(ParameterHandler& prm) {
+  declare_rubber(prm);
+  declare_insert(prm);
+  declare_liner_mesh(prm);
+  declare_structure_options(prm);
+  declare_liner_load(prm);
+  declare_sensors(prm);
+}
+
+LinerStructureCase parse_liner_structure(ParameterHandler& prm,
+                                         double slice_length,
+                                         double full_length) {
+  LinerStructureCase s;
+  const structure::MaterialParameters rubber = parse_rubber(prm);
+  s.materials = {rubber, rubber, parse_insert(prm)};
+  parse_liner_mesh(prm, slice_length, full_length, s);
+  parse_structure_options(prm, s.options);
+  parse_liner_load(prm, s.load);
+  parse_sensors(prm, s);
   return s;
 }
 
