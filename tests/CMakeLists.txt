@@ -2,6 +2,10 @@ include(GoogleTest)
 # Test labels: unit (fast, closed forms), case (short whole-case regressions: the .prm/.output
 # pairs of tests/cases and the coupled runs), gpu (needs a CUDA device; skips itself where none
 # exists), validation (long, not in CI).
+# Every test writes under a folder of its own in <build>/tests/work, removed when it passes
+# (support/test_work_dir.h); nothing goes to /tmp.
+add_compile_definitions(TUMBLER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_subdirectory(charge)
 if(NOT TUMBLER_CHARGE_ONLY)
   add_subdirectory(meshes)

@@ -14,6 +14,7 @@ add_library(tumbler_io STATIC
   src/result_file.cc
   src/run_frames.cc
   src/run_results.cc
+  src/series_stream.cc
   src/vtk_output.cc)
 target_include_directories(tumbler_io PUBLIC include)
 target_link_libraries(tumbler_io PUBLIC

@@ -62,62 +62,119 @@ RawFacets parse_binary(const std::string& data, std::uint64_t count) {
   return raw;
 }
 
+/// The ASCII grammar, word for word:
+///   solid [name]
+///     facet normal nx ny nz
+///       outer loop
+///         vertex x y z      (three times)
+///       endloop
+///     endfacet              (any number of facets)
+///   endsolid [name]         (any number of solids; each one's facets carry its index as tag)
+/// A deviation is an error naming its line and what was expected there.
 RawFacets parse_ascii(const std::string& path, const std::string& data) {
+  enum class Expect { solid, facet_or_endsolid, outer_loop, vertex, endloop, endfacet };
+  auto expected = [](Expect e, std::size_t corners) -> std::string {
+    switch (e) {
+      case Expect::solid:
+        return "'solid'";
+      case Expect::facet_or_endsolid:
+        return "'facet normal' or 'endsolid'";
+      case Expect::outer_loop:
+        return "'outer loop'";
+      case Expect::vertex:
+        return "'vertex' (corner " + std::to_string(corners + 1) + " of 3)";
+      case Expect::endloop:
+        return "'endloop'";
+      case Expect::endfacet:
+        return "'endfacet'";
+    }
+    return "";
+  };
   RawFacets raw;
   std::istringstream in(data);
   std::string line;
   std::size_t line_no = 0, facet_line = 0;
   std::int32_t solid = -1;
-  bool in_facet = false;
+  Expect expect = Expect::solid;
   std::vector<Point> loop;
+  auto lower = [](std::string w) {
+    std::transform(w.begin(), w.end(), w.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return w;
+  };
   while (std::getline(in, line)) {
     ++line_no;
     std::istringstream words(line);
     std::string key;
     if (!(words >> key))
       continue;
-    std::transform(key.begin(), key.end(), key.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    key = lower(key);
     const std::string where = "line " + std::to_string(line_no) + ": ";
-    if (key == "solid") {
-      if (in_facet)
-        fail(path,
-             where + "'solid' inside the facet started on line " + std::to_string(facet_line));
-      ++solid;
-    } else if (key == "facet") {
-      if (in_facet)
-        fail(path,
-             where + "'facet' inside the facet started on line " + std::to_string(facet_line));
-      in_facet = true;
+    auto numbers = [&](const char* what) {
+      Point p;
+      std::string extra;
+      if (!(words >> p[0] >> p[1] >> p[2]))
+        fail(path, where + "cannot read the three numbers of '" + what + "'");
+      if (words >> extra)
+        fail(path, where + "'" + extra + "' after the three numbers of '" + what + "'");
+      return p;
+    };
+    auto nothing_after = [&](const std::string& what) {
+      std::string extra;
+      if (words >> extra)
+        fail(path, where + "'" + extra + "' after '" + what + "'");
+    };
+    auto unexpected = [&]() {
+      fail(path, where + "'" + key + "' where " + expected(expect, loop.size()) +
+                     (facet_line ? " is expected (facet started on line " +
+                                       std::to_string(facet_line) + ")"
+                                 : " is expected"));
+    };
+    if (key == "solid" && expect == Expect::solid) {
+      ++solid;  // the rest of the line is the solid's name
+      expect = Expect::facet_or_endsolid;
+    } else if (key == "endsolid" && expect == Expect::facet_or_endsolid) {
+      expect = Expect::solid;
+    } else if (key == "facet" && expect == Expect::facet_or_endsolid) {
+      std::string normal;
+      if (!(words >> normal) || lower(normal) != "normal")
+        fail(path, where + "'facet' without 'normal'");
+      numbers("facet normal");
       facet_line = line_no;
       loop.clear();
-    } else if (key == "vertex") {
-      if (!in_facet)
-        fail(path, where + "'vertex' outside a facet");
-      Point p;
-      if (!(words >> p[0] >> p[1] >> p[2]))
-        fail(path, where + "cannot read three vertex coordinates");
-      loop.push_back(p);
-    } else if (key == "endfacet") {
-      if (!in_facet)
-        fail(path, where + "'endfacet' without 'facet'");
-      if (loop.size() != 3) {
-        fail(path, where + "the facet started on line " + std::to_string(facet_line) + " has " +
-                       std::to_string(loop.size()) + " vertices; only triangles are supported");
-      }
+      expect = Expect::outer_loop;
+    } else if (key == "outer" && expect == Expect::outer_loop) {
+      std::string word;
+      if (!(words >> word) || lower(word) != "loop")
+        fail(path, where + "'outer' without 'loop'");
+      nothing_after("outer loop");
+      expect = Expect::vertex;
+    } else if (key == "vertex" && expect == Expect::vertex) {
+      loop.push_back(numbers("vertex"));
+      if (loop.size() == 3)
+        expect = Expect::endloop;
+    } else if (key == "endloop" && expect == Expect::endloop) {
+      nothing_after("endloop");
+      expect = Expect::endfacet;
+    } else if (key == "endfacet" && expect == Expect::endfacet) {
+      nothing_after("endfacet");
       raw.corners.push_back({loop[0], loop[1], loop[2]});
-      raw.tags.push_back(std::max(solid, 0));
-      in_facet = false;
-    } else if (key == "outer" || key == "endloop" || key == "endsolid") {
-      // Structure only; the facet's corners are what matters.
+      raw.tags.push_back(solid);
+      facet_line = 0;
+      expect = Expect::facet_or_endsolid;
+    } else if (key == "vertex" && expect == Expect::endloop) {
+      fail(path, where + "a fourth 'vertex' in the facet started on line " +
+                     std::to_string(facet_line) + "; only triangles are supported");
     } else {
-      fail(path, where + "unexpected '" + key + "'");
+      unexpected();
     }
   }
-  if (in_facet) {
-    fail(path,
-         "truncated: the file ends inside the facet started on line " + std::to_string(facet_line));
-  }
+  if (expect != Expect::solid)
+    fail(path, "truncated: the file ends where " + expected(expect, loop.size()) + " is expected" +
+                   (facet_line ? " (facet started on line " + std::to_string(facet_line) + ")"
+                               : std::string()));
+  if (solid < 0)
+    fail(path, "no 'solid' in the file");
   return raw;
 }
 

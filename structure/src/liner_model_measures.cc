@@ -194,8 +194,8 @@ Vector3 LinerModel::bolted_face_reaction() const {
 StressSummary LinerModel::stress_summary() const {
   const Impl& m = *impl_;
   m.u.update_ghost_values();
-  double best = -1.0, energy = 0.0, max_w = 0.0;
-  Vector3 at{0, 0, 0};
+  double best = -1.0, energy = 0.0, max_w = 0.0, least_J = 2.0;
+  Vector3 at{0, 0, 0}, least_J_at{0, 0, 0};
   m.for_each_cell_stress(m.u, [&](std::size_t c, const detail::CellStress& cs) {
     energy += cs.energy;
     max_w = std::max(max_w, cs.energy_density);
@@ -203,9 +203,17 @@ StressSummary LinerModel::stress_summary() const {
       best = cs.von_mises;
       at = m.cell_center[c];
     }
+    if (cs.smallest_volume_ratio < least_J) {
+      least_J = cs.smallest_volume_ratio;
+      least_J_at = m.cell_center[c];
+    }
   });
   StressSummary s;
   m.largest_over_ranks(best, at, &s.max_von_mises, &s.max_von_mises_at);
+  // The smallest ratio is the largest of its negative.
+  double neg_J;
+  m.largest_over_ranks(-least_J, least_J_at, &neg_J, &s.smallest_volume_ratio_at);
+  s.smallest_volume_ratio = -neg_J;
   s.strain_energy = m.sum_over_ranks(energy);
   s.max_strain_energy_density = Utilities::MPI::max(max_w, m.comm);
   return s;

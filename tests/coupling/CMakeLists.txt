@@ -25,14 +25,12 @@ gtest_discover_tests(test_signature PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 # The two-way charge-liner coupling (MPI main: the liner model needs MPI).
 add_executable(test_coupled_run test_coupled_run.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
 target_link_libraries(test_coupled_run PRIVATE tumbler_app GTest::gtest)
-target_compile_definitions(test_coupled_run PRIVATE TUMBLER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/coupled_run")
 gtest_discover_tests(test_coupled_run PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
 
 # A very stiff rubber recovers the rigid run: six mill runs, each its own test (one thread each,
 # so that `ctest -j` spreads them), then the comparison of their means.
 add_executable(test_stiff_rubber test_stiff_rubber.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
 target_link_libraries(test_stiff_rubber PRIVATE tumbler_app GTest::gtest)
-target_compile_definitions(test_stiff_rubber PRIVATE TUMBLER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/stiff_rubber")
 foreach(realization rigid_0_15 rigid_0_151 rigid_0_152 stiff_rubber_0_15 stiff_rubber_0_151 stiff_rubber_0_152)
   add_test(NAME CoupledRun.StiffRubberRealization.${realization}
            COMMAND test_stiff_rubber --gtest_filter=Realizations/StiffRubberRealization.RunsAndRecordsItsSummary/${realization})
@@ -43,3 +41,22 @@ add_test(NAME CoupledRun.VeryStiffRubberRecoversTheRigidRun
          COMMAND test_stiff_rubber --gtest_filter=CoupledRun.VeryStiffRubberRecoversTheRigidRun)
 set_tests_properties(CoupledRun.VeryStiffRubberRecoversTheRigidRun PROPERTIES
                      LABELS case FIXTURES_REQUIRED stiff_rubber_runs)
+
+# A ball of the default's largest class on a rubber lifter top of the pilot mill.
+add_executable(test_lifter_impact test_lifter_impact.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
+target_link_libraries(test_lifter_impact PRIVATE tumbler_app GTest::gtest)
+gtest_discover_tests(test_lifter_impact PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
+
+# The embedded default with the liner deformable: one revolution (case, one thread so that
+# ctest -j spreads it; about 13 minutes on one core of the 2-core machine) and three
+# (validation).
+add_executable(test_default_deformable test_default_deformable.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
+target_link_libraries(test_default_deformable PRIVATE tumbler_app GTest::gtest)
+foreach(n 1 3)
+  add_test(NAME CoupledRun.DefaultDeformable.${n}_revolutions
+           COMMAND test_default_deformable --gtest_filter=Revolutions/DefaultDeformable.RunsToTheEnd/${n}_revolutions)
+endforeach()
+set_tests_properties(CoupledRun.DefaultDeformable.1_revolutions PROPERTIES
+                     LABELS case ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3000)
+set_tests_properties(CoupledRun.DefaultDeformable.3_revolutions PROPERTIES
+                     LABELS validation TIMEOUT 10800)

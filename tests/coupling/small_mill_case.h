@@ -1,32 +1,32 @@
 #pragma once
-// The small mill of the coupled-run tests, as case-file text, and where those tests write.
+// The small mill of the coupled-run tests, as case-file text, and reading a case text through a
+// file in the test's own folder.
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "test_work_dir.h"
 #include "tumbler/coupling/case/case_parameters.h"
-
-#ifndef TUMBLER_TEST_WORK_DIR
-#error "TUMBLER_TEST_WORK_DIR: the build-tree folder the tests write under"
-#endif
 
 namespace tumbler::coupling::test {
 
 namespace fs = std::filesystem;
+using tumbler::test::TestWorkDir;
 
-/// A fresh folder for one test's files, under the build tree.
-inline fs::path test_dir(const std::string& name) {
-  const fs::path dir = fs::path(TUMBLER_TEST_WORK_DIR) / name;
-  fs::remove_all(dir);
+/// Writes `body` as `<dir>/<name>.prm` and reads it as a case file.
+inline cases::Case read_text(const fs::path& dir,
+                             const std::string& name,
+                             const std::string& body) {
   fs::create_directories(dir);
-  return dir;
-}
-
-inline cases::Case read_text(const std::string& name, const std::string& body) {
-  const fs::path file = test_dir(name) / "case.prm";
+  const std::string file = (dir / (name + ".prm")).string();
   std::ofstream(file) << body;
-  return cases::read_case(file.string());
+  return cases::read_case(file);
+}
+inline cases::Case read_text(const TestWorkDir& dir,
+                             const std::string& name,
+                             const std::string& body) {
+  return read_text(dir.path(), name, body);
 }
 
 /// A small mill, quick to run: D = 0.6 m, a 0.06 m periodic slice, 6 lifters 0.04 m high with

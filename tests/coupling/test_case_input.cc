@@ -1,12 +1,20 @@
 // Bad case files are answered before any work starts, with the parameter, the allowed
 // values and the line, and leave no output behind (docs/case_files.md).
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
+#include "hdf5_readback.h"
+#include "test_work_dir.h"
 #include "tumbler/coupling/app/mill_run.h"
 #include "tumbler/coupling/case/case_parameters.h"
 
@@ -19,11 +27,9 @@ using namespace app;
 namespace fs = std::filesystem;
 
 std::string write_case(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / "tumbler_case_input";
-  fs::create_directories(dir);
-  const fs::path file = dir / name;
+  const std::string file = tumbler::test::test_file(name);
   std::ofstream(file) << body;
-  return file.string();
+  return file;
 }
 
 std::string error_of(const std::string& file) {
@@ -59,10 +65,31 @@ TEST(CaseInput, OutOfRangeValueNamesTheRange) {
   EXPECT_NE(e.find("Line <2>"), std::string::npos) << e;
 }
 
+// Every path is checked before any work: an empty output folder, one that cannot be made, an
+// extra-walls STL that does not exist.
+TEST(CaseInput, PathsAreCheckedBeforeAnyWork) {
+  std::string e =
+      error_of(write_case("empty_dir.prm", "subsection Output\n  set Directory =\nend\n"));
+  EXPECT_NE(e.find("Output/Directory"), std::string::npos) << e;
+  EXPECT_NE(e.find("empty"), std::string::npos) << e;
+  EXPECT_NE(e.find(":2:"), std::string::npos) << e;
+  const std::string file = tumbler::test::test_file("a_file");
+  std::ofstream(file) << "not a folder\n";
+  e = error_of(
+      write_case("under_file.prm", "subsection Output\n  set Directory = " + file + "/out\nend\n"));
+  EXPECT_NE(e.find("Output/Directory"), std::string::npos) << e;
+  EXPECT_NE(e.find("is not a folder"), std::string::npos) << e;
+  const std::string stl = tumbler::test::test_file("missing.stl");
+  e = error_of(write_case("no_stl.prm", "subsection Liner\n  set Extra walls STL = " + stl +
+                                            "\nend\nsubsection Output\n  set Directory = " +
+                                            tumbler::test::test_file("out") + "\nend\n"));
+  EXPECT_NE(e.find("Liner/Extra walls STL"), std::string::npos) << e;
+  EXPECT_NE(e.find(stl), std::string::npos) << e;
+  EXPECT_FALSE(std::filesystem::exists(tumbler::test::test_file("out")));
+}
+
 TEST(CaseInput, OverlappingLiftersAreRejectedWithTheLine) {
-  const std::string dir =
-      (fs::temp_directory_path() / "tumbler_case_input" / "out_overlap").string();
-  fs::remove_all(dir);
+  const std::string dir = tumbler::test::test_file("out_overlap");
   const std::string f =
       write_case("overlap.prm",
                  "subsection Liner\n  set Lifter count = 12\n  set Lifter base width = 0.5\n"
@@ -107,6 +134,47 @@ TEST(CaseInput, ProgramExitsWithTwoOnABadCase) {
       std::system((std::string(TUMBLER_EXECUTABLE) + " run " + f + " > /dev/null 2>&1").c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+// A run killed with SIGKILL leaves a readable result.h5.partial holding the series up to its
+// last flush, whose /case says it is incomplete; no result.h5.
+TEST(CaseInput, KilledRunLeavesAReadablePartialFile) {
+  const std::string out = tumbler::test::test_file("out");
+  const std::string f = write_case("killed.prm", default_case_text() +
+                                                     "\nsubsection Mill\n  set Revolutions = 20\n"
+                                                     "end\nsubsection Output\n  set Directory = " +
+                                                     out + "\n  set Plots = false\nend\n");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execl(TUMBLER_EXECUTABLE, TUMBLER_EXECUTABLE, "run", f.c_str(), "--quiet", (char*)nullptr);
+    _exit(127);
+  }
+  // Until a few streams of the series have gone out (one each 2 s of wall time).
+  const std::string partial = out + "/result.h5.partial";
+  for (int i = 0; i < 600 && !(fs::exists(partial) && fs::file_size(partial) > 40000); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+  EXPECT_FALSE(fs::exists(out + "/result.h5"));
+  ASSERT_TRUE(fs::exists(partial));
+  const hid_t h = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(h, 0) << "the partial file cannot be opened";
+  using namespace tumbler::test;
+  EXPECT_NE(read_string_attr(h, "/case", "status").find("incomplete"), std::string::npos);
+  const std::vector<double> t = read_array<double>(h, "/time_series/time", H5T_NATIVE_DOUBLE);
+  const std::vector<double> p = read_array<double>(h, "/time_series/power", H5T_NATIVE_DOUBLE);
+  EXPECT_GT(t.size(), 10u);
+  EXPECT_EQ(p.size(), t.size());
+  for (std::size_t i = 1; i < t.size(); ++i)
+    EXPECT_GT(t[i], t[i - 1]) << "sample " << i;
+  H5Fclose(h);
 }
 
 }  // namespace

@@ -69,8 +69,8 @@ struct DropResult {
 };
 
 TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
-  const Case c =
-      read_text("ball_drop", small_mill((fs::path(TUMBLER_TEST_WORK_DIR) / "ball_drop").string()));
+  const TestWorkDir dir;
+  const Case c = read_text(dir, "ball_drop", small_mill(dir.file("out")));
   CoupledSystem sys = coupled_system(c);
   const double r = 0.008, v = 1.0, R_top = 0.3 - 0.04;
   one_ball_above_bottom_lifter(sys.model.setup, R_top, r, v);
@@ -155,9 +155,10 @@ TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
 }
 
 TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
-  const Case c =
-      read_text("at_rest", small_mill((fs::path(TUMBLER_TEST_WORK_DIR) / "at_rest").string(),
-                                      "subsection Structure\n  set Rayleigh alpha = 300\nend\n"));
+  const TestWorkDir dir;
+  const Case c = read_text(
+      dir, "at_rest",
+      small_mill(dir.file("out"), "subsection Structure\n  set Rayleigh alpha = 300\nend\n"));
   CoupledSystem sys = coupled_system(c);
   structure::LinerModel& liner = sys.coupler->model();
   // The liner under its own weight alone: the reaction it puts on the shell without charge.
@@ -233,9 +234,10 @@ std::string run_error(const Case& c) {
 }
 
 TEST(CoupledRun, StructureStepAboveTheStableOneIsAnErrorWithTheStableValue) {
-  const std::string out = (fs::path(TUMBLER_TEST_WORK_DIR) / "too_long").string();
+  const TestWorkDir dir;
+  const std::string out = dir.file("out");
   const Case c = read_text(
-      "too_long",
+      dir, "too_long",
       small_mill(out, "subsection Coupling\n  set Charge steps per exchange = 5000\nend\n"));
   const std::string e = run_error(c);
   EXPECT_NE(e.find("Coupling/Charge steps per exchange"), std::string::npos) << e;
@@ -246,10 +248,12 @@ TEST(CoupledRun, StructureStepAboveTheStableOneIsAnErrorWithTheStableValue) {
 }
 
 TEST(CoupledRun, BadSensorsAndMismatchedMeshesAreClearErrors) {
-  const std::string out = (fs::path(TUMBLER_TEST_WORK_DIR) / "bad").string();
+  const TestWorkDir dir;
+  const std::string out = dir.file("out");
   // A lifter that does not exist: the case itself is bad.
   try {
-    read_text("bad_lifter", small_mill(out, "subsection Sensors\n  set Lifters = 0, 7\nend\n"));
+    read_text(dir, "bad_lifter",
+              small_mill(out, "subsection Sensors\n  set Lifters = 0, 7\nend\n"));
     ADD_FAILURE() << "no error for lifter 7 of 6";
   } catch (const CaseInputError& e) {
     EXPECT_NE(std::string(e.what()).find("Sensors/Lifters"), std::string::npos) << e.what();
@@ -257,25 +261,28 @@ TEST(CoupledRun, BadSensorsAndMismatchedMeshesAreClearErrors) {
   }
   // A strain gauge in the air, beside the lifter.
   std::string e = run_error(read_text(
-      "gauge_outside",
+      dir, "gauge_outside",
       small_mill(out, "subsection Sensors\n  set Strain gauge position = 0.05, 0.02\nend\n")));
   EXPECT_NE(e.find("Sensors/Strain gauge position"), std::string::npos) << e;
   EXPECT_NE(e.find("outside the rubber"), std::string::npos) << e;
-  e = run_error(read_text(
-      "stress_outside", small_mill(out, "subsection Sensors\n  set Stress points = 0:0.2\nend\n")));
+  e = run_error(
+      read_text(dir, "stress_outside",
+                small_mill(out, "subsection Sensors\n  set Stress points = 0:0.2\nend\n")));
   EXPECT_NE(e.find("Sensors/Stress points"), std::string::npos) << e;
   // A .msh of another liner (lifters 0.03 m high) under this case's profile (0.04 m).
   const Case other = read_text(
-      "other_liner", small_mill(out, "subsection Liner\n  set Lifter height = 0.03\nend\n"));
-  const fs::path msh = test_dir("other_msh") / "other.msh";
+      dir, "other_liner", small_mill(out, "subsection Liner\n  set Lifter height = 0.03\nend\n"));
+  const fs::path msh = dir.path() / "other.msh";
   meshes::write_gmsh(build_liner_mesh(other), msh.string());
-  e = run_error(read_text("mismatch", small_mill(out, "subsection Liner mesh\n  set Gmsh file = " +
-                                                          msh.string() + "\nend\n")));
+  e = run_error(read_text(
+      dir, "mismatch",
+      small_mill(out, "subsection Liner mesh\n  set Gmsh file = " + msh.string() + "\nend\n")));
   EXPECT_NE(e.find("Liner mesh/Gmsh file"), std::string::npos) << e;
   EXPECT_NE(e.find("not the charge's wall"), std::string::npos) << e;
   // A periodic charge slice on free axial faces.
-  e = run_error(read_text(
-      "free_axial", small_mill(out, "subsection Structure\n  set Axial constraint = free\nend\n")));
+  e = run_error(
+      read_text(dir, "free_axial",
+                small_mill(out, "subsection Structure\n  set Axial constraint = free\nend\n")));
   EXPECT_NE(e.find("Structure/Axial constraint"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(out + "/result.h5"));
 }

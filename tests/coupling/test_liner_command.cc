@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "test_work_dir.h"
 #include "tumbler/coupling/app/liner_commands.h"
 #include "tumbler/coupling/case/case_parameters.h"
 
@@ -20,11 +21,9 @@ using namespace app;
 namespace fs = std::filesystem;
 
 std::string write_case(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / "tumbler_liner_command";
-  fs::create_directories(dir);
-  const fs::path file = dir / name;
+  const std::string file = tumbler::test::test_file(name);
   std::ofstream(file) << body;
-  return file.string();
+  return file;
 }
 
 std::string error_of(const std::string& body) {
@@ -116,8 +115,7 @@ $EndElements
 }
 
 TEST(LinerCommand, StaticPressureOnALifterWritesResultsAndBalances) {
-  const fs::path dir = fs::temp_directory_path() / "tumbler_liner_command" / "static";
-  fs::remove_all(dir);
+  const fs::path dir = tumbler::test::test_file("out");
   const Case c = read_case(write_case("static.prm", std::string(kCoarse) + R"(subsection Liner load
   set Lifter = 2
   set Magnitude = 40000
@@ -145,7 +143,7 @@ subsection Output
 }
 
 TEST(LinerCommand, DampedDynamicLoadApproachesTheStaticDeflection) {
-  const fs::path dir = fs::temp_directory_path() / "tumbler_liner_command" / "dynamic";
+  const fs::path dir = tumbler::test::test_file("out");
   const std::string load = R"(subsection Liner load
   set Lifter = 2
   set Load = line load

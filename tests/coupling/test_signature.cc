@@ -374,6 +374,33 @@ TEST(SignatureFeatures, RejectsInputThatIsNotOneRevolutionOfUniformBins) {
 // ---------------------------------------------------------------------------------------
 // Both together, as a run uses them
 
+// Passages that did not cover the circle give no features, and say how much they covered: a
+// record of 7 one-degree bins (a run stopped just after full speed), and a passage from the
+// toe that ends before the shoulder.
+TEST(SignatureFeatures, PartialPassagesAreNotFoundWithTheirCoverage) {
+  const SyntheticSignature sig;
+  const BinnedSignal full = sample(sig, 0.05 * sig.peak_height(), 3);
+  ASSERT_TRUE(extract_signature_features(full.angle_deg, full.value).found);
+  BinnedSignal seven = full;
+  for (std::size_t i = 0; i < seven.value.size(); ++i)
+    if (i < 353)
+      seven.value[i] = std::nan("");
+  SignatureFeatures f = extract_signature_features(seven.angle_deg, seven.value);
+  EXPECT_FALSE(f.found);
+  EXPECT_NEAR(f.covered_fraction, 7.0 / 360.0, 1e-12);
+  EXPECT_NE(f.message.find("cover 7 of the 360 bins"), std::string::npos) << f.message;
+  EXPECT_TRUE(std::isnan(f.toe_deg));
+  // Binned from the lifter's samples: from 40 deg to 150 deg, past the toe and the first peaks.
+  AngleBinnedSignal signal;
+  for (double a = 40; a < 150; a += 0.5)
+    signal.add(a, sig.value_at(a));
+  const AngleProfile p = signal.profile(signal.first_revolution_seen());
+  f = extract_signature_features(p.angle_deg, p.mean);
+  EXPECT_FALSE(f.found);
+  EXPECT_NE(f.message.find("cover 110 of the 360 bins, with a gap of 250 deg"), std::string::npos)
+      << f.message;
+}
+
 TEST(SignatureFeatures, FromBinnedRevolutionsSkippingStartUp) {
   const SyntheticSignature sig = SyntheticSignature{}.rotated(4.0);  // toe 69, shoulder 199
   std::mt19937 rng(7);

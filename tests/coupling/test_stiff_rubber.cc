@@ -23,6 +23,7 @@
 #include <fstream>
 #include <iomanip>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "small_mill_case.h"
@@ -65,15 +66,19 @@ struct Realization {
 const Realization kRealizations[] = {{false, "0.15"}, {false, "0.151"}, {false, "0.152"},
                                      {true, "0.15"},  {true, "0.151"},  {true, "0.152"}};
 
+/// The realizations' runs and summaries: one folder shared by the runs and the comparison (a
+/// ctest fixture), removed by the comparison when it passes.
+const fs::path kRuns = fs::path(TUMBLER_TEST_WORK_DIR) / "CoupledRun.StiffRubberRealizations";
+
 fs::path summary_file(const Realization& r) {
-  return fs::path(TUMBLER_TEST_WORK_DIR) / (r.name() + ".summary");
+  return kRuns / (r.name() + ".summary");
 }
 
 class StiffRubberRealization : public ::testing::TestWithParam<Realization> {};
 
 TEST_P(StiffRubberRealization, RunsAndRecordsItsSummary) {
   const Realization& r = GetParam();
-  const std::string out = (fs::path(TUMBLER_TEST_WORK_DIR) / r.name()).string();
+  const std::string out = (kRuns / r.name()).string();
   std::string text = small_mill(out) + kTurning;
   if (r.stiff_rubber)
     text += "subsection Rubber\n  set Shear modulus = 1.5e8\n  set Density = 27500\nend\n";
@@ -82,7 +87,7 @@ TEST_P(StiffRubberRealization, RunsAndRecordsItsSummary) {
   text.replace(text.find("set Settling time = 0.15\n  set Spin"), 24,
                std::string("set Settling time = ") + r.settling);
   fs::remove(summary_file(r));
-  const RunSummary s = run_mill(read_text(r.name() + "_case", text), false);
+  const RunSummary s = run_mill(read_text(kRuns, r.name() + "_case", text), false);
   ASSERT_TRUE(s.toe_found);
   EXPECT_EQ(s.coupled, r.stiff_rubber);
   EXPECT_TRUE(fs::exists(out + "/result.h5"));
@@ -137,6 +142,10 @@ TEST(CoupledRun, VeryStiffRubberRecoversTheRigidRun) {
   check("power [W]", 0, true);
   check("toe [deg]", 1, false);
   check("shoulder [deg]", 2, false);
+  if (!::testing::Test::HasFailure()) {
+    std::error_code ignored;
+    fs::remove_all(kRuns, ignored);
+  }
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "geometry_test_util.h"
+#include "test_work_dir.h"
 #include "tumbler/meshes/gmsh_io.h"
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
@@ -28,7 +29,7 @@ using test::sub;
 using test::V3;
 
 std::string temp_path(const std::string& name) {
-  return ::testing::TempDir() + "tumbler_meshes_" + name;
+  return tumbler::test::test_file(name);
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {

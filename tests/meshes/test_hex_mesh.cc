@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "geometry_test_util.h"
+#include "test_work_dir.h"
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/hex_mesh_quality.h"
 #include "tumbler/meshes/hex_mesh_vtu.h"
@@ -1109,7 +1110,7 @@ long long attribute(const std::string& text, const std::string& name) {
 
 TEST(HexMeshVtu, CountsAndNoPartialFile) {
   const HexMesh m = make_liner_hex_mesh(LinerProfile{}, slice(0.025));
-  const std::string path = ::testing::TempDir() + "tumbler_meshes_liner.vtu";
+  const std::string path = tumbler::test::test_file("liner.vtu");
   std::remove(path.c_str());
   write_hex_mesh_vtu(m, path);
   const std::string text = read_text(path);
@@ -1129,7 +1130,7 @@ TEST(HexMeshVtu, CountsAndNoPartialFile) {
   const auto& c = m.cells[0];
   EXPECT_EQ(first, (std::array<std::uint32_t, 8>{c[0], c[1], c[3], c[2], c[4], c[5], c[7], c[6]}));
 
-  const std::string faces = ::testing::TempDir() + "tumbler_meshes_liner_boundary.vtu";
+  const std::string faces = tumbler::test::test_file("liner_boundary.vtu");
   write_boundary_vtu(m, faces);
   const std::string ftext = read_text(faces);
   EXPECT_EQ(attribute(ftext, "NumberOfCells"), static_cast<long long>(m.faces.size()));

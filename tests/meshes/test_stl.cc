@@ -9,13 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "test_work_dir.h"
 #include "tumbler/meshes/surface_mesh.h"
 
 namespace tumbler::meshes {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return ::testing::TempDir() + "tumbler_meshes_" + name;
+  return tumbler::test::test_file(name);
 }
 
 void write_file(const std::string& path, const std::string& bytes) {
@@ -171,6 +172,49 @@ TEST(Stl, Errors) {
   EXPECT_NE(msg.find("line 4"), std::string::npos) << msg;
 
   EXPECT_THROW(write_stl_ascii(SurfaceMesh{}, temp_path("no_such_dir/x.stl")), std::runtime_error);
+}
+
+// The ASCII grammar word for word: every deviation is an error naming its line and what was
+// expected there.
+TEST(Stl, AsciiFollowsTheGrammar) {
+  const std::string head = "solid s\n facet normal 0 0 1\n  outer loop\n";
+  const std::string corners = "   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n";
+  const std::string tail = "  endloop\n endfacet\nendsolid s\n";
+  const std::string good = temp_path("good.stl");
+  write_file(good, head + corners + tail);
+  EXPECT_EQ(read_stl(good).triangles.size(), 1u);
+  struct Bad {
+    const char* name;
+    std::string text, says;
+  };
+  const Bad bad[] = {
+      {"no_endloop", head + corners + " endfacet\nendsolid s\n",
+       "line 7: 'endfacet' where 'endloop'"},
+      {"no_outer_loop", "solid s\n facet normal 0 0 1\n" + corners + tail,
+       "line 3: 'vertex' where 'outer loop'"},
+      {"no_endfacet", head + corners + "  endloop\nendsolid s\n",
+       "line 8: 'endsolid' where 'endfacet'"},
+      {"no_endsolid", head + corners + "  endloop\n endfacet\n", "truncated"},
+      {"no_normal", "solid s\n facet 0 0 1\n  outer loop\n" + corners + tail,
+       "line 2: 'facet' without 'normal'"},
+      {"short_normal", "solid s\n facet normal 0 1\n  outer loop\n" + corners + tail, "line 2"},
+      {"two_corners", head + "   vertex 0 0 0\n   vertex 1 0 0\n" + tail,
+       "line 6: 'endloop' where 'vertex' (corner 3 of 3)"},
+      {"four_corners", head + corners + "   vertex 1 1 0\n" + tail, "a fourth 'vertex'"},
+      {"extra_word", head + "   vertex 0 0 0 7\n   vertex 1 0 0\n   vertex 0 1 0\n" + tail,
+       "line 4: '7' after the three numbers of 'vertex'"},
+      {"facet_after_endsolid", head + corners + tail + " facet normal 0 0 1\n",
+       "line 10: 'facet' where 'solid'"},
+      {"stray_word", head + corners + "  endloop\n endfacet\n banana\nendsolid s\n",
+       "line 9: 'banana'"},
+  };
+  for (const Bad& b : bad) {
+    const std::string path = temp_path(std::string(b.name) + ".stl");
+    write_file(path, b.text);
+    const std::string msg = read_error(path);
+    EXPECT_NE(msg.find(path), std::string::npos) << b.name << ": " << msg;
+    EXPECT_NE(msg.find(b.says), std::string::npos) << b.name << ": " << msg;
+  }
 }
 
 }  // namespace

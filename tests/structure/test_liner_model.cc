@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "block_mesh.h"
+#include "test_work_dir.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
 #include "tumbler/meshes/profile_outline.h"
 #include "tumbler/structure/kernel/hex_cell_kernel.h"
@@ -773,8 +774,7 @@ TEST(StressMaxima, TheLargestSampleIsKeptUntilReset) {
   EXPECT_LT(model.stress_summary().max_von_mises, 1e-6);  // the state itself is unloaded
 
   // The VTU frame carries the tracked maxima as cell fields.
-  const std::string directory = ::testing::TempDir() + "tumbler_stress_maxima";
-  std::filesystem::remove_all(directory);
+  const std::string directory = tumbler::test::test_file("frames");
   const std::string record = model.write_vtu(directory, "liner", 0);
   std::ifstream file(directory + "/" + std::filesystem::path(record).filename().string());
   ASSERT_TRUE(file) << record;

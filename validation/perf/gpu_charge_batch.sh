@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One call on a CUDA host without deal.II: builds the charge-only configuration, runs
-# the unit and GPU tests, then the charge benchmark of the coupled run's wall (the liner mesh's
+# the unit and GPU tests, the GPU tests again under compute-sanitizer (memcheck, racecheck), then the charge benchmark of the coupled run's wall (the liner mesh's
 # contact surface) without and with the coupler's per-exchange copies, at the slice's and the
 # full length's particle counts. JSON lines to OUT/charge_benchmark.jsonl, logs beside it.
 #   validation/perf/gpu_charge_batch.sh [OUT]
@@ -15,6 +15,13 @@ b=build-gpu
 } > "$out/build.log" 2>&1 || { tail -50 "$out/build.log"; exit 1; }
 (cd "$b" && ctest -L "unit|gpu" -j 8 --output-on-failure) > "$out/tests.log" 2>&1
 echo "tests rc $?"; grep -E "tests passed|Failed|FAILED|Skipped" "$out/tests.log" | tail -8
+# The device kernels under compute-sanitizer: out-of-bounds and misaligned accesses (memcheck),
+# shared-memory hazards (racecheck). Each ends with "ERROR SUMMARY: 0 errors" when clean.
+for tool in memcheck racecheck; do
+  timeout 240 compute-sanitizer --tool "$tool" --error-exitcode 3 \
+    "$b/tests/charge/test_charge" --gtest_filter='*Gpu*' > "$out/sanitizer_$tool.log" 2>&1
+  echo "compute-sanitizer $tool rc $? ($(grep -E 'ERROR SUMMARY|tests? (PASSED|FAILED)' "$out/sanitizer_$tool.log" | tr '\n' ' '))"
+done
 bench="$b/validation/perf/charge_benchmark"
 for n in 16121 200000; do
   "$bench" --backend cuda --particles $n --settle 12000 --steps 3000 --liner outline

@@ -163,7 +163,13 @@ void LinerSensors::sample(double time, double shell_angle) {
     q.strain.push_back(g.strain);
   }
   stress_time_.push_back(time);
-  max_von_mises_.push_back(model_.stress_summary().max_von_mises);
+  const structure::StressSummary now = model_.stress_summary();
+  max_von_mises_.push_back(now.max_von_mises);
+  smallest_volume_ratio_.push_back(now.smallest_volume_ratio);
+  if (now.smallest_volume_ratio < least_volume_ratio_.smallest_volume_ratio) {
+    least_volume_ratio_ = now;
+    least_volume_ratio_time_ = time;
+  }
   if (steady) {
     model_.update_stress_maxima();
     const int rev = int(std::floor((shell_angle - steady_angle_) / (2 * kPi)));

@@ -436,6 +436,25 @@ SignatureFeatures extract_signature_features(const std::vector<double>& angle_de
     f.message = "no finite value in the signal";
     return f;
   }
+  // Coverage: the longest circular run of bins without a value. Features from a passage that
+  // covered part of the circle would be read off the interpolation across the gap.
+  long covered = 0, longest_gap = 0, run = 0;
+  for (long i = 0; i < 2 * bins; ++i) {
+    const bool finite = std::isfinite(value[std::size_t(i % bins)]);
+    if (i < bins)
+      covered += finite;
+    run = finite ? 0 : run + 1;
+    longest_gap = std::max(longest_gap, std::min(run, bins));
+  }
+  f.covered_fraction = double(covered) / double(bins);
+  if (double(longest_gap) * grid.bin_deg > o.max_gap_deg) {
+    f.message = "the passages cover " + std::to_string(covered) + " of the " +
+                std::to_string(bins) + " bins, with a gap of " +
+                std::to_string(int(std::lround(double(longest_gap) * grid.bin_deg))) +
+                " deg (features need complete passages: no gap over " +
+                std::to_string(int(std::lround(o.max_gap_deg))) + " deg)";
+    return f;
+  }
   const PreparedSignal p = prepare(value, grid.bin_deg, o);
   const CircularSignal& s = p.smoothed;
   f.noise = p.noise;

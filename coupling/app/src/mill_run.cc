@@ -23,7 +23,9 @@
 #include "tumbler/coupling/io/result_file.h"
 #include "tumbler/coupling/io/run_frames.h"
 #include "tumbler/coupling/io/run_results.h"
+#include "tumbler/coupling/io/series_stream.h"
 #include "tumbler/meshes/angle_convention.h"
+#include "tumbler/structure/liner_model.h"
 
 #ifndef TUMBLER_VERSION
 #define TUMBLER_VERSION "0"
@@ -35,6 +37,10 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using meshes::kPi;
+
+/// The series go to the result file at the first power sample after this much wall time [s]:
+/// often enough that a killed run loses little, seldom enough that flushing costs nothing.
+constexpr double kStreamInterval = 2.0;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -91,6 +97,10 @@ class MillRun {
   analysis::EnergyLedger::State energy_state() const;
   // write
   RunSummary write();
+  void stream_series(bool final);
+  void write_results(RunSummary& s, double seconds, bool stopped);
+  [[noreturn]] void stop_on_inversion(const structure::InvertedElementError& e);
+  std::string balls_near(const structure::Vector3& where) const;
   void write_coupled_results(RunSummary& s, double steady_duration);
   void print_summary(const RunSummary& s, double seconds) const;
 
@@ -104,6 +114,8 @@ class MillRun {
   std::unique_ptr<analysis::WearTotals> wear_;
   std::optional<RunSchedule> schedule_;
   std::unique_ptr<io::ResultFile> result_;
+  std::optional<io::SeriesStream> series_;
+  Clock::time_point last_streamed_;
   std::optional<io::RunFrames> frames_;
   std::optional<analysis::PowerRecord> power_;
   std::optional<analysis::ChargeFieldAverage> field_;
@@ -218,6 +230,7 @@ RunSummary MillRun::run() {
   const fs::path dir = c_.run.output_directory;
   fs::create_directories(dir);
   result_ = std::make_unique<io::ResultFile>((dir / "result.h5").string());
+  series_.emplace(*result_);
   const bool cuda = backend_ == charge::Backend::cuda;
   io::write_case(
       *result_, c_, TUMBLER_VERSION,
@@ -237,15 +250,72 @@ RunSummary MillRun::run() {
     largest_radius = std::max(largest_radius, double(r));
   containment_ = analysis::charge_containment(wall_radius, largest_radius, c_.mill.periodic,
                                               c_.mill.slice_length);
-  loop();
+  try {
+    loop();
+  } catch (const structure::InvertedElementError& e) {
+    stop_on_inversion(e);
+  }
   return write();
+}
+
+/// The balls whose surface is within 15 mm of the reference centre of an inverted cell (about a
+/// cell's size: the balls pressing on it), nearest first: what loaded the cell.
+std::string MillRun::balls_near(const structure::Vector3& where) const {
+  const charge::ParticleSnapshot p = solver_->snapshot();
+  const double th = solver_->shell_angle(), c = std::cos(th), s = std::sin(th);
+  const double omega = schedule_->shell_speed(solver_->time()).omega;
+  struct Near {
+    std::size_t i;
+    double gap, speed;
+  };
+  std::vector<Near> near;
+  for (std::size_t i = 0; i < p.position.size(); ++i) {
+    const double x = p.position[i].x, y = p.position[i].y;
+    const double xs = c * x + s * y, ys = -s * x + c * y;  // the shell frame
+    double dz = double(p.position[i].z) - where[2];
+    if (c_.mill.periodic)
+      dz -= c_.mill.slice_length * std::round(dz / c_.mill.slice_length);
+    const double gap = std::hypot(xs - where[0], ys - where[1], dz) - double(p.radius[i]);
+    if (gap < 0.015)
+      near.push_back({i, gap,
+                      std::hypot(double(p.velocity[i].x) + omega * y,
+                                 double(p.velocity[i].y) - omega * x, double(p.velocity[i].z))});
+  }
+  std::sort(near.begin(), near.end(), [](const Near& a, const Near& b) { return a.gap < b.gap; });
+  if (near.empty())
+    return "no ball within 15 mm of the cell";
+  std::string out = std::to_string(near.size()) + " ball(s) within 15 mm of the cell:";
+  for (std::size_t k = 0; k < std::min<std::size_t>(near.size(), 5); ++k) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "%s ball %zu (%.0f mm, %.2f m/s relative to the shell, its surface %.1f mm from "
+                  "the cell centre)",
+                  k ? ";" : "", near[k].i, 2e3 * double(p.radius[near[k].i]), near[k].speed,
+                  1e3 * near[k].gap);
+    out += line;
+  }
+  return out;
+}
+
+/// A cell inverted: everything recorded so far goes to the result file, which keeps its .partial
+/// name and says in /case why it stopped; the error names the balls on the cell.
+void MillRun::stop_on_inversion(const structure::InvertedElementError& e) {
+  if (progress_)
+    std::fprintf(stderr, "\n");
+  const std::string why = std::string(e.what()) + "; " + balls_near(e.where());
+  RunSummary s;
+  write_results(s, seconds_since(wall_start_), true);
+  io::set_run_status(*result_, "stopped: " + why);
+  throw std::runtime_error(why +
+                           ". Everything recorded up to t = " + std::to_string(solver_->time()) +
+                           " s is kept in " + result_->partial_path());
 }
 
 void MillRun::loop() {
   const RunSchedule& sch = *schedule_;
   const long long total = sch.total_steps();
   const bool coupled = bool(liner_.coupler);
-  wall_start_ = steady_wall_start_ = Clock::now();
+  wall_start_ = steady_wall_start_ = last_streamed_ = Clock::now();
   long long step = 0, next_power = sch.power_sample_steps(),
             next_sensor = sch.sensor_sample_steps();
   while (step < total) {
@@ -266,6 +336,8 @@ void MillRun::loop() {
     next_power += sch.power_sample_steps();
     ++sample_;
     take_power_sample(power_steps, speed.omega, full_speed);
+    if (seconds_since(last_streamed_) >= kStreamInterval)
+      stream_series(false);
     if (progress_) {
       const double seconds = seconds_since(wall_start_);
       const double rate =
@@ -277,6 +349,16 @@ void MillRun::loop() {
   }
   if (progress_)
     std::fprintf(stderr, "\n");
+}
+
+/// The series recorded so far, appended to the result file: what a killed run leaves in its
+/// .partial file.
+void MillRun::stream_series(bool final) {
+  io::stream_power(*series_, *power_);
+  io::stream_energy_ledger(*series_, *ledger_);
+  if (sensors_)
+    io::stream_liner_records(*series_, *sensors_, final);
+  last_streamed_ = Clock::now();
 }
 
 /// `steps` charge steps at the shell speed `speed`: whole exchanges with the deformable liner,
@@ -358,17 +440,30 @@ analysis::EnergyLedger::State MillRun::energy_state() const {
 RunSummary MillRun::write() {
   const double seconds = seconds_since(wall_start_);
   RunSummary s;
+  write_results(s, seconds, false);
+  io::set_run_status(*result_, io::kRunComplete);
+  s.result_file = result_->finalize();
+  print_summary(s, seconds);
+  if (c_.run.plots)
+    run_plot_module(s.result_file, c_.run.output_directory);
+  return s;
+}
+
+/// Every result into the file, unfinalized. A stopped run's liner may be inverted: its energies
+/// cannot be evaluated, so its last partial revolution is not closed.
+void MillRun::write_results(RunSummary& s, double seconds, bool stopped) {
   s.particles = (long long)m_.setup.position.size();
   s.particle_steps_per_second =
       double(s.particles) * solver_->statistics().steps / std::max(seconds, 1e-9);
-  if (power_->revolution_time() > 0.5 * 2 * kPi / std::max(m_.omega, 1e-12)) {
+  if (!stopped && power_->revolution_time() > 0.5 * 2 * kPi / std::max(m_.omega, 1e-12)) {
     power_->close_revolution();
     ledger_->close_revolution(energy_state());  // the last, partial revolution
   }
   s.mean_power_full_length_W =
       power_->mean_full_length_power(schedule_->ramp_end(), angle_at_ramp_end_);
+  stream_series(true);
   io::ResultFile& result = *result_;
-  io::write_power(result, *power_, s.mean_power_full_length_W, c_.mill);
+  io::write_power(result, s.mean_power_full_length_W, c_.mill);
   io::write_spectra(result, solver_->spectrum(), m_.material_names);
 
   // Averaged charge field and toe/shoulder in the band just inside the lifter tips.
@@ -392,11 +487,6 @@ RunSummary MillRun::write() {
   for (const analysis::EnergyLedger::Revolution& r : ledger_->revolutions())
     s.energy_relative_residual.push_back(r.relative_residual);
   frames_->write_collections();
-  s.result_file = result.finalize();
-  print_summary(s, seconds);
-  if (c_.run.plots)
-    run_plot_module(s.result_file, c_.run.output_directory);
-  return s;
 }
 
 void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
@@ -428,6 +518,15 @@ void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
   s.signature = sensors_->signature_summary();
   std::printf("  contact-steps with a ball's centre behind a liner face, at full speed: %.0f\n",
               wear_->behind_face_contact_steps());
+  const structure::StressSummary& least = sensors_->least_volume_ratio();
+  s.least_volume_ratio = least.smallest_volume_ratio;
+  if (!sensors_->smallest_volume_ratio().empty())
+    std::printf(
+        "  rubber nearest to inverting: det F = %.3f at t = %.3f s in the cell centred at (%.3f, "
+        "%.3f, %.3f) m\n",
+        least.smallest_volume_ratio, sensors_->least_volume_ratio_time(),
+        least.smallest_volume_ratio_at[0], least.smallest_volume_ratio_at[1],
+        least.smallest_volume_ratio_at[2]);
   std::printf("  wall time: charge %.1f s, structure %.1f s, exchange %.1f s (%.1f%%)\n", tm.charge,
               tm.structure, tm.exchange,
               100 * tm.exchange / std::max(tm.charge + tm.structure + tm.exchange, 1e-12));

@@ -1,6 +1,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <cctype>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -129,6 +130,9 @@ void parse_liner_profile(ParameterHandler& prm, MillCase& c) {
   c.liner_youngs_modulus = prm.get_double("Young's modulus");
   c.liner_poisson_ratio = prm.get_double("Poisson's ratio");
   c.extra_wall_stl = prm.get("Extra walls STL");
+  if (!c.extra_wall_stl.empty() && !std::filesystem::is_regular_file(c.extra_wall_stl))
+    throw CaseError("Liner/Extra walls STL",
+                    "'" + c.extra_wall_stl + "' is not a file that exists");
   prm.leave_subsection();
 }
 

@@ -1,9 +1,13 @@
 #include "tumbler/coupling/case/run_options.h"
 
 #include <deal.II/base/parameter_handler.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <string>
+#include <system_error>
 
+#include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/case_value_text.h"
 
 namespace tumbler::coupling::cases {
@@ -33,6 +37,30 @@ void declare_output(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
+namespace {
+
+/// Output/Directory: a folder that exists and can be written, or one that can be made (its
+/// nearest existing parent a writable folder); checked before any work starts.
+void check_output_directory(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const char* p = "Output/Directory";
+  if (dir.empty())
+    throw CaseError(p, "empty; a folder for the results is needed (it is created if missing)");
+  std::error_code ec;
+  fs::path at = fs::absolute(dir, ec);
+  if (ec)
+    throw CaseError(p, "'" + dir + "': " + ec.message());
+  // The folder itself, or the nearest parent that exists.
+  while (!fs::exists(at, ec) && at.has_parent_path() && at.parent_path() != at)
+    at = at.parent_path();
+  if (!fs::is_directory(at, ec))
+    throw CaseError(p, "'" + dir + "': '" + at.string() + "' exists and is not a folder");
+  if (::access(at.c_str(), W_OK | X_OK) != 0)
+    throw CaseError(p, "'" + dir + "': the folder '" + at.string() + "' cannot be written");
+}
+
+}  // namespace
+
 void parse_output(ParameterHandler& prm, RunOptions& r) {
   prm.enter_subsection("Output");
   r.output_directory = prm.get("Directory");
@@ -44,6 +72,7 @@ void parse_output(ParameterHandler& prm, RunOptions& r) {
   r.useful_impact_energy = prm.get_double("Useful impact energy");
   r.plots = prm.get_bool("Plots");
   prm.leave_subsection();
+  check_output_directory(r.output_directory);
 }
 
 }  // namespace tumbler::coupling::cases

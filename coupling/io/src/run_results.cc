@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tumbler/coupling/io/series_stream.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling::io {
@@ -41,6 +42,7 @@ void write_signature(ResultFile& result,
   result.set_attribute(fg, "found", f.found ? 1.0 : 0.0);
   result.set_attribute(fg, "signal", std::string("-deflection (per-angle mean)"));
   result.set_attribute(fg, "message", f.message);
+  result.set_attribute(fg, "covered_fraction", f.covered_fraction);
   result.set_attribute(fg, "toe_deg", f.toe_deg);
   result.set_attribute(fg, "shoulder_deg", f.shoulder_deg);
   result.set_attribute(fg, "largest_peak_deg", f.largest_peak_deg);
@@ -75,18 +77,76 @@ void write_case(ResultFile& result,
   result.set_attribute("/case", "time_step_s", time_step);
   result.set_attribute("/case", "particles", double(particles));
   result.set_attribute("/case", "liner", std::string(deformable ? "deformable" : "rigid"));
+  set_run_status(result, kRunIncomplete);
 }
 
-void write_power(ResultFile& result,
-                 const analysis::PowerRecord& power,
-                 double mean_net_power_W,
-                 const cases::MillCase& mill) {
-  result.write_vector("/time_series/time", power.time(), "s");
-  result.write_vector("/time_series/revolutions", power.revolutions(), "1");
-  result.write_vector("/time_series/torque", power.torque(), "N m");
-  result.write_vector("/time_series/power", power.power(), "W");
-  result.write_vector("/time_series/power_full_length", power.power_full_length(), "W");
-  result.write_vector("/power/revolution_mean", power.revolution_mean(), "W");
+void set_run_status(ResultFile& result, const std::string& status) {
+  result.set_attribute("/case", "status", status);
+  result.flush();
+}
+
+void stream_power(SeriesStream& out, const analysis::PowerRecord& power) {
+  out.put("/time_series/time", power.time(), "s");
+  out.put("/time_series/revolutions", power.revolutions(), "1");
+  out.put("/time_series/torque", power.torque(), "N m");
+  out.put("/time_series/power", power.power(), "W");
+  out.put("/time_series/power_full_length", power.power_full_length(), "W");
+  out.put("/power/revolution_mean", power.revolution_mean(), "W");
+}
+
+void stream_energy_ledger(SeriesStream& out, const analysis::EnergyLedger& ledger) {
+  using Revolution = analysis::EnergyLedger::Revolution;
+  auto column = [&ledger](double Revolution::*member) {
+    std::vector<double> c;
+    for (const Revolution& r : ledger.revolutions())
+      c.push_back(r.*member);
+    return c;
+  };
+  const std::pair<const char*, double Revolution::*> columns[] = {
+      {"drive_work", &Revolution::drive_work},
+      {"contact_dissipation", &Revolution::contact_dissipation},
+      {"rubber_dissipation", &Revolution::rubber_dissipation},
+      {"charge_energy_change", &Revolution::charge_energy_change},
+      {"liner_energy_change", &Revolution::liner_energy_change},
+      {"liner_work", &Revolution::liner_work},
+      {"body_work", &Revolution::body_work},
+      {"residual", &Revolution::residual}};
+  for (const auto& [name, member] : columns)
+    out.put(std::string("/energy/") + name, column(member), "J");
+  out.put("/energy/relative_residual", column(&Revolution::relative_residual), "1");
+}
+
+void stream_liner_records(SeriesStream& out, const analysis::LinerSensors& sensors, bool final) {
+  for (const analysis::LifterRecord& r : sensors.lifters()) {
+    const std::string g = "/sensors/lifter_" + std::to_string(r.lifter);
+    out.put(g + "/time", r.time, "s");
+    out.put(g + "/angle_deg", r.angle, "deg");
+    out.put(g + "/revolution", r.revolution, "1");
+    out.put(g + "/deflection", r.deflection, "m");
+    out.put(g + "/contact_force", r.force, "N");
+    out.put(g + "/contact_force_tangential", r.force_t, "N");
+    out.put(g + "/contact_force_radial", r.force_r, "N");
+    out.put(g + "/section_force_tangential", r.section_t, "N");
+    out.put(g + "/section_force_radial", r.section_r, "N");
+    out.put(g + "/strain", r.strain, "1");
+  }
+  out.put("/liner_stress/time", sensors.stress_time(), "s");
+  out.put("/liner_stress/max_von_mises", sensors.max_von_mises(), "Pa");
+  out.put("/liner_stress/smallest_volume_ratio", sensors.smallest_volume_ratio(), "1");
+  // The last revolution's maximum grows until the revolution closes.
+  const std::vector<double>& rev_max = sensors.revolution_max_von_mises();
+  out.put("/liner_stress/revolution_max_von_mises", rev_max, "Pa",
+          final || rev_max.empty() ? rev_max.size() : rev_max.size() - 1);
+  for (std::size_t i = 0; i < sensors.probes().size(); ++i) {
+    const analysis::StressProbe& q = sensors.probes()[i];
+    const std::string g = "/liner_stress/points/point_" + std::to_string(i);
+    out.put(g + "/von_mises", q.von_mises, "Pa");
+    out.put(g + "/pressure", q.pressure, "Pa");
+    out.put(g + "/strain", q.strain, "1");
+  }
+}
+
+void write_power(ResultFile& result, double mean_net_power_W, const cases::MillCase& mill) {
   result.set_attribute("/power", "mean_net_power_W", mean_net_power_W);
   result.set_attribute("/power", "slice_length_m", mill.slice_length);
   result.set_attribute("/power", "full_length_m", mill.full_length);
@@ -144,24 +204,7 @@ void write_charge_field(ResultFile& result,
       std::string("sensor: 0 deg at 9 o'clock, growing with the counterclockwise rotation"));
 }
 
-void write_energy_ledger(ResultFile& result, const analysis::EnergyLedger& ledger) {
-  using Revolution = analysis::EnergyLedger::Revolution;
-  auto column = [&ledger](double Revolution::*member) {
-    std::vector<double> out;
-    for (const Revolution& r : ledger.revolutions())
-      out.push_back(r.*member);
-    return out;
-  };
-  result.write_vector("/energy/drive_work", column(&Revolution::drive_work), "J");
-  result.write_vector("/energy/contact_dissipation", column(&Revolution::contact_dissipation), "J");
-  result.write_vector("/energy/rubber_dissipation", column(&Revolution::rubber_dissipation), "J");
-  result.write_vector("/energy/charge_energy_change", column(&Revolution::charge_energy_change),
-                      "J");
-  result.write_vector("/energy/liner_energy_change", column(&Revolution::liner_energy_change), "J");
-  result.write_vector("/energy/liner_work", column(&Revolution::liner_work), "J");
-  result.write_vector("/energy/body_work", column(&Revolution::body_work), "J");
-  result.write_vector("/energy/residual", column(&Revolution::residual), "J");
-  result.write_vector("/energy/relative_residual", column(&Revolution::relative_residual), "1");
+void write_energy_ledger(ResultFile& result, const analysis::EnergyLedger&) {
   result.set_attribute(
       "/energy", "balance",
       std::string(
@@ -201,16 +244,6 @@ void write_sensors(ResultFile& result, const analysis::LinerSensors& sensors, do
                   "the rotation); the charge bends the lifter back, so loaded is negative"));
   for (const analysis::LifterRecord& r : sensors.lifters()) {
     const std::string g = "/sensors/lifter_" + std::to_string(r.lifter);
-    result.write_vector(g + "/time", r.time, "s");
-    result.write_vector(g + "/angle_deg", r.angle, "deg");
-    result.write_vector(g + "/revolution", r.revolution, "1");
-    result.write_vector(g + "/deflection", r.deflection, "m");
-    result.write_vector(g + "/contact_force", r.force, "N");
-    result.write_vector(g + "/contact_force_tangential", r.force_t, "N");
-    result.write_vector(g + "/contact_force_radial", r.force_r, "N");
-    result.write_vector(g + "/section_force_tangential", r.section_t, "N");
-    result.write_vector(g + "/section_force_radial", r.section_r, "N");
-    result.write_vector(g + "/strain", r.strain, "1");
     result.set_attribute(g, "lifter", double(r.lifter));
     result.set_attribute(g, "scale_to_full_length", scale);
     result.set_attribute(g, "contact_force_lifter_vertices", double(r.vertices.size()));
@@ -219,10 +252,16 @@ void write_sensors(ResultFile& result, const analysis::LinerSensors& sensors, do
 }
 
 void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensors) {
-  result.write_vector("/liner_stress/time", sensors.stress_time(), "s");
-  result.write_vector("/liner_stress/max_von_mises", sensors.max_von_mises(), "Pa");
-  result.write_vector("/liner_stress/revolution_max_von_mises", sensors.revolution_max_von_mises(),
-                      "Pa");
+  const structure::StressSummary& least = sensors.least_volume_ratio();
+  result.set_attribute("/liner_stress", "least_volume_ratio", least.smallest_volume_ratio);
+  result.set_attribute("/liner_stress", "least_volume_ratio_time_s",
+                       sensors.least_volume_ratio_time());
+  result.set_attribute("/liner_stress", "least_volume_ratio_at_x",
+                       least.smallest_volume_ratio_at[0]);
+  result.set_attribute("/liner_stress", "least_volume_ratio_at_y",
+                       least.smallest_volume_ratio_at[1]);
+  result.set_attribute("/liner_stress", "least_volume_ratio_at_z",
+                       least.smallest_volume_ratio_at[2]);
   const structure::StressSummary peak = sensors.model().stress_maxima();
   result.set_attribute("/liner_stress", "steady_max_von_mises_Pa", peak.max_von_mises);
   result.set_attribute("/liner_stress", "steady_max_von_mises_at_x", peak.max_von_mises_at[0]);
@@ -230,9 +269,6 @@ void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensor
   for (std::size_t i = 0; i < sensors.probes().size(); ++i) {
     const analysis::StressProbe& q = sensors.probes()[i];
     const std::string g = "/liner_stress/points/point_" + std::to_string(i);
-    result.write_vector(g + "/von_mises", q.von_mises, "Pa");
-    result.write_vector(g + "/pressure", q.pressure, "Pa");
-    result.write_vector(g + "/strain", q.strain, "1");
     result.write_vector(g + "/position", std::vector<double>{q.point[0], q.point[1], q.point[2]},
                         "m");
   }

@@ -139,6 +139,10 @@ struct StressSummary {
   Vector3 max_von_mises_at{};              ///< reference centre of that cell [m]
   double max_strain_energy_density = 0.0;  ///< [J/m^3]
   double strain_energy = 0.0;              ///< [J]
+  /// The smallest Gauss-point volume ratio det F over the cells (1 unloaded, 0 inverted) and the
+  /// reference centre of its cell: how near the rubber is to inverting.
+  double smallest_volume_ratio = 1.0;
+  Vector3 smallest_volume_ratio_at{};
 };
 
 /// A virtual strain gauge / stress probe at a point of the rubber (shell frame, reference

@@ -17,10 +17,7 @@
 #include "tumbler/coupling/analysis/signature_features.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/meshes/hex_mesh.h"
-
-namespace tumbler::structure {
-class LinerModel;
-}
+#include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling::analysis {
 
@@ -98,6 +95,11 @@ class LinerSensors {
   const std::vector<double>& stress_time() const { return stress_time_; }
   const std::vector<double>& max_von_mises() const { return max_von_mises_; }
   const std::vector<double>& revolution_max_von_mises() const { return revolution_max_von_mises_; }
+  /// The smallest Gauss-point det F over the liner at each sample (how near a cell is to
+  /// inverting), and the sample where it was smallest (its time and cell).
+  const std::vector<double>& smallest_volume_ratio() const { return smallest_volume_ratio_; }
+  const structure::StressSummary& least_volume_ratio() const { return least_volume_ratio_; }
+  double least_volume_ratio_time() const { return least_volume_ratio_time_; }
   const structure::LinerModel& model() const { return model_; }
 
   /// The signature of one lifter's record from its second full passage at full speed on (or the
@@ -112,6 +114,9 @@ class LinerSensors {
   std::vector<LifterRecord> lifters_;
   std::vector<StressProbe> probes_;
   std::vector<double> stress_time_, max_von_mises_, revolution_max_von_mises_;
+  std::vector<double> smallest_volume_ratio_;
+  structure::StressSummary least_volume_ratio_;
+  double least_volume_ratio_time_ = 0;
   double steady_angle_ = -1;  ///< shell angle at full speed [rad]; < 0 before
   int revolution_of_max_ = -1;
 };

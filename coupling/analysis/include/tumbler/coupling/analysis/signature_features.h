@@ -16,6 +16,8 @@
 /// sensor reads load as negative. Absolute level and unit do not matter.
 ///
 /// Algorithm (every level below is in the signal's unit; "height" is above the baseline):
+///  0. Coverage: a circular run of bins without a value longer than `max_gap_deg` means the
+///     passages did not cover the circle: found = false, and `message` says how much they did.
 ///  1. Gaps: NaN bins are filled by linear interpolation between the nearest finite bins
 ///     on either side, going round the circle.
 ///  2. Smoothing: a circular Savitzky-Golay filter (quadratic, `smoothing_window_deg`
@@ -108,11 +110,17 @@ struct SignatureFeatureOptions {
   double peak_level_fraction = 0.9;
   /// A shorter arc above the threshold is a spike, not a passage through the charge.
   double min_charge_arc_deg = 20.0;
+  /// Features come from complete passages only: a longer circular run of bins without a
+  /// value (passages that covered part of the circle) gives found = false, with the coverage
+  /// in `message`. Shorter gaps (dropped samples) are interpolated; below the pilot mill's
+  /// lifter spacing, a gap in the charge can hide at most one peak.
+  double max_gap_deg = 25.0;
 };
 
 struct SignatureFeatures {
   bool found = false;
-  std::string message;  ///< why not found; empty when found
+  std::string message;          ///< why not found; empty when found
+  double covered_fraction = 0;  ///< of the bins that had a value
 
   double toe_deg;       ///< enters the charge: threshold crossing at the run's start
   double shoulder_deg;  ///< leaves the charge: threshold crossing at the run's end

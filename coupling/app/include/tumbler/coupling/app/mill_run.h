@@ -26,6 +26,9 @@ struct RunSummary {
   double structure_time_step = 0;
   exchange::CouplingTimers timers;
   analysis::SignatureSummary signature;
+  /// The smallest Gauss-point det F the rubber reached at a sensor sample (1: undeformed, 0:
+  /// inverted): the run's margin to a cell inverting.
+  double least_volume_ratio = 1;
   std::vector<double> energy_relative_residual;  ///< per completed revolution
 };
 

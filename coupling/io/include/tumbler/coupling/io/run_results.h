@@ -24,7 +24,16 @@ struct RunPlatform {
   std::string backend, device, precision;
 };
 
-/// /case: the case text and what the run was (version, platform, step, particle count, liner).
+/// /case attribute `status`: kRunIncomplete from the file's creation (what a killed run leaves),
+/// kRunComplete once every result is written, or "stopped: <why>" for a run that stopped on an
+/// error with everything recorded so far kept.
+inline constexpr const char* kRunIncomplete =
+    "incomplete: the run had not finished when this file was last written";
+inline constexpr const char* kRunComplete = "complete";
+void set_run_status(ResultFile& result, const std::string& status);
+
+/// /case: the case text and what the run was (version, platform, step, particle count, liner);
+/// status kRunIncomplete.
 void write_case(ResultFile& result,
                 const cases::Case& c,
                 const std::string& version,
@@ -32,11 +41,19 @@ void write_case(ResultFile& result,
                 double time_step,
                 std::size_t particles,
                 bool deformable);
-/// /time_series and /power (mean_net_power_W: the record's mean from the 2nd revolution on).
-void write_power(ResultFile& result,
-                 const analysis::PowerRecord& power,
-                 double mean_net_power_W,
-                 const cases::MillCase& mill);
+class SeriesStream;
+
+/// The run's series, appended as it goes (series_stream.h: each call adds what is new):
+/// /time_series and /power/revolution_mean ...
+void stream_power(SeriesStream& out, const analysis::PowerRecord& power);
+/// ... /energy per completed revolution ...
+void stream_energy_ledger(SeriesStream& out, const analysis::EnergyLedger& ledger);
+/// ... and the coupled run's sensor records and /liner_stress series (a revolution's maximum
+/// once it closed; final: the last one too).
+void stream_liner_records(SeriesStream& out, const analysis::LinerSensors& sensors, bool final);
+
+/// /power attributes (mean_net_power_W: the record's mean from the 2nd revolution on).
+void write_power(ResultFile& result, double mean_net_power_W, const cases::MillCase& mill);
 /// /spectra: per pair type (materials a <= b) the normal and shear collision energy spectra.
 void write_spectra(ResultFile& result,
                    const charge::CollisionSpectrum& spectrum,
@@ -45,15 +62,17 @@ void write_spectra(ResultFile& result,
 void write_charge_field(ResultFile& result,
                         const analysis::ChargeFieldAverage& field,
                         const analysis::ChargeFieldAverage::ToeShoulder& toe_shoulder);
-/// /energy: the energy ledger per completed revolution.
+/// /energy attributes (its series: stream_energy_ledger).
 void write_energy_ledger(ResultFile& result, const analysis::EnergyLedger& ledger);
 /// /coupling and the exchange's wall times in /performance.
 void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, bool periodic);
-/// /sensors: every sensor lifter's record, its by-angle statistics and signature features.
+/// /sensors: every sensor lifter's by-angle statistics and signature features (the records:
+/// stream_liner_records).
 void write_sensors(ResultFile& result,
                    const analysis::LinerSensors& sensors,
                    double scale_to_full_length);
-/// /liner_stress: the largest von Mises stress over time and per revolution, and the probes.
+/// /liner_stress attributes: the nearest approach to inverting, the steady maxima, the probes'
+/// positions (the series: stream_liner_records).
 void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensors);
 /// /wear: per contact-surface triangle over `steady_duration` [s] at full speed.
 void write_wear(ResultFile& result, const analysis::WearTotals& wear, double steady_duration);

@@ -16,6 +16,7 @@
 /// transpose. Against storing the 192 shape gradients of a cell this reads 72 numbers instead of
 /// 192 and takes about half the arithmetic.
 
+#include <algorithm>
 #include <cmath>
 
 #include "tumbler/structure/dual_number.h"
@@ -403,13 +404,21 @@ inline int cell_stiffness(const MaterialConstants& mat,
   return -1;
 }
 
-/// The deformation gradients the law sees (Fbar) at the Gauss points; false if a J <= 0.
-inline bool cell_deformation(
-    bool mean_dilatation, const double* Jinv, const double* jxw, const double* ue, Mat3* Fbar) {
+/// The deformation gradients the law sees (Fbar) at the Gauss points and the smallest Gauss-point
+/// volume ratio J_q = det F_q (before the mean dilatation); false if a J <= 0.
+inline bool cell_deformation(bool mean_dilatation,
+                             const double* Jinv,
+                             const double* jxw,
+                             const double* ue,
+                             Mat3* Fbar,
+                             double* smallest_J) {
   double J[kQuadPoints], Jbar;
   deformation_gradients(Jinv, ue, Fbar);
   if (cell_volume_change(Fbar, jxw, J, &Jbar) >= 0)
     return false;
+  *smallest_J = J[0];
+  for (int q = 1; q < kQuadPoints; ++q)
+    *smallest_J = std::min(*smallest_J, J[q]);
   if (mean_dilatation)
     for (int q = 0; q < kQuadPoints; ++q)
       Fbar[q] = ratio_cube_root(Jbar / J[q]) * Fbar[q];
@@ -417,9 +426,10 @@ inline bool cell_deformation(
 }
 
 /// Cell averages of the Cauchy von Mises stress, the pressure -tr(sigma)/3, the strain energy
-/// density W (per reference volume), and the cell's strain energy. false when det F <= 0.
+/// density W (per reference volume), the cell's strain energy, and its smallest Gauss-point volume
+/// ratio det F (how near the cell is to inverting). false when det F <= 0.
 struct CellStress {
-  double von_mises, pressure, energy_density, energy;
+  double von_mises, pressure, energy_density, energy, smallest_volume_ratio;
 };
 inline bool cell_stress(const MaterialConstants& mat,
                         bool mean_dilatation,
@@ -428,7 +438,8 @@ inline bool cell_stress(const MaterialConstants& mat,
                         const double* ue,
                         CellStress* out) {
   Mat3 Fbar[kQuadPoints];
-  if (!cell_deformation(mean_dilatation, Jinv, jxw, ue, Fbar))
+  double smallest_J;
+  if (!cell_deformation(mean_dilatation, Jinv, jxw, ue, Fbar, &smallest_J))
     return false;
   double vm = 0, p = 0, e = 0, vol = 0;
   for (int q = 0; q < kQuadPoints; ++q) {
@@ -442,7 +453,7 @@ inline bool cell_stress(const MaterialConstants& mat,
     e += jxw[q] * W;
     vol += jxw[q];
   }
-  *out = CellStress{vm / vol, p / vol, e / vol, e};
+  *out = CellStress{vm / vol, p / vol, e / vol, e, smallest_J};
   return true;
 }
 
