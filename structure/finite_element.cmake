@@ -22,3 +22,10 @@ target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumble
 # AVX-512 reductions in a native build.
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/liner_model_setup.cc PROPERTIES
                             COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)
+# deal.II 9.4's FEEvaluation::read_dof_values binds a reference to the null pointer it keeps for
+# the components of a non-block vector past the first (it never reads through it): the
+# sanitizer build leaves the null check out of the one file that instantiates it.
+if(TUMBLER_SANITIZE)
+  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/matrix_free_force.cc PROPERTIES
+                              COMPILE_OPTIONS -fno-sanitize=null)
+endif()

@@ -56,7 +56,18 @@ foreach(n 1 3)
   add_test(NAME CoupledRun.DefaultDeformable.${n}_revolutions
            COMMAND test_default_deformable --gtest_filter=Revolutions/DefaultDeformable.RunsToTheEnd/${n}_revolutions)
 endforeach()
+# COST: ctest -j starts it first, so that the rest of the suite runs beside it.
 set_tests_properties(CoupledRun.DefaultDeformable.1_revolutions PROPERTIES
-                     LABELS case ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3000)
+                     LABELS case ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3000 COST 100000)
 set_tests_properties(CoupledRun.DefaultDeformable.3_revolutions PROPERTIES
                      LABELS validation TIMEOUT 10800)
+
+# Every listed parameter mutated: a clear error naming it, or accepted by design.
+add_executable(test_case_fuzz test_case_fuzz.cc)
+target_link_libraries(test_case_fuzz PRIVATE tumbler_case GTest::gtest_main)
+gtest_discover_tests(test_case_fuzz PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Ten revolutions of the rigid pilot slice: nothing lost, power, ledger and memory steady.
+add_executable(test_long_run test_long_run.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
+target_link_libraries(test_long_run PRIVATE tumbler_app GTest::gtest)
+gtest_discover_tests(test_long_run PROPERTIES LABELS validation TIMEOUT 10800 DISCOVERY_TIMEOUT 60)

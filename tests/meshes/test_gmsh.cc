@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include "geometry_test_util.h"
 #include "test_work_dir.h"
+#include "text_mutations.h"
 #include "tumbler/meshes/gmsh_io.h"
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
@@ -304,6 +306,47 @@ TEST(Gmsh, WriteFailsOnBadPath) {
   c.z1 = 0.0125;
   const HexMesh m = make_liner_hex_mesh(LinerProfile{}, c);
   EXPECT_THROW(write_gmsh(m, "/nonexistent-dir/x.msh"), std::runtime_error);
+}
+
+// Every malformed variant of a well-formed file (tests/support/text_mutations.h): a clear error
+// naming the file, or a mesh whose cells and faces index existing vertices at finite
+// coordinates, read from a file where a number became another number or a field the reader
+// does not use (`ignored`: the entities' bounding boxes) changed. Nothing crashes.
+void fuzz_gmsh(const std::string& name,
+               const std::string& good,
+               const std::function<bool(std::size_t line, std::size_t token)>& ignored) {
+  int errors = 0, read = 0;
+  for (const tumbler::test::Mutation& m : tumbler::test::text_mutations(good)) {
+    const std::string path = write_temp(name, m.text);
+    try {
+      const HexMesh mesh = read_gmsh(path);
+      ++read;
+      EXPECT_TRUE(m.numeric || (m.token > 0 && ignored(m.line, m.token)))
+          << m.what << " was read as a valid mesh";
+      for (const auto& c : mesh.cells)
+        for (std::uint32_t v : c)
+          ASSERT_LT(v, mesh.vertex_count()) << m.what;
+      for (const BoundaryFace& f : mesh.faces)
+        for (std::uint32_t v : f.vertices)
+          ASSERT_LT(v, mesh.vertex_count()) << m.what;
+      for (const auto& x : mesh.vertices)
+        for (double d : x)
+          ASSERT_TRUE(std::isfinite(d)) << m.what;
+    } catch (const std::runtime_error& e) {
+      ++errors;
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << m.what << ": " << e.what();
+    }
+  }
+  std::printf("  %s: %d variants refused, %d read as valid\n", name.c_str(), errors, read);
+}
+
+TEST(Gmsh, MalformedVariantsAreRefusedOrReadValid) {
+  // 4.1: lines 15-20 are the entities, tokens 2-7 their bounding boxes.
+  fuzz_gmsh("fuzz41.msh", kTwoHexes41, [](std::size_t line, std::size_t token) {
+    return line >= 15 && line <= 20 && token >= 2 && token <= 7;
+  });
+  fuzz_gmsh("fuzz22.msh", two_hexes_22(kNames22, ""),
+            [](std::size_t, std::size_t) { return false; });
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "test_work_dir.h"
+#include "text_mutations.h"
 #include "tumbler/meshes/surface_mesh.h"
 
 namespace tumbler::meshes {
@@ -215,6 +218,47 @@ TEST(Stl, AsciiFollowsTheGrammar) {
     EXPECT_NE(msg.find(path), std::string::npos) << b.name << ": " << msg;
     EXPECT_NE(msg.find(b.says), std::string::npos) << b.name << ": " << msg;
   }
+}
+
+// Every malformed variant of a well-formed ASCII file (tests/support/text_mutations.h), and the
+// binary file cut at every byte: a clear error naming the file, or a valid mesh from a file
+// where a number became another number or the solid's name changed. Nothing crashes.
+TEST(Stl, MalformedVariantsAreRefusedOrReadValid) {
+  const std::string good =
+      "solid s\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+      "   vertex 0 1 0\n  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n"
+      "   vertex 1 0 0\n   vertex 1 1 0\n   vertex 0 1 0\n  endloop\n endfacet\nendsolid s\n";
+  auto check = [](const std::string& what, const std::string& path, int& errors, int& read,
+                  bool may_be_valid) {
+    try {
+      const SurfaceMesh m = read_stl(path);
+      ++read;
+      EXPECT_TRUE(may_be_valid) << what << " was read as a valid mesh";
+      for (const auto& t : m.triangles)
+        for (std::uint32_t v : t)
+          ASSERT_LT(v, m.vertex_count()) << what;
+      for (const auto& x : m.vertices)
+        for (double d : x)
+          ASSERT_TRUE(std::isfinite(d)) << what;
+    } catch (const std::runtime_error& e) {
+      ++errors;
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << what << ": " << e.what();
+    }
+  };
+  int errors = 0, read = 0;
+  const std::string path = temp_path("fuzz.stl");
+  for (const tumbler::test::Mutation& m : tumbler::test::text_mutations(good)) {
+    write_file(path, m.text);
+    const bool solid_name = (m.line == 1 || m.line == 16) && m.token == 2;
+    check(m.what, path, errors, read, m.numeric || solid_name);
+  }
+  const std::string binary =
+      binary_stl({{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}}, {{{0, 0, 0}, {1, 1, 0}, {0, 1, 0}}}}, 2);
+  for (std::size_t n = 0; n < binary.size(); ++n) {
+    write_file(path, binary.substr(0, n));
+    check("binary cut at byte " + std::to_string(n), path, errors, read, false);
+  }
+  std::printf("  %d variants refused, %d read as valid\n", errors, read);
 }
 
 }  // namespace

@@ -1,12 +1,14 @@
 #include "tumbler/coupling/app/mill_run.h"
 
 #include <mpi.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -57,6 +59,15 @@ int mpi_rank_count() {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   return size;
+}
+
+/// The process's resident memory [bytes] (Linux /proc/self/statm), 0 where it cannot be read.
+double resident_memory_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident))
+    return 0;
+  return pages_resident * double(sysconf(_SC_PAGESIZE));
 }
 
 /// Progress on one terminal line: revolutions, simulated time, rate, time left.
@@ -125,6 +136,7 @@ class MillRun {
   double angle_at_ramp_end_ = 0;
   int revolution_index_ = 0;
   long long sample_ = 0;
+  std::vector<double> resident_memory_;  ///< at the end of each revolution [bytes]
   bool steady_ = false;
   Clock::time_point wall_start_, steady_wall_start_;
 };
@@ -258,12 +270,13 @@ RunSummary MillRun::run() {
   return write();
 }
 
-/// The balls whose surface is within 15 mm of the reference centre of an inverted cell (about a
-/// cell's size: the balls pressing on it), nearest first: what loaded the cell.
+/// The balls whose surface is within 40 mm of the reference centre of an inverted cell (about
+/// two cells: the balls pressing on it or on the surface next to it), nearest first.
 std::string MillRun::balls_near(const structure::Vector3& where) const {
   const charge::ParticleSnapshot p = solver_->snapshot();
   const double th = solver_->shell_angle(), c = std::cos(th), s = std::sin(th);
   const double omega = schedule_->shell_speed(solver_->time()).omega;
+  constexpr double kNear = 0.04;
   struct Near {
     std::size_t i;
     double gap, speed;
@@ -276,15 +289,15 @@ std::string MillRun::balls_near(const structure::Vector3& where) const {
     if (c_.mill.periodic)
       dz -= c_.mill.slice_length * std::round(dz / c_.mill.slice_length);
     const double gap = std::hypot(xs - where[0], ys - where[1], dz) - double(p.radius[i]);
-    if (gap < 0.015)
+    if (gap < kNear)
       near.push_back({i, gap,
                       std::hypot(double(p.velocity[i].x) + omega * y,
                                  double(p.velocity[i].y) - omega * x, double(p.velocity[i].z))});
   }
   std::sort(near.begin(), near.end(), [](const Near& a, const Near& b) { return a.gap < b.gap; });
   if (near.empty())
-    return "no ball within 15 mm of the cell";
-  std::string out = std::to_string(near.size()) + " ball(s) within 15 mm of the cell:";
+    return "no ball within 40 mm of the cell";
+  std::string out = std::to_string(near.size()) + " ball(s) within 40 mm of the cell:";
   for (std::size_t k = 0; k < std::min<std::size_t>(near.size(), 5); ++k) {
     char line[160];
     std::snprintf(line, sizeof line,
@@ -358,6 +371,7 @@ void MillRun::stream_series(bool final) {
   io::stream_energy_ledger(*series_, *ledger_);
   if (sensors_)
     io::stream_liner_records(*series_, *sensors_, final);
+  series_->put("/performance/resident_memory", resident_memory_, "bytes");
   last_streamed_ = Clock::now();
 }
 
@@ -405,6 +419,7 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
       power_->close_revolution();
       revolution_index_ = rev;
       ledger_->close_revolution(energy_state());
+      resident_memory_.push_back(resident_memory_bytes());
     }
     if (schedule_->field_sample(sample_))
       field_->add(now);
@@ -458,6 +473,7 @@ void MillRun::write_results(RunSummary& s, double seconds, bool stopped) {
   if (!stopped && power_->revolution_time() > 0.5 * 2 * kPi / std::max(m_.omega, 1e-12)) {
     power_->close_revolution();
     ledger_->close_revolution(energy_state());  // the last, partial revolution
+    resident_memory_.push_back(resident_memory_bytes());
   }
   s.mean_power_full_length_W =
       power_->mean_full_length_power(schedule_->ramp_end(), angle_at_ramp_end_);
@@ -486,6 +502,8 @@ void MillRun::write_results(RunSummary& s, double seconds, bool stopped) {
     write_coupled_results(s, steady_ ? solver_->time() - schedule_->ramp_end() : 0.0);
   for (const analysis::EnergyLedger::Revolution& r : ledger_->revolutions())
     s.energy_relative_residual.push_back(r.relative_residual);
+  s.revolution_power_W = power_->revolution_mean();
+  s.resident_memory_bytes = resident_memory_;
   frames_->write_collections();
 }
 

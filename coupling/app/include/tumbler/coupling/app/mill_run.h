@@ -30,6 +30,8 @@ struct RunSummary {
   /// inverted): the run's margin to a cell inverting.
   double least_volume_ratio = 1;
   std::vector<double> energy_relative_residual;  ///< per completed revolution
+  std::vector<double> revolution_power_W;        ///< mean net power, full length, per revolution
+  std::vector<double> resident_memory_bytes;     ///< the process's, at the end of each revolution
 };
 
 /// Builds the model (throws CaseInputError naming file, line and parameter before any
