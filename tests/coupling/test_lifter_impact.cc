@@ -24,7 +24,7 @@ using charge::Vec3;
 namespace fs = std::filesystem;
 
 /// The embedded default with the liner deformable and lifter 0 at the bottom of the mill.
-std::string default_deformable_case(const test::TestWorkDir& dir, const std::string& extra) {
+std::string default_deformable_case(const test::TestWorkDir& dir) {
   return default_case_text() + R"(
 subsection Coupling
   set Liner = deformable
@@ -34,7 +34,7 @@ subsection Liner
 end
 subsection Output
   set Directory = )" +
-         dir.file("out") + "\nend\n" + extra;
+         dir.file("out") + "\nend\n";
 }
 
 struct Impact {
@@ -132,7 +132,7 @@ void report_and_check(const char* what, double v, const Impact& i) {
 // rests on the top.
 TEST(LifterImpact, BallsOfTheDefaultAtAndAboveTheImpactSpeed) {
   const test::TestWorkDir dir;
-  const Case c = test::read_text(dir, "impact", default_deformable_case(dir, ""));
+  const Case c = test::read_text(dir, "impact", default_deformable_case(dir));
   char what[120];
   for (double v : {7.2, 10.0}) {
     for (double d : {0.020, 0.030}) {
