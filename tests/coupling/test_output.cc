@@ -39,17 +39,6 @@ namespace {
 using tumbler::meshes::kPi;
 using namespace tumbler::test;
 
-// The test's own folder under the build tree (test_work_dir.h), with `dir / "name"` for a path
-// inside it.
-class TempDir {
- public:
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_ = tumbler::test::test_work_dir();
-};
-
 // --- ResultFile -------------------------------------------------------------
 
 // Text, float64 and int64 vectors, a matrix, attributes on groups and
@@ -57,8 +46,8 @@ class TempDir {
 // before finalize(), only the final file after; every value reads back
 // exactly through the HDF5 C API.
 TEST(ResultFile, WritesEverythingAndRenamesOnFinalize) {
-  TempDir dir;
-  const std::string path = dir / "run.h5";
+  TestWorkDir dir;
+  const std::string path = dir.file("run.h5");
   const std::string text = "mill:\n  diameter: 4.2  # m\n  name: \"Küppersbusch\"\n";
   const std::vector<double> vec = {1.5, -2.25, 1e-300, kPi, 0.1};
   const std::vector<long long> ints = {1, -2, 1LL << 40, -(1LL << 62)};
@@ -130,8 +119,8 @@ TEST(ResultFile, WritesEverythingAndRenamesOnFinalize) {
 // A ResultFile destroyed without finalize() (a run that threw) leaves only
 // the .partial file, and nothing at the final path.
 TEST(ResultFile, DestroyedWithoutFinalizeLeavesOnlyPartial) {
-  TempDir dir;
-  const std::string path = dir / "run.h5";
+  TestWorkDir dir;
+  const std::string path = dir.file("run.h5");
   {
     ResultFile f(path);
     f.write_vector("/x", std::vector<double>{1.0, 2.0});
@@ -144,8 +133,8 @@ TEST(ResultFile, DestroyedWithoutFinalizeLeavesOnlyPartial) {
 // run's file is created, so a crash of the new run cannot leave the old
 // result looking like the new one.
 TEST(ResultFile, RemovesEarlierFileAtFinalPath) {
-  TempDir dir;
-  const std::string path = dir / "run.h5";
+  TestWorkDir dir;
+  const std::string path = dir.file("run.h5");
   std::ofstream(path) << "old result";
   ASSERT_TRUE(fs::exists(path));
   ResultFile f(path);
@@ -156,8 +145,8 @@ TEST(ResultFile, RemovesEarlierFileAtFinalPath) {
 // A process that dies without closing the file (crash, kill) still leaves
 // every appended value readable in the .partial file: append() flushes.
 TEST(ResultFile, AppendedSeriesSurviveACrash) {
-  TempDir dir;
-  const std::string path = dir / "run.h5";
+  TestWorkDir dir;
+  const std::string path = dir.file("run.h5");
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
@@ -190,8 +179,8 @@ TEST(ResultFile, AppendedSeriesSurviveACrash) {
 // appending to a dataset that is not a series, a matrix of the wrong size
 // and any write after finalize().
 TEST(ResultFile, ErrorsThrow) {
-  TempDir dir;
-  const std::string path = dir / "run.h5";
+  TestWorkDir dir;
+  const std::string path = dir.file("run.h5");
   ResultFile f(path);
   f.write_vector("/a/b", std::vector<double>{1.0});
   try {
@@ -225,8 +214,8 @@ TEST(ResultFile, ErrorsThrow) {
 
 // A file that cannot be created (missing folder) throws, naming the file.
 TEST(ResultFile, CannotCreateThrows) {
-  TempDir dir;
-  const std::string path = dir / "no/such/folder/run.h5";
+  TestWorkDir dir;
+  const std::string path = dir.file("no/such/folder/run.h5");
   try {
     ResultFile f(path);
     FAIL() << "no exception";
@@ -249,8 +238,8 @@ vtkSmartPointer<vtkPolyData> read_vtp(const std::string& path) {
 // A 3-particle frame reads back with vtkXMLPolyDataReader: point count and
 // coordinates, velocity, radius, diameter, material and id; no .partial left.
 TEST(VtkOutput, ParticlesRoundTrip) {
-  TempDir dir;
-  const std::string path = dir / "particles_000001.vtp";
+  TestWorkDir dir;
+  const std::string path = dir.file("particles_000001.vtp");
   ParticleFrame frame;
   frame.position = {{0.1, 0.2, 0.3}, {-1.0, 2.5, 1e-9}, {3.0, -4.0, 5.0}};
   frame.velocity = {{1.0, 0.0, 0.0}, {0.0, -2.0, 0.0}, {0.5, 0.25, 0.125}};
@@ -293,8 +282,8 @@ TEST(VtkOutput, ParticlesRoundTrip) {
 
 // Optional particle arrays may be left empty: only positions are written.
 TEST(VtkOutput, ParticlesPositionsOnly) {
-  TempDir dir;
-  const std::string path = dir / "p.vtp";
+  TestWorkDir dir;
+  const std::string path = dir.file("p.vtp");
   ParticleFrame frame;
   frame.position = {{1.0, 2.0, 3.0}};
   tumbler::coupling::io::write_particles_vtp(path, frame);
@@ -306,8 +295,8 @@ TEST(VtkOutput, ParticlesPositionsOnly) {
 // A 2-triangle surface reads back: vertex count and coordinates, 2 polys with
 // the right vertex indices, and the cell array.
 TEST(VtkOutput, SurfaceRoundTrip) {
-  TempDir dir;
-  const std::string path = dir / "liner.vtp";
+  TestWorkDir dir;
+  const std::string path = dir.file("liner.vtp");
   const std::vector<std::array<double, 3>> v = {
       {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}, {0.0, 1.0, 0.25}};
   const std::vector<std::array<int, 3>> tri = {{0, 1, 2}, {0, 2, 3}};
@@ -341,26 +330,26 @@ TEST(VtkOutput, SurfaceRoundTrip) {
 
 // Inconsistent input throws instead of writing a broken file.
 TEST(VtkOutput, BadInputThrows) {
-  TempDir dir;
+  TestWorkDir dir;
   ParticleFrame frame;
   frame.position = {{0, 0, 0}, {1, 1, 1}};
   frame.radius = {0.1};
-  EXPECT_THROW(tumbler::coupling::io::write_particles_vtp(dir / "a.vtp", frame),
+  EXPECT_THROW(tumbler::coupling::io::write_particles_vtp(dir.file("a.vtp"), frame),
                std::runtime_error);
   EXPECT_THROW(
-      tumbler::coupling::io::write_surface_vtp(dir / "b.vtp", {{0, 0, 0}}, {{0, 1, 2}}, {}),
+      tumbler::coupling::io::write_surface_vtp(dir.file("b.vtp"), {{0, 0, 0}}, {{0, 1, 2}}, {}),
       std::runtime_error);
   EXPECT_THROW(
-      tumbler::coupling::io::write_surface_vtp(dir / "c.vtp", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+      tumbler::coupling::io::write_surface_vtp(dir.file("c.vtp"), {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
                                                {{0, 1, 2}}, {{"x", {1.0, 2.0}}}),
       std::runtime_error);
-  EXPECT_FALSE(fs::exists(dir / "a.vtp"));
-  EXPECT_FALSE(fs::exists(dir / "b.vtp"));
-  EXPECT_FALSE(fs::exists(dir / "c.vtp"));
+  EXPECT_FALSE(fs::exists(dir.file("a.vtp")));
+  EXPECT_FALSE(fs::exists(dir.file("b.vtp")));
+  EXPECT_FALSE(fs::exists(dir.file("c.vtp")));
   // An unwritable place throws too.
   frame.radius.clear();
   try {
-    tumbler::coupling::io::write_particles_vtp(dir / "no/such/dir/p.vtp", frame);
+    tumbler::coupling::io::write_particles_vtp(dir.file("no/such/dir/p.vtp"), frame);
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no/such/dir/p.vtp"), std::string::npos) << e.what();
@@ -371,10 +360,10 @@ TEST(VtkOutput, BadInputThrows) {
 // write_pvd writes one <DataSet> per frame with its timestep and file name
 // (absolute names made relative to the .pvd's folder), and no .partial.
 TEST(VtkOutput, PvdHasOneDataSetPerFrame) {
-  TempDir dir;
-  const std::string path = dir / "particles.pvd";
+  TestWorkDir dir;
+  const std::string path = dir.file("particles.pvd");
   tumbler::coupling::io::write_pvd(
-      path, {{0.0, "frames/p_0.vtp"}, {0.05, "frames/p_1.vtp"}, {0.1, dir / "frames/p_2.vtp"}});
+      path, {{0.0, "frames/p_0.vtp"}, {0.05, "frames/p_1.vtp"}, {0.1, dir.file("frames/p_2.vtp")}});
   EXPECT_FALSE(fs::exists(path + ".partial"));
   std::ifstream in(path);
   std::stringstream ss;
@@ -402,12 +391,12 @@ bool have_python_with_h5py() {
 }
 
 // Runs plot_run.py; returns its exit code, output in *log.
-int run_plot(const TempDir& dir,
+int run_plot(const TestWorkDir& dir,
              const std::string& file,
              const std::string& out,
              std::string* log) {
-  const std::string log_path = dir / "plot.log";
-  const std::string cmd = "MPLCONFIGDIR='" + (dir / "mplconfig") + "' /usr/bin/python3 '" +
+  const std::string log_path = dir.file("plot.log");
+  const std::string cmd = "MPLCONFIGDIR='" + (dir.file("mplconfig")) + "' /usr/bin/python3 '" +
                           std::string(TUMBLER_PLOT_SCRIPT) + "' '" + file + "' --out '" + out +
                           "' >'" + log_path + "' 2>&1";
   const int status = std::system(cmd.c_str());
@@ -552,10 +541,10 @@ void write_fake_result(const std::string& path, bool with_charge_field, bool wit
 TEST(PlotScript, WritesPngs) {
   if (!have_python_with_h5py())
     GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
-  TempDir dir;
-  const std::string file = dir / "result.h5";
+  TestWorkDir dir;
+  const std::string file = dir.file("result.h5");
   write_fake_result(file, true, true);
-  const std::string out = dir / "plots";
+  const std::string out = dir.file("plots");
   std::string log;
   ASSERT_EQ(run_plot(dir, file, out, &log), 0) << log;
   for (const char* png : {"power.png", "spectra.png", "charge_field.png"}) {
@@ -570,10 +559,10 @@ TEST(PlotScript, WritesPngs) {
 TEST(PlotScript, NoChargeFieldNoPolarPlot) {
   if (!have_python_with_h5py())
     GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
-  TempDir dir;
-  const std::string file = dir / "result.h5";
+  TestWorkDir dir;
+  const std::string file = dir.file("result.h5");
   write_fake_result(file, false, true);
-  const std::string out = dir / "plots";
+  const std::string out = dir.file("plots");
   std::string log;
   ASSERT_EQ(run_plot(dir, file, out, &log), 0) << log;
   EXPECT_GT(fs::file_size(fs::path(out) / "power.png"), 1000u);
@@ -586,14 +575,14 @@ TEST(PlotScript, NoChargeFieldNoPolarPlot) {
 TEST(PlotScript, MissingInputExitsWithTwo) {
   if (!have_python_with_h5py())
     GTEST_SKIP() << "/usr/bin/python3 with h5py/matplotlib not found";
-  TempDir dir;
+  TestWorkDir dir;
   std::string log;
-  EXPECT_EQ(run_plot(dir, dir / "nothing.h5", dir / "plots", &log), 2) << log;
+  EXPECT_EQ(run_plot(dir, dir.file("nothing.h5"), dir.file("plots"), &log), 2) << log;
   EXPECT_NE(log.find("nothing.h5"), std::string::npos) << log;
 
-  const std::string file = dir / "result.h5";
+  const std::string file = dir.file("result.h5");
   write_fake_result(file, false, false);
-  EXPECT_EQ(run_plot(dir, file, dir / "plots", &log), 2) << log;
+  EXPECT_EQ(run_plot(dir, file, dir.file("plots"), &log), 2) << log;
   EXPECT_NE(log.find("/spectra"), std::string::npos) << log;
 }
 

@@ -23,9 +23,4 @@ void SeriesStream::put(const std::string& dataset,
   done = end;
 }
 
-std::size_t SeriesStream::written(const std::string& dataset) const {
-  const auto it = written_.find(dataset);
-  return it == written_.end() ? 0 : it->second;
-}
-
 }  // namespace tumbler::coupling::io

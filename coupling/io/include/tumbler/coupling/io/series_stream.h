@@ -23,8 +23,6 @@ class SeriesStream {
            const std::vector<double>& series,
            const std::string& units,
            std::size_t complete = static_cast<std::size_t>(-1));
-  /// Samples of `dataset` in the file.
-  std::size_t written(const std::string& dataset) const;
 
  private:
   ResultFile& file_;
