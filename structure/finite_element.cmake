@@ -8,6 +8,7 @@ add_library(tumbler_structure STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_setup.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_step.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_measures.cc
+  ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_stability.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/static_solver.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/matrix_free_force.cc
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_output.cc
@@ -17,10 +18,10 @@ add_library(tumbler_structure STATIC
 target_include_directories(tumbler_structure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumbler_meshes tumbler_deal_ii
                       PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
-# Eigen serves one 24x24 eigenvalue solve per cell at setup (the critical step), where SIMD does
-# not matter; unvectorized it also avoids GCC 12's false "uninitialized" warnings inside Eigen's
-# AVX-512 reductions in a native build.
-set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/liner_model_setup.cc PROPERTIES
+# Eigen serves the 24x24 cell eigenvalue solves of the critical step (every cell at setup, the
+# strained ones for the current state), where SIMD does not matter; unvectorized it also avoids
+# GCC 12's false "uninitialized" warnings inside Eigen's AVX-512 reductions in a native build.
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/liner_model_stability.cc PROPERTIES
                             COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)
 # deal.II 9.4's FEEvaluation::read_dof_values binds a reference to the null pointer it keeps for
 # the components of a non-block vector past the first (it never reads through it): the

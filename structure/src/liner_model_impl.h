@@ -1,9 +1,10 @@
 #pragma once
 /// @file liner_model_impl.h
-/// Internal: the state of LinerModel, shared by its source files (setup and explicit dynamics in
-/// liner_model.cc, Newton in static_solver.cc, the deal.II matrix-free operator in
-/// matrix_free_force.cc, point probes and stress maxima in liner_probes.cc, output in
-/// liner_output.cc).
+/// Internal: the state of LinerModel, shared by its source files (setup and the periodic ties in
+/// liner_model_setup.cc, explicit dynamics in liner_model_step.cc, measures in
+/// liner_model_measures.cc, the critical step at the current state in liner_model_stability.cc,
+/// Newton in static_solver.cc, the deal.II matrix-free operator in matrix_free_force.cc, point
+/// probes and stress maxima in liner_probes.cc, output in liner_output.cc).
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/distributed/tria.h>
@@ -157,6 +158,9 @@ class LinerModel::Impl {
   dealii::MappingQ1<3> mapping;
   dealii::IndexSet owned_dofs, relevant_dofs;
   dealii::AffineConstraints<double> constraints;  ///< homogeneous Dirichlet conditions
+  /// The static solve's: the Dirichlet conditions and, for a periodic slice, each follower DoF
+  /// equal to its leader's (build_periodic_ties).
+  dealii::AffineConstraints<double> static_constraints;
   std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partitioner;
   std::unique_ptr<dealii::MatrixFree<3, double>> matrix_free;
 
@@ -169,6 +173,13 @@ class LinerModel::Impl {
   std::vector<Vector3> cell_center;            ///< reference centre
   std::vector<std::uint32_t> cell_vertices;    ///< 8 mesh vertex indices per cell
   std::vector<unsigned> cell_active_index;     ///< deal.II active_cell_index, for cell data output
+  /// Irons' bound at the reference state: lambda_e, the largest eigenvalue of M_e^-1 K_e(0) [1/s^2],
+  /// and the cell's lumped mass shares m_{e,a} (8 per cell) [kg].
+  std::vector<double> cell_lambda, cell_node_mass;
+  /// lambda_e of owned cell c at its nodal displacements ue (24): the largest eigenvalue of
+  /// M_e^-1 K_e(ue), with the tangent at that deformation (cell_node_mass set); infinity when a
+  /// Gauss point has det F <= 0.
+  double cell_lambda_at(std::size_t c, const double* ue) const;
   /// The same cells in groups of kLanes of one material (cell_lanes.h), for the explicit cell loop:
   /// group g holds cells group_cells[kLanes g + l], its last group per material padded by
   /// repeating a cell, and their reference geometry lane by lane.
@@ -195,7 +206,15 @@ class LinerModel::Impl {
   /// Running maxima of the cell von Mises stress and of |pressure| since the last reset [Pa].
   std::vector<double> cell_max_von_mises, cell_max_abs_pressure;
 
-  std::vector<OwnedNode> nodes;                   ///< owned nodes
+  std::vector<OwnedNode> nodes;  ///< owned nodes
+  /// AxialConstraint::periodic: per node, the node it follows (its twin on the front face, for a
+  /// node of the back face) or -1, the node that follows it or -1; and the ties (leader, follower) in leader order. A leader moves
+  /// under the forces and mass of both; its follower takes its displacement and velocity.
+  std::vector<std::int32_t> node_leader, node_follower;
+  std::vector<std::pair<unsigned, unsigned>> periodic_ties;
+  void build_periodic_ties(const meshes::HexMesh& mesh);
+  /// Sets every follower's u, v and v_previous to its leader's.
+  void copy_to_followers();
   std::vector<std::int32_t> node_of_mesh_vertex;  ///< index into nodes, -1 when not owned here
   std::uint32_t mesh_vertex_count = 0;
   std::vector<Vector3> mesh_vertices;  ///< reference positions of all mesh vertices

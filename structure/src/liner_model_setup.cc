@@ -7,7 +7,6 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -23,7 +22,15 @@ namespace tumbler::structure {
 using namespace dealii;
 
 const char* to_string(AxialConstraint a) {
-  return a == AxialConstraint::plane_strain ? "plane strain" : "free";
+  switch (a) {
+    case AxialConstraint::plane_strain:
+      return "plane strain";
+    case AxialConstraint::free:
+      return "free";
+    case AxialConstraint::periodic:
+      return "periodic";
+  }
+  return "?";
 }
 const char* to_string(InternalForceMethod m) {
   return m == InternalForceMethod::cell_loop ? "cell loop" : "matrix-free";
@@ -89,6 +96,7 @@ LinerModel::Impl::Impl(const meshes::HexMesh& mesh,
   build_cell_data();
   build_nodes_and_surface(mesh);
   rank_count = Utilities::MPI::n_mpi_processes(comm);
+  build_periodic_ties(mesh);
   const auto fixed =
       Utilities::MPI::sum(static_cast<unsigned long long>(constraints.n_constraints()), comm);
   if (fixed == 0)
@@ -223,6 +231,8 @@ void LinerModel::Impl::build_cell_data() {
   cell_jxw.resize(n * kQuadPoints);
   cell_material.resize(n);
   cell_center.resize(n);
+  cell_lambda.resize(n);
+  cell_node_mass.resize(n * kNodes);
   cell_vertices.resize(n * kNodes);
   cell_active_index.resize(n);
   cell_max_von_mises.assign(n, 0.0);
@@ -264,18 +274,10 @@ void LinerModel::Impl::build_cell_data() {
 
     // Irons' bound: the largest eigenvalue of M^-1 K is at most the largest over the cells of
     // M_e^-1 K_e (lumped M_e, K_e at the reference state).
-    double ue[kCellDofs] = {}, fe_[kCellDofs], Ke[kCellDofs * kCellDofs];
-    detail::cell_stiffness(mat, mean_dilatation,
-                           &cell_inverse_jacobians[c * kInverseJacobianPerCell],
-                           &cell_jxw[c * kQuadPoints], ue, Ke, fe_);
-    Eigen::Matrix<double, kCellDofs, kCellDofs> S;
-    for (int i = 0; i < kCellDofs; ++i)
-      for (int j = 0; j < kCellDofs; ++j)
-        S(i, j) = 0.5 * (Ke[kCellDofs * i + j] + Ke[kCellDofs * j + i]) /
-                  std::sqrt(mat.density * vol[i / 3] * mat.density * vol[j / 3]);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kCellDofs, kCellDofs>> eig(
-        S, Eigen::EigenvaluesOnly);
-    const double lambda = eig.eigenvalues().maxCoeff();
+    for (unsigned a = 0; a < kNodes; ++a)
+      cell_node_mass[c * kNodes + a] = mat.density * vol[a];
+    const double zero[kCellDofs] = {};
+    const double lambda = cell_lambda[c] = cell_lambda_at(c, zero);
     for (unsigned a = 0; a < kNodes; ++a)
       cell_stiffness.local_element(cell_local_dofs[c * kCellDofs + 3 * a]) +=
           lambda * mat.density * vol[a];
@@ -370,6 +372,103 @@ void LinerModel::Impl::build_nodes_and_surface(const meshes::HexMesh& mesh) {
   for (std::size_t i = 0; i < ns; ++i)
     surface.dof[i] = {dofs[3 * i], dofs[3 * i + 1], dofs[3 * i + 2]};
   surface_forces.assign(3 * ns, 0.0);
+}
+
+void LinerModel::Impl::build_periodic_ties(const meshes::HexMesh& mesh) {
+  node_leader.assign(nodes.size(), -1);
+  node_follower.assign(nodes.size(), -1);
+  periodic_ties.clear();
+  static_constraints.clear();
+  static_constraints.reinit(relevant_dofs);
+  static_constraints.merge(constraints);
+  if (options.axial != AxialConstraint::periodic) {
+    static_constraints.close();
+    return;
+  }
+  if (rank_count > 1)
+    throw std::invalid_argument(
+        "Structure/Axial constraint = periodic runs on one MPI rank (the tied faces' nodes are "
+        "not exchanged between ranks); got " +
+        std::to_string(rank_count) + " ranks");
+  std::vector<std::uint8_t> side(mesh_vertex_count, 0);  // 1 front, 2 back
+  for (const auto& face : mesh.faces)
+    for (std::uint32_t vtx : face.vertices) {
+      if (face.boundary == meshes::LinerBoundary::axial_front)
+        side[vtx] |= 1u;
+      else if (face.boundary == meshes::LinerBoundary::axial_back)
+        side[vtx] |= 2u;
+    }
+  // The front nodes by (x, y) in bins of a tolerance, so that each back node finds its twin among
+  // the few in its own and the neighbouring bins.
+  double extent = 0.0;
+  for (const Vector3& x : mesh_vertices)
+    extent = std::max({extent, std::abs(x[0]), std::abs(x[1])});
+  const double tol = 1e-9 * std::max(extent, 1e-3), bin = 1e3 * tol;
+  auto key = [&](double x, double y) {
+    return std::make_pair(static_cast<long long>(std::floor(x / bin)),
+                          static_cast<long long>(std::floor(y / bin)));
+  };
+  std::map<std::pair<long long, long long>, std::vector<unsigned>> front;
+  std::size_t front_count = 0, back_count = 0;
+  const std::vector<std::int32_t>& node_of = node_of_mesh_vertex;
+  for (std::uint32_t vtx = 0; vtx < mesh_vertex_count; ++vtx)
+    if (side[vtx] == 1u && node_of[vtx] >= 0) {
+      front[key(mesh_vertices[vtx][0], mesh_vertices[vtx][1])].push_back(unsigned(node_of[vtx]));
+      ++front_count;
+    }
+  for (std::uint32_t vtx = 0; vtx < mesh_vertex_count; ++vtx) {
+    if (side[vtx] != 2u || node_of[vtx] < 0)
+      continue;
+    ++back_count;
+    const Vector3& X = mesh_vertices[vtx];
+    const auto k = key(X[0], X[1]);
+    long twin = -1;
+    for (long long i = -1; i <= 1 && twin < 0; ++i)
+      for (long long j = -1; j <= 1 && twin < 0; ++j) {
+        const auto it = front.find({k.first + i, k.second + j});
+        if (it == front.end())
+          continue;
+        for (unsigned f : it->second)
+          if (std::hypot(nodes[f].X[0] - X[0], nodes[f].X[1] - X[1]) <= tol)
+            twin = long(f);
+      }
+    if (twin < 0) {
+      std::ostringstream msg;
+      msg << "Structure/Axial constraint = periodic: the liner mesh's back face has a node at ("
+          << X[0] << ", " << X[1] << ", " << X[2]
+          << ") m with no node of the front face at the same (x, y); a periodic slice needs "
+             "axial faces that match node for node (an extruded mesh)";
+      throw std::invalid_argument(msg.str());
+    }
+    if (node_follower[std::size_t(twin)] >= 0)
+      throw std::invalid_argument(
+          "Structure/Axial constraint = periodic: two nodes of the liner mesh's back face share "
+          "one (x, y) of the front face; the axial faces must match node for node");
+    node_leader[std::size_t(node_of[vtx])] = std::int32_t(twin);
+    node_follower[std::size_t(twin)] = node_of[vtx];
+    periodic_ties.emplace_back(unsigned(twin), unsigned(node_of[vtx]));
+  }
+  if (front_count != back_count || front_count == 0) {
+    std::ostringstream msg;
+    msg << "Structure/Axial constraint = periodic: the liner mesh's front face has " << front_count
+        << " nodes and its back face " << back_count
+        << "; a periodic slice needs axial faces that match node for node (an extruded mesh)";
+    throw std::invalid_argument(msg.str());
+  }
+  std::sort(periodic_ties.begin(), periodic_ties.end());
+  // A node held on one face is held on the other: the bolted face's nodes on both ends. The
+  // static solve sees each free follower DoF as its leader's.
+  for (const auto& [leader, follower] : periodic_ties)
+    for (unsigned d = 0; d < 3; ++d) {
+      const bool fixed = nodes[leader].fixed[d] || nodes[follower].fixed[d];
+      nodes[leader].fixed[d] = nodes[follower].fixed[d] = fixed;
+      if (fixed)
+        continue;
+      const auto g = partitioner->local_to_global(nodes[follower].dof[d]);
+      static_constraints.add_line(g);
+      static_constraints.add_entry(g, partitioner->local_to_global(nodes[leader].dof[d]), 1.0);
+    }
+  static_constraints.close();
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -384,7 +384,14 @@ void LinerModel::step() {
     double external_power = 0, internal_power = 0, body_power = 0, damping_power = 0;
     const std::size_t end = std::min(m.nodes.size(), std::size_t(block + 1) * kBlock);
     for (std::size_t k = std::size_t(block) * kBlock; k < end; ++k) {
+      if (m.node_leader[k] >= 0)
+        continue;  // a follower moves with its leader, after this loop
       const OwnedNode& node = m.nodes[k];
+      // A tied pair moves as one node: both masses, both nodes' forces (the body force per unit
+      // mass is the same at both ends: it does not depend on z).
+      const OwnedNode* twin =
+          m.node_follower[k] >= 0 ? &m.nodes[std::size_t(m.node_follower[k])] : nullptr;
+      const double mass = twin ? node.mass + twin->mass : node.mass;
       Vector3 x, vel;
       for (unsigned d = 0; d < 3; ++d) {
         x[d] = node.X[d] + m.u.local_element(node.dof[d]);
@@ -396,8 +403,11 @@ void LinerModel::step() {
         const double v_old = vel[d];
         double v_new = 0.0;
         const double external_i = m.f_external.local_element(i), internal_i = m.f.local_element(i);
+        const double pair_force =
+            twin ? m.f_external.local_element(twin->dof[d]) - m.f.local_element(twin->dof[d]) : 0.0;
         if (!node.fixed[d])
-          v_new = v_old + h * ((external_i - internal_i) / node.mass + b[d] - alpha * v_old);
+          v_new =
+              v_old + h * ((external_i - internal_i + pair_force) / mass + b[d] - alpha * v_old);
         m.v_previous.local_element(i) = v_old;
         m.v.local_element(i) = v_new;
         m.u.local_element(i) += m.dt * v_new;
@@ -415,6 +425,29 @@ void LinerModel::step() {
   for (const std::array<double, 4>& p : m.block_power)
     for (int k = 0; k < 4; ++k)
       powers[k] += p[std::size_t(k)];
+  // The followers take their leaders' new velocity and displacement; their own forces and mass
+  // do work at that velocity (in tie order, after the blocks: the same sums on any thread count).
+  for (const auto& [leader, follower] : m.periodic_ties) {
+    const OwnedNode& node = m.nodes[follower];
+    Vector3 x, vel;
+    for (unsigned d = 0; d < 3; ++d) {
+      x[d] = node.X[d] + m.u.local_element(node.dof[d]);
+      vel[d] = m.v.local_element(node.dof[d]);
+    }
+    const Vector3 b = m.body_acceleration(x, vel);
+    for (unsigned d = 0; d < 3; ++d) {
+      const unsigned i = node.dof[d], li = m.nodes[leader].dof[d];
+      const double v_old = vel[d], v_new = m.v.local_element(li);
+      m.v_previous.local_element(i) = v_old;
+      m.v.local_element(i) = v_new;
+      m.u.local_element(i) = m.u.local_element(li);
+      const double vn = m.started ? 0.5 * (v_old + v_new) : v_old;
+      powers[0] += m.f_external.local_element(i) * vn;
+      powers[3] += m.f.local_element(i) * vn;
+      powers[2] += node.mass * b[d] * vn;
+      powers[1] += alpha * node.mass * v_old * vn;
+    }
+  }
   const double span = h;
   if (m.rank_count > 1)
     MPI_Allreduce(MPI_IN_PLACE, powers, 4, MPI_DOUBLE, MPI_SUM, m.comm);
@@ -430,6 +463,16 @@ void LinerModel::step() {
   m.started = true;
   m.t += m.dt;
   ++m.steps;
+}
+
+void LinerModel::Impl::copy_to_followers() {
+  for (const auto& [leader, follower] : periodic_ties)
+    for (unsigned d = 0; d < 3; ++d) {
+      const unsigned i = nodes[follower].dof[d], li = nodes[leader].dof[d];
+      u.local_element(i) = u.local_element(li);
+      v.local_element(i) = v.local_element(li);
+      v_previous.local_element(i) = v_previous.local_element(li);
+    }
 }
 
 std::vector<double> LinerModel::Impl::gather_surface(const DistributedVector& values,
@@ -474,6 +517,7 @@ void LinerModel::set_displacement(const std::function<Vector3(const Vector3&)>& 
     for (unsigned d = 0; d < 3; ++d)
       m.u.local_element(node.dof[d]) = node.fixed[d] ? 0.0 : val[d];
   }
+  m.copy_to_followers();
   // The state jumped: the work counters restart, from the strain energy of the new state (taken
   // when energies are next asked for, so that setting a bad state is not itself an error).
   m.work = EnergyReport{};
@@ -491,6 +535,7 @@ void LinerModel::set_velocity(const std::function<Vector3(const Vector3&)>& fiel
       m.v_previous.local_element(node.dof[d]) = m.v.local_element(node.dof[d]);
     }
   }
+  m.copy_to_followers();
   m.started = false;
   m.steps_since_start = 0;
   reset_work_counters();

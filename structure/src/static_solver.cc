@@ -121,21 +121,25 @@ void assemble(const LinerModel::Impl& m,
       for (int i = 0; i < kCellDofs; ++i)
         for (int j = 0; j < kCellDofs; ++j)
           Ke(i, j) = ke[kCellDofs * i + j];
-      m.constraints.distribute_local_to_global(Ke, Re, dofs, *K, R);
+      m.static_constraints.distribute_local_to_global(Ke, Re, dofs, *K, R);
     } else {
-      m.constraints.distribute_local_to_global(Re, dofs, R);
+      m.static_constraints.distribute_local_to_global(Re, dofs, R);
     }
   }
-  // Surface and body forces of the lumped nodes; their tangent (centrifugal, Euler).
+  // Surface and body forces of the lumped nodes; their tangent (centrifugal, Euler). A periodic
+  // follower's go to its leader's rows and columns (the two move as one; the body force per unit
+  // mass does not depend on z).
   const double w2 = m.frame.omega * m.frame.omega, wd = m.frame.omega_dot;
-  for (const OwnedNode& node : m.nodes) {
+  for (std::size_t n = 0; n < m.nodes.size(); ++n) {
+    const OwnedNode& node = m.nodes[n];
+    const OwnedNode& row = m.node_leader[n] >= 0 ? m.nodes[std::size_t(m.node_leader[n])] : node;
     const Vector3 load = nodal_load(m, u, node);
     for (unsigned d = 0; d < 3; ++d)
       if (!node.fixed[d])
-        R.local_element(node.dof[d]) -= load[d];
+        R.local_element(row.dof[d]) -= load[d];
     if (K != nullptr) {
-      const auto gx = m.partitioner->local_to_global(node.dof[0]);
-      const auto gy = m.partitioner->local_to_global(node.dof[1]);
+      const auto gx = m.partitioner->local_to_global(row.dof[0]);
+      const auto gy = m.partitioner->local_to_global(row.dof[1]);
       // b_x = ... + w^2 x + wd y, b_y = ... + w^2 y - wd x, and R = ... - m b.
       if (!node.fixed[0]) {
         K->add(gx, gx, -node.mass * w2);
@@ -181,7 +185,7 @@ void LinerModel::Impl::model_force_assembled(const DistributedVector& uu,
 StaticSolveReport LinerModel::solve_static() {
   Impl& m = *impl_;
   DynamicSparsityPattern dsp(m.relevant_dofs);
-  DoFTools::make_sparsity_pattern(m.dof_handler, dsp, m.constraints, false);
+  DoFTools::make_sparsity_pattern(m.dof_handler, dsp, m.static_constraints, false);
   SparsityTools::distribute_sparsity_pattern(dsp, m.owned_dofs, m.comm, m.relevant_dofs);
   TrilinosWrappers::SparseMatrix K;
   K.reinit(m.owned_dofs, m.owned_dofs, dsp, m.comm);
@@ -245,7 +249,11 @@ StaticSolveReport LinerModel::solve_static() {
         throw std::runtime_error(msg.str());
       }
     }
-    m.constraints.set_zero(delta);
+    // Dirichlet DoFs stay, a periodic follower moves with its leader.
+    if (m.periodic_ties.empty())
+      m.static_constraints.set_zero(delta);
+    else
+      m.static_constraints.distribute(delta);
 
     // Backtracking line search on the residual norm; a step that inverts a cell (on any rank:
     // the error is raised on all of them together) is halved too.

@@ -284,6 +284,14 @@ TEST(CoupledRun, BadSensorsAndMismatchedMeshesAreClearErrors) {
       read_text(dir, "free_axial",
                 small_mill(out, "subsection Structure\n  set Axial constraint = free\nend\n")));
   EXPECT_NE(e.find("Structure/Axial constraint"), std::string::npos) << e;
+  // A periodic liner slice between end walls.
+  e = run_error(
+      read_text(dir, "periodic_liner_end_walls",
+                small_mill(out,
+                           "subsection Structure\n  set Axial constraint = periodic\nend\n"
+                           "subsection Mill\n  set Axial boundary = end walls\nend\n")));
+  EXPECT_NE(e.find("Structure/Axial constraint"), std::string::npos) << e;
+  EXPECT_NE(e.find("periodic charge"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(out + "/result.h5"));
 }
 

@@ -1,6 +1,6 @@
 // The embedded default case with the liner deformable, the first coupled run a new user tries:
 // it runs to the end (one revolution in the `case` label, three in `validation`), keeps a
-// margin to inverting the rubber, and its power, toe and energy balance are those of a mill.
+// margin to inverting the rubber and a stable step where it is most compressed, and its power, toe and energy balance are those of a mill.
 
 #include <gtest/gtest.h>
 
@@ -29,10 +29,10 @@ TEST_P(DefaultDeformable, RunsToTheEnd) {
           dir.file("out") + "\n  set Plots = false\n  set Frame interval = 0\nend\n");
   const app::RunSummary s = app::run_mill(c, false);
   std::printf(
-      "  %d revolution(s): %.2f kW, toe %.1f deg, shoulder %.1f deg, smallest det F %.3f, "
-      "energy residuals",
+      "  %d revolution(s): %.2f kW, toe %.1f deg, shoulder %.1f deg, smallest det F %.3f (step "
+      "%.2f of the critical one there), energy residuals",
       revolutions, 1e-3 * s.mean_power_full_length_W, s.toe_deg, s.shoulder_deg,
-      s.least_volume_ratio);
+      s.least_volume_ratio, s.least_volume_ratio_step_ratio);
   for (double r : s.energy_relative_residual)
     std::printf(" %.3f", r);
   std::printf("\n");
@@ -40,6 +40,10 @@ TEST_P(DefaultDeformable, RunsToTheEnd) {
   // The rubber kept away from inverting: the worst single impact on a lifter corner at 10 m/s
   // reaches 0.55 (test_lifter_impact).
   EXPECT_GT(s.least_volume_ratio, 0.3);
+  // Where the rubber was most compressed, the structure's step stayed stable for the stiffened
+  // cells (the check runs once det F falls below 0.9, which every run of this case reaches).
+  EXPECT_GT(s.least_volume_ratio_step_ratio, 0.0);
+  EXPECT_LT(s.least_volume_ratio_step_ratio, 1.0);
   // The pilot slice's power and charge (docs/validation.md: the rigid default gives 16.3 kW,
   // toe 72, shoulder 202; a deformable liner takes a little power of its own).
   EXPECT_GT(s.mean_power_full_length_W, 12e3);

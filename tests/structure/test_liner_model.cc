@@ -618,6 +618,231 @@ TEST(ExplicitDynamics, ContactSurfaceMassScalingMakesTheStepStableWithTheContact
   EXPECT_THROW(model.scale_contact_surface_mass(dt, k, c), std::logic_error);
 }
 
+// ---- The periodic slice and the step at the current state ----------------------------------------
+
+/// The vertex pairs (front, back) of a liner slice's two axial faces with equal (x, y).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> axial_twins(const meshes::HexMesh& mesh,
+                                                                 double length) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> twins;
+  for (std::uint32_t a = 0; a < mesh.vertices.size(); ++a) {
+    if (std::abs(mesh.vertices[a][2]) > 1e-12)
+      continue;
+    for (std::uint32_t b = 0; b < mesh.vertices.size(); ++b)
+      if (std::abs(mesh.vertices[b][2] - length) < 1e-12 &&
+          std::hypot(mesh.vertices[b][0] - mesh.vertices[a][0],
+                     mesh.vertices[b][1] - mesh.vertices[a][1]) < 1e-12)
+        twins.emplace_back(a, b);
+  }
+  return twins;
+}
+
+TEST(ExplicitDynamics, PeriodicSliceMovesItsEndsAsOneAndKeepsItsEnergy) {
+  const double length = 0.06;
+  meshes::HexMeshControls controls;
+  controls.profile_element_size = 0.03;
+  controls.thickness_element_size = 0.02;
+  controls.axial_element_size = length / 3;
+  controls.z1 = length;
+  const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, controls);
+  StructureOptions o;
+  o.axial = AxialConstraint::periodic;
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  model.set_frame(FrameState{0, 0, 0, {0, 0, 0}});
+  // Free vibration from a velocity that varies along the axis (the ties overwrite its back-face
+  // values with the front face's).
+  model.set_velocity([](const Vector3& X) {
+    const double s = std::sin(30 * X[2] + 7 * X[0]);
+    return Vector3{0.2 * s, -0.1 * s, 0.05 * std::cos(60 * X[2])};
+  });
+  model.set_time_step(0.9 * model.critical_time_step());
+  const auto twins = axial_twins(mesh, length);
+  ASSERT_GT(twins.size(), 20u);
+  const EnergyReport start = model.energies();
+  const double e0 = start.kinetic + start.strain;
+  ASSERT_GT(e0, 0);
+  double worst = 0, largest_end_motion = 0;
+  for (int s = 1; s <= 3000; ++s) {
+    model.step();
+    if (s % 300 != 0)
+      continue;
+    for (const auto& [front, back] : twins) {
+      const Vector3 a = model.vertex_displacement(front), b = model.vertex_displacement(back);
+      for (int d = 0; d < 3; ++d)
+        ASSERT_EQ(a[d], b[d]) << "step " << s << ", vertices " << front << " and " << back;
+      largest_end_motion = std::max(largest_end_motion, std::hypot(a[0], a[1], a[2]));
+    }
+    // Undamped and unloaded: kinetic + strain energy stays, to the scheme's error (its measure of
+    // the kinetic energy at v^n oscillates by about 1.4% for this rough field at 0.9 of the critical
+    // step); a tie that lost or made force would drift.
+    const EnergyReport e = model.energies();
+    worst = std::max(worst, std::abs(e.kinetic + e.strain - e0) / e0);
+  }
+  EXPECT_GT(largest_end_motion, 1e-5);  // the ends do move: the ties are not a clamp
+  EXPECT_LT(worst, 2e-2);
+  RecordProperty("largest_end_displacement_m", std::to_string(largest_end_motion));
+  RecordProperty("max_relative_energy_error", std::to_string(worst));
+}
+
+TEST(ExplicitDynamics, PeriodicSliceUnderAnAxiallyUniformLoadIsThePlaneStrainSlice) {
+  // Loads and motion the same at every z, in the x-y plane: by symmetry u_z = 0 everywhere, so the
+  // tied slice must move as the plane-strain one (each tied pair as one node of both masses and
+  // both forces), to round-off.
+  const double length = 0.05;
+  meshes::HexMeshControls controls;
+  controls.profile_element_size = 0.03;
+  controls.thickness_element_size = 0.02;
+  controls.axial_element_size = length / 2;
+  controls.z1 = length;
+  const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, controls);
+  std::vector<Vector3> u[2];
+  for (int periodic = 0; periodic < 2; ++periodic) {
+    StructureOptions o;
+    o.axial = periodic ? AxialConstraint::periodic : AxialConstraint::plane_strain;
+    LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+    model.set_frame(FrameState{0.3, 2.7, 0, {0, -9.81, 0}});
+    model.set_velocity([](const Vector3& X) {
+      return Vector3{0.3 * std::sin(9 * X[1]), -0.2 * std::cos(7 * X[0]), 0};
+    });
+    std::vector<double> forces(3 * model.contact_surface().mesh_vertex.size(), 0.0);
+    for (std::size_t i = 0; i < model.contact_surface().mesh_vertex.size(); ++i) {
+      const Vector3& X = model.contact_surface().reference_position[i];
+      forces[3 * i] =
+          20 * std::cos(5 * X[1]);  // a vertex at either end carries half a layer's load
+      forces[3 * i + 1] = -15 * std::sin(3 * X[0]);
+      if (std::abs(X[2]) < 1e-12 || std::abs(X[2] - length) < 1e-12) {
+        forces[3 * i] *= 0.5;
+        forces[3 * i + 1] *= 0.5;
+      }
+    }
+    model.set_surface_forces(forces);
+    model.set_time_step(2e-6);
+    for (int s = 0; s < 1500; ++s)
+      model.step();
+    for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v)
+      u[periodic].push_back(model.vertex_displacement(v));
+  }
+  double largest = 0, worst = 0;
+  for (std::size_t v = 0; v < u[0].size(); ++v)
+    for (int d = 0; d < 3; ++d) {
+      largest = std::max(largest, std::abs(u[0][v][d]));
+      worst = std::max(worst, std::abs(u[1][v][d] - u[0][v][d]));
+    }
+  ASSERT_GT(largest, 1e-5);
+  EXPECT_LT(worst, 1e-9 * largest);
+  RecordProperty("largest_difference_relative", std::to_string(worst / largest));
+}
+
+TEST(ExplicitDynamics, PeriodicSliceNeedsAxialFacesThatMatch) {
+  meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
+  StructureOptions o;
+  o.axial = AxialConstraint::periodic;
+  for (auto& x : mesh.vertices)
+    if (std::abs(x[2] - 0.05) < 1e-12 && x[1] > 0.3) {
+      x[0] += 1e-4;  // one node of the back face off its twin
+      break;
+    }
+  try {
+    LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+    FAIL() << "a periodic slice whose faces do not match";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("match node for node"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Statics, PeriodicSliceUnderAnAxiallyUniformLoadIsThePlaneStrainSlice) {
+  // The static solve with the ties as constraints: under loads the same at every z the periodic
+  // slice has u_z = 0 by symmetry, the plane-strain slice's answer; under a load at one end only
+  // its two ends still move alike.
+  const double length = 0.05;
+  meshes::HexMeshControls controls;
+  controls.profile_element_size = 0.03;
+  controls.thickness_element_size = 0.02;
+  controls.axial_element_size = length / 2;
+  controls.z1 = length;
+  const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, controls);
+  auto loads = [&](const LinerModel& model, bool one_end) {
+    std::vector<double> f(3 * model.contact_surface().mesh_vertex.size(), 0.0);
+    for (std::size_t i = 0; i < model.contact_surface().mesh_vertex.size(); ++i) {
+      const Vector3& X = model.contact_surface().reference_position[i];
+      const bool end = std::abs(X[2]) < 1e-12 || std::abs(X[2] - length) < 1e-12;
+      const double share = one_end ? (std::abs(X[2]) < 1e-12 ? 1.0 : 0.0) : (end ? 0.5 : 1.0);
+      f[3 * i] = share * 40 * std::cos(5 * X[1]);
+      f[3 * i + 1] = -share * 30 * std::sin(3 * X[0]);
+    }
+    return f;
+  };
+  std::vector<Vector3> u[2];
+  for (int periodic = 0; periodic < 2; ++periodic) {
+    StructureOptions o;
+    o.axial = periodic ? AxialConstraint::periodic : AxialConstraint::plane_strain;
+    o.linear_solver = LinearSolverKind::direct;
+    LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+    model.set_frame(FrameState{0.3, 2.7, 0, {0, -9.81, 0}});
+    model.set_surface_forces(loads(model, false));
+    ASSERT_TRUE(model.solve_static().converged);
+    for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v)
+      u[periodic].push_back(model.vertex_displacement(v));
+    if (periodic) {
+      model.set_surface_forces(loads(model, true));
+      ASSERT_TRUE(model.solve_static().converged);
+      double end_motion = 0;
+      for (const auto& [front, back] : axial_twins(mesh, length)) {
+        const Vector3 a = model.vertex_displacement(front), b = model.vertex_displacement(back);
+        for (int d = 0; d < 3; ++d)
+          EXPECT_EQ(a[d], b[d]) << "vertices " << front << " and " << back;
+        end_motion = std::max(end_motion, std::hypot(a[0], a[1], a[2]));
+      }
+      EXPECT_GT(end_motion, 1e-5);
+    }
+  }
+  double largest = 0, worst = 0;
+  for (std::size_t v = 0; v < u[0].size(); ++v)
+    for (int d = 0; d < 3; ++d) {
+      largest = std::max(largest, std::abs(u[0][v][d]));
+      worst = std::max(worst, std::abs(u[1][v][d] - u[0][v][d]));
+    }
+  ASSERT_GT(largest, 1e-5);
+  EXPECT_LT(worst, 1e-8 * largest);
+  RecordProperty("largest_difference_relative", std::to_string(worst / largest));
+}
+
+TEST(ExplicitDynamics, StepMarginFollowsTheRubbersCompressionAndIgnoresRotation) {
+  const meshes::HexMesh mesh = block_mesh(0.1, 0.1, 0.2, 2, 2, 4);
+  StructureOptions o;
+  o.axial = AxialConstraint::free;
+  o.dirichlet = {{LinerBoundary::axial_back, 4u}};  // u_z = 0 at z = 0: rotation about z is free
+  LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
+  const double k = 8e5, c = 120, reference = model.critical_time_step(k, c);
+  const StepMargin at_rest = model.step_margin(k, c);
+  EXPECT_NEAR(at_rest.critical_time_step, reference, 1e-12 * reference);
+  EXPECT_EQ(at_rest.strained_cells, 0u);
+  // A rigid rotation by 40 degrees about z strains nothing: the step is the reference one.
+  const double a = 40 * 3.14159265358979323846 / 180;
+  model.set_displacement([&](const Vector3& X) {
+    return Vector3{std::cos(a) * X[0] - std::sin(a) * X[1] - X[0],
+                   std::sin(a) * X[0] + std::cos(a) * X[1] - X[1], 0};
+  });
+  const StepMargin rotated = model.step_margin(k, c);
+  EXPECT_EQ(rotated.strained_cells, 0u);
+  EXPECT_NEAR(rotated.critical_time_step, reference, 1e-12 * reference);
+  // Volumetric compression stiffens Blatz-Ko rubber as about J^(-2 beta - 1) (beta = 6.3 for
+  // nu = 0.463): the stable step shrinks, more the more it is compressed.
+  double previous = reference;
+  for (double J : {0.95, 0.85, 0.75}) {
+    const double s = std::cbrt(J) - 1;
+    model.set_displacement([&](const Vector3& X) { return Vector3{s * X[0], s * X[1], s * X[2]}; });
+    const StepMargin m = model.step_margin(k, c);
+    EXPECT_EQ(m.strained_cells, model.cell_count()) << "J = " << J;
+    EXPECT_LT(m.critical_time_step, previous) << "J = " << J;
+    EXPECT_GT(m.largest_stiffening, 1.0) << "J = " << J;
+    previous = m.critical_time_step;
+  }
+  // At J = 0.75 the cells are many times stiffer than at rest: the reference step would be
+  // unstable there.
+  EXPECT_LT(previous, 0.6 * reference);
+  RecordProperty("step_ratio_at_J_0_75", std::to_string(previous / reference));
+}
+
 // ---- Sensors, section force, reaction -----------------------------------------------------------
 
 TEST(Measures, SectionForceAndBoltedReactionCarryTheLoadOnALifter) {

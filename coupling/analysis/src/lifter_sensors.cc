@@ -169,6 +169,14 @@ void LinerSensors::sample(double time, double shell_angle) {
   if (now.smallest_volume_ratio < least_volume_ratio_.smallest_volume_ratio) {
     least_volume_ratio_ = now;
     least_volume_ratio_time_ = time;
+    if (check_dt_ > 0 && now.smallest_volume_ratio < kStepCheckVolumeRatio &&
+        now.smallest_volume_ratio < last_checked_volume_ratio_ - kStepCheckSpacing) {
+      // Cells strained less than 1% keep their reference bound: their tangent is within a few
+      // percent of it, and the eigenvalue solves cost most of the check.
+      step_margin_ = model_.step_margin(check_k_, check_c_, 1e-2);
+      least_volume_ratio_step_ratio_ = check_dt_ / step_margin_.critical_time_step;
+      last_checked_volume_ratio_ = now.smallest_volume_ratio;
+    }
   }
   if (steady) {
     model_.update_stress_maxima();
@@ -223,6 +231,14 @@ SignatureSummary LinerSensors::signature_summary() const {
     if (std::isfinite(-x))
       s.peak_deflection = std::max(s.peak_deflection, -x);
   return s;
+}
+
+void LinerSensors::check_step_at_compression(double dt,
+                                             double contact_stiffness,
+                                             double contact_damping) {
+  check_dt_ = dt;
+  check_k_ = contact_stiffness;
+  check_c_ = contact_damping;
 }
 
 }  // namespace tumbler::coupling::analysis

@@ -171,6 +171,9 @@ void MillRun::build_model() {
   if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
     coupler->apply(coupler->plan_exchange(m_), m_);
     sensors_ = std::make_unique<analysis::LinerSensors>(c_, coupler->mesh(), coupler->model());
+    sensors_->check_step_at_compression(coupler->plan().structure_time_step,
+                                        coupler->plan().contact_stiffness,
+                                        coupler->plan().contact_damping);
     wear_ = std::make_unique<analysis::WearTotals>(
         analysis::map_surface_triangles(liner_.wall, coupler->mesh(), c_.mill.profile),
         c_.coupling.wear);
@@ -215,8 +218,11 @@ void MillRun::print_setup() const {
       "per "
       "exchange\n",
       (unsigned long long)coupler->cell_count(), (unsigned long long)coupler->dof_count(),
-      c_.mill.periodic ? "periodic charge slice on a plane-strain liner slice"
-                       : "end walls on a liner of the same length",
+      (c_.mill.periodic
+           ? "periodic charge slice on a " +
+                 std::string(structure::to_string(coupler->axial_constraint())) + " liner slice"
+           : std::string("end walls on a liner of the same length"))
+          .c_str(),
       plan.structure_time_step, coupler->stable_structure_time_step(), plan.contact_stiffness,
       plan.contact_damping, plan.charge_steps_per_exchange);
   std::printf("  exchange: %s\n", plan.why.c_str());
@@ -545,6 +551,16 @@ void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
         least.smallest_volume_ratio, sensors_->least_volume_ratio_time(),
         least.smallest_volume_ratio_at[0], least.smallest_volume_ratio_at[1],
         least.smallest_volume_ratio_at[2]);
+  s.least_volume_ratio_step_ratio = sensors_->least_volume_ratio_step_ratio();
+  if (s.least_volume_ratio_step_ratio > 0) {
+    const structure::StepMargin& mg = sensors_->least_volume_ratio_step_margin();
+    std::printf(
+        "  the structure's step there: %.2f of the critical step of the compressed state "
+        "(%.3e s, limited at the node (%.3f, %.3f, %.3f) m; cells up to %.2f times stiffer than "
+        "undeformed)\n",
+        s.least_volume_ratio_step_ratio, mg.critical_time_step, mg.critical_node[0],
+        mg.critical_node[1], mg.critical_node[2], mg.largest_stiffening);
+  }
   std::printf("  wall time: charge %.1f s, structure %.1f s, exchange %.1f s (%.1f%%)\n", tm.charge,
               tm.structure, tm.exchange,
               100 * tm.exchange / std::max(tm.charge + tm.structure + tm.exchange, 1e-12));

@@ -104,8 +104,11 @@ void declare_structure_options(ParameterHandler& prm) {
   prm.declare_entry("Rayleigh beta", str(o.rayleigh_beta), Double(0, 1),
                     "Stiffness-proportional damping [s] (shortens the stable step).");
   prm.declare_entry(
-      "Axial constraint", "plane strain", Selection("plane strain|free"),
-      "plane strain: u_z = 0 on both axial faces (a slice of a long liner); free: open ends.");
+      "Axial constraint", "automatic", Selection("automatic|plane strain|free|periodic"),
+      "plane strain: u_z = 0 on both axial faces (a slice of a long liner); free: open ends; "
+      "periodic: the back face moves with the front face, node for node (a slice under a "
+      "periodic charge; explicit coupled runs on one rank); automatic: periodic in a coupled run "
+      "of a periodic charge slice, plane strain otherwise.");
   prm.declare_entry(
       "Internal force", "cell loop", Selection("cell loop|matrix-free"),
       "Explicit internal-force evaluation; both agree to round-off (see the benchmark).");
@@ -226,13 +229,17 @@ void parse_liner_mesh(ParameterHandler& prm,
   prm.leave_subsection();
 }
 
-void parse_structure_options(ParameterHandler& prm, structure::StructureOptions& o) {
+/// Returns whether the Axial constraint is "automatic" (o.axial then plane strain, which a coupled
+/// run of a periodic charge makes periodic).
+bool parse_structure_options(ParameterHandler& prm, structure::StructureOptions& o) {
   prm.enter_subsection("Structure");
   o.time_step_safety = prm.get_double("Time step safety");
   o.rayleigh_alpha = prm.get_double("Rayleigh alpha");
   o.rayleigh_beta = prm.get_double("Rayleigh beta");
-  o.axial = prm.get("Axial constraint") == "free" ? structure::AxialConstraint::free
-                                                  : structure::AxialConstraint::plane_strain;
+  const std::string axial = prm.get("Axial constraint");
+  o.axial = axial == "free"       ? structure::AxialConstraint::free
+            : axial == "periodic" ? structure::AxialConstraint::periodic
+                                  : structure::AxialConstraint::plane_strain;
   o.internal_force = prm.get("Internal force") == "matrix-free"
                          ? structure::InternalForceMethod::matrix_free
                          : structure::InternalForceMethod::cell_loop;
@@ -241,6 +248,7 @@ void parse_structure_options(ParameterHandler& prm, structure::StructureOptions&
   o.newton_tolerance = prm.get_double("Newton tolerance");
   o.newton_max_iterations = unsigned(prm.get_integer("Newton iterations"));
   prm.leave_subsection();
+  return axial == "automatic";
 }
 
 void parse_liner_load(ParameterHandler& prm, LinerLoadCase& l) {
@@ -314,7 +322,7 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
   const structure::MaterialParameters rubber = parse_rubber(prm);
   s.materials = {rubber, rubber, parse_insert(prm)};
   parse_liner_mesh(prm, slice_length, full_length, s);
-  parse_structure_options(prm, s.options);
+  s.axial_automatic = parse_structure_options(prm, s.options);
   parse_liner_load(prm, s.load);
   parse_sensors(prm, s);
   return s;

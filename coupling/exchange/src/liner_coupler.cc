@@ -31,13 +31,24 @@ meshes::SurfaceMesh surface_of(const structure::ContactSurface& s) {
 }  // namespace
 
 LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh(c)), case_(c) {
-  const structure::StructureOptions& options = c.structure.options;
-  if (c.mill.periodic && options.axial != structure::AxialConstraint::plane_strain)
+  structure::StructureOptions options = c.structure.options;
+  // A periodic charge's ball that leaves the slice at one end comes back at the other: the liner's
+  // ends must be one surface, or the ball meets a step where the two ends have deformed apart.
+  if (c.structure.axial_automatic && c.mill.periodic)
+    options.axial = structure::AxialConstraint::periodic;
+  if (c.mill.periodic && options.axial == structure::AxialConstraint::free)
     throw cases::CaseError(
         "Structure/Axial constraint",
-        "a periodic charge slice (Mill/Axial boundary = periodic) needs a plane-strain "
-        "liner slice (Structure/Axial = plane strain): free axial faces would let the "
-        "slice's ends bulge where the periodic charge has none");
+        "a periodic charge slice (Mill/Axial boundary = periodic) needs a periodic or "
+        "plane-strain liner slice (Structure/Axial constraint = periodic, plane strain or "
+        "automatic): free axial faces would let the slice's ends bulge where the periodic "
+        "charge has none");
+  if (!c.mill.periodic && options.axial == structure::AxialConstraint::periodic)
+    throw cases::CaseError(
+        "Structure/Axial constraint",
+        "a periodic liner slice (Structure/Axial constraint = periodic) needs a periodic charge "
+        "(Mill/Axial boundary = periodic): the charge's end walls hold the balls in");
+  case_.structure.options.axial = options.axial;
   model_ = std::make_unique<structure::LinerModel>(mesh_, c.structure.materials, options,
                                                    MPI_COMM_WORLD);
   wall_ = surface_of(model_->contact_surface());

@@ -228,9 +228,11 @@ void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, b
   result.set_attribute("/coupling", "added_mass_kg", coupler.added_mass());
   result.set_attribute("/coupling", "liner_mass_kg", plan.liner_mass);
   result.set_attribute("/coupling", "exchange_plan", plan.why);
-  result.set_attribute("/coupling", "axial",
-                       std::string(periodic ? "periodic charge slice, plane-strain liner"
-                                            : "end walls, liner of the same length"));
+  result.set_attribute(
+      "/coupling", "axial",
+      periodic ? "periodic charge slice, " +
+                     std::string(structure::to_string(coupler.axial_constraint())) + " liner"
+               : std::string("end walls, liner of the same length"));
 }
 
 void write_sensors(ResultFile& result, const analysis::LinerSensors& sensors, double scale) {
@@ -262,6 +264,8 @@ void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensor
                        least.smallest_volume_ratio_at[1]);
   result.set_attribute("/liner_stress", "least_volume_ratio_at_z",
                        least.smallest_volume_ratio_at[2]);
+  result.set_attribute("/liner_stress", "least_volume_ratio_step_ratio",
+                       sensors.least_volume_ratio_step_ratio());
   const structure::StressSummary peak = sensors.model().stress_maxima();
   result.set_attribute("/liner_stress", "steady_max_von_mises_Pa", peak.max_von_mises);
   result.set_attribute("/liner_stress", "steady_max_von_mises_at_x", peak.max_von_mises_at[0]);

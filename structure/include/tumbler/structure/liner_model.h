@@ -40,7 +40,12 @@ using Vector3 = std::array<double, 3>;
 /// How the axial faces of a slice are held.
 enum class AxialConstraint {
   plane_strain,  ///< u_z = 0 on both axial faces: a slice of a liner that is long and loaded alike
-  free           ///< traction-free axial faces (a liner of exactly this length, open ends)
+  free,          ///< traction-free axial faces (a liner of exactly this length, open ends)
+  /// The back face moves with the front face, node for node (u(x, y, z_back) = u(x, y, z_front),
+  /// all components): a slice of a long liner under a periodic charge, whose ball leaving one end
+  /// comes back at the other onto the same surface. Explicit dynamics on one MPI rank; the axial
+  /// faces must match node for node.
+  periodic
 };
 const char* to_string(AxialConstraint);
 
@@ -145,6 +150,18 @@ struct StressSummary {
   Vector3 smallest_volume_ratio_at{};
 };
 
+/// The explicit step's margin at the current deformation: Irons' node-wise bound (explicit_stability.h)
+/// with the tangent K_e(u) of every strained cell in place of K_e(0). Compressed Blatz-Ko rubber
+/// stiffens steeply (its bulk tangent grows about as J^(-2 beta - 1), beta = nu / (1 - 2 nu)), so a
+/// step stable at the reference state need not be stable in a ball's contact patch.
+struct StepMargin {
+  double critical_time_step = 0.0;   ///< least over the nodes at the current state [s]
+  Vector3 critical_node{};           ///< reference position of that node [m]
+  double largest_stiffening = 1.0;   ///< largest lambda_e(u) / lambda_e(0) over the cells [-]
+  Vector3 stiffest_cell{};           ///< reference centre of that cell [m]
+  std::uint64_t strained_cells = 0;  ///< cells strained beyond the floor, whose tangent was taken
+};
+
 /// A virtual strain gauge / stress probe at a point of the rubber (shell frame, reference
 /// configuration).
 struct PointProbeDefinition {
@@ -231,6 +248,12 @@ class LinerModel {
   /// is an explicit damper with c dt / m above 2 long before the spring limits the step.
   double critical_time_step(double contact_stiffness_per_vertex = 0.0,
                             double contact_damping_per_vertex = 0.0) const;
+  /// The critical step at the current state (StepMargin), with the same contact spring and dashpot
+  /// as critical_time_step. Cells whose Green strain stays below strain_floor (largest component
+  /// magnitude at any Gauss point) keep their reference lambda_e. Collective.
+  StepMargin step_margin(double contact_stiffness_per_vertex = 0.0,
+                         double contact_damping_per_vertex = 0.0,
+                         double strain_floor = 1e-3) const;
   /// Sets the explicit step. Throws TimeStepError, naming the stable step
   /// (time_step_safety * critical_time_step(k, c)), when dt exceeds it.
   void set_time_step(double dt,

@@ -89,6 +89,17 @@ class LinerSensors {
   void start_steady_state(double shell_angle);
   /// Records every sensor and probe at the current state.
   void sample(double time, double shell_angle);
+  /// The structure's step dt [s] and the contact spring [N/m] and dashpot [N s/m] per surface
+  /// vertex: with them, each sample that compresses the rubber more than any before (det F below
+  /// kStepCheckVolumeRatio and kStepCheckSpacing below the last one checked) also takes the
+  /// critical step at that state (LinerModel::step_margin), where the stiffened rubber is nearest
+  /// to making the explicit step unstable.
+  void check_step_at_compression(double dt, double contact_stiffness, double contact_damping);
+  static constexpr double kStepCheckVolumeRatio = 0.9, kStepCheckSpacing = 0.02;
+  /// dt over the critical step at the most compressed state checked (0 when none was), and that
+  /// state's margin.
+  double least_volume_ratio_step_ratio() const { return least_volume_ratio_step_ratio_; }
+  const structure::StepMargin& least_volume_ratio_step_margin() const { return step_margin_; }
 
   const std::vector<LifterRecord>& lifters() const { return lifters_; }
   const std::vector<StressProbe>& probes() const { return probes_; }
@@ -117,6 +128,9 @@ class LinerSensors {
   std::vector<double> smallest_volume_ratio_;
   structure::StressSummary least_volume_ratio_;
   double least_volume_ratio_time_ = 0;
+  double check_dt_ = 0, check_k_ = 0, check_c_ = 0, last_checked_volume_ratio_ = 1;
+  double least_volume_ratio_step_ratio_ = 0;
+  structure::StepMargin step_margin_;
   double steady_angle_ = -1;  ///< shell angle at full speed [rad]; < 0 before
   int revolution_of_max_ = -1;
 };

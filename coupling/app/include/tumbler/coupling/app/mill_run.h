@@ -29,6 +29,8 @@ struct RunSummary {
   /// The smallest Gauss-point det F the rubber reached at a sensor sample (1: undeformed, 0:
   /// inverted): the run's margin to a cell inverting.
   double least_volume_ratio = 1;
+  /// The structure's step over the critical step of the most compressed state checked (0: none).
+  double least_volume_ratio_step_ratio = 0;
   std::vector<double> energy_relative_residual;  ///< per completed revolution
   std::vector<double> revolution_power_W;        ///< mean net power, full length, per revolution
   std::vector<double> resident_memory_bytes;     ///< the process's, at the end of each revolution

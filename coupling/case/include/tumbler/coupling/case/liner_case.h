@@ -47,6 +47,9 @@ struct LinerStructureCase {
   meshes::HexMeshControls mesh;
   bool full_length = false;  ///< mesh Mill/Full length instead of Mill/Length
   structure::StructureOptions options;
+  /// Structure/Axial constraint = automatic: options.axial is plane strain, and a coupled run of a
+  /// periodic charge slice makes it periodic (structure::AxialConstraint).
+  bool axial_automatic = true;
   LinerLoadCase load;
   unsigned sensor_lifter = 0;  ///< the first of sensor_lifters (`tumbler liner` uses it)
   std::vector<unsigned> sensor_lifters{0};  ///< lifters whose sensors a coupled run records

@@ -79,6 +79,8 @@ class LinerCoupler {
   const ExchangePlan& plan() const { return plan_; }
   double stable_structure_time_step() const { return stable_time_step_; }  ///< with added mass
   double added_mass() const { return added_mass_; }  ///< on the contact surface [kg]
+  /// How the liner's axial faces are held (Structure/Axial constraint, automatic resolved).
+  structure::AxialConstraint axial_constraint() const { return case_.structure.options.axial; }
   std::uint64_t dof_count() const;
   std::uint64_t cell_count() const;
 

@@ -1,0 +1,112 @@
+/// @file liner_model_stability.cc
+/// Irons' bound of the explicit step at the current deformation (LinerModel::step_margin) and the
+/// cell eigenvalue it is built from, shared with the setup's bound at the reference state.
+
+#include <deal.II/base/mpi.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "liner_model_impl.h"
+
+namespace tumbler::structure {
+
+using dealii::Utilities::MPI::min;
+
+double LinerModel::Impl::cell_lambda_at(std::size_t c, const double* ue) const {
+  const MaterialConstants& mat = materials[cell_material[c]];
+  double fe[kCellDofs], Ke[kCellDofs * kCellDofs];
+  if (detail::cell_stiffness(mat, mean_dilatation,
+                             &cell_inverse_jacobians[c * kInverseJacobianPerCell],
+                             &cell_jxw[c * kQuadPoints], ue, Ke, fe) >= 0)
+    return std::numeric_limits<double>::infinity();
+  // M_e^-1/2 K_e M_e^-1/2 with the lumped M_e: the same eigenvalues as M_e^-1 K_e, symmetric. The
+  // hyperelastic tangent is symmetric; the average removes round-off.
+  const double* m = &cell_node_mass[c * kNodes];
+  Eigen::Matrix<double, kCellDofs, kCellDofs> S;
+  for (int i = 0; i < kCellDofs; ++i)
+    for (int j = 0; j < kCellDofs; ++j)
+      S(i, j) =
+          0.5 * (Ke[kCellDofs * i + j] + Ke[kCellDofs * j + i]) / std::sqrt(m[i / 3] * m[j / 3]);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kCellDofs, kCellDofs>> eig(
+      S, Eigen::EigenvaluesOnly);
+  return eig.eigenvalues().maxCoeff();
+}
+
+namespace {
+
+/// The largest magnitude of a Green strain component E = (F^T F - I) / 2 over the Gauss points.
+double largest_green_strain(const Mat3* F) {
+  double e = 0.0;
+  for (int q = 0; q < kQuadPoints; ++q)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        double c = 0.0;
+        for (int k = 0; k < 3; ++k)
+          c += F[q].m[3 * k + i] * F[q].m[3 * k + j];
+        e = std::max(e, std::abs(0.5 * (c - (i == j ? 1.0 : 0.0))));
+      }
+  return e;
+}
+
+}  // namespace
+
+StepMargin LinerModel::step_margin(double contact_stiffness,
+                                   double contact_damping,
+                                   double strain_floor) const {
+  const Impl& m = *impl_;
+  m.u.update_ghost_values();
+  const long n = static_cast<long>(m.cell_material.size());
+  std::vector<double> lambda(static_cast<std::size_t>(n));
+  std::vector<unsigned char> strained(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long c = 0; c < n; ++c) {
+    double ue[kCellDofs];
+    m.gather_cell(m.u, std::size_t(c), ue);
+    Mat3 F[kQuadPoints];
+    detail::deformation_gradients(
+        &m.cell_inverse_jacobians[std::size_t(c) * kInverseJacobianPerCell], ue, F);
+    strained[std::size_t(c)] = largest_green_strain(F) > strain_floor;
+    lambda[std::size_t(c)] = strained[std::size_t(c)] ? m.cell_lambda_at(std::size_t(c), ue)
+                                                      : m.cell_lambda[std::size_t(c)];
+  }
+  StepMargin out;
+  DistributedVector C(m.partitioner);
+  double stiffening = 1.0;
+  Vector3 stiffest = m.cell_center.empty() ? Vector3{0, 0, 0} : m.cell_center[0];
+  std::uint64_t count = 0;
+  for (std::size_t c = 0; c < std::size_t(n); ++c) {
+    count += strained[c];
+    const double ratio = lambda[c] / m.cell_lambda[c];
+    if (ratio > stiffening) {
+      stiffening = ratio;
+      stiffest = m.cell_center[c];
+    }
+    for (unsigned a = 0; a < kNodes; ++a)
+      C.local_element(m.cell_local_dofs[c * kCellDofs + 3 * a]) +=
+          lambda[c] * m.cell_node_mass[c * kNodes + a];
+  }
+  C.compress(dealii::VectorOperation::add);
+  double least = std::numeric_limits<double>::infinity();
+  Vector3 least_at{0, 0, 0};
+  for (std::size_t k = 0; k < m.nodes.size(); ++k) {
+    NodeOscillator o =
+        m.node_oscillator(m.nodes[k], m.node_on_surface[k], contact_stiffness, contact_damping);
+    o.cell_stiffness = C.local_element(m.nodes[k].dof[0]);
+    const double step = central_difference_critical_step(o, m.nodes[k].mass);
+    if (step < least) {
+      least = step;
+      least_at = m.nodes[k].X;
+    }
+  }
+  double neg;
+  m.largest_over_ranks(-least, least_at, &neg, &out.critical_node);
+  out.critical_time_step = -neg;
+  m.largest_over_ranks(stiffening, stiffest, &out.largest_stiffening, &out.stiffest_cell);
+  out.strained_cells = dealii::Utilities::MPI::sum(count, m.comm);
+  return out;
+}
+
+}  // namespace tumbler::structure
