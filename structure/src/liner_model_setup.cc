@@ -462,11 +462,18 @@ void LinerModel::Impl::build_periodic_ties(const meshes::HexMesh& mesh) {
     for (unsigned d = 0; d < 3; ++d) {
       const bool fixed = nodes[leader].fixed[d] || nodes[follower].fixed[d];
       nodes[leader].fixed[d] = nodes[follower].fixed[d] = fixed;
-      if (fixed)
+      const auto g = partitioner->local_to_global(nodes[follower].dof[d]),
+                 gl = partitioner->local_to_global(nodes[leader].dof[d]);
+      if (fixed) {
+        // Held on one face only (a Dirichlet condition or a mesh's groups that differ at the two
+        // ends): the static solve holds both, as the explicit step does.
+        for (const auto dof : {g, gl})
+          if (!static_constraints.is_constrained(dof))
+            static_constraints.add_line(dof);
         continue;
-      const auto g = partitioner->local_to_global(nodes[follower].dof[d]);
+      }
       static_constraints.add_line(g);
-      static_constraints.add_entry(g, partitioner->local_to_global(nodes[leader].dof[d]), 1.0);
+      static_constraints.add_entry(g, gl, 1.0);
     }
   static_constraints.close();
 }

@@ -171,9 +171,9 @@ void LinerSensors::sample(double time, double shell_angle) {
     least_volume_ratio_time_ = time;
     if (check_dt_ > 0 && now.smallest_volume_ratio < kStepCheckVolumeRatio &&
         now.smallest_volume_ratio < last_checked_volume_ratio_ - kStepCheckSpacing) {
-      // Cells strained less than 1% keep their reference bound: their tangent is within a few
-      // percent of it, and the eigenvalue solves cost most of the check.
-      step_margin_ = model_.step_margin(check_k_, check_c_, 1e-2);
+      // Every cell strained beyond 1e-3 takes its tangent: at nu = 0.463 the bulk tangent grows
+      // about as J^-13.5, so even a cell at J = 0.98 is 1.3 times stiffer than undeformed.
+      step_margin_ = model_.step_margin(check_k_, check_c_, 1e-3);
       least_volume_ratio_step_ratio_ = check_dt_ / step_margin_.critical_time_step;
       last_checked_volume_ratio_ = now.smallest_volume_ratio;
     }

@@ -555,11 +555,11 @@ void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
   if (s.least_volume_ratio_step_ratio > 0) {
     const structure::StepMargin& mg = sensors_->least_volume_ratio_step_margin();
     std::printf(
-        "  the structure's step there: %.2f of the critical step of the compressed state "
-        "(%.3e s, limited at the node (%.3f, %.3f, %.3f) m; cells up to %.2f times stiffer than "
-        "undeformed)\n",
-        s.least_volume_ratio_step_ratio, mg.critical_time_step, mg.critical_node[0],
-        mg.critical_node[1], mg.critical_node[2], mg.largest_stiffening);
+        "  the structure's step at the most compressed state checked (det F = %.3f): %.2f of its "
+        "critical step (%.3e s, limited at the node (%.3f, %.3f, %.3f) m; cells up to %.2f times "
+        "stiffer than undeformed)\n",
+        sensors_->checked_volume_ratio(), s.least_volume_ratio_step_ratio, mg.critical_time_step,
+        mg.critical_node[0], mg.critical_node[1], mg.critical_node[2], mg.largest_stiffening);
   }
   std::printf("  wall time: charge %.1f s, structure %.1f s, exchange %.1f s (%.1f%%)\n", tm.charge,
               tm.structure, tm.exchange,

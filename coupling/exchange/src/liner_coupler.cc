@@ -49,8 +49,22 @@ LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh
         "a periodic liner slice (Structure/Axial constraint = periodic) needs a periodic charge "
         "(Mill/Axial boundary = periodic): the charge's end walls hold the balls in");
   case_.structure.options.axial = options.axial;
-  model_ = std::make_unique<structure::LinerModel>(mesh_, c.structure.materials, options,
-                                                   MPI_COMM_WORLD);
+  try {
+    model_ = std::make_unique<structure::LinerModel>(mesh_, c.structure.materials, options,
+                                                     MPI_COMM_WORLD);
+  } catch (const std::invalid_argument& e) {
+    // The periodic ties' own checks (faces that do not match node for node, several ranks).
+    const std::string what = e.what();
+    if (what.find("Axial constraint = periodic") == std::string::npos)
+      throw;
+    throw cases::CaseError(
+        "Structure/Axial constraint",
+        std::string(c.structure.axial_automatic
+                        ? "automatic chose periodic (the charge slice is periodic), but "
+                        : "") +
+            what +
+            "; mesh the axial faces alike, or set Structure/Axial constraint = plane strain");
+  }
   wall_ = surface_of(model_->contact_surface());
   cases::check_surface_matches_charge_wall(wall_, c);
 }

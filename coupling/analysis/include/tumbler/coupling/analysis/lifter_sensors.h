@@ -96,9 +96,10 @@ class LinerSensors {
   /// to making the explicit step unstable.
   void check_step_at_compression(double dt, double contact_stiffness, double contact_damping);
   static constexpr double kStepCheckVolumeRatio = 0.9, kStepCheckSpacing = 0.02;
-  /// dt over the critical step at the most compressed state checked (0 when none was), and that
-  /// state's margin.
+  /// dt over the critical step at the most compressed state checked (0 when none was), that
+  /// state's smallest det F (within kStepCheckSpacing of the least) and its margin.
   double least_volume_ratio_step_ratio() const { return least_volume_ratio_step_ratio_; }
+  double checked_volume_ratio() const { return last_checked_volume_ratio_; }
   const structure::StepMargin& least_volume_ratio_step_margin() const { return step_margin_; }
 
   const std::vector<LifterRecord>& lifters() const { return lifters_; }
