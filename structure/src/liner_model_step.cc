@@ -374,6 +374,15 @@ void LinerModel::step() {
   // a^n = M^-1 (f_ext + f_body - f_int - alpha M v^{n-1/2}); the first step advances v by dt/2.
   // v^{n+1/2} = v^{n-1/2} + (dt_{n-1/2} + dt_{n+1/2}) / 2 a^n (a change of step keeps second order).
   const double h = m.started ? 0.5 * (m.dt_previous + m.dt) : 0.5 * m.dt;
+  // The body acceleration at a node's current position and velocity v^{n-1/2} (returned in vel).
+  auto body_acceleration_at_node = [&m](const OwnedNode& node, Vector3& vel) {
+    Vector3 x;
+    for (unsigned d = 0; d < 3; ++d) {
+      x[d] = node.X[d] + m.u.local_element(node.dof[d]);
+      vel[d] = m.v.local_element(node.dof[d]);
+    }
+    return m.body_acceleration(x, vel);
+  };
   // The nodes in parallel, in fixed blocks whose powers are summed in block order: the sums do
   // not depend on the thread count either.
   constexpr std::size_t kBlock = 256;
@@ -392,12 +401,8 @@ void LinerModel::step() {
       const OwnedNode* twin =
           m.node_follower[k] >= 0 ? &m.nodes[std::size_t(m.node_follower[k])] : nullptr;
       const double mass = twin ? node.mass + twin->mass : node.mass;
-      Vector3 x, vel;
-      for (unsigned d = 0; d < 3; ++d) {
-        x[d] = node.X[d] + m.u.local_element(node.dof[d]);
-        vel[d] = m.v.local_element(node.dof[d]);
-      }
-      const Vector3 b = m.body_acceleration(x, vel);
+      Vector3 vel;
+      const Vector3 b = body_acceleration_at_node(node, vel);
       for (unsigned d = 0; d < 3; ++d) {
         const unsigned i = node.dof[d];
         const double v_old = vel[d];
@@ -429,12 +434,8 @@ void LinerModel::step() {
   // do work at that velocity (in tie order, after the blocks: the same sums on any thread count).
   for (const auto& [leader, follower] : m.periodic_ties) {
     const OwnedNode& node = m.nodes[follower];
-    Vector3 x, vel;
-    for (unsigned d = 0; d < 3; ++d) {
-      x[d] = node.X[d] + m.u.local_element(node.dof[d]);
-      vel[d] = m.v.local_element(node.dof[d]);
-    }
-    const Vector3 b = m.body_acceleration(x, vel);
+    Vector3 vel;
+    const Vector3 b = body_acceleration_at_node(node, vel);
     for (unsigned d = 0; d < 3; ++d) {
       const unsigned i = node.dof[d], li = m.nodes[leader].dof[d];
       const double v_old = vel[d], v_new = m.v.local_element(li);

@@ -60,13 +60,14 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-/// A coarse pilot-mill liner slice: 12 lifters, fast enough for dynamics in a unit test.
-meshes::HexMesh coarse_liner(double size = 0.03, double length = 0.05) {
+/// A coarse pilot-mill liner slice: 12 lifters, fast enough for dynamics in a unit test; its length
+/// in axial_layers layers of cells.
+meshes::HexMesh coarse_liner(double size = 0.03, double length = 0.05, int axial_layers = 1) {
   meshes::LinerProfile p;
   meshes::HexMeshControls c;
   c.profile_element_size = size;
   c.thickness_element_size = 0.02;
-  c.axial_element_size = length;
+  c.axial_element_size = length / axial_layers;
   c.z0 = 0;
   c.z1 = length;
   return meshes::make_liner_hex_mesh(p, c);
@@ -638,12 +639,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> axial_twins(const meshes::H
 
 TEST(ExplicitDynamics, PeriodicSliceMovesItsEndsAsOneAndKeepsItsEnergy) {
   const double length = 0.06;
-  meshes::HexMeshControls controls;
-  controls.profile_element_size = 0.03;
-  controls.thickness_element_size = 0.02;
-  controls.axial_element_size = length / 3;
-  controls.z1 = length;
-  const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, controls);
+  const meshes::HexMesh mesh = coarse_liner(0.03, length, 3);
   StructureOptions o;
   o.axial = AxialConstraint::periodic;
   LinerModel model(mesh, all(mat007_rubber(1.5e6)), o, MPI_COMM_WORLD);
@@ -688,12 +684,7 @@ TEST(ExplicitDynamics, PeriodicSliceUnderAnAxiallyUniformLoadIsThePlaneStrainSli
   // tied slice must move as the plane-strain one (each tied pair as one node of both masses and
   // both forces), to round-off.
   const double length = 0.05;
-  meshes::HexMeshControls controls;
-  controls.profile_element_size = 0.03;
-  controls.thickness_element_size = 0.02;
-  controls.axial_element_size = length / 2;
-  controls.z1 = length;
-  const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, controls);
+  const meshes::HexMesh mesh = coarse_liner(0.03, length, 2);
   std::vector<Vector3> u[2];
   for (int periodic = 0; periodic < 2; ++periodic) {
     StructureOptions o;
@@ -754,12 +745,7 @@ TEST(Statics, PeriodicSliceUnderAnAxiallyUniformLoadIsThePlaneStrainSlice) {
   // slice has u_z = 0 by symmetry, the plane-strain slice's answer; under a load at one end only
   // its two ends still move alike.
   const double length = 0.05;
-  meshes::HexMeshControls controls;
-  controls.profile_element_size = 0.03;
-  controls.thickness_element_size = 0.02;
-  controls.axial_element_size = length / 2;
-  controls.z1 = length;
-  const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, controls);
+  const meshes::HexMesh mesh = coarse_liner(0.03, length, 2);
   auto loads = [&](const LinerModel& model, bool one_end) {
     std::vector<double> f(3 * model.contact_surface().mesh_vertex.size(), 0.0);
     for (std::size_t i = 0; i < model.contact_surface().mesh_vertex.size(); ++i) {
