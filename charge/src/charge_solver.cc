@@ -12,6 +12,7 @@ std::unique_ptr<ChargeSolver> make_cpu_charge_solver(const ChargeSetup& setup);
 std::unique_ptr<ChargeSolver> make_cuda_charge_solver(const ChargeSetup& setup);
 bool cuda_device_present();
 std::string cuda_device_description();
+void cuda_profiler_capture(bool on);
 #endif
 }  // namespace detail
 
@@ -28,6 +29,15 @@ std::string cuda_device_name() {
   return detail::cuda_device_present() ? detail::cuda_device_description() : std::string();
 #else
   return {};
+#endif
+}
+
+void set_cuda_profiler_capture(bool on) {
+#if defined(TUMBLER_HAVE_CUDA)
+  if (detail::cuda_device_present())
+    detail::cuda_profiler_capture(on);
+#else
+  (void)on;
 #endif
 }
 

@@ -121,6 +121,15 @@ class SolverCore final : public ChargeSolver {
   double time_step() const override { return setup_.time_step; }
   Backend backend() const override { return Exec::on_device ? Backend::cuda : Backend::cpu; }
   ChargeStatistics statistics() const override { return stats_; }
+  ContactCounts contact_counts() const override {
+    return ContactCounts{active_entries(particle_list_, stats_.particle_list_entries),
+                         active_entries(wall_list_, stats_.wall_list_entries)};
+  }
+  static std::int64_t active_entries(const ListBuffers<Exec>& list, std::int64_t entries) {
+    const ContactHistory* h = list.history.data();
+    return std::int64_t(
+        Exec::sum_of(int(entries), [=] TUMBLER_LAMBDA(int e) { return h[e].active ? 1.0 : 0.0; }));
+  }
 
   ParticleSnapshot snapshot() const override {
     std::vector<Vec3> x, v, w, f, t;

@@ -96,6 +96,12 @@ TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
   EXPECT_GT(ca, 1000u);
   EXPECT_NEAR(double(ca), double(cb), 1e-6 * double(ca) + 2);
   EXPECT_EQ(cpu->statistics().list_builds, gpu->statistics().list_builds);
+  // The state a benchmark rate belongs to: the same contacts on both (a pair or two may open or
+  // close a step apart where the trajectories differ by round-off).
+  const ContactCounts na = cpu->contact_counts(), nb = gpu->contact_counts();
+  EXPECT_GT(na.particle_contacts + na.wall_contacts, 0);
+  EXPECT_NEAR(double(na.particle_contacts), double(nb.particle_contacts), 4);
+  EXPECT_NEAR(double(na.wall_contacts), double(nb.wall_contacts), 2);
 }
 
 // The load a charge puts on a deforming liner: each wall vertex's impulse, summed from its

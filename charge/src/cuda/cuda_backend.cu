@@ -1,6 +1,8 @@
 /// @file cuda_backend.cu
 /// The CUDA backend: the solver core over kernel launches.
 
+#include <cuda_profiler_api.h>
+
 #include "solver_core.h"
 #include "tumbler/execution/cuda_execution.cuh"
 
@@ -23,6 +25,10 @@ std::string cuda_device_description() {
   cudaDeviceProp prop{};
   TUMBLER_CUDA_CHECK(cudaGetDeviceProperties(&prop, 0));
   return prop.name;
+}
+
+void cuda_profiler_capture(bool on) {
+  TUMBLER_CUDA_CHECK(on ? cudaProfilerStart() : cudaProfilerStop());
 }
 
 }  // namespace tumbler::charge::detail

@@ -21,6 +21,10 @@ enum class Backend { cpu, cuda };
 bool cuda_device_available();
 /// Name of the CUDA device, or an empty string.
 std::string cuda_device_name();
+/// Starts (true) or stops (false) the CUDA profiler's capture, so that a profiler started with
+/// capture off (`ncu --profile-from-start off`) sees only the steps in between; does nothing
+/// in a build without CUDA or on a machine without a device.
+void set_cuda_profiler_capture(bool on);
 
 /// Everything that defines a DEM system at its start.
 struct ChargeSetup {
@@ -165,6 +169,14 @@ struct ChargeStatistics {
   std::int64_t wall_list_entries = 0;
 };
 
+/// Entries of the lists that are in contact now (after the last force computation). Every
+/// particle pair is in both particles' lists, so particle_contacts / N is the mean coordination
+/// number; wall_contacts counts the triangle contacts the smooth-wall rule accepted.
+struct ContactCounts {
+  std::int64_t particle_contacts = 0;
+  std::int64_t wall_contacts = 0;
+};
+
 class ChargeSolver {
  public:
   virtual ~ChargeSolver() = default;
@@ -200,6 +212,9 @@ class ChargeSolver {
 
   virtual CollisionSpectrum spectrum() const = 0;
   virtual ChargeStatistics statistics() const = 0;
+  /// Counts the contacts (one pass over both lists): a measure of the charge's state, so that
+  /// two rates are compared only at the same packing.
+  virtual ContactCounts contact_counts() const = 0;
   virtual Backend backend() const = 0;
 };
 
