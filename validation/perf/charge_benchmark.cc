@@ -3,13 +3,15 @@
 // particle sees the same neighbourhood). Prints one JSON line per run:
 //   charge_benchmark [--backend cpu|cuda] [--particles N] [--steps S] [--settle S]
 //                    [--max-revolutions R] [--write-liggghts DIR] [--liner outline|hex-surface]
-//                    [--exchange-every n] [--threads T1,T2,...]
+//                    [--exchange-every n] [--threads T1,T2,...] [--profile-steps K]
 // The rate is that of the mill the user runs: the fill settles at rest (--settle steps), the
 // shell turns at full speed, and the charge turns until it is in steady state (SteadyCriterion,
 // steady_state.h: over the last four windows of one lifter pitch each, the torque within 6% and
 // the contacts per particle within 3%, after at least half a revolution). Only then are the
 // --steps measured, the lists rebuilt as needed. A charge not steady within --max-revolutions
 // (default 3) is measured all the same but flagged "steady":false, and the program exits with 3.
+// --profile-steps K runs K more steps after the measurement with the CUDA profiler's capture on
+// (`ncu --profile-from-start off` then profiles those steps of the steady mill alone).
 // --threads 1,2 measures the same steady charge with each OpenMP thread count in turn (CPU), one
 // line each. The line carries the state the rate belongs to (contacts and pair entries per particle, steps
 // per list build, torque): compare two rates only at the same state.
@@ -53,6 +55,7 @@ struct Options {
   std::string liggghts_dir, liner = "outline";
   int exchange_every = 0;
   std::vector<int> threads;  ///< OpenMP thread counts to measure in turn (empty: as set)
+  int profile_steps = 0;
 };
 
 /// Where the turning charge was when it was declared steady (or given up on).
@@ -152,7 +155,6 @@ void measure(charge::ChargeSolver& solver,
   const double contacts_before = contacts_per_particle(solver, n);
   const std::vector<charge::Vec3> rest = m.setup.wall_vertex;
   std::vector<charge::Vec3> moved = rest, velocity(rest.size(), charge::Vec3{0, 0, 0});
-  charge::set_cuda_profiler_capture(true);  // ncu --profile-from-start off: the measured steps
   const auto t0 = std::chrono::steady_clock::now();
   if (o.exchange_every > 0) {
     const double a = 5e-4, w = 2 * M_PI * 200;  // 0.5 mm at 200 Hz, about a lifter's first mode
@@ -173,7 +175,6 @@ void measure(charge::ChargeSolver& solver,
   const double torque = solver.take_mean_wall_torque();  // also completes queued GPU work
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  charge::set_cuda_profiler_capture(false);
   const auto after = solver.statistics();
   const double contacts = 0.5 * (contacts_before + contacts_per_particle(solver, n));
   const long long builds = after.list_builds - before.list_builds;
@@ -220,6 +221,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.liner = v;
     else if (!std::strcmp(argv[a], "--exchange-every"))
       o.exchange_every = std::atoi(v);
+    else if (!std::strcmp(argv[a], "--profile-steps"))
+      o.profile_steps = std::atoi(v);
     else if (!std::strcmp(argv[a], "--threads")) {
       for (const char* p = v; *p;) {
         char* end = nullptr;
@@ -245,9 +248,10 @@ bool parse(int argc, char** argv, Options& o) {
     return false;
   }
   if (o.particles < 1 || o.steps < 1 || o.settle < 0 || !(o.max_revolutions > 0.5) ||
-      o.exchange_every < 0) {
+      o.exchange_every < 0 || o.profile_steps < 0) {
     std::fprintf(stderr,
-                 "--particles and --steps must be >= 1, --settle and --exchange-every >= 0, "
+                 "--particles and --steps must be >= 1, --settle, --exchange-every and "
+                 "--profile-steps >= 0, "
                  "--max-revolutions > 0.5\n");
     return false;
   }
@@ -296,6 +300,12 @@ int main(int argc, char** argv) {
   for (int t : o.threads) {
     omp_set_num_threads(t);
     measure(*solver, o, c, m, b, turned);
+  }
+  if (o.profile_steps > 0) {
+    charge::set_cuda_profiler_capture(true);
+    solver->advance(o.profile_steps);
+    (void)solver->take_mean_wall_torque();  // completes the captured work
+    charge::set_cuda_profiler_capture(false);
   }
   return turned.steady ? 0 : 3;
 }

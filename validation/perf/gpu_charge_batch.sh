@@ -5,12 +5,12 @@
 #                                                      unit and GPU tests, the GPU tests under
 #                                                      compute-sanitizer (memcheck, racecheck)
 #   validation/perf/gpu_charge_batch.sh OUT bench      charge_benchmark on the steady turning
-#                                                      mill: N = 16 121, 1e5, 1e6 (outline wall),
+#                                                      mill: N = 16 121 and 1e5 (outline wall),
 #                                                      16 121 and 2e5 against the hex-surface wall
 #                                                      without and with the coupler's copies
-#   validation/perf/gpu_charge_batch.sh OUT profile    Nsight Compute over 40 measured steps at
-#                                                      1e5 and 1e6 balls: each kernel's share of the
-#                                                      time, DRAM bandwidth, occupancy
+#   validation/perf/gpu_charge_batch.sh OUT profile    N = 1e6 and 1e5 measured, then Nsight
+#                                                      Compute over 40 steps: each part's share of
+#                                                      the time, DRAM bandwidth, occupancy
 # JSON lines go to OUT/charge_benchmark.jsonl, the profiles' tables to OUT/profile_N.txt.
 set -uo pipefail
 out="${1:?OUT}"
@@ -37,30 +37,35 @@ build)
   ;;
 bench)
   {
-    for n in 16121 100000 1000000; do
+    for n in 16121 100000; do
       "$bench" --backend cuda --particles $n --steps 3000 --liner outline
     done
     for n in 16121 200000; do
-      for e in 0 1 4; do
+      for e in 0 1; do
         "$bench" --backend cuda --particles $n --steps 3000 --liner hex-surface --exchange-every $e
       done
     done
   } >> "$out/charge_benchmark.jsonl" 2>> "$out/benchmark.log"
   echo "benchmark rc $?"
-  cut -c1-400 "$out/charge_benchmark.jsonl"
+  cut -c1-600 "$out/charge_benchmark.jsonl"
   ;;
 profile)
-  # Capture is on only for the measured steps (the benchmark calls cudaProfilerStart/Stop
-  # around them), so the settling and turning to steady state run unprofiled.
+  # N = 1e6 measured, then 40 steps captured (the benchmark turns the profiler's capture on for
+  # them alone), and the same at 1e5: the share of each part of a step, DRAM bandwidth and
+  # occupancy of the steady mill. ncu intercepts every launch, so the rates of these lines go
+  # to their own file (at 1e5 balls and more a step is milliseconds: the interception is small).
   metrics=gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum
   metrics+=,dram__throughput.avg.pct_of_peak_sustained_elapsed,sm__throughput.avg.pct_of_peak_sustained_elapsed
   metrics+=,sm__warps_active.avg.pct_of_peak_sustained_active,launch__registers_per_thread,launch__grid_size
-  for n in 100000 1000000; do
-    timeout 280 ncu --profile-from-start off --metrics "$metrics" --csv --print-units base --page raw \
-      "$bench" --backend cuda --particles $n --steps 40 --liner outline > "$out/ncu_$n.csv" 2> "$out/ncu_$n.log"
+  for n in 1000000 100000; do
+    timeout 420 ncu --profile-from-start off --metrics "$metrics" --csv --print-units base --page raw \
+      --log-file "$out/ncu_$n.csv" \
+      "$bench" --backend cuda --particles $n --steps 2000 --liner outline --profile-steps 40 \
+      >> "$out/charge_benchmark_under_ncu.jsonl" 2> "$out/ncu_$n.log"
     echo "ncu $n rc $?"
     python3 validation/perf/kernel_profile_table.py "$out/ncu_$n.csv" | tee "$out/profile_$n.txt"
   done
+  cut -c1-600 "$out/charge_benchmark_under_ncu.jsonl"
   ;;
 *)
   echo "stage must be build, bench or profile"; exit 2 ;;
