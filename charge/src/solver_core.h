@@ -424,11 +424,14 @@ class SolverCore final : public ChargeSolver {
     g.cells_z = cells(s.domain_min.z, s.domain_max.z);
     g.periodic_z = s.periodic_z ? 1 : 0;
     g.period_z = s.domain_max.z;
-    if (s.periodic_z && g.cells_z < 3)
-      throw std::invalid_argument(
-          "periodic length " + std::to_string(double(s.domain_max.z)) +
-          " m is shorter than three cells of the largest diameter plus skin (" +
-          std::to_string(3 * size) + " m): the slice must be at least that long");
+    // The shortest periodic image is the only one within reach while the reach is under half
+    // the period; the cell search then takes any number of cells along z (a grid of two visits
+    // each once: distinct_z_neighbour).
+    if (s.periodic_z && !(2 * size < double(s.domain_max.z)))
+      throw std::invalid_argument("periodic length " + std::to_string(double(s.domain_max.z)) +
+                                  " m is not longer than twice the largest diameter plus skin (" +
+                                  std::to_string(2 * size) +
+                                  " m): a pair would be within reach of two of its images");
     const long long total = (long long)g.cells_x * g.cells_y * g.cells_z;
     if (total > 200'000'000)
       throw std::invalid_argument("particle grid: too many cells");
@@ -470,9 +473,52 @@ class SolverCore final : public ChargeSolver {
     const TriangleWallView w = walls_;
     const StepParameters s = step_;
     const NeighbourListView pl = particle_list_.view(), wl = wall_list_.view();
+    const PairReactionView r = reaction_view();
     const CollisionSpectrumView sp = spectrum_;
     Exec::for_each(
-        n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, wl, sp); });
+        n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, r, wl, sp); });
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int j) { gather_pair_reactions(j, p, r); });
+  }
+
+  PairReactionView reaction_view() {
+    return PairReactionView{pair_force_.data(), pair_torque_.data(), incoming_start_.data(),
+                            incoming_.data()};
+  }
+
+  /// Groups items 0 .. count-1 by their keys (in [0, key_range)), each key's in item order (a
+  /// stable sort): on return items[start[k]] .. items[start[k + 1] - 1] are key k's.
+  void group_by_key(int* keys, int* items, int count, int key_range, int* start) {
+    Exec::sort_by_key(keys, items, count, key_range);
+    Exec::for_each(key_range + 1, [=] TUMBLER_LAMBDA(int k) {
+      int lo = 0, hi = count;  // the first sorted item with a key >= k
+      while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        if (keys[mid] < k)
+          lo = mid + 1;
+        else
+          hi = mid;
+      }
+      start[k] = lo;
+    });
+  }
+
+  /// After a particle-list build: every entry listed under its partner (the pair's higher
+  /// slot), in entry order, for gather_pair_reactions.
+  void index_pair_partners(int entries) {
+    const int size = std::max(entries, 1);
+    pair_force_.resize(size);
+    pair_torque_.resize(size);
+    incoming_.resize(size);
+    incoming_key_.resize(size);
+    incoming_start_.resize(n_ + 1);
+    int* keys = incoming_key_.data();
+    int* items = incoming_.data();
+    const int* partner = particle_list_.partner.data();
+    Exec::for_each(entries, [=] TUMBLER_LAMBDA(int e) {
+      keys[e] = partner[e];
+      items[e] = e;
+    });
+    group_by_key(keys, items, entries, n_, incoming_start_.data());
   }
 
   /// Leapfrog update of every slot, fused with the test of whether any slot moved more than
@@ -539,6 +585,7 @@ class SolverCore final : public ChargeSolver {
     old_particle_list_.swap(particle_list_);
     old_wall_list_.swap(wall_list_);
     stats_.particle_list_entries = build_list(particle_list_, old_particle_list_, old_slot, false);
+    index_pair_partners(int(stats_.particle_list_entries));
     stats_.wall_list_entries = build_list(wall_list_, old_wall_list_, old_slot, true);
     if (setup_.record_vertex_impulse)
       map_corners_to_vertices(int(stats_.wall_list_entries));
@@ -576,20 +623,7 @@ class SolverCore final : public ChargeSolver {
       items[k] = k;
       impulse[k] = Vec3{0, 0, 0};
     });
-    Exec::sort_by_key(keys, items, corners, wall_vertex_count_);
-    // start[v] = the first sorted corner of vertex v (corners in [start[v], start[v+1])).
-    const int vertices = wall_vertex_count_;
-    Exec::for_each(vertices + 1, [=] TUMBLER_LAMBDA(int v) {
-      int lo = 0, hi = corners;  // the first k with keys[k] >= v
-      while (lo < hi) {
-        const int mid = (lo + hi) / 2;
-        if (keys[mid] < v)
-          lo = mid + 1;
-        else
-          hi = mid;
-      }
-      start[v] = lo;
-    });
+    group_by_key(keys, items, corners, wall_vertex_count_, start);
   }
 
   /// Adds the corner impulses onto their vertices, each vertex's in entry order, and zeroes them
@@ -609,7 +643,8 @@ class SolverCore final : public ChargeSolver {
     });
   }
 
-  /// Count, scan, write: one list in compressed rows.
+  /// One list in compressed rows: each slot's entries found (Exec::build_rows: once on the CPU,
+  /// count then write on the GPU), then every entry's partner and the history it carries over.
   std::int64_t build_list(ListBuffers<Exec>& list,
                           ListBuffers<Exec>& old,
                           const int* old_slot,
@@ -621,30 +656,33 @@ class SolverCore final : public ChargeSolver {
     const StepParameters s = step_;
     const NeighbourListView none{nullptr, nullptr, nullptr};
     const NeighbourListView previous = old_slot ? old.view() : none;
-    int* counts = counts_.data();
     int* overflow = overflow_.data();
     Exec::write(overflow, 0);
-    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
-      const int c = walls ? build_wall_list(i, p, w, s, false, none, none, nullptr)
-                          : build_particle_list(i, p, g, s, false, none, none, nullptr);
-      if (c < 0)
-        *overflow = 1;
-      counts[i] = c < 0 ? 0 : c;
-    });
+    const int total = Exec::build_rows(
+        n_,
+        [=] TUMBLER_LAMBDA(int i, execution::RowSink<FoundEntry>& out) {
+          if (walls) {
+            if (!find_wall_neighbours(i, p, w, s, previous, old_slot, out))
+              *overflow = 1;
+          } else {
+            find_particle_neighbours(i, p, g, s, previous, old_slot, out);
+          }
+        },
+        counts_.data(), list.offset.data(), found_);
     if (Exec::read(overflow))
       throw std::runtime_error(
           "a particle is near more than " + std::to_string(max_wall_entries) +
           " wall triangles: refine the particle size or coarsen the wall mesh");
-    const int total = Exec::exclusive_scan(counts, list.offset.data(), n_);
     list.partner.resize(std::max(total, 1));
     list.history.resize(std::max(total, 1));
-    const NeighbourListView out = list.view();
-    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
-      if (walls) {
-        build_wall_list(i, p, w, s, true, out, previous, old_slot);
-      } else {
-        build_particle_list(i, p, g, s, true, out, previous, old_slot);
-      }
+    const FoundEntry* found = found_.data();
+    int* partner = list.partner.data();
+    ContactHistory* history = list.history.data();
+    const ContactHistory* old_history = previous.history;
+    Exec::for_each(total, [=] TUMBLER_LAMBDA(int e) {
+      const FoundEntry f = found[e];
+      partner[e] = f.partner;
+      history[e] = f.old_entry >= 0 ? old_history[f.old_entry] : ContactHistory{};
     });
     return total;
   }
@@ -677,6 +715,11 @@ class SolverCore final : public ChargeSolver {
   ParticleBuffers<Exec> p_, scratch_;
   ListBuffers<Exec> particle_list_, old_particle_list_, wall_list_, old_wall_list_;
   Buffer<int> keys_, slots_, counts_, cell_start_, cell_end_;
+  Buffer<FoundEntry> found_;  ///< the entries of the list being built, before their histories
+  /// Per particle-list entry, what the pair gives its partner, and the entries grouped by
+  /// partner (PairReactionView).
+  Buffer<Vec3> pair_force_, pair_torque_;
+  Buffer<int> incoming_, incoming_key_, incoming_start_;
   Buffer<int> flag_;      ///< raised when a slot moved half the skin since the lists were built
   Buffer<int> overflow_;  ///< raised when a wall list would overflow
   int cell_count_ = 0;

@@ -99,8 +99,8 @@ TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
   // The state a benchmark rate belongs to: the same contacts on both (a pair or two may open or
   // close a step apart where the trajectories differ by round-off).
   const ContactCounts na = cpu->contact_counts(), nb = gpu->contact_counts();
-  EXPECT_GT(na.particle_contacts + na.wall_contacts, 0);
-  EXPECT_NEAR(double(na.particle_contacts), double(nb.particle_contacts), 4);
+  EXPECT_GT(na.particle_pairs + na.wall_contacts, 0);
+  EXPECT_NEAR(double(na.particle_pairs), double(nb.particle_pairs), 2);
   EXPECT_NEAR(double(na.wall_contacts), double(nb.wall_contacts), 2);
 }
 

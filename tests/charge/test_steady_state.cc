@@ -46,7 +46,7 @@ TEST(SteadyState, ContactsThatStillFallKeepItUnsteady) {
   EXPECT_NEAR(m.contact_spread(), 0.15 / 2.625, 1e-12);
 }
 
-TEST(ContactCounts, CountEachTouchingPairFromBothSidesAndEachWallContactOnce) {
+TEST(ContactCounts, CountEachTouchingPairAndEachWallContactOnce) {
   ChargeSetup s = test::two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5);
   s.time_step = 1e-6;
   s.skin = 2e-3;
@@ -63,9 +63,9 @@ TEST(ContactCounts, CountEachTouchingPairFromBothSidesAndEachWallContactOnce) {
   auto solver = make_charge_solver(s, Backend::cpu);
   solver->advance(1);
   const ContactCounts c = solver->contact_counts();
-  EXPECT_EQ(c.particle_contacts, 2);
+  EXPECT_EQ(c.particle_pairs, 1);
   EXPECT_EQ(c.wall_contacts, 1);
-  EXPECT_GT(solver->statistics().particle_list_entries, 2);  // the third ball is listed
+  EXPECT_EQ(solver->statistics().particle_list_entries, 2);  // the third ball is listed
 }
 
 }  // namespace

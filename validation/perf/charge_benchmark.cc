@@ -4,6 +4,7 @@
 //   charge_benchmark [--backend cpu|cuda] [--particles N] [--steps S] [--settle S]
 //                    [--max-revolutions R] [--write-liggghts DIR] [--liner outline|hex-surface]
 //                    [--exchange-every n] [--threads T1,T2,...] [--profile-steps K]
+//                    [--skin-fraction F]
 // The rate is that of the mill the user runs: the fill settles at rest (--settle steps), the
 // shell turns at full speed, and the charge turns until it is in steady state (SteadyCriterion,
 // steady_state.h: over the last four windows of one lifter pitch each, the torque within 6% and
@@ -12,7 +13,9 @@
 // (default 3) is measured all the same but flagged "steady":false, and the program exits with 3.
 // --profile-steps K runs K more steps after the measurement with the CUDA profiler's capture on
 // (`ncu --profile-from-start off` then profiles those steps of the steady mill alone).
-// --threads 1,2 measures the same steady charge with each OpenMP thread count in turn (CPU), one
+// --skin-fraction F sets the Verlet skin to F times the smallest diameter (Charge/Skin; the
+// case's default otherwise), to choose it from the measured cost of list builds against longer
+// lists. --threads 1,2 measures the same steady charge with each OpenMP thread count in turn (CPU), one
 // line each. The line carries the state the rate belongs to (contacts and pair entries per particle, steps
 // per list build, torque): compare two rates only at the same state.
 // --liner hex-surface takes the wall from the contact surface of the liner's hex mesh (default
@@ -56,6 +59,7 @@ struct Options {
   int exchange_every = 0;
   std::vector<int> threads;  ///< OpenMP thread counts to measure in turn (empty: as set)
   int profile_steps = 0;
+  double skin_fraction = 0;  ///< 0: the case's
 };
 
 /// Where the turning charge was when it was declared steady (or given up on).
@@ -66,7 +70,7 @@ struct TurnedState {
 };
 
 double contacts_per_particle(const charge::ChargeSolver& solver, double n) {
-  return double(solver.contact_counts().particle_contacts) / n;
+  return 2.0 * double(solver.contact_counts().particle_pairs) / n;
 }
 
 /// Turns the mill one lifter pitch at a time until the charge is steady (at least half a
@@ -192,7 +196,7 @@ void measure(charge::ChargeSolver& solver,
       b == charge::Backend::cuda ? charge::cuda_device_name().c_str() : "cpu",
       charge::precision_name, threads, n, c.slice_length, o.steps, seconds, n * o.steps / seconds,
       threads ? n * o.steps / seconds / threads : 0.0, turned.steady ? "true" : "false",
-      turned.revolutions, contacts, after.particle_list_entries / n, builds,
+      turned.revolutions, contacts, 2.0 * after.particle_list_entries / n, builds,
       builds > 0 ? double(o.steps) / double(builds) : double(o.steps), torque, m.setup.time_step,
       m.setup.skin, "hertz_mindlin", o.liner.c_str(), m.walls.triangle_count(), o.exchange_every);
   std::fflush(stdout);
@@ -221,6 +225,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.liner = v;
     else if (!std::strcmp(argv[a], "--exchange-every"))
       o.exchange_every = std::atoi(v);
+    else if (!std::strcmp(argv[a], "--skin-fraction"))
+      o.skin_fraction = std::atof(v);
     else if (!std::strcmp(argv[a], "--profile-steps"))
       o.profile_steps = std::atoi(v);
     else if (!std::strcmp(argv[a], "--threads")) {
@@ -248,10 +254,10 @@ bool parse(int argc, char** argv, Options& o) {
     return false;
   }
   if (o.particles < 1 || o.steps < 1 || o.settle < 0 || !(o.max_revolutions > 0.5) ||
-      o.exchange_every < 0 || o.profile_steps < 0) {
+      o.exchange_every < 0 || o.profile_steps < 0 || o.skin_fraction < 0) {
     std::fprintf(stderr,
                  "--particles and --steps must be >= 1, --settle, --exchange-every and "
-                 "--profile-steps >= 0, "
+                 "--profile-steps >= 0, --skin-fraction > 0, "
                  "--max-revolutions > 0.5\n");
     return false;
   }
@@ -265,6 +271,8 @@ int main(int argc, char** argv) {
   if (!parse(argc, argv, o))
     return 2;
   coupling::cases::MillCase c = coupling::cases::pilot_mill_case();
+  if (o.skin_fraction > 0)
+    c.skin_fraction = o.skin_fraction;
   // Particles per metre of slice from the default case, then the length for N.
   const coupling::cases::MillModel base = coupling::cases::build_mill_model(c);
   const double per_metre = double(base.setup.position.size()) / c.slice_length;

@@ -92,10 +92,16 @@ void check_case(const MillCase& c) {
     throw CaseError("Charge/Size classes", "the largest ball (" + fmt_double(d_max) +
                                                " m) does not fit the " + fmt_double(gap) +
                                                " m gap between lifters");
-  if (c.periodic && c.slice_length < 3 * d_max * 1.05)
+  double d_min = d_max;
+  for (const ChargeSizeClass& k : c.classes)
+    d_min = std::min(d_min, k.diameter);
+  // A pair must be within reach of one periodic image only (the charge's cell search).
+  const double reach = d_max + c.skin_fraction * d_min;
+  if (c.periodic && !(c.slice_length > 2 * reach))
     throw CaseError("Mill/Length", "a periodic slice of " + fmt_double(c.slice_length) +
-                                       " m is shorter than three largest diameters plus a skin (" +
-                                       fmt_double(3 * d_max * 1.05) + " m)");
+                                       " m must be longer than twice the largest diameter plus "
+                                       "the skin (Charge/Skin): " +
+                                       fmt_double(2 * reach) + " m");
 }
 
 }  // namespace
@@ -277,10 +283,7 @@ void set_charge_state(const MillCase& c,
   }
   charge::ChargeSetup& s = m.setup;
   s.gravity = Vec3{0, real(-g), 0};
-  // The periodic grid needs three cells of (largest diameter + skin) along the slice.
   s.skin = c.skin_fraction * d_min;
-  if (c.periodic)
-    s.skin = std::min(s.skin, 0.999 * L / 3 - d_max);
   s.contact_tolerance = 1e-9 * R;
   s.periodic_z = c.periodic;
   s.domain_min = Vec3{real(-r_shell), real(-r_shell), real(0)};

@@ -165,15 +165,15 @@ constexpr const WallWearField& wall_wear_field(WallWearQuantity q) {
 struct ChargeStatistics {
   std::int64_t steps = 0;
   std::int64_t list_builds = 0;
-  std::int64_t particle_list_entries = 0;
+  std::int64_t particle_list_entries = 0;  ///< pairs within reach (each pair one entry)
   std::int64_t wall_list_entries = 0;
 };
 
-/// Entries of the lists that are in contact now (after the last force computation). Every
-/// particle pair is in both particles' lists, so particle_contacts / N is the mean coordination
-/// number; wall_contacts counts the triangle contacts the smooth-wall rule accepted.
+/// Contacts now (after the last force computation): particle pairs that touch (2 x
+/// particle_pairs / N is the mean coordination number) and the triangle contacts the
+/// smooth-wall rule accepted.
 struct ContactCounts {
-  std::int64_t particle_contacts = 0;
+  std::int64_t particle_pairs = 0;
   std::int64_t wall_contacts = 0;
 };
 

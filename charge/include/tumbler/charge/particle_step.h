@@ -10,6 +10,7 @@
 #include "tumbler/charge/contact_force.h"
 #include "tumbler/charge/step_view.h"
 #include "tumbler/charge/triangle_contact.h"
+#include "tumbler/execution/row_sink.h"
 
 namespace tumbler::charge {
 
@@ -197,37 +198,49 @@ TUMBLER_HD_INLINE void record_wall_wear(const TriangleWallView& w,
 // Verlet lists
 // ---------------------------------------------------------------------------
 
-/// History of the pair (old_i, old_j) in the previous lists, or null if it had none.
-TUMBLER_HD_INLINE const ContactHistory* find_history(const NeighbourListView& old,
-                                                     int old_i,
-                                                     int old_partner) {
+/// One entry of a list as it is found: the partner (slot or triangle) and the entry of the
+/// previous lists that held the same pair (-1: none), whose history the new entry carries over.
+struct FoundEntry {
+  int partner;
+  int old_entry;
+};
+
+/// The entry of the pair (old_i, old_partner) in the previous lists, or -1 if it had none.
+TUMBLER_HD_INLINE int find_old_entry(const NeighbourListView& old, int old_i, int old_partner) {
   if (old.offset == nullptr)
-    return nullptr;
+    return -1;
   for (int e = old.offset[old_i]; e < old.offset[old_i + 1]; ++e)
     if (old.partner[e] == old_partner)
-      return &old.history[e];
-  return nullptr;
+      return e;
+  return -1;
 }
 
-/// Counts (write = false) or writes (write = true) the particle-list entries of slot i:
-/// every j != i whose surface is within `skin` of i's. Entries are written from
-/// list.offset[i]; their history is carried over from the previous lists, where
-/// old_slot maps a new slot to the slot it had when `old` was built.
-TUMBLER_HD_INLINE int build_particle_list(int i,
-                                          const ParticleView& p,
-                                          const CellGridView& g,
-                                          const StepParameters& s,
-                                          bool write,
-                                          const NeighbourListView& list,
-                                          const NeighbourListView& old,
-                                          const int* old_slot) {
+/// Whether the z neighbour dz of a cell is a cell not yet visited: a periodic grid of one or two
+/// cells along z wraps the neighbours onto the same cells.
+TUMBLER_HD_INLINE bool distinct_z_neighbour(const CellGridView& g, int dz) {
+  if (!g.periodic_z || dz == 0 || g.cells_z >= 3)
+    return true;
+  return g.cells_z == 2 && dz == -1;
+}
+
+/// The particle-list entries of slot i: every j > i whose surface is within `skin` of i's (each
+/// pair once, in the row of its lower slot), pushed in cell order with the entry of the previous
+/// list (built when old_slot mapped a new slot to the slot it had then; old_slot null: none) that
+/// held the pair, in the row of the pair's lower slot then.
+TUMBLER_HD_INLINE void find_particle_neighbours(int i,
+                                                const ParticleView& p,
+                                                const CellGridView& g,
+                                                const StepParameters& s,
+                                                const NeighbourListView& old,
+                                                const int* old_slot,
+                                                execution::RowSink<FoundEntry>& out) {
   const Vec3 xi = p.position[i];
   const real ri = p.radius[i];
   int cx, cy, cz;
   cell_coordinates(g, xi, cx, cy, cz);
-  int n = 0;
-  int at = write ? list.offset[i] : 0;
   for (int dz = -1; dz <= 1; ++dz) {
+    if (!distinct_z_neighbour(g, dz))
+      continue;
     int z = cz + dz;
     if (g.periodic_z) {
       z = (z + g.cells_z) % g.cells_z;
@@ -246,45 +259,38 @@ TUMBLER_HD_INLINE int build_particle_list(int i,
         const int start = g.cell_start[c];
         if (start < 0)
           continue;
-        for (int j = start; j < g.cell_end[c]; ++j) {
-          if (j == i)
-            continue;
+        // Slots are sorted by cell: a cell below i's holds only lower slots.
+        if (g.cell_end[c] <= i + 1)
+          continue;
+        for (int j = start > i + 1 ? start : i + 1; j < g.cell_end[c]; ++j) {
           Vec3 r = p.position[j] - xi;
           r.z = periodic_delta(r.z, g.periodic_z, g.period_z);
           const real reach = ri + p.radius[j] + s.skin;
           if (norm2(r) >= reach * reach)
             continue;
-          if (write) {
-            list.partner[at] = j;
-            const ContactHistory* h =
-                old_slot ? find_history(old, old_slot[i], old_slot[j]) : nullptr;
-            if (h) {
-              list.history[at] = *h;
-            } else {
-              list.history[at] = ContactHistory{};
-            }
-            ++at;
+          int old_entry = -1;
+          if (old_slot) {
+            const int a = old_slot[i], b = old_slot[j];
+            old_entry = a < b ? find_old_entry(old, a, b) : find_old_entry(old, b, a);
           }
-          ++n;
+          out.push(FoundEntry{j, old_entry});
         }
       }
     }
   }
-  return n;
 }
 
-/// Counts or writes the wall-list entries of slot i: triangles within `skin` of its surface.
-/// Returns -1 when more than max_wall_entries triangles are near (the caller reports it).
-TUMBLER_HD_INLINE int build_wall_list(int i,
-                                      const ParticleView& p,
-                                      const TriangleWallView& w,
-                                      const StepParameters& s,
-                                      bool write,
-                                      const NeighbourListView& list,
-                                      const NeighbourListView& old,
-                                      const int* old_slot) {
+/// The wall-list entries of slot i: triangles within `skin` of its surface. Returns false when
+/// more than max_wall_entries triangles are near (the caller reports it).
+TUMBLER_HD_INLINE bool find_wall_neighbours(int i,
+                                            const ParticleView& p,
+                                            const TriangleWallView& w,
+                                            const StepParameters& s,
+                                            const NeighbourListView& old,
+                                            const int* old_slot,
+                                            execution::RowSink<FoundEntry>& out) {
   if (w.triangle_count == 0)
-    return 0;
+    return true;
   const Vec3 q = to_shell_frame(s, p.position[i]);
   const real reach = p.radius[i] + s.skin;
   const int x0 =
@@ -318,23 +324,13 @@ TUMBLER_HD_INLINE int build_wall_list(int i,
           if (norm2(cp.point - q) >= reach * reach)
             continue;
           if (n == max_wall_entries)
-            return -1;
+            return false;
           found[n++] = t;
         }
       }
-  if (write) {
-    const int at = list.offset[i];
-    for (int m = 0; m < n; ++m) {
-      list.partner[at + m] = found[m];
-      const ContactHistory* h = old_slot ? find_history(old, old_slot[i], found[m]) : nullptr;
-      if (h) {
-        list.history[at + m] = *h;
-      } else {
-        list.history[at + m] = ContactHistory{};
-      }
-    }
-  }
-  return n;
+  for (int m = 0; m < n; ++m)
+    out.push(FoundEntry{found[m], old_slot ? find_old_entry(old, old_slot[i], found[m]) : -1});
+  return true;
 }
 
 /// Largest distance slot i moved, in either frame, since its lists were built.
@@ -352,14 +348,17 @@ TUMBLER_HD_INLINE real displacement_since_build(
 // Forces
 // ---------------------------------------------------------------------------
 
-/// Gravity and all particle-particle contact forces on slot i. Pairs are evaluated once
-/// from each side with exactly mirrored arithmetic, so the two forces are exact negatives
-/// and no atomics are needed.
+/// The contacts of slot i's pairs (its row of the particle list: each pair once, partner j > i):
+/// the force and torque on i are added to `force`, `torque`; those on j are stored with the
+/// entry (PairReactionView) for j to gather. The pair's forces are exact negatives, and the
+/// levers to the contact point in the middle of the overlap add up to the distance, so the
+/// pair conserves linear and angular momentum exactly.
 TUMBLER_HD_INLINE void particle_particle_forces(int i,
                                                 const ParticleView& p,
                                                 const CellGridView& g,
                                                 const StepParameters& s,
                                                 const NeighbourListView& list,
+                                                const PairReactionView& reaction,
                                                 const CollisionSpectrumView& spectrum,
                                                 Vec3& force,
                                                 Vec3& torque) {
@@ -379,19 +378,18 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i,
     const real reach = ri + rj;
     if (d2 >= reach * reach) {
       if (h.active) {
-        if (i < j)
-          record_collision(spectrum, pair_type_index(mat_i, p.material[j], s.material_count),
-                           h.normal_dissipation, h.shear_dissipation);
+        record_collision(spectrum, pair_type_index(mat_i, p.material[j], s.material_count),
+                         h.normal_dissipation, h.shear_dissipation);
         h.active = 0;
       }
+      reaction.force[e] = Vec3{0, 0, 0};
+      reaction.torque[e] = Vec3{0, 0, 0};
       continue;
     }
     const real d = std::sqrt(d2);
     ContactKinematics k;
     k.normal = (real(1) / d) * r;
     k.overlap = reach - d;
-    // Levers to the contact point in the middle of the overlap: they add up to d, so the
-    // pair's forces and torques conserve angular momentum exactly.
     const real li = ri - real(0.5) * k.overlap, lj = rj - real(0.5) * k.overlap;
     k.relative_velocity = (vi - p.velocity[j]) + cross(li * wi + lj * p.spin[j], k.normal);
     k.relative_spin = wi - p.spin[j];
@@ -401,9 +399,32 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i,
     const int mat_j = p.material[j];
     const ContactForce f =
         contact_force(s.model, s.pair[mat_i * s.material_count + mat_j], k, s.dt, h);
+    const Vec3 lever_torque = cross(k.normal, f.tangential);
     force += f.force;
-    torque += li * cross(k.normal, f.tangential) + f.rolling_torque;
+    torque += li * lever_torque + f.rolling_torque;
+    // j sees the normal -n and the tangential force -F_t: lj (-n) x (-F_t) = lj n x F_t, and
+    // the rolling couple's reaction.
+    reaction.force[e] = -f.force;
+    reaction.torque[e] = lj * lever_torque - f.rolling_torque;
   }
+}
+
+/// Adds to slot j's force and torque what its pairs with lower slots stored for it, in entry
+/// order.
+TUMBLER_HD_INLINE void gather_pair_reactions(int j,
+                                             const ParticleView& p,
+                                             const PairReactionView& reaction) {
+  const int first = reaction.incoming_start[j], last = reaction.incoming_start[j + 1];
+  if (first == last)
+    return;
+  Vec3 force = p.force[j], torque = p.torque[j];
+  for (int k = first; k < last; ++k) {
+    const int e = reaction.incoming[k];
+    force += reaction.force[e];
+    torque += reaction.torque[e];
+  }
+  p.force[j] = force;
+  p.torque[j] = torque;
 }
 
 /// All triangle-wall contact forces on slot i, with the smooth-wall rule, the hand-over of
@@ -532,18 +553,20 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
   }
 }
 
-/// Gravity plus every contact on slot i; stores the totals in force[i], torque[i].
+/// Gravity, slot i's own pairs and its wall contacts; stores the sums in force[i], torque[i]
+/// (the pairs with lower slots are added by gather_pair_reactions).
 TUMBLER_HD_INLINE void compute_particle_forces(int i,
                                                const ParticleView& p,
                                                const CellGridView& g,
                                                const TriangleWallView& w,
                                                const StepParameters& s,
                                                const NeighbourListView& particle_list,
+                                               const PairReactionView& reaction,
                                                const NeighbourListView& wall_list,
                                                const CollisionSpectrumView& spectrum) {
   Vec3 force = p.mass[i] * s.gravity;
   Vec3 torque{0, 0, 0};
-  particle_particle_forces(i, p, g, s, particle_list, spectrum, force, torque);
+  particle_particle_forces(i, p, g, s, particle_list, reaction, spectrum, force, torque);
   particle_wall_forces(i, p, w, s, wall_list, spectrum, force, torque);
   p.force[i] = force;
   p.torque[i] = torque;

@@ -29,11 +29,23 @@ struct ParticleView {
 };
 
 /// Verlet lists in compressed rows: entries offset[i] .. offset[i+1]-1 belong to particle i.
-/// Each entry carries the history of its contact, so a step updates it in place.
+/// Each entry carries the history of its contact, so a step updates it in place. The particle
+/// list holds each pair once, in the row of its lower slot (partner > i).
 struct NeighbourListView {
   int* offset;              ///< count + 1
   int* partner;             ///< particle slot (particle list) or triangle index (wall list)
   ContactHistory* history;  ///< one per entry
+};
+
+/// What each pair of the particle list gives its partner (the slot of the higher index), written
+/// by the pair's owner and gathered by the partner in a fixed order, so that the forces sum the
+/// same on any thread count without atomics. The partner j of entries incoming[k],
+/// k in incoming_start[j] .. incoming_start[j + 1], in entry order.
+struct PairReactionView {
+  Vec3* force;          ///< force on the partner, per entry [N] (zero when the pair does not touch)
+  Vec3* torque;         ///< torque on the partner, per entry [N m]
+  int* incoming_start;  ///< count + 1
+  int* incoming;        ///< entries, grouped by partner
 };
 
 /// The wear and contact-stress measures accumulated per wall triangle (ChargeSetup::

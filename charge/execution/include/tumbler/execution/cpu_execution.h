@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tumbler/execution/host_device.h"
+#include "tumbler/execution/row_sink.h"
 
 namespace tumbler::execution {
 
@@ -79,6 +80,48 @@ struct CpuExecution {
     }
     offsets[n] = int(total);
     return int(total);
+  }
+
+  /// Rows of items whose lengths are known only once they are found (neighbour lists), in one
+  /// pass: row(i, sink) pushes row i's items into a RowSink. Each thread finds its static share
+  /// of the rows into its own buffer (a row that does not fit grows the buffer and is found
+  /// again, so row must only read), then the rows are copied to `items` in row order:
+  /// offsets[i] .. offsets[i + 1] are row i's, the same whatever the thread count. Returns the
+  /// total. (`counts` is the GPU policy's; unused here.)
+  template <class Item, class F>
+  static int build_rows(int n, F row, int* /*counts*/, int* offsets, HostBuffer<Item>& items) {
+    offsets[0] = 0;
+#pragma omp parallel
+    {
+      const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+      const int first = int((long long)n * t / threads),
+                last = int((long long)n * (t + 1) / threads);
+      static thread_local std::vector<Item> found;
+      if (found.empty())
+        found.resize(1024);
+      int used = 0;
+      for (int i = first; i < last; ++i) {
+        for (;;) {
+          RowSink<Item> sink{found.data() + used, 0, int(found.size()) - used};
+          row(i, sink);
+          if (sink.fitted()) {
+            offsets[i + 1] = sink.count;  // the row's length until the scan below
+            used += sink.count;
+            break;
+          }
+          found.resize(std::max(2 * found.size(), std::size_t(used + 2 * sink.count)));
+        }
+      }
+#pragma omp barrier
+#pragma omp single
+      {
+        for (int i = 0; i < n; ++i)
+          offsets[i + 1] += offsets[i];
+        items.resize(std::size_t(std::max(offsets[n], 1)));
+      }  // (the single's barrier: every thread sees the offsets and the resized items)
+      std::copy(found.begin(), found.begin() + used, items.data() + offsets[first]);
+    }
+    return offsets[n];
   }
 
   /// Stable counting sort of (key, value) pairs with keys in [0, key_range).

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tumbler/execution/host_device.h"
+#include "tumbler/execution/row_sink.h"
 
 /// Throws on a CUDA error, naming the call and where it was made.
 #define TUMBLER_CUDA_CHECK(call)                                                                 \
@@ -121,6 +122,25 @@ struct CudaExecution {
     }
     const int total = last_offset + last_count;
     TUMBLER_CUDA_CHECK(cudaMemcpy(offsets + n, &total, sizeof(int), cudaMemcpyHostToDevice));
+    return total;
+  }
+
+  /// Rows of items found by row(i, sink) (see CpuExecution::build_rows): counted into `counts`,
+  /// scanned into `offsets`, then found again and written at each row's offset.
+  template <class Item, class F>
+  static int build_rows(int n, F row, int* counts, int* offsets, DeviceBuffer<Item>& items) {
+    for_each(n, [=] __device__(int i) {
+      RowSink<Item> sink{nullptr, 0, 0};
+      row(i, sink);
+      counts[i] = sink.count;
+    });
+    const int total = exclusive_scan(counts, offsets, n);
+    items.resize(std::size_t(total > 1 ? total : 1));
+    Item* out = items.data();
+    for_each(n, [=] __device__(int i) {
+      RowSink<Item> sink{out + offsets[i], 0, offsets[i + 1] - offsets[i]};
+      row(i, sink);
+    });
     return total;
   }
 
