@@ -41,9 +41,9 @@ TEST(SteadyState, ARisingChargeIsNotSteadyUntilItLevels) {
 TEST(SteadyState, ContactsThatStillFallKeepItUnsteady) {
   SteadyStateMonitor m;
   for (int k = 0; k < 10; ++k)
-    m.add(-500, 3.0 - 0.05 * k);  // 0.15 over four windows of about 2.6: 5.8% > 3%
+    m.add(-500, 3.0 - 0.15 * k);  // 0.45 over four windows of about 1.9: 24% > 15%
   EXPECT_FALSE(m.steady());
-  EXPECT_NEAR(m.contact_spread(), 0.15 / 2.625, 1e-12);
+  EXPECT_NEAR(m.contact_spread(), 0.45 / 1.875, 1e-12);
 }
 
 TEST(ContactCounts, CountEachTouchingPairAndEachWallContactOnce) {

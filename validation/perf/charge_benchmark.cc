@@ -8,7 +8,7 @@
 // The rate is that of the mill the user runs: the fill settles at rest (--settle steps), the
 // shell turns at full speed, and the charge turns until it is in steady state (SteadyCriterion,
 // steady_state.h: over the last four windows of one lifter pitch each, the torque within 6% and
-// the contacts per particle within 3%, after at least half a revolution). Only then are the
+// the contacts per particle within 15%, after at least half a revolution). Only then are the
 // --steps measured, the lists rebuilt as needed. A charge not steady within --max-revolutions
 // (default 3) is measured all the same but flagged "steady":false, and the program exits with 3.
 // --profile-steps K runs K more steps after the measurement with the CUDA profiler's capture on

@@ -17,7 +17,10 @@ namespace tumbler::charge {
 struct SteadyCriterion {
   int windows = 4;
   double torque_spread = 0.06;
-  double contact_spread = 0.03;
+  /// The coordination of a turning charge breathes by about +-7% over half a revolution in
+  /// steady state (the pilot slice), while a falling or still-lifting charge changes by 50% or
+  /// more between windows.
+  double contact_spread = 0.15;
 };
 
 class SteadyStateMonitor {
