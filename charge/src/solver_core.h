@@ -475,9 +475,9 @@ class SolverCore final : public ChargeSolver {
     const NeighbourListView pl = particle_list_.view(), wl = wall_list_.view();
     const PairReactionView r = reaction_view();
     const CollisionSpectrumView sp = spectrum_;
-    Exec::for_each_balanced(
+    Exec::for_each(
         n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, r, wl, sp); });
-    Exec::for_each_balanced(n_, [=] TUMBLER_LAMBDA(int j) { gather_pair_reactions(j, p, r); });
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int j) { gather_pair_reactions(j, p, r); });
   }
 
   PairReactionView reaction_view() {
@@ -668,7 +668,7 @@ class SolverCore final : public ChargeSolver {
             find_particle_neighbours(i, p, g, s, previous, old_slot, out);
           }
         },
-        counts_.data(), list.offset.data(), found_, row_scratch_);
+        counts_.data(), list.offset.data(), found_);
     if (Exec::read(overflow))
       throw std::runtime_error(
           "a particle is near more than " + std::to_string(max_wall_entries) +
@@ -716,7 +716,6 @@ class SolverCore final : public ChargeSolver {
   ListBuffers<Exec> particle_list_, old_particle_list_, wall_list_, old_wall_list_;
   Buffer<int> keys_, slots_, counts_, cell_start_, cell_end_;
   Buffer<FoundEntry> found_;  ///< the entries of the list being built, before their histories
-  execution::RowScratch<FoundEntry> row_scratch_;
   /// Per particle-list entry, what the pair gives its partner, and the entries grouped by
   /// partner (PairReactionView).
   Buffer<Vec3> pair_force_, pair_torque_;

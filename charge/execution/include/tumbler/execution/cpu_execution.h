@@ -48,19 +48,6 @@ struct CpuExecution {
       f(i);
   }
 
-  /// Items per chunk of the loops whose items' costs vary along the range.
-  static constexpr int balanced_chunk = 256;
-
-  /// for_each for items whose cost varies along the range (each pair is computed by its lower
-  /// slot, so the slots of one end of a periodic slice own more pairs than the other's): chunks
-  /// handed out as threads come free. Which thread does an item never changes what it computes.
-  template <class F>
-  static void for_each_balanced(int n, F f) {
-#pragma omp parallel for schedule(dynamic, balanced_chunk)
-    for (int i = 0; i < n; ++i)
-      f(i);
-  }
-
   /// The sum of f(0) .. f(n-1) in fixed blocks, each summed in order in parallel, then the block
   /// sums in block order: the same additions whatever the thread count. (An OpenMP reduction
   /// combines per-thread partial sums, so its round-off, and with it the wall torque, changed
@@ -96,61 +83,43 @@ struct CpuExecution {
   }
 
   /// Rows of items whose lengths are known only once they are found (neighbour lists), in one
-  /// pass: row(i, sink) pushes row i's items into a RowSink. The rows are cut into fixed chunks;
-  /// threads take chunks as they come free and find each chunk's rows into the chunk's own
-  /// buffer (a row that does not fit grows the buffer and is found again, so row must only
-  /// read); then the chunks are copied to `items` in row order: offsets[i] .. offsets[i + 1] are
-  /// row i's, the same whatever the thread count or which thread took which chunk. Returns the
+  /// pass: row(i, sink) pushes row i's items into a RowSink. Each thread finds its static share
+  /// of the rows into its own buffer (a row that does not fit grows the buffer and is found
+  /// again, so row must only read), then the rows are copied to `items` in row order:
+  /// offsets[i] .. offsets[i + 1] are row i's, the same whatever the thread count. Returns the
   /// total. (`counts` is the GPU policy's; unused here.)
   template <class Item, class F>
-  static int build_rows(int n,
-                        F row,
-                        int* /*counts*/,
-                        int* offsets,
-                        HostBuffer<Item>& items,
-                        RowScratch<Item>& scratch) {
-    constexpr int chunk = 4 * balanced_chunk;
-    const int chunks = (n + chunk - 1) / chunk;
-    std::vector<std::vector<Item>>& found = scratch.found;
-    std::vector<int>& used = scratch.used;
-    if (int(found.size()) < chunks) {
-      found.resize(std::size_t(chunks));
-      used.resize(std::size_t(chunks));
-    }
+  static int build_rows(int n, F row, int* /*counts*/, int* offsets, HostBuffer<Item>& items) {
     offsets[0] = 0;
 #pragma omp parallel
     {
-#pragma omp for schedule(dynamic, 1)
-      for (int c = 0; c < chunks; ++c) {
-        std::vector<Item>& buffer = found[std::size_t(c)];
-        if (buffer.empty())
-          buffer.resize(std::size_t(16) * chunk);
-        int at = 0;
-        for (int i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
-          for (;;) {
-            RowSink<Item> sink{buffer.data() + at, 0, int(buffer.size()) - at};
-            row(i, sink);
-            if (sink.fitted()) {
-              offsets[i + 1] = sink.count;  // the row's length until the scan below
-              at += sink.count;
-              break;
-            }
-            buffer.resize(std::max(2 * buffer.size(), std::size_t(at + 2 * sink.count)));
+      const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+      const int first = int((long long)n * t / threads),
+                last = int((long long)n * (t + 1) / threads);
+      static thread_local std::vector<Item> found;
+      if (found.empty())
+        found.resize(1024);
+      int used = 0;
+      for (int i = first; i < last; ++i) {
+        for (;;) {
+          RowSink<Item> sink{found.data() + used, 0, int(found.size()) - used};
+          row(i, sink);
+          if (sink.fitted()) {
+            offsets[i + 1] = sink.count;  // the row's length until the scan below
+            used += sink.count;
+            break;
           }
+          found.resize(std::max(2 * found.size(), std::size_t(used + 2 * sink.count)));
         }
-        used[std::size_t(c)] = at;
-      }  // (the loop's barrier)
+      }
+#pragma omp barrier
 #pragma omp single
       {
         for (int i = 0; i < n; ++i)
           offsets[i + 1] += offsets[i];
         items.resize(std::size_t(std::max(offsets[n], 1)));
       }  // (the single's barrier: every thread sees the offsets and the resized items)
-#pragma omp for schedule(static)
-      for (int c = 0; c < chunks; ++c)
-        std::copy(found[std::size_t(c)].begin(),
-                  found[std::size_t(c)].begin() + used[std::size_t(c)],
-                  items.data() + offsets[c * chunk]);
+      std::copy(found.begin(), found.begin() + used, items.data() + offsets[first]);
     }
     return offsets[n];
   }

@@ -102,12 +102,6 @@ struct CudaExecution {
     TUMBLER_CUDA_CHECK(cudaGetLastError());
   }
 
-  /// The GPU takes items as its warps come free: the same as for_each.
-  template <class F>
-  static void for_each_balanced(int n, F f) {
-    for_each(n, f);
-  }
-
   template <class F>
   static double sum_of(int n, F f) {
     if (n <= 0)
@@ -134,12 +128,7 @@ struct CudaExecution {
   /// Rows of items found by row(i, sink) (see CpuExecution::build_rows): counted into `counts`,
   /// scanned into `offsets`, then found again and written at each row's offset.
   template <class Item, class F>
-  static int build_rows(int n,
-                        F row,
-                        int* counts,
-                        int* offsets,
-                        DeviceBuffer<Item>& items,
-                        RowScratch<Item>& /*scratch: the CPU's*/) {
+  static int build_rows(int n, F row, int* counts, int* offsets, DeviceBuffer<Item>& items) {
     for_each(n, [=] __device__(int i) {
       RowSink<Item> sink{nullptr, 0, 0};
       row(i, sink);

@@ -6,8 +6,6 @@
 /// buffer that grows when a row did not fit, and twice on the GPU (count, then write at the row's
 /// offset).
 
-#include <vector>
-
 #include "tumbler/execution/host_device.h"
 
 namespace tumbler::execution {
@@ -24,14 +22,6 @@ struct RowSink {
     ++count;
   }
   TUMBLER_HD_INLINE bool fitted() const { return count <= capacity; }
-};
-
-/// The CPU policy's buffers for build_rows, one per chunk of rows, kept by their owner (a
-/// solver) from one build to the next; the GPU policy needs none.
-template <class Item>
-struct RowScratch {
-  std::vector<std::vector<Item>> found;
-  std::vector<int> used;
 };
 
 }  // namespace tumbler::execution
