@@ -71,17 +71,6 @@ struct CpuExecution {
     return s;
   }
 
-  /// offsets[0] = 0, offsets[i+1] = offsets[i] + counts[i]; returns the total.
-  static int exclusive_scan(const int* counts, int* offsets, int n) {
-    long long total = 0;
-    for (int i = 0; i < n; ++i) {
-      offsets[i] = int(total);
-      total += counts[i];
-    }
-    offsets[n] = int(total);
-    return int(total);
-  }
-
   /// Rows of items whose lengths are known only once they are found (neighbour lists), in one
   /// pass: row(i, sink) pushes row i's items into a RowSink. Each thread finds its static share
   /// of the rows into its own buffer (a row that does not fit grows the buffer and is found
