@@ -96,7 +96,7 @@ void check_case(const MillCase& c) {
   for (const ChargeSizeClass& k : c.classes)
     d_min = std::min(d_min, k.diameter);
   // A pair must be within reach of one periodic image only (the charge's cell search).
-  const double reach = d_max + c.skin_fraction * d_min;
+  const double reach = d_max + std::min(c.skin_fraction * d_min, c.largest_skin);
   if (c.periodic && !(c.slice_length > 2 * reach))
     throw CaseError("Mill/Length", "a periodic slice of " + fmt_double(c.slice_length) +
                                        " m must be longer than twice the largest diameter plus "
@@ -283,7 +283,7 @@ void set_charge_state(const MillCase& c,
   }
   charge::ChargeSetup& s = m.setup;
   s.gravity = Vec3{0, real(-g), 0};
-  s.skin = c.skin_fraction * d_min;
+  s.skin = std::min(c.skin_fraction * d_min, c.largest_skin);
   s.contact_tolerance = 1e-9 * R;
   s.periodic_z = c.periodic;
   s.domain_min = Vec3{real(-r_shell), real(-r_shell), real(0)};

@@ -163,7 +163,7 @@ void declare_charge(ParameterHandler& prm) {
   prm.declare_entry("Impact speed", "0", Double(0, 1000),
                     "Speed for contact times; 0: shell speed + sqrt(2 g D) [m/s].");
   prm.declare_entry("Skin", str(d.skin_fraction), Double(0.01, 2),
-                    "Verlet skin over the smallest diameter.");
+                    "Verlet skin over the smallest diameter (at most 4 mm).");
   prm.declare_entry("Backend", r.backend, Selection("auto|cpu|cuda"),
                     "auto: CUDA when a device exists.");
   prm.declare_entry("Seed", "1", Integer(0), "Random seed of the fill.");
