@@ -259,7 +259,7 @@ TUMBLER_HD_INLINE void find_particle_neighbours(int i,
         const int start = g.cell_start[c];
         if (start < 0)
           continue;
-        // Slots are sorted by cell: a cell below i's holds only lower slots.
+        // Slots are sorted by cell: a cell whose slots all lie at or below i holds no partner.
         if (g.cell_end[c] <= i + 1)
           continue;
         for (int j = start > i + 1 ? start : i + 1; j < g.cell_end[c]; ++j) {
