@@ -637,6 +637,22 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> axial_twins(const meshes::H
   return twins;
 }
 
+/// The plane-strain (a) and periodic (b) slices' vertex displacements: the largest of a over
+/// 1e-5 m, and their largest difference within `relative` of it (recorded).
+void expect_same_displacements(const std::vector<Vector3>& a,
+                               const std::vector<Vector3>& b,
+                               double relative) {
+  double largest = 0, worst = 0;
+  for (std::size_t v = 0; v < a.size(); ++v)
+    for (int d = 0; d < 3; ++d) {
+      largest = std::max(largest, std::abs(a[v][d]));
+      worst = std::max(worst, std::abs(b[v][d] - a[v][d]));
+    }
+  ASSERT_GT(largest, 1e-5);
+  EXPECT_LT(worst, relative * largest);
+  ::testing::Test::RecordProperty("largest_difference_relative", std::to_string(worst / largest));
+}
+
 TEST(ExplicitDynamics, PeriodicSliceMovesItsEndsAsOneAndKeepsItsEnergy) {
   const double length = 0.06;
   const meshes::HexMesh mesh = coarse_liner(0.03, length, 3);
@@ -712,15 +728,7 @@ TEST(ExplicitDynamics, PeriodicSliceUnderAnAxiallyUniformLoadIsThePlaneStrainSli
     for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v)
       u[periodic].push_back(model.vertex_displacement(v));
   }
-  double largest = 0, worst = 0;
-  for (std::size_t v = 0; v < u[0].size(); ++v)
-    for (int d = 0; d < 3; ++d) {
-      largest = std::max(largest, std::abs(u[0][v][d]));
-      worst = std::max(worst, std::abs(u[1][v][d] - u[0][v][d]));
-    }
-  ASSERT_GT(largest, 1e-5);
-  EXPECT_LT(worst, 1e-9 * largest);
-  RecordProperty("largest_difference_relative", std::to_string(worst / largest));
+  expect_same_displacements(u[0], u[1], 1e-9);
 }
 
 TEST(ExplicitDynamics, PeriodicSliceNeedsAxialFacesThatMatch) {
@@ -781,15 +789,7 @@ TEST(Statics, PeriodicSliceUnderAnAxiallyUniformLoadIsThePlaneStrainSlice) {
       EXPECT_GT(end_motion, 1e-5);
     }
   }
-  double largest = 0, worst = 0;
-  for (std::size_t v = 0; v < u[0].size(); ++v)
-    for (int d = 0; d < 3; ++d) {
-      largest = std::max(largest, std::abs(u[0][v][d]));
-      worst = std::max(worst, std::abs(u[1][v][d] - u[0][v][d]));
-    }
-  ASSERT_GT(largest, 1e-5);
-  EXPECT_LT(worst, 1e-8 * largest);
-  RecordProperty("largest_difference_relative", std::to_string(worst / largest));
+  expect_same_displacements(u[0], u[1], 1e-8);
 }
 
 TEST(ExplicitDynamics, StepMarginFollowsTheRubbersCompressionAndIgnoresRotation) {

@@ -163,7 +163,10 @@ void declare_charge(ParameterHandler& prm) {
   prm.declare_entry("Impact speed", "0", Double(0, 1000),
                     "Speed for contact times; 0: shell speed + sqrt(2 g D) [m/s].");
   prm.declare_entry("Skin", str(d.skin_fraction), Double(0.01, 2),
-                    "Verlet skin over the smallest diameter (at most 4 mm).");
+                    "Verlet skin over the smallest diameter (at most Largest skin).");
+  prm.declare_entry("Largest skin", str(d.largest_skin), Double(1e-5, 1),
+                    "Largest Verlet skin [m]: at mill speeds a longer one costs more in list "
+                    "length than it saves in rebuilds.");
   prm.declare_entry("Backend", r.backend, Selection("auto|cpu|cuda"),
                     "auto: CUDA when a device exists.");
   prm.declare_entry("Seed", "1", Integer(0), "Random seed of the fill.");
@@ -205,6 +208,7 @@ void parse_charge(ParameterHandler& prm, MillCase& c, RunOptions& run) {
   c.steps_per_contact = prm.get_double("Steps per contact");
   c.impact_speed = prm.get_double("Impact speed");
   c.skin_fraction = prm.get_double("Skin");
+  c.largest_skin = prm.get_double("Largest skin");
   run.backend = prm.get("Backend");
   c.seed = unsigned(prm.get_integer("Seed"));
   c.materials.clear();

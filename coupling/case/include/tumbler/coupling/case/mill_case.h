@@ -64,9 +64,9 @@ struct MillCase {
   double impact_speed = 0;            ///< for contact times; 0: 2 x shell speed + free fall over D
   /// Verlet skin / smallest diameter (larger: fewer list builds, longer lists).
   double skin_fraction = 0.4;
-  /// Largest Verlet skin the fraction gives [m]: at mill speeds a longer skin costs more in list
-  /// length than it saves in rebuilds (the default case's 20 mm balls: 8 mm ran 1.5x slower than
-  /// 3.3 mm).
+  /// Largest Verlet skin the fraction gives [m] (Charge/Largest skin): at mill speeds a longer
+  /// skin costs more in list length than it saves in rebuilds (the default case's 20 mm balls:
+  /// 8 mm ran 1.5x slower than 3.3 mm).
   double largest_skin = 0.004;
   unsigned seed = 1;
 };
