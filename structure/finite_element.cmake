@@ -2,7 +2,6 @@
 # sources; the public header liner_model.h needs MPI's header alone.
 include_guard(GLOBAL)
 include(${PROJECT_SOURCE_DIR}/cmake/deal_ii.cmake)
-find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_library(tumbler_structure STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/liner_model_setup.cc
@@ -17,12 +16,7 @@ add_library(tumbler_structure STATIC
 )
 target_include_directories(tumbler_structure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(tumbler_structure PUBLIC tumbler_structure_material tumbler_meshes tumbler_deal_ii
-                      PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
-# Eigen serves the 24x24 cell eigenvalue solves of the critical step (every cell at setup, the
-# strained ones for the current state), where SIMD does not matter; unvectorized it also avoids
-# GCC 12's false "uninitialized" warnings inside Eigen's AVX-512 reductions in a native build.
-set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/liner_model_stability.cc PROPERTIES
-                            COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)
+                      PRIVATE tumbler_structure_explicit OpenMP::OpenMP_CXX)
 # deal.II 9.4's FEEvaluation::read_dof_values binds a reference to the null pointer it keeps for
 # the components of a non-block vector past the first (it never reads through it): the
 # sanitizer build leaves the null check out of the one file that instantiates it.

@@ -16,53 +16,17 @@
 
 #include "liner_model_impl.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
+#include "tumbler/structure/liner_mesh_topology.h"
 
 namespace tumbler::structure {
 
 using namespace dealii;
-
-const char* to_string(AxialConstraint a) {
-  switch (a) {
-    case AxialConstraint::plane_strain:
-      return "plane strain";
-    case AxialConstraint::free:
-      return "free";
-    case AxialConstraint::periodic:
-      return "periodic";
-  }
-  return "?";
-}
-const char* to_string(InternalForceMethod m) {
-  return m == InternalForceMethod::cell_loop ? "cell loop" : "matrix-free";
-}
-const char* to_string(ElementFormulation e) {
-  return e == ElementFormulation::mean_dilatation ? "mean dilatation" : "full integration";
-}
-const char* to_string(LinearSolverKind k) {
-  return k == LinearSolverKind::direct ? "direct" : "cg-amg";
-}
 
 namespace {
 
 std::array<std::uint32_t, 4> sorted_face_key(std::array<std::uint32_t, 4> v) {
   std::sort(v.begin(), v.end());
   return v;
-}
-
-void check_options(const StructureOptions& o) {
-  auto fail = [](const std::string& parameter, const std::string& what) {
-    throw std::invalid_argument("Structure/" + parameter + ": " + what);
-  };
-  if (!(o.time_step_safety > 0.0 && o.time_step_safety <= 1.0))
-    fail("Time step safety", "must lie in (0, 1], got " + std::to_string(o.time_step_safety));
-  if (!(o.rayleigh_alpha >= 0.0) || !std::isfinite(o.rayleigh_alpha))
-    fail("Rayleigh alpha", "must be >= 0 [1/s], got " + std::to_string(o.rayleigh_alpha));
-  if (!(o.rayleigh_beta >= 0.0) || !std::isfinite(o.rayleigh_beta))
-    fail("Rayleigh beta", "must be >= 0 [s], got " + std::to_string(o.rayleigh_beta));
-  if (!(o.newton_tolerance > 0.0 && o.newton_tolerance < 1.0))
-    fail("Newton tolerance", "must lie in (0, 1), got " + std::to_string(o.newton_tolerance));
-  if (o.newton_max_iterations == 0)
-    fail("Newton iterations", "must be at least 1");
 }
 
 }  // namespace
@@ -76,20 +40,14 @@ LinerModel::Impl::Impl(const meshes::HexMesh& mesh,
       triangulation(communicator),
       fe(FE_Q<3>(1), 3),
       dof_handler(triangulation) {
-  check_options(options);
+  check_structure_options(options);
   mean_dilatation = options.element == ElementFormulation::mean_dilatation;
   const char* subsection[3] = {"Rubber", "Rubber", "Insert"};
   for (int m = 0; m < 3; ++m) {
     check_material(mats[m], subsection[m]);
     materials[m] = make_constants(mats[m]);
   }
-  if (options.dirichlet.empty()) {
-    options.dirichlet.push_back({meshes::LinerBoundary::bolted_face, 7u});
-    if (options.axial == AxialConstraint::plane_strain) {
-      options.dirichlet.push_back({meshes::LinerBoundary::axial_front, 4u});
-      options.dirichlet.push_back({meshes::LinerBoundary::axial_back, 4u});
-    }
-  }
+  options.dirichlet = held_components(options);
   build_triangulation(mesh);
   distribute_dofs();
   setup_matrix_free();
@@ -331,28 +289,7 @@ void LinerModel::Impl::build_cell_data() {
 }
 
 void LinerModel::Impl::build_nodes_and_surface(const meshes::HexMesh& mesh) {
-  surface = ContactSurface{};
-  std::vector<std::int64_t> surface_index(mesh_vertex_count, -1);
-  for (std::uint32_t fi = 0; fi < mesh.faces.size(); ++fi) {
-    const auto& face = mesh.faces[fi];
-    if (face.boundary != meshes::LinerBoundary::contact_surface)
-      continue;
-    std::uint32_t s[4];
-    for (int k = 0; k < 4; ++k) {
-      const auto vtx = face.vertices[k];
-      if (surface_index[vtx] < 0) {
-        surface_index[vtx] = static_cast<std::int64_t>(surface.mesh_vertex.size());
-        surface.mesh_vertex.push_back(vtx);
-        surface.reference_position.push_back(mesh.vertices[vtx]);
-      }
-      s[k] = static_cast<std::uint32_t>(surface_index[vtx]);
-    }
-    // Lexicographic quad 0 1 2 3 is the cycle 0 1 3 2; both triangles keep the outward normal.
-    surface.triangles.push_back({s[0], s[1], s[3]});
-    surface.triangles.push_back({s[0], s[3], s[2]});
-    surface.triangle_face.push_back(fi);
-    surface.triangle_face.push_back(fi);
-  }
+  surface = contact_surface_of(mesh);
   const std::size_t ns = surface.mesh_vertex.size();
   std::vector<std::uint64_t> dofs(3 * ns, 0);
   surface_node.assign(ns, -1);
@@ -390,70 +327,11 @@ void LinerModel::Impl::build_periodic_ties(const meshes::HexMesh& mesh) {
         "Structure/Axial constraint = periodic runs on one MPI rank (the tied faces' nodes are "
         "not exchanged between ranks); got " +
         std::to_string(rank_count) + " ranks");
-  std::vector<std::uint8_t> side(mesh_vertex_count, 0);  // 1 front, 2 back
-  for (const auto& face : mesh.faces)
-    for (std::uint32_t vtx : face.vertices) {
-      if (face.boundary == meshes::LinerBoundary::axial_front)
-        side[vtx] |= 1u;
-      else if (face.boundary == meshes::LinerBoundary::axial_back)
-        side[vtx] |= 2u;
-    }
-  // The front nodes by (x, y) in bins of a tolerance, so that each back node finds its twin among
-  // the few in its own and the neighbouring bins.
-  double extent = 0.0;
-  for (const Vector3& x : mesh_vertices)
-    extent = std::max({extent, std::abs(x[0]), std::abs(x[1])});
-  const double tol = 1e-9 * std::max(extent, 1e-3), bin = 1e3 * tol;
-  auto key = [&](double x, double y) {
-    return std::make_pair(static_cast<long long>(std::floor(x / bin)),
-                          static_cast<long long>(std::floor(y / bin)));
-  };
-  std::map<std::pair<long long, long long>, std::vector<unsigned>> front;
-  std::size_t front_count = 0, back_count = 0;
-  const std::vector<std::int32_t>& node_of = node_of_mesh_vertex;
-  for (std::uint32_t vtx = 0; vtx < mesh_vertex_count; ++vtx)
-    if (side[vtx] == 1u && node_of[vtx] >= 0) {
-      front[key(mesh_vertices[vtx][0], mesh_vertices[vtx][1])].push_back(unsigned(node_of[vtx]));
-      ++front_count;
-    }
-  for (std::uint32_t vtx = 0; vtx < mesh_vertex_count; ++vtx) {
-    if (side[vtx] != 2u || node_of[vtx] < 0)
-      continue;
-    ++back_count;
-    const Vector3& X = mesh_vertices[vtx];
-    const auto k = key(X[0], X[1]);
-    long twin = -1;
-    for (long long i = -1; i <= 1 && twin < 0; ++i)
-      for (long long j = -1; j <= 1 && twin < 0; ++j) {
-        const auto it = front.find({k.first + i, k.second + j});
-        if (it == front.end())
-          continue;
-        for (unsigned f : it->second)
-          if (std::hypot(nodes[f].X[0] - X[0], nodes[f].X[1] - X[1]) <= tol)
-            twin = long(f);
-      }
-    if (twin < 0) {
-      std::ostringstream msg;
-      msg << "Structure/Axial constraint = periodic: the liner mesh's back face has a node at ("
-          << X[0] << ", " << X[1] << ", " << X[2]
-          << ") m with no node of the front face at the same (x, y); a periodic slice needs "
-             "axial faces that match node for node (an extruded mesh)";
-      throw std::invalid_argument(msg.str());
-    }
-    if (node_follower[std::size_t(twin)] >= 0)
-      throw std::invalid_argument(
-          "Structure/Axial constraint = periodic: two nodes of the liner mesh's back face share "
-          "one (x, y) of the front face; the axial faces must match node for node");
-    node_leader[std::size_t(node_of[vtx])] = std::int32_t(twin);
-    node_follower[std::size_t(twin)] = node_of[vtx];
-    periodic_ties.emplace_back(unsigned(twin), unsigned(node_of[vtx]));
-  }
-  if (front_count != back_count || front_count == 0) {
-    std::ostringstream msg;
-    msg << "Structure/Axial constraint = periodic: the liner mesh's front face has " << front_count
-        << " nodes and its back face " << back_count
-        << "; a periodic slice needs axial faces that match node for node (an extruded mesh)";
-    throw std::invalid_argument(msg.str());
+  for (const auto& [front, back] : periodic_vertex_twins(mesh)) {
+    const std::int32_t leader = node_of_mesh_vertex[front], follower = node_of_mesh_vertex[back];
+    node_leader[std::size_t(follower)] = leader;
+    node_follower[std::size_t(leader)] = follower;
+    periodic_ties.emplace_back(unsigned(leader), unsigned(follower));
   }
   std::sort(periodic_ties.begin(), periodic_ties.end());
   // A node held on one face is held on the other: the bolted face's nodes on both ends. The

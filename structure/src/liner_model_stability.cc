@@ -4,35 +4,21 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "liner_model_impl.h"
+#include "tumbler/structure/explicit/cell_eigenvalue.h"
 
 namespace tumbler::structure {
 
 using dealii::Utilities::MPI::min;
 
 double LinerModel::Impl::cell_lambda_at(std::size_t c, const double* ue) const {
-  const MaterialConstants& mat = materials[cell_material[c]];
-  double fe[kCellDofs], Ke[kCellDofs * kCellDofs];
-  if (detail::cell_stiffness(mat, mean_dilatation,
-                             &cell_inverse_jacobians[c * kInverseJacobianPerCell],
-                             &cell_jxw[c * kQuadPoints], ue, Ke, fe) >= 0)
-    return std::numeric_limits<double>::infinity();
-  // M_e^-1/2 K_e M_e^-1/2 with the lumped M_e: the same eigenvalues as M_e^-1 K_e, symmetric. The
-  // hyperelastic tangent is symmetric; the average removes round-off.
-  const double* m = &cell_node_mass[c * kNodes];
-  Eigen::Matrix<double, kCellDofs, kCellDofs> S;
-  for (int i = 0; i < kCellDofs; ++i)
-    for (int j = 0; j < kCellDofs; ++j)
-      S(i, j) =
-          0.5 * (Ke[kCellDofs * i + j] + Ke[kCellDofs * j + i]) / std::sqrt(m[i / 3] * m[j / 3]);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kCellDofs, kCellDofs>> eig(
-      S, Eigen::EigenvaluesOnly);
-  return eig.eigenvalues().maxCoeff();
+  return cell_largest_eigenvalue(materials[cell_material[c]], mean_dilatation,
+                                 &cell_inverse_jacobians[c * kInverseJacobianPerCell],
+                                 &cell_jxw[c * kQuadPoints], &cell_node_mass[c * kNodes], ue);
 }
 
 namespace {

@@ -16,6 +16,7 @@
 
 #include "liner_model_impl.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
+#include "tumbler/structure/explicit_step_checks.h"
 
 namespace tumbler::structure {
 
@@ -78,16 +79,7 @@ void LinerModel::Impl::raise_if_inverted(const Inversion& record) const {
     return;
   double info[4] = {record.where[0], record.where[1], record.where[2], double(record.q)};
   MPI_Bcast(info, 4, MPI_DOUBLE, top.rank, comm);
-  std::ostringstream msg;
-  msg << "liner: the deformation inverts the rubber (det F <= 0) ";
-  if (info[3] >= 0)
-    msg << "at Gauss point " << int(info[3]) << " of";
-  else
-    msg << "in";
-  msg << " the cell centred at (" << info[0] << ", " << info[1] << ", " << info[2]
-      << ") m (reference position), time " << t << " s, step " << steps
-      << "; the load or the time step (Structure/Time step safety) is too large for this mesh";
-  throw InvertedElementError(msg.str(), Vector3{info[0], info[1], info[2]});
+  throw inverted_cell_error(Vector3{info[0], info[1], info[2]}, int(info[3]), t, steps);
 }
 
 void LinerModel::Impl::group_elastic_force(const DistributedVector& uu, std::size_t g) const {
@@ -204,15 +196,8 @@ NodeOscillator LinerModel::Impl::node_oscillator(const OwnedNode& node,
                                                  bool with_contact,
                                                  double contact_stiffness,
                                                  double contact_damping) const {
-  NodeOscillator o;
-  o.cell_stiffness = node.cell_stiffness;
-  o.alpha = options.rayleigh_alpha;
-  o.beta = options.rayleigh_beta;
-  if (with_contact) {
-    o.contact_stiffness = std::max(0.0, contact_stiffness);
-    o.contact_damping = std::max(0.0, contact_damping);
-  }
-  return o;
+  return structure::node_oscillator(node.cell_stiffness, options, with_contact, contact_stiffness,
+                                    contact_damping);
 }
 
 double LinerModel::critical_time_step(double contact_stiffness, double contact_damping) const {
@@ -274,11 +259,7 @@ double LinerModel::scale_contact_surface_mass(double dt,
   std::vector<std::pair<std::size_t, double>> raise;
   const double added = m.surface_mass_deficit(dt, contact_stiffness, contact_damping, &raise);
   if (!std::isfinite(added))
-    throw TimeStepError(
-        "liner time step " + std::to_string(dt) +
-            " s is above what the cells inside the liner (or its Rayleigh alpha) allow with any "
-            "contact-surface mass",
-        m.options.time_step_safety * critical_time_step());
+    throw interior_time_step_error(dt, m.options.time_step_safety * critical_time_step());
   for (const auto& [n, stable_mass] : raise)
     m.nodes[n].mass = stable_mass;
   m.added_mass += added;
@@ -299,17 +280,7 @@ double LinerModel::added_mass() const {
 void LinerModel::set_time_step(double dt, double contact_stiffness, double contact_damping) {
   const double stable =
       impl_->options.time_step_safety * critical_time_step(contact_stiffness, contact_damping);
-  if (!(dt > 0.0) || dt > stable) {
-    std::ostringstream msg;
-    msg << "liner time step " << dt << " s is not in (0, " << stable << "] s: the stable step is "
-        << stable << " s (Structure/Time step safety = " << impl_->options.time_step_safety
-        << " x the critical step of central differences for this mesh, rubber"
-        << (contact_stiffness > 0 || contact_damping > 0
-                ? ", damping and contact spring and dashpot"
-                : " and damping")
-        << ")";
-    throw TimeStepError(msg.str(), stable);
-  }
+  check_time_step(dt, stable, impl_->options, contact_stiffness, contact_damping);
   impl_->dt_previous = impl_->started ? impl_->dt : dt;
   impl_->dt = dt;
 }

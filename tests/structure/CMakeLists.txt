@@ -1,4 +1,5 @@
-# Tests of the liner's structure model.
+# Tests of the liner's structure model. The material laws and the explicit liner need no deal.II
+# (they build in the lean configuration too); the finite-element model's tests do.
 include(GoogleTest)
 add_executable(test_structure_material
   test_material.cc
@@ -6,6 +7,19 @@ add_executable(test_structure_material
 )
 target_link_libraries(test_structure_material PRIVATE tumbler_structure_material GTest::gtest_main)
 gtest_discover_tests(test_structure_material PROPERTIES LABELS unit)
+
+# The explicit liner's backends: thread counts, errors, and CUDA against the CPU (label gpu).
+add_executable(test_explicit_liner_backends test_explicit_liner_backends.cc)
+target_link_libraries(test_explicit_liner_backends PRIVATE tumbler_structure_explicit GTest::gtest_main
+                      OpenMP::OpenMP_CXX)
+gtest_discover_tests(test_explicit_liner_backends TEST_FILTER "-*Gpu*" PROPERTIES LABELS unit
+                     DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_explicit_liner_backends TEST_FILTER "*Gpu*" TEST_SUFFIX .gpu
+                     PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+
+if(TUMBLER_CHARGE_ONLY)
+  return()
+endif()
 
 # The finite-element model (deal.II, MPI).
 add_executable(test_liner_model
@@ -37,3 +51,11 @@ add_executable(test_liner_convergence
 )
 target_link_libraries(test_liner_convergence PRIVATE tumbler_structure GTest::gtest)
 gtest_discover_tests(test_liner_convergence PROPERTIES LABELS case TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+
+# The explicit liner against the deal.II model's explicit step.
+add_executable(test_explicit_liner
+  structure_test_main.cc
+  test_explicit_liner.cc
+)
+target_link_libraries(test_explicit_liner PRIVATE tumbler_structure tumbler_structure_explicit GTest::gtest)
+gtest_discover_tests(test_explicit_liner PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,13 +1,15 @@
 #pragma once
 /// @file block_mesh.h
 /// Test meshes: a box of nx x ny x nz hexahedra with optionally distorted interior nodes, and
-/// boundary ids chosen per face so that tests can put symmetry rollers or clamps where they need.
+/// boundary ids chosen per face so that tests can put symmetry rollers or clamps where they need;
+/// a coarse liner slice.
 
 #include <array>
 #include <cmath>
 #include <cstdint>
 
 #include "tumbler/meshes/hex_mesh.h"
+#include "tumbler/meshes/liner_hex_mesh.h"
 
 namespace tumbler::structure::testing {
 
@@ -80,6 +82,21 @@ inline meshes::HexMesh block_mesh(double L,
       face({id(i, j, nz), id(i + 1, j, nz), id(i, j + 1, nz), id(i + 1, j + 1, nz)}, b.z1);
     }
   return mesh;
+}
+
+/// A coarse pilot-mill liner slice: 12 lifters, fast enough for dynamics in a unit test; its length
+/// in axial_layers layers of cells.
+inline meshes::HexMesh coarse_liner(double size = 0.03,
+                                    double length = 0.05,
+                                    int axial_layers = 1) {
+  meshes::LinerProfile p;
+  meshes::HexMeshControls c;
+  c.profile_element_size = size;
+  c.thickness_element_size = 0.02;
+  c.axial_element_size = length / axial_layers;
+  c.z0 = 0;
+  c.z1 = length;
+  return meshes::make_liner_hex_mesh(p, c);
 }
 
 }  // namespace tumbler::structure::testing

@@ -27,6 +27,7 @@ namespace {
 
 using meshes::LinerBoundary;
 using testing::block_mesh;
+using testing::coarse_liner;
 
 std::array<MaterialParameters, 3> all(const MaterialParameters& p) {
   return {p, p, steel()};
@@ -58,19 +59,6 @@ double max_abs(const std::vector<double>& v) {
   for (double x : v)
     m = std::max(m, std::abs(x));
   return m;
-}
-
-/// A coarse pilot-mill liner slice: 12 lifters, fast enough for dynamics in a unit test; its length
-/// in axial_layers layers of cells.
-meshes::HexMesh coarse_liner(double size = 0.03, double length = 0.05, int axial_layers = 1) {
-  meshes::LinerProfile p;
-  meshes::HexMeshControls c;
-  c.profile_element_size = size;
-  c.thickness_element_size = 0.02;
-  c.axial_element_size = length / axial_layers;
-  c.z0 = 0;
-  c.z1 = length;
-  return meshes::make_liner_hex_mesh(p, c);
 }
 
 // ---- Homogeneous uniaxial stress of a block (closed forms, closed_forms.md) -------------------

@@ -12,8 +12,16 @@ add_executable(charge_benchmark charge_benchmark.cc)
 target_link_libraries(charge_benchmark PRIVATE tumbler_case)
 target_compile_definitions(charge_benchmark PRIVATE TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")
 
+# The liner's explicit step without deal.II, CPU or CUDA (the charge library names the device).
+add_executable(explicit_liner_benchmark explicit_liner_benchmark.cc)
+target_link_libraries(explicit_liner_benchmark PRIVATE tumbler_structure_explicit tumbler_charge
+                      OpenMP::OpenMP_CXX)
+target_compile_definitions(explicit_liner_benchmark PRIVATE
+                           TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")
+
 if(NOT TUMBLER_CHARGE_ONLY)
   add_executable(liner_benchmark liner_benchmark.cc)
-  target_link_libraries(liner_benchmark PRIVATE tumbler_structure OpenMP::OpenMP_CXX)
+  target_link_libraries(liner_benchmark PRIVATE tumbler_structure tumbler_structure_explicit
+                        OpenMP::OpenMP_CXX)
   target_compile_definitions(liner_benchmark PRIVATE TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")
 endif()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The table of an Nsight Compute capture of charge steps: each part of the step's share of the
+"""The table of an Nsight Compute capture of charge or liner steps: each part of the step's share of the
 GPU time, its launches, achieved DRAM bandwidth and occupancy.
     kernel_profile_table.py NCU_RAW.csv
 The CSV is `ncu --csv --print-units base --page raw --metrics ...` (gpu_charge_batch.sh). The
@@ -20,6 +20,10 @@ PARTS = [
     ("list build: reorder slots", r"reorder"),
     ("wall corners to vertices", r"map_corners_to_vertices|flush_corner_impulses"),
     ("wall torque and contact sums", r"take_mean_wall_torque|active_entries"),
+    # The explicit liner (ExplicitLinerCore): the cells' forces and each DoF's gather of them, the
+    # nodes' central-difference update and their powers.
+    ("liner: cell forces and gather", r"ExplicitLinerCore.*internal_force"),
+    ("liner: node update and powers", r"ExplicitLinerCore.*advance"),
     # Kernels of CUB/thrust without a solver lambda: the rebuild's sorts and scans.
     ("list build: sort and scan (CUB)", r"[Rr]adix|[Ss]can|[Ss]ort|cub::|thrust::"),
 ]

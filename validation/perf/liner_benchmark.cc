@@ -1,5 +1,6 @@
 // Explicit-step throughput of the rubber liner: the internal force by Tumbler's cell loop and by
-// deal.II's matrix-free operator, and whole central-difference steps, as DoF-steps per second
+// deal.II's matrix-free operator, and whole central-difference steps by the deal.II model and (one
+// rank) by the explicit liner without deal.II, as DoF-steps per second
 // (per core: per rank and thread; the cell loop takes OMP_NUM_THREADS threads, deal.II's matrix-free
 // operator one). One JSON line per measurement on stdout.
 //
@@ -18,6 +19,7 @@
 
 #include "benchmark_labels.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
+#include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_model.h"
 
 using namespace tumbler;
@@ -108,5 +110,28 @@ int main(int argc, char** argv) {
     model.step();
   MPI_Barrier(MPI_COMM_WORLD);
   report("central-difference step (cell loop)", seconds_since(t0), repetitions, cell_loop_threads);
+  if (ranks > 1)
+    return 0;
+  // The same steps by the explicit liner without deal.II (structure/explicit, CPU backend), in the
+  // same call: the explicit loop's two homes compared on one machine.
+  structure::ExplicitLiner liner(
+      mesh, {structure::mat007_rubber(1.5e6), structure::mat007_rubber(1.5e6), structure::steel()},
+      o);
+  liner.set_displacement([](const structure::Vector3& X) {
+    return structure::Vector3{2e-3 * std::sin(9 * X[1]), -2e-3 * std::cos(7 * X[0]),
+                              1e-4 * std::sin(30 * X[2])};
+  });
+  liner.evaluate_internal_force(2);
+  t0 = std::chrono::steady_clock::now();
+  liner.evaluate_internal_force(repetitions);
+  report("internal force (explicit liner, cpu)", seconds_since(t0), repetitions, cell_loop_threads);
+  liner.set_displacement([](const structure::Vector3&) { return structure::Vector3{0, 0, 0}; });
+  liner.set_frame(structure::FrameState{0.0, 2.7, 0.0, {0.0, -9.81, 0.0}});
+  liner.set_time_step(0.9 * liner.critical_time_step());
+  t0 = std::chrono::steady_clock::now();
+  for (unsigned s = 0; s < repetitions; ++s)
+    liner.step();
+  report("central-difference step (explicit liner, cpu)", seconds_since(t0), repetitions,
+         cell_loop_threads);
   return 0;
 }

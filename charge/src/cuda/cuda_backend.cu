@@ -13,12 +13,7 @@ std::unique_ptr<ChargeSolver> make_cuda_charge_solver(const ChargeSetup& setup) 
 }
 
 bool cuda_device_present() {
-  int count = 0;
-  if (cudaGetDeviceCount(&count) != cudaSuccess) {
-    cudaGetLastError();  // clear the sticky error of a machine without a driver
-    return false;
-  }
-  return count > 0;
+  return execution::cuda_device_present();
 }
 
 std::string cuda_device_description() {

@@ -12,10 +12,11 @@
 #include "tumbler/charge/contact_model.h"
 #include "tumbler/charge/step_view.h"
 #include "tumbler/charge/vec3.h"
+#include "tumbler/execution/backend.h"
 
 namespace tumbler::charge {
 
-enum class Backend { cpu, cuda };
+using execution::Backend;
 
 /// True when the library was built with CUDA and a device is present.
 bool cuda_device_available();

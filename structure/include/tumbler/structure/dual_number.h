@@ -23,20 +23,20 @@ struct Dual {
 
   /// Uninitialized, as a plain double would be; `Dual{}` is zero.
   Dual() = default;
-  TUMBLER_STRUCTURE_HD_INLINE constexpr Dual(T value, T derivative = T{0})  // NOLINT: implicit
+  TUMBLER_HD_INLINE constexpr Dual(T value, T derivative = T{0})  // NOLINT: implicit
       : v(value), d(derivative) {}
 
-  TUMBLER_STRUCTURE_HD_INLINE Dual& operator+=(const Dual& b) {
+  TUMBLER_HD_INLINE Dual& operator+=(const Dual& b) {
     v += b.v;
     d += b.d;
     return *this;
   }
-  TUMBLER_STRUCTURE_HD_INLINE Dual& operator-=(const Dual& b) {
+  TUMBLER_HD_INLINE Dual& operator-=(const Dual& b) {
     v -= b.v;
     d -= b.d;
     return *this;
   }
-  TUMBLER_STRUCTURE_HD_INLINE Dual& operator*=(const Dual& b) {
+  TUMBLER_HD_INLINE Dual& operator*=(const Dual& b) {
     d = d * b.v + v * b.d;
     v *= b.v;
     return *this;
@@ -44,35 +44,35 @@ struct Dual {
 };
 
 /// The value part of a plain number (itself) or of a dual; lets generic code compare values.
-TUMBLER_STRUCTURE_HD_INLINE double value(double x) {
+TUMBLER_HD_INLINE double value(double x) {
   return x;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE T value(const Dual<T>& x) {
+TUMBLER_HD_INLINE T value(const Dual<T>& x) {
   return x.v;
 }
 
 // --- arithmetic between duals --------------------------------------------------------------
 
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator-(const Dual<T>& a) {
+TUMBLER_HD_INLINE Dual<T> operator-(const Dual<T>& a) {
   return {-a.v, -a.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator+(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE Dual<T> operator+(const Dual<T>& a, const Dual<T>& b) {
   return {a.v + b.v, a.d + b.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator-(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE Dual<T> operator-(const Dual<T>& a, const Dual<T>& b) {
   return {a.v - b.v, a.d - b.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator*(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE Dual<T> operator*(const Dual<T>& a, const Dual<T>& b) {
   return {a.v * b.v, a.d * b.v + a.v * b.d};
 }
 /// (a/b)' = (a' - (a/b) b') / b: one division.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator/(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE Dual<T> operator/(const Dual<T>& a, const Dual<T>& b) {
   const T inv = T{1} / b.v;
   const T q = a.v * inv;
   return {q, (a.d - q * b.d) * inv};
@@ -81,37 +81,37 @@ TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator/(const Dual<T>& a, const Dual<T>& b
 // --- arithmetic with plain scalars (cheaper than promoting the scalar to a dual) -----------
 
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator+(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE Dual<T> operator+(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   return {a.v + s, a.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator+(const detail::nondeduced_t<T>& s, const Dual<T>& a) {
+TUMBLER_HD_INLINE Dual<T> operator+(const detail::nondeduced_t<T>& s, const Dual<T>& a) {
   return {s + a.v, a.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator-(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE Dual<T> operator-(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   return {a.v - s, a.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator-(const detail::nondeduced_t<T>& s, const Dual<T>& a) {
+TUMBLER_HD_INLINE Dual<T> operator-(const detail::nondeduced_t<T>& s, const Dual<T>& a) {
   return {s - a.v, -a.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator*(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE Dual<T> operator*(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   return {a.v * s, a.d * s};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator*(const detail::nondeduced_t<T>& s, const Dual<T>& a) {
+TUMBLER_HD_INLINE Dual<T> operator*(const detail::nondeduced_t<T>& s, const Dual<T>& a) {
   return {s * a.v, s * a.d};
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator/(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE Dual<T> operator/(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   const T inv = T{1} / s;
   return {a.v * inv, a.d * inv};
 }
 /// (s/b)' = -(s/b) b' / b.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator/(const detail::nondeduced_t<T>& s, const Dual<T>& b) {
+TUMBLER_HD_INLINE Dual<T> operator/(const detail::nondeduced_t<T>& s, const Dual<T>& b) {
   const T inv = T{1} / b.v;
   const T q = s * inv;
   return {q, -q * b.d * inv};
@@ -120,35 +120,35 @@ TUMBLER_STRUCTURE_HD_INLINE Dual<T> operator/(const detail::nondeduced_t<T>& s, 
 // --- comparisons, on the value part --------------------------------------------------------
 
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator<(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE bool operator<(const Dual<T>& a, const Dual<T>& b) {
   return a.v < b.v;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator>(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE bool operator>(const Dual<T>& a, const Dual<T>& b) {
   return a.v > b.v;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator<=(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE bool operator<=(const Dual<T>& a, const Dual<T>& b) {
   return a.v <= b.v;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator>=(const Dual<T>& a, const Dual<T>& b) {
+TUMBLER_HD_INLINE bool operator>=(const Dual<T>& a, const Dual<T>& b) {
   return a.v >= b.v;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator<(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE bool operator<(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   return a.v < s;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator>(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE bool operator>(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   return a.v > s;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator<=(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE bool operator<=(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   return a.v <= s;
 }
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool operator>=(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
+TUMBLER_HD_INLINE bool operator>=(const Dual<T>& a, const detail::nondeduced_t<T>& s) {
   return a.v >= s;
 }
 
@@ -158,53 +158,53 @@ TUMBLER_STRUCTURE_HD_INLINE bool operator>=(const Dual<T>& a, const detail::nond
 
 /// (x^e)' = e x^(e-1) x' = e (x^e / x) x': one pow, one division.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> pow(const Dual<T>& x, double e) {
+TUMBLER_HD_INLINE Dual<T> pow(const Dual<T>& x, double e) {
   using std::pow;
   const T p = pow(x.v, e);
   return {p, e * p / x.v * x.d};
 }
 /// volume_power(x, e)' = e (x^e / x) x', the value from the same function as for the scalar.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> volume_power(const Dual<T>& x, double e) {
+TUMBLER_HD_INLINE Dual<T> volume_power(const Dual<T>& x, double e) {
   const T p = volume_power(x.v, e);
   return {p, e * p / x.v * x.d};
 }
 /// (cbrt x)' = x' / (3 cbrt(x)^2).
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> cbrt(const Dual<T>& x) {
+TUMBLER_HD_INLINE Dual<T> cbrt(const Dual<T>& x) {
   using std::cbrt;
   const T c = cbrt(x.v);
   return {c, x.d / (3.0 * c * c)};
 }
 /// (sqrt x)' = x' / (2 sqrt x).
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> sqrt(const Dual<T>& x) {
+TUMBLER_HD_INLINE Dual<T> sqrt(const Dual<T>& x) {
   using std::sqrt;
   const T s = sqrt(x.v);
   return {s, x.d / (s + s)};
 }
 /// (ln x)' = x' / x.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> log(const Dual<T>& x) {
+TUMBLER_HD_INLINE Dual<T> log(const Dual<T>& x) {
   using std::log;
   return {log(x.v), x.d / x.v};
 }
 /// (exp x)' = exp(x) x'.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> exp(const Dual<T>& x) {
+TUMBLER_HD_INLINE Dual<T> exp(const Dual<T>& x) {
   using std::exp;
   const T e = exp(x.v);
   return {e, e * x.d};
 }
 /// |x|' = sign(x) x' (the derivative at 0 is taken from the right).
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Dual<T> abs(const Dual<T>& x) {
+TUMBLER_HD_INLINE Dual<T> abs(const Dual<T>& x) {
   return x.v < T{0} ? Dual<T>{-x.v, -x.d} : x;
 }
 
 /// Tensor of the values of a tensor of duals.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Mat3T<T> value(const Mat3T<Dual<T>>& A) {
+TUMBLER_HD_INLINE Mat3T<T> value(const Mat3T<Dual<T>>& A) {
   Mat3T<T> r;
   for (int i = 0; i < 9; ++i)
     r.m[i] = A.m[i].v;
@@ -212,7 +212,7 @@ TUMBLER_STRUCTURE_HD_INLINE Mat3T<T> value(const Mat3T<Dual<T>>& A) {
 }
 /// Tensor of the derivative parts of a tensor of duals.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Mat3T<T> derivative(const Mat3T<Dual<T>>& A) {
+TUMBLER_HD_INLINE Mat3T<T> derivative(const Mat3T<Dual<T>>& A) {
   Mat3T<T> r;
   for (int i = 0; i < 9; ++i)
     r.m[i] = A.m[i].d;
@@ -220,7 +220,7 @@ TUMBLER_STRUCTURE_HD_INLINE Mat3T<T> derivative(const Mat3T<Dual<T>>& A) {
 }
 /// The dual tensor F + H eps: its derivative part is the direction H.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE Mat3T<Dual<T>> make_dual(const Mat3T<T>& F, const Mat3T<T>& H) {
+TUMBLER_HD_INLINE Mat3T<Dual<T>> make_dual(const Mat3T<T>& F, const Mat3T<T>& H) {
   Mat3T<Dual<T>> r;
   for (int i = 0; i < 9; ++i)
     r.m[i] = Dual<T>{F.m[i], H.m[i]};

@@ -127,8 +127,7 @@ struct VolumetricFactor {
 
 /// k(J) of the law (formulas at first_piola); one pow (Blatz-Ko) or one log (neo-Hookean).
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE VolumetricFactor<T> volumetric_factor(const MaterialConstants& c,
-                                                                  const T& J) {
+TUMBLER_HD_INLINE VolumetricFactor<T> volumetric_factor(const MaterialConstants& c, const T& J) {
   using std::log;
   switch (c.model) {
     case MaterialModel::blatz_ko: {
@@ -153,11 +152,11 @@ TUMBLER_STRUCTURE_HD_INLINE VolumetricFactor<T> volumetric_factor(const Material
 /// The stress from F, its cofactor K = cof F and the volumetric factor of det F (which the
 /// caller has checked to be positive).
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE void first_piola_from(const MaterialConstants& c,
-                                                  const Mat3T<T>& F,
-                                                  const Mat3T<T>& K,
-                                                  const VolumetricFactor<T>& v,
-                                                  Mat3T<T>* P) {
+TUMBLER_HD_INLINE void first_piola_from(const MaterialConstants& c,
+                                        const Mat3T<T>& F,
+                                        const Mat3T<T>& K,
+                                        const VolumetricFactor<T>& v,
+                                        Mat3T<T>* P) {
   switch (c.model) {
     case MaterialModel::blatz_ko: {
       const double mf = c.f * c.mu, mg = c.mu - mf;  // f mu, (1 - f) mu
@@ -200,9 +199,7 @@ TUMBLER_STRUCTURE_HD_INLINE void first_piola_from(const MaterialConstants& c,
 }
 
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool first_piola(const MaterialConstants& c,
-                                             const Mat3T<T>& F,
-                                             Mat3T<T>* P) {
+TUMBLER_HD_INLINE bool first_piola(const MaterialConstants& c, const Mat3T<T>& F, Mat3T<T>* P) {
   const Mat3T<T> K = cofactor(F);  // J F^-T
   // Expansion of det F along the first row reuses the cofactors.
   const T J = F.m[0] * K.m[0] + F.m[1] * K.m[1] + F.m[2] * K.m[2];
@@ -215,9 +212,7 @@ TUMBLER_STRUCTURE_HD_INLINE bool first_piola(const MaterialConstants& c,
 /// Strain energy density W(F) [J/m^3] per unit reference volume (formulas above at
 /// first_piola); false when det F <= 0 or is not a number. W(I) = 0 for every law.
 template <class T>
-TUMBLER_STRUCTURE_HD_INLINE bool strain_energy(const MaterialConstants& c,
-                                               const Mat3T<T>& F,
-                                               T* W) {
+TUMBLER_HD_INLINE bool strain_energy(const MaterialConstants& c, const Mat3T<T>& F, T* W) {
   using std::log;
   const Mat3T<T> K = cofactor(F);
   const T J = F.m[0] * K.m[0] + F.m[1] * K.m[1] + F.m[2] * K.m[2];
@@ -275,19 +270,19 @@ inline bool stress_derivative(const MaterialConstants& c, const Mat3& F, const M
 bool tangent(const MaterialConstants& c, const Mat3& F, double A[81]);
 
 /// Cauchy stress sigma = P F^T / J [Pa]. The caller has checked J > 0.
-inline Mat3 cauchy_stress(const Mat3& P, const Mat3& F) {
+TUMBLER_HD inline Mat3 cauchy_stress(const Mat3& P, const Mat3& F) {
   return (1.0 / determinant(F)) * (P * transpose(F));
 }
 
 /// von Mises equivalent stress sqrt(3/2 s : s), s = dev sigma [Pa], of a Cauchy stress.
-inline double von_mises(const Mat3& sigma) {
+TUMBLER_HD inline double von_mises(const Mat3& sigma) {
   const Mat3 s = deviator(sigma);
   return std::sqrt(1.5 * double_contraction(s, s));
 }
 
 /// Small-strain P-wave (dilatational) modulus M = lambda + 2 mu [Pa]; the fastest wave speed
 /// of the undeformed material is sqrt(M / rho), which bounds the explicit time step.
-inline double p_wave_modulus(const MaterialConstants& c) {
+TUMBLER_HD inline double p_wave_modulus(const MaterialConstants& c) {
   return c.lambda + 2.0 * c.mu;
 }
 

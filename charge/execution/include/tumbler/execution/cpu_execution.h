@@ -10,6 +10,7 @@
 
 #include "tumbler/execution/host_device.h"
 #include "tumbler/execution/row_sink.h"
+#include "tumbler/execution/sums.h"
 
 namespace tumbler::execution {
 
@@ -48,27 +49,34 @@ struct CpuExecution {
       f(i);
   }
 
-  /// The sum of f(0) .. f(n-1) in fixed blocks, each summed in order in parallel, then the block
-  /// sums in block order: the same additions whatever the thread count. (An OpenMP reduction
-  /// combines per-thread partial sums, so its round-off, and with it the wall torque, changed
-  /// with the thread count although the particles' motion does not.)
-  template <class F>
-  static double sum_of(int n, F f) {
+  /// The sums of f(0) .. f(n-1) (f returns Sums<K>) in fixed blocks, each summed in order in
+  /// parallel, then the block sums in block order: the same additions whatever the thread count.
+  /// f is called once for each i, so it may update item i and return its share.
+  /// (An OpenMP reduction combines per-thread partial sums, so its round-off, and with it the wall
+  /// torque, changed with the thread count although the particles' motion does not.)
+  template <int K, class F>
+  static Sums<K> sums_of(int n, F f) {
     constexpr int kBlock = 1024;
     const int blocks = (n + kBlock - 1) / kBlock;
-    std::vector<double> partial(std::size_t(std::max(blocks, 0)), 0.0);
+    std::vector<Sums<K>> partial(std::size_t(std::max(blocks, 0)), Sums<K>::zero());
 #pragma omp parallel for schedule(static)
     for (int b = 0; b < blocks; ++b) {
-      double s = 0;
+      Sums<K> s = Sums<K>::zero();
       const int end = std::min(n, (b + 1) * kBlock);
       for (int i = b * kBlock; i < end; ++i)
-        s += f(i);
+        s = s + f(i);
       partial[std::size_t(b)] = s;
     }
-    double s = 0;
-    for (double p : partial)
-      s += p;
+    Sums<K> s = Sums<K>::zero();
+    for (const Sums<K>& p : partial)
+      s = s + p;
     return s;
+  }
+
+  /// The sum of f(0) .. f(n-1), in sums_of's order.
+  template <class F>
+  static double sum_of(int n, F f) {
+    return sums_of<1>(n, [&](int i) { return Sums<1>{{f(i)}}; }).v[0];
   }
 
   /// Rows of items whose lengths are known only once they are found (neighbour lists), in one

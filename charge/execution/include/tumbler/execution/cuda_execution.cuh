@@ -16,6 +16,7 @@
 
 #include "tumbler/execution/host_device.h"
 #include "tumbler/execution/row_sink.h"
+#include "tumbler/execution/sums.h"
 
 /// Throws on a CUDA error, naming the call and where it was made.
 #define TUMBLER_CUDA_CHECK(call)                                                                 \
@@ -28,6 +29,16 @@
   } while (0)
 
 namespace tumbler::execution {
+
+/// True when a CUDA device is present; on a machine without a driver it clears the sticky error.
+inline bool cuda_device_present() {
+  int count = 0;
+  if (cudaGetDeviceCount(&count) != cudaSuccess) {
+    cudaGetLastError();
+    return false;
+  }
+  return count > 0;
+}
 
 template <class T>
 class DeviceBuffer {
@@ -109,6 +120,17 @@ struct CudaExecution {
     return thrust::transform_reduce(thrust::device, thrust::counting_iterator<int>(0),
                                     thrust::counting_iterator<int>(n), f, 0.0,
                                     thrust::plus<double>());
+  }
+
+  /// The sums of f(0) .. f(n-1) (f returns Sums<K>). CUB's reduction loads each item once, so f
+  /// is called once for each i, and it may update item i and return its share, as on the CPU.
+  template <int K, class F>
+  static Sums<K> sums_of(int n, F f) {
+    if (n <= 0)
+      return Sums<K>::zero();
+    return thrust::transform_reduce(thrust::device, thrust::counting_iterator<int>(0),
+                                    thrust::counting_iterator<int>(n), f, Sums<K>::zero(),
+                                    thrust::plus<Sums<K>>());
   }
 
   static int exclusive_scan(const int* counts, int* offsets, int n) {

@@ -21,6 +21,8 @@ constexpr int kLanes = 8;
 constexpr int kLanes = 4;
 #endif
 
+// The CPU's way to run the laws: a CUDA thread takes one cell, with T = double.
+#if !defined(__CUDACC__)
 struct Lanes {
   typedef double Vector __attribute__((vector_size(kLanes * sizeof(double))));
   Vector v;
@@ -96,5 +98,7 @@ inline Lanes log(const Lanes& x) {
     r.v[l] = std::log(x.v[l]);
   return r;
 }
+
+#endif  // !__CUDACC__
 
 }  // namespace tumbler::structure::detail

@@ -43,7 +43,7 @@ constexpr double kGaussHigh = 0.5 + 0.5 / 1.7320508075688772;
 /// 3 ulp of std::cbrt at a fraction of its cost, and free of branches, so that it runs in SIMD
 /// lanes. Beyond |x - 1| < 0.25 the overloads below take std::cbrt.
 template <class T>
-inline T ratio_cube_root_near_one(const T& x) {
+TUMBLER_HD inline T ratio_cube_root_near_one(const T& x) {
   const T d = x - 1.0;
   T y = 1.0 + d * (1.0 / 3.0 - d * (1.0 / 9.0 - d * (5.0 / 81.0)));
   for (int k = 0; k < 2; ++k) {
@@ -52,12 +52,13 @@ inline T ratio_cube_root_near_one(const T& x) {
   }
   return y;
 }
-inline bool ratio_near_one(double x) {
+TUMBLER_HD inline bool ratio_near_one(double x) {
   return std::abs(x - 1.0) < 0.25;
 }
-inline double ratio_cube_root(double x) {
+TUMBLER_HD inline double ratio_cube_root(double x) {
   return ratio_near_one(x) ? ratio_cube_root_near_one(x) : std::cbrt(x);
 }
+#if !defined(__CUDACC__)
 inline Lanes ratio_cube_root(const Lanes& x) {
   Lanes y = ratio_cube_root_near_one(x);
   for (int l = 0; l < kLanes; ++l)
@@ -65,26 +66,27 @@ inline Lanes ratio_cube_root(const Lanes& x) {
       y.set(l, std::cbrt(x[l]));
   return y;
 }
+#endif
 /// Dual numbers (the Rayleigh beta pass, the tangent) keep cbrt and its exact derivative.
 template <class T>
-inline Dual<T> ratio_cube_root(const Dual<T>& x) {
+TUMBLER_HD inline Dual<T> ratio_cube_root(const Dual<T>& x) {
   return cbrt(x);
 }
 
 /// Gauss point q of the 2x2x2 rule on the unit cube, lexicographic like the nodes.
-inline void gauss_point(int q, double xi[3]) {
+TUMBLER_HD inline void gauss_point(int q, double xi[3]) {
   for (int d = 0; d < 3; ++d)
     xi[d] = ((q >> d) & 1) ? kGaussHigh : kGaussLow;
 }
 
 /// Trilinear shape function a and its gradient on the unit cube at xi.
-inline double shape_value(int a, const double xi[3]) {
+TUMBLER_HD inline double shape_value(int a, const double xi[3]) {
   double n = 1.0;
   for (int d = 0; d < 3; ++d)
     n *= ((a >> d) & 1) ? xi[d] : 1.0 - xi[d];
   return n;
 }
-inline void shape_gradient(int a, const double xi[3], double g[3]) {
+TUMBLER_HD inline void shape_gradient(int a, const double xi[3], double g[3]) {
   double f[3], df[3];
   for (int d = 0; d < 3; ++d) {
     const bool one = (a >> d) & 1;
@@ -97,7 +99,7 @@ inline void shape_gradient(int a, const double xi[3], double g[3]) {
 }
 
 /// J_dk = dX_d / dxi_k, the Jacobian of the trilinear map of a cell with vertices x, at xi.
-inline Mat3 reference_jacobian(const double x[kNodes][3], const double xi[3]) {
+TUMBLER_HD inline Mat3 reference_jacobian(const double x[kNodes][3], const double xi[3]) {
   Mat3 J = zero<double>();
   for (int a = 0; a < kNodes; ++a) {
     double g[3];
@@ -111,7 +113,9 @@ inline Mat3 reference_jacobian(const double x[kNodes][3], const double xi[3]) {
 
 /// Reference shape gradients G[3 a + d] = dN_a/dX_d at xi (any point of the unit cube, not only
 /// a Gauss point: the point probes use it too). Returns det(dX/dxi).
-inline double reference_gradients(const double x[kNodes][3], const double xi[3], double* G) {
+TUMBLER_HD inline double reference_gradients(const double x[kNodes][3],
+                                             const double xi[3],
+                                             double* G) {
   const Mat3 J = reference_jacobian(x, xi);
   const double det = determinant(J);
   const Mat3 Jinv = inverse(J, det);
@@ -129,7 +133,10 @@ inline double reference_gradients(const double x[kNodes][3], const double xi[3],
 /// (8), and the lumped (row-sum) nodal volumes vol[a] = sum_q N_a(xi_q) jxw[q], so that the lumped
 /// mass is density * vol. Returns the smallest det(dX/dxi) over the Gauss points and the corners
 /// (<= 0: a bad cell).
-inline double cell_geometry(const double x[kNodes][3], double* Jinv, double* jxw, double* vol) {
+TUMBLER_HD inline double cell_geometry(const double x[kNodes][3],
+                                       double* Jinv,
+                                       double* jxw,
+                                       double* vol) {
   double min_det = 1e300;
   for (int a = 0; a < kNodes; ++a)
     vol[a] = 0.0;
@@ -157,7 +164,7 @@ inline double cell_geometry(const double x[kNodes][3], double* Jinv, double* jxw
 /// Deformation gradient F = I + sum_a u_a (x) G_a at one point, from the shape gradients there
 /// G[3 a + d] = dN_a/dX_d (reference_gradients): the point probes, anywhere in a cell.
 template <class T>
-inline Mat3T<T> point_deformation_gradient(const double* G, const T* ue) {
+TUMBLER_HD inline Mat3T<T> point_deformation_gradient(const double* G, const T* ue) {
   Mat3T<T> F = identity<T>();
   for (int a = 0; a < kNodes; ++a)
     for (int c = 0; c < 3; ++c)
@@ -167,7 +174,7 @@ inline Mat3T<T> point_deformation_gradient(const double* G, const T* ue) {
 }
 
 /// The two directions other than k, in a fixed order: j = (k + 1) % 3, l = (k + 2) % 3.
-inline int other_direction(int k, int which) {
+TUMBLER_HD inline int other_direction(int k, int which) {
   return (k + 1 + which) % 3;
 }
 
@@ -176,7 +183,7 @@ inline int other_direction(int k, int which) {
 /// nodes (the same at both Gauss points of k), along the other two it is interpolated with the
 /// 1D weights kGaussHigh/kGaussLow. 28 operations per component and direction against 128.
 template <class T>
-inline void reference_gradients_at_gauss_points(const T* ue, Mat3T<T>* H) {
+TUMBLER_HD inline void reference_gradients_at_gauss_points(const T* ue, Mat3T<T>* H) {
   constexpr double hi = kGaussHigh, lo = kGaussLow;
   for (int c = 0; c < 3; ++c)
     for (int k = 0; k < 3; ++k) {
@@ -205,7 +212,7 @@ inline void reference_gradients_at_gauss_points(const T* ue, Mat3T<T>* H) {
 /// Q[q].m[3 c + k] dN_a/dxi_k(xi_q), for any Q (here w_q P_q Jinv_q^T, the stress's virtual work
 /// on the shape gradients).
 template <class T>
-inline void add_reference_gradient_work(const Mat3T<T>* Q, T* fe) {
+TUMBLER_HD inline void add_reference_gradient_work(const Mat3T<T>* Q, T* fe) {
   constexpr double hi = kGaussHigh, lo = kGaussLow;
   for (int c = 0; c < 3; ++c)
     for (int k = 0; k < 3; ++k) {
@@ -234,7 +241,7 @@ inline void add_reference_gradient_work(const Mat3T<T>* Q, T* fe) {
 /// Deformation gradients F_q = I + H_q Jinv_q at the 8 Gauss points. R, the type of the reference
 /// geometry (Jinv, jxw), is double, or Lanes for a group of cells.
 template <class T, class R>
-inline void deformation_gradients(const R* Jinv, const T* ue, Mat3T<T>* F) {
+TUMBLER_HD inline void deformation_gradients(const R* Jinv, const T* ue, Mat3T<T>* F) {
   Mat3T<T> H[kQuadPoints];
   reference_gradients_at_gauss_points(ue, H);
   for (int q = 0; q < kQuadPoints; ++q) {
@@ -249,7 +256,7 @@ inline void deformation_gradients(const R* Jinv, const T* ue, Mat3T<T>* F) {
 /// fe += sum_q w_q P_q : grad N (overwrites nothing else): Q_q = w_q P_q Jinv_q^T, then the
 /// transpose of the reference gradient.
 template <class T, class R>
-inline void add_stress_work(const R* Jinv, const R* jxw, const Mat3T<T>* P, T* fe) {
+TUMBLER_HD inline void add_stress_work(const R* Jinv, const R* jxw, const Mat3T<T>* P, T* fe) {
   Mat3T<T> Q[kQuadPoints];
   for (int q = 0; q < kQuadPoints; ++q) {
     const R* g = Jinv + 9 * q;
@@ -277,7 +284,7 @@ inline void add_stress_work(const R* Jinv, const R* jxw, const Mat3T<T>* P, T* f
 /// J_q = det F_q at the Gauss points and the cell's mean volume change Jbar = (1/V0) sum_q w_q J_q.
 /// Returns -1, or the first Gauss point where J_q is not positive.
 template <class T, class R>
-inline int cell_volume_change(const Mat3T<T>* F, const R* jxw, T* J, T* Jbar) {
+TUMBLER_HD inline int cell_volume_change(const Mat3T<T>* F, const R* jxw, T* J, T* Jbar) {
   T sum(0.0);
   R V0(0.0);
   for (int q = 0; q < kQuadPoints; ++q) {
@@ -295,11 +302,11 @@ inline int cell_volume_change(const Mat3T<T>* F, const R* jxw, T* J, T* Jbar) {
 /// F_q and weights jxw_q of one cell. Returns -1, or the first Gauss point where a Jacobian is not
 /// positive. Shared by the cell loop and the matrix-free operator.
 template <class T, class R>
-inline int effective_stress(const MaterialConstants& mat,
-                            bool mean_dilatation,
-                            const Mat3T<T>* F,
-                            const R* jxw,
-                            Mat3T<T>* Peff) {
+TUMBLER_HD inline int effective_stress(const MaterialConstants& mat,
+                                       bool mean_dilatation,
+                                       const Mat3T<T>* F,
+                                       const R* jxw,
+                                       Mat3T<T>* Peff) {
   if (!mean_dilatation) {
     for (int q = 0; q < kQuadPoints; ++q)
       if (!first_piola(mat, F[q], &Peff[q]))
@@ -341,12 +348,12 @@ inline int effective_stress(const MaterialConstants& mat,
 /// group of cells, one in each lane). Returns -1, or the first Gauss point where a Jacobian is not
 /// positive (for Lanes: in any of the lanes).
 template <class T, class R>
-inline int cell_elastic_force(const MaterialConstants& mat,
-                              bool mean_dilatation,
-                              const R* Jinv,
-                              const R* jxw,
-                              const T* ue,
-                              T* fe) {
+TUMBLER_HD inline int cell_elastic_force(const MaterialConstants& mat,
+                                         bool mean_dilatation,
+                                         const R* Jinv,
+                                         const R* jxw,
+                                         const T* ue,
+                                         T* fe) {
   Mat3T<T> F[kQuadPoints], P[kQuadPoints];
   deformation_gradients(Jinv, ue, F);
   const int bad = effective_stress(mat, mean_dilatation, F, jxw, P);
@@ -361,14 +368,14 @@ inline int cell_elastic_force(const MaterialConstants& mat,
 /// Internal force, plus (beta > 0, ve given) the stiffness-proportional Rayleigh force
 /// beta K(u) ve, K(u) ve evaluated exactly as the directional derivative of the cell force along
 /// ve (one dual-number pass).
-inline int cell_damped_force(const MaterialConstants& mat,
-                             bool mean_dilatation,
-                             const double* Jinv,
-                             const double* jxw,
-                             const double* ue,
-                             const double* ve,
-                             double beta,
-                             double* fe) {
+TUMBLER_HD inline int cell_damped_force(const MaterialConstants& mat,
+                                        bool mean_dilatation,
+                                        const double* Jinv,
+                                        const double* jxw,
+                                        const double* ue,
+                                        const double* ve,
+                                        double beta,
+                                        double* fe) {
   if (ve == nullptr || beta <= 0.0)
     return cell_elastic_force(mat, mean_dilatation, Jinv, jxw, ue, fe);
   Dual<double> ud[kCellDofs], fd[kCellDofs];
@@ -382,13 +389,13 @@ inline int cell_damped_force(const MaterialConstants& mat,
 
 /// Element tangent stiffness Ke[24 * i + j] = d fe_i / d ue_j at the state ue (exact: one dual
 /// pass per column), and the internal force fe. Returns -1 or the failing Gauss point.
-inline int cell_stiffness(const MaterialConstants& mat,
-                          bool mean_dilatation,
-                          const double* Jinv,
-                          const double* jxw,
-                          const double* ue,
-                          double* Ke,
-                          double* fe) {
+TUMBLER_HD inline int cell_stiffness(const MaterialConstants& mat,
+                                     bool mean_dilatation,
+                                     const double* Jinv,
+                                     const double* jxw,
+                                     const double* ue,
+                                     double* Ke,
+                                     double* fe) {
   Dual<double> ud[kCellDofs], fd[kCellDofs];
   for (int j = 0; j < kCellDofs; ++j) {
     for (int i = 0; i < kCellDofs; ++i)
@@ -406,12 +413,12 @@ inline int cell_stiffness(const MaterialConstants& mat,
 
 /// The deformation gradients the law sees (Fbar) at the Gauss points and the smallest Gauss-point
 /// volume ratio J_q = det F_q (before the mean dilatation); false if a J <= 0.
-inline bool cell_deformation(bool mean_dilatation,
-                             const double* Jinv,
-                             const double* jxw,
-                             const double* ue,
-                             Mat3* Fbar,
-                             double* smallest_J) {
+TUMBLER_HD inline bool cell_deformation(bool mean_dilatation,
+                                        const double* Jinv,
+                                        const double* jxw,
+                                        const double* ue,
+                                        Mat3* Fbar,
+                                        double* smallest_J) {
   double J[kQuadPoints], Jbar;
   deformation_gradients(Jinv, ue, Fbar);
   if (cell_volume_change(Fbar, jxw, J, &Jbar) >= 0)
@@ -431,12 +438,12 @@ inline bool cell_deformation(bool mean_dilatation,
 struct CellStress {
   double von_mises, pressure, energy_density, energy, smallest_volume_ratio;
 };
-inline bool cell_stress(const MaterialConstants& mat,
-                        bool mean_dilatation,
-                        const double* Jinv,
-                        const double* jxw,
-                        const double* ue,
-                        CellStress* out) {
+TUMBLER_HD inline bool cell_stress(const MaterialConstants& mat,
+                                   bool mean_dilatation,
+                                   const double* Jinv,
+                                   const double* jxw,
+                                   const double* ue,
+                                   CellStress* out) {
   Mat3 Fbar[kQuadPoints];
   double smallest_J;
   if (!cell_deformation(mean_dilatation, Jinv, jxw, ue, Fbar, &smallest_J))

@@ -19,10 +19,12 @@
 #include <cstdint>
 #include <cstring>
 
+#include "tumbler/execution/host_device.h"
+
 namespace tumbler::structure::detail {
 
 /// 2^k for an integral k in [-1022, 1023], from its exponent bits.
-inline double two_to_the(double k) {
+TUMBLER_HD inline double two_to_the(double k) {
   const std::uint64_t bits = std::uint64_t(std::int64_t(k) + 1023) << 52;
   double p;
   std::memcpy(&p, &bits, sizeof p);
@@ -31,13 +33,13 @@ inline double two_to_the(double k) {
 
 /// Where the branch-free form below is used (|x - 1| < 1/4, |e| < 2000: |e ln x| < 576, so
 /// 2^k stays a normal number).
-inline bool volume_power_near_one(double x, double e) {
+TUMBLER_HD inline bool volume_power_near_one(double x, double e) {
   return std::abs(x - 1.0) < 0.25 && std::abs(e) < 2000.0;
 }
 
 /// x^e for x and e where volume_power_near_one holds, written once for double and the lanes.
 template <class T>
-inline T power_near_one(const T& x, double e) {
+TUMBLER_HD inline T power_near_one(const T& x, double e) {
   // ln x = 2 atanh(s) = 2 s sum_k s^(2k) / (2k + 1), s = (x - 1) / (x + 1): |s| <= 1/7, so the
   // first term left out, s^20 / 21, is below 2^-60 of the first. x - 1 is exact (Sterbenz).
   static constexpr double kOdd[10] = {1.0,        1.0 / 3.0,  1.0 / 5.0,  1.0 / 7.0,  1.0 / 9.0,
@@ -84,7 +86,7 @@ namespace tumbler::structure {
 
 /// x^e for the laws' volume-change powers (x = J > 0): the branch-free form near 1, else
 /// std::pow. The lanes (cell_lanes.h) and dual numbers (dual_number.h) overload it.
-inline double volume_power(double x, double e) {
+TUMBLER_HD inline double volume_power(double x, double e) {
   return detail::volume_power_near_one(x, e) ? detail::power_near_one(x, e) : std::pow(x, e);
 }
 

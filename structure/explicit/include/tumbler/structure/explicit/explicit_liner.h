@@ -1,0 +1,110 @@
+#pragma once
+/// @file explicit_liner.h
+/// The liner's explicit time loop without deal.II, over the charge's execution policies: OpenMP
+/// on the host (the cells in SIMD lanes) or one CUDA device (a thread per cell). The same laws
+/// (hex_cell_kernel.h, hyperelastic_material.h), the same central differences in the turning frame
+/// with lumped mass, Rayleigh damping, periodic ties and the work counters as LinerModel's explicit
+/// step, which it is tested against; deal.II's LinerModel stays the home of static solves,
+/// MPI-distributed runs and output.
+///
+/// The sums are atomic-free and in a fixed order (each DoF gathers its cells' shares in cell order;
+/// the powers are summed in fixed blocks), so a run on the CPU is the same bit for bit on any
+/// thread count. Arrays in and out are host arrays in mesh-vertex order (3 per vertex) or in
+/// surface-vertex order (3 per surface vertex), as LinerModel's.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tumbler/execution/backend.h"
+#include "tumbler/structure/explicit/explicit_liner_setup.h"
+
+namespace tumbler::structure {
+
+/// True when the library was built with CUDA and a device is present.
+bool explicit_liner_cuda_available();
+
+class ExplicitLiner {
+ public:
+  /// Throws std::invalid_argument for a CUDA backend in a build without CUDA or on a machine
+  /// without a device.
+  ExplicitLiner(ExplicitLinerSetup setup, execution::Backend backend = execution::Backend::cpu);
+  ExplicitLiner(const meshes::HexMesh& mesh,
+                const std::array<MaterialParameters, 3>& materials,
+                const StructureOptions& options,
+                execution::Backend backend = execution::Backend::cpu);
+  ~ExplicitLiner();
+  ExplicitLiner(const ExplicitLiner&) = delete;
+  ExplicitLiner& operator=(const ExplicitLiner&) = delete;
+
+  execution::Backend backend() const;
+  const ExplicitLinerSetup& setup() const;
+  std::uint64_t dof_count() const;
+  std::uint64_t cell_count() const;
+
+  // ---- Time stepping (as LinerModel's) ---------------------------------------------------------
+  /// The least over the nodes of the central-difference critical step (explicit_stability.h), with
+  /// a contact spring [N/m] and dashpot [N s/m] on each contact-surface node.
+  double critical_time_step(double contact_stiffness_per_vertex = 0.0,
+                            double contact_damping_per_vertex = 0.0) const;
+  /// Throws TimeStepError naming the stable step when dt is above it.
+  void set_time_step(double dt,
+                     double contact_stiffness_per_vertex = 0.0,
+                     double contact_damping_per_vertex = 0.0);
+  /// Selective mass scaling of the contact surface (LinerModel::contact_surface_mass_needed and
+  /// scale_contact_surface_mass).
+  double contact_surface_mass_needed(double dt,
+                                     double contact_stiffness_per_vertex,
+                                     double contact_damping_per_vertex) const;
+  double scale_contact_surface_mass(double dt,
+                                    double contact_stiffness_per_vertex,
+                                    double contact_damping_per_vertex);
+  double mass() const;  ///< lumped, added mass included [kg]
+  double added_mass() const;
+  double time_step() const;
+  double time() const;
+  std::uint64_t step_count() const;
+
+  void set_frame(const FrameState& frame);
+  const FrameState& frame() const;
+
+  /// Forces on the surface vertices, shell frame, 3 per surface vertex [N]; held until set again.
+  void set_surface_forces(const std::vector<double>& forces);
+  const std::vector<double>& surface_forces() const;
+
+  /// One central-difference step: u^{n+1}, v^{n+1/2}, t += dt. Throws InvertedElementError (the
+  /// state stays at step n) when a cell inverts.
+  void step();
+
+  // ---- State ----------------------------------------------------------------------------------
+  const ContactSurface& contact_surface() const;
+  std::vector<double> surface_positions() const;   ///< X + u, 3 per surface vertex [m]
+  std::vector<double> surface_velocities() const;  ///< v^{n+1/2}, 3 per surface vertex [m/s]
+  std::vector<double> displacements() const;       ///< u, 3 per mesh vertex [m]
+  std::vector<double> velocities() const;          ///< v^{n+1/2}, 3 per mesh vertex [m/s]
+  /// Sets u (or v) from a field of the reference position; held components are left zero, and
+  /// a periodic follower takes its leader's value.
+  void set_displacement(const std::function<Vector3(const Vector3&)>& u);
+  void set_velocity(const std::function<Vector3(const Vector3&)>& v);
+
+  /// f_int(u), 3 per mesh vertex [N] (for tests and benchmarks).
+  std::vector<double> internal_force() const;
+  /// Evaluates the internal force `repetitions` times (the step's hot part); for benchmarks.
+  void evaluate_internal_force(unsigned repetitions);
+
+  /// Energies at the last completed integer step, as LinerModel::energies.
+  EnergyReport energies() const;
+  void reset_work_counters();
+
+  /// The backend's arrays and loops (explicit_liner_core.h).
+  class Core;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+  std::unique_ptr<Core> core_;
+};
+
+}  // namespace tumbler::structure

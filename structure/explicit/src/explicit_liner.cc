@@ -1,0 +1,399 @@
+// The explicit liner's host side: time step, mass scaling, frame, work counters and energies; the
+// backend (explicit_liner_core.h) holds the arrays and runs the loops.
+
+#include "tumbler/structure/explicit/explicit_liner.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "explicit_liner_core.h"
+#include "tumbler/structure/explicit_step_checks.h"
+
+namespace tumbler::structure {
+
+std::unique_ptr<ExplicitLiner::Core> make_cpu_explicit_core(const ExplicitLinerSetup& setup);
+#if defined(TUMBLER_HAVE_CUDA)
+std::unique_ptr<ExplicitLiner::Core> make_cuda_explicit_core(const ExplicitLinerSetup& setup);
+bool explicit_liner_cuda_device_present();
+#endif
+
+bool explicit_liner_cuda_available() {
+#if defined(TUMBLER_HAVE_CUDA)
+  return explicit_liner_cuda_device_present();
+#else
+  return false;
+#endif
+}
+
+struct ExplicitLiner::State {
+  ExplicitLinerSetup setup;
+  execution::Backend backend;
+  double dt = 0.0, dt_previous = 0.0, t = 0.0;
+  std::uint64_t steps = 0;
+  std::uint64_t steps_since_start = 0;  ///< steps since the velocity was last set
+  bool started = false;  ///< false until the first step (which advances v by half a step)
+  FrameState frame;
+  Vector3 frame_gravity{0.0, -9.81, 0.0};  ///< R(-theta) g
+  EnergyReport work;
+  double last_power[4] = {0, 0, 0, 0};  ///< external, damping, body, internal [W]
+  double added_mass = 0.0;
+  std::vector<double> surface_forces;
+  mutable double strain_at_reset = 0.0;
+  mutable bool strain_reset_pending = false;
+
+  NodeOscillator oscillator(std::size_t n, double k, double c) const {
+    return node_oscillator(setup.cell_stiffness[n], setup.options,
+                           setup.surface_vertex_of_node[n] >= 0, k, c);
+  }
+};
+
+namespace {
+
+std::unique_ptr<ExplicitLiner::Core> make_core(const ExplicitLinerSetup& setup,
+                                               execution::Backend backend) {
+  if (backend == execution::Backend::cpu)
+    return make_cpu_explicit_core(setup);
+#if defined(TUMBLER_HAVE_CUDA)
+  if (!explicit_liner_cuda_device_present())
+    throw std::invalid_argument(
+        "explicit liner: the CUDA backend was asked for, but this machine has no CUDA device");
+  return make_cuda_explicit_core(setup);
+#else
+  throw std::invalid_argument(
+      "explicit liner: the CUDA backend was asked for, but this build has no CUDA (configure with "
+      "TUMBLER_CUDA=ON on a machine with the CUDA toolkit)");
+#endif
+}
+
+}  // namespace
+
+ExplicitLiner::ExplicitLiner(ExplicitLinerSetup setup, execution::Backend backend)
+    : state_(std::make_unique<State>()) {
+  state_->setup = std::move(setup);
+  state_->backend = backend;
+  state_->surface_forces.assign(3 * state_->setup.surface.vertex_count(), 0.0);
+  core_ = make_core(state_->setup, backend);
+  set_frame(FrameState{});
+}
+
+ExplicitLiner::ExplicitLiner(const meshes::HexMesh& mesh,
+                             const std::array<MaterialParameters, 3>& materials,
+                             const StructureOptions& options,
+                             execution::Backend backend)
+    : ExplicitLiner(make_explicit_liner_setup(mesh, materials, options), backend) {}
+
+ExplicitLiner::~ExplicitLiner() = default;
+
+execution::Backend ExplicitLiner::backend() const {
+  return state_->backend;
+}
+const ExplicitLinerSetup& ExplicitLiner::setup() const {
+  return state_->setup;
+}
+std::uint64_t ExplicitLiner::dof_count() const {
+  return state_->setup.dof_count();
+}
+std::uint64_t ExplicitLiner::cell_count() const {
+  return state_->setup.cell_count;
+}
+
+double ExplicitLiner::critical_time_step(double contact_stiffness, double contact_damping) const {
+  const State& s = *state_;
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t n = 0; n < s.setup.node_count; ++n)
+    if (s.setup.mass[n] > 0.0)
+      least = std::min(least,
+                       central_difference_critical_step(
+                           s.oscillator(n, contact_stiffness, contact_damping), s.setup.mass[n]));
+  return least;
+}
+
+namespace {
+
+/// The mass the contact-surface nodes lack for stability at dt (LinerModel's rule), or infinity
+/// when a node inside is unstable at dt; with raise, each node to scale and its stable mass.
+template <class Oscillator>
+double surface_mass_deficit(const ExplicitLinerSetup& s,
+                            double dt,
+                            const Oscillator& oscillator,
+                            std::vector<std::pair<std::size_t, double>>* raise) {
+  const double dt_bare = dt / s.options.time_step_safety;
+  double deficit = 0.0;
+  for (std::size_t n = 0; n < s.node_count; ++n) {
+    if (!(s.mass[n] > 0.0))
+      continue;
+    const NodeOscillator o = oscillator(n);
+    if (s.surface_vertex_of_node[n] < 0) {
+      // Only the contact surface gets mass: a node inside must be stable at dt as it is.
+      if (central_difference_critical_step(o, s.mass[n]) < dt_bare)
+        return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    // A hair above the closed form, so that round-off in the critical step's own closed form
+    // cannot put dt above it once the mass is set.
+    const double stable_mass = central_difference_stable_mass(o, dt_bare) * (1 + 1e-12);
+    if (!std::isfinite(stable_mass))
+      return std::numeric_limits<double>::infinity();
+    if (s.mass[n] < stable_mass) {
+      deficit += stable_mass - s.mass[n];
+      if (raise)
+        raise->emplace_back(n, stable_mass);
+    }
+  }
+  return deficit;
+}
+
+}  // namespace
+
+double ExplicitLiner::contact_surface_mass_needed(double dt,
+                                                  double contact_stiffness,
+                                                  double contact_damping) const {
+  const State& s = *state_;
+  return surface_mass_deficit(
+      s.setup, dt,
+      [&](std::size_t n) { return s.oscillator(n, contact_stiffness, contact_damping); }, nullptr);
+}
+
+double ExplicitLiner::scale_contact_surface_mass(double dt,
+                                                 double contact_stiffness,
+                                                 double contact_damping) {
+  State& s = *state_;
+  if (s.started)
+    throw std::logic_error("ExplicitLiner::scale_contact_surface_mass: only before the first step");
+  std::vector<std::pair<std::size_t, double>> raise;
+  const double added = surface_mass_deficit(
+      s.setup, dt,
+      [&](std::size_t n) { return s.oscillator(n, contact_stiffness, contact_damping); }, &raise);
+  if (!std::isfinite(added))
+    throw interior_time_step_error(dt, s.setup.options.time_step_safety * critical_time_step());
+  for (const auto& [n, stable_mass] : raise)
+    s.setup.mass[n] = stable_mass;
+  s.added_mass += added;
+  core_->set_masses(s.setup.mass);
+  return added;
+}
+
+double ExplicitLiner::mass() const {
+  double m = 0.0;
+  for (double x : state_->setup.mass)
+    m += x;
+  return m;
+}
+double ExplicitLiner::added_mass() const {
+  return state_->added_mass;
+}
+
+void ExplicitLiner::set_time_step(double dt, double contact_stiffness, double contact_damping) {
+  State& s = *state_;
+  const double stable =
+      s.setup.options.time_step_safety * critical_time_step(contact_stiffness, contact_damping);
+  check_time_step(dt, stable, s.setup.options, contact_stiffness, contact_damping);
+  s.dt_previous = s.started ? s.dt : dt;
+  s.dt = dt;
+}
+
+double ExplicitLiner::time_step() const {
+  return state_->dt;
+}
+double ExplicitLiner::time() const {
+  return state_->t;
+}
+std::uint64_t ExplicitLiner::step_count() const {
+  return state_->steps;
+}
+
+void ExplicitLiner::set_frame(const FrameState& frame) {
+  State& s = *state_;
+  s.frame = frame;
+  const double c = std::cos(frame.angle), sn = std::sin(frame.angle);
+  const Vector3& g = frame.gravity;
+  s.frame_gravity = {c * g[0] + sn * g[1], -sn * g[0] + c * g[1], g[2]};
+}
+const FrameState& ExplicitLiner::frame() const {
+  return state_->frame;
+}
+
+void ExplicitLiner::set_surface_forces(const std::vector<double>& forces) {
+  State& s = *state_;
+  if (forces.size() != s.surface_forces.size())
+    throw std::invalid_argument("set_surface_forces: " + std::to_string(s.surface_forces.size()) +
+                                " values (3 per surface vertex) expected, got " +
+                                std::to_string(forces.size()));
+  s.surface_forces = forces;
+  core_->set_surface_forces(forces);
+}
+const std::vector<double>& ExplicitLiner::surface_forces() const {
+  return state_->surface_forces;
+}
+
+namespace {
+
+void raise_if_inverted(
+    const ExplicitLinerSetup& setup, long cell, int q, double t, std::uint64_t step) {
+  if (cell >= 0)
+    throw inverted_cell_error(setup.cell_center[std::size_t(cell)], q, t, step);
+}
+
+}  // namespace
+
+void ExplicitLiner::step() {
+  State& s = *state_;
+  if (!(s.dt > 0.0))
+    throw std::logic_error("ExplicitLiner::step: set_time_step first");
+  int q = -1;
+  raise_if_inverted(s.setup, core_->internal_force(s.setup.options.rayleigh_beta, &q), q, s.t,
+                    s.steps);
+  explicit_detail::StepTerms terms;
+  for (int d = 0; d < 3; ++d)
+    terms.frame.gravity[d] = s.frame_gravity[std::size_t(d)];
+  terms.frame.omega = s.frame.omega;
+  terms.frame.omega_dot = s.frame.omega_dot;
+  terms.dt = s.dt;
+  // v^{n+1/2} = v^{n-1/2} + (dt_{n-1/2} + dt_{n+1/2}) / 2 a^n (a change of step keeps second
+  // order); the first step advances v by dt/2.
+  terms.h = s.started ? 0.5 * (s.dt_previous + s.dt) : 0.5 * s.dt;
+  terms.alpha = s.setup.options.rayleigh_alpha;
+  terms.started = s.started;
+  const std::array<double, 4> powers = core_->advance(terms);
+  const double span = terms.h;
+  s.work.external_work += span * powers[0];
+  s.work.damping_dissipation += span * powers[1];
+  s.work.body_force_work += span * powers[2];
+  s.work.strain += span * powers[3];  // internal work, rubber's share
+  // The counters now run to t_n + dt/2; energies() reports t_n and takes the half step back.
+  for (int k = 0; k < 4; ++k)
+    s.last_power[k] = powers[std::size_t(k)];
+  s.dt_previous = s.dt;
+  ++s.steps_since_start;
+  s.started = true;
+  s.t += s.dt;
+  ++s.steps;
+}
+
+const ContactSurface& ExplicitLiner::contact_surface() const {
+  return state_->setup.surface;
+}
+std::vector<double> ExplicitLiner::surface_positions() const {
+  return core_->surface_values(true);
+}
+std::vector<double> ExplicitLiner::surface_velocities() const {
+  return core_->surface_values(false);
+}
+std::vector<double> ExplicitLiner::displacements() const {
+  std::vector<double> u;
+  core_->download(Core::Field::u, u);
+  return u;
+}
+std::vector<double> ExplicitLiner::velocities() const {
+  std::vector<double> v;
+  core_->download(Core::Field::v, v);
+  return v;
+}
+
+namespace {
+
+/// A nodal field of the reference position, zero in held components, a follower taking its
+/// leader's value.
+std::vector<double> nodal_field(const ExplicitLinerSetup& s,
+                                const std::function<Vector3(const Vector3&)>& field) {
+  std::vector<double> values(3 * s.node_count, 0.0);
+  for (std::size_t n = 0; n < s.node_count; ++n) {
+    const std::size_t from = s.leader[n] >= 0 ? std::size_t(s.leader[n]) : n;
+    const Vector3 val = field(s.reference_position[from]);
+    for (unsigned d = 0; d < 3; ++d)
+      values[3 * n + d] = ((s.held[n] >> d) & 1u) ? 0.0 : val[d];
+  }
+  return values;
+}
+
+}  // namespace
+
+void ExplicitLiner::set_displacement(const std::function<Vector3(const Vector3&)>& field) {
+  State& s = *state_;
+  core_->upload(Core::Field::u, nodal_field(s.setup, field));
+  // The state jumped: the work counters restart, from the strain energy of the new state (taken
+  // when energies are next asked for, so that setting a bad state is not itself an error).
+  s.work = EnergyReport{};
+  for (double& p : s.last_power)
+    p = 0.0;
+  s.strain_reset_pending = true;
+}
+
+void ExplicitLiner::set_velocity(const std::function<Vector3(const Vector3&)>& field) {
+  State& s = *state_;
+  const std::vector<double> v = nodal_field(s.setup, field);
+  core_->upload(Core::Field::v, v);
+  core_->upload(Core::Field::v_previous, v);
+  s.started = false;
+  s.steps_since_start = 0;
+  reset_work_counters();
+}
+
+std::vector<double> ExplicitLiner::internal_force() const {
+  int q = -1;
+  raise_if_inverted(state_->setup, core_->internal_force(0.0, &q), q, state_->t, state_->steps);
+  std::vector<double> f;
+  core_->download(Core::Field::f_int, f);
+  return f;
+}
+
+void ExplicitLiner::evaluate_internal_force(unsigned repetitions) {
+  for (unsigned r = 0; r < repetitions; ++r) {
+    int q = -1;
+    raise_if_inverted(state_->setup, core_->internal_force(0.0, &q), q, state_->t, state_->steps);
+  }
+}
+
+namespace {
+
+double checked_strain_energy(const ExplicitLiner::Core& core,
+                             double back,
+                             double t,
+                             std::uint64_t step) {
+  const double e = core.strain_energy(back);
+  if (!std::isfinite(e))
+    throw InvertedElementError(
+        "liner: the deformation inverts the rubber (det F <= 0) in a cell, "
+        "time " +
+            std::to_string(t) + " s, step " + std::to_string(step),
+        Vector3{0, 0, 0});
+  return e;
+}
+
+}  // namespace
+
+EnergyReport ExplicitLiner::energies() const {
+  const State& s = *state_;
+  EnergyReport e = s.work;
+  // Internal work accumulated in work.strain; the stored strain energy is computed afresh, and the
+  // difference between the two is what stiffness-proportional damping dissipated. The counters
+  // run half a step past t_n: take that half step of every power back.
+  const double back = s.started ? 0.5 * s.dt : 0.0;
+  e.external_work -= back * s.last_power[0];
+  e.damping_dissipation -= back * s.last_power[1];
+  e.body_force_work -= back * s.last_power[2];
+  const double internal_work = s.work.strain - back * s.last_power[3];
+  if (s.strain_reset_pending) {
+    s.strain_reset_pending = false;
+    s.strain_at_reset = checked_strain_energy(*core_, 0.0, s.t, s.steps);
+  }
+  // After a step the state holds u^{n+1} and v^{n+1/2}; the energies are those of step n, with
+  // u^n = u^{n+1} - dt v^{n+1/2} and v^n the mean of the two half-step velocities (right after
+  // the first step, v^0 itself), so that the kinetic and the strain energy belong to one instant.
+  e.strain = checked_strain_energy(*core_, s.started ? s.dt : 0.0, s.t, s.steps);
+  e.kinetic = core_->kinetic_energy(!s.started ? 0 : s.steps_since_start == 1 ? 1 : 2);
+  e.damping_dissipation += internal_work - (e.strain - s.strain_at_reset);
+  return e;
+}
+
+void ExplicitLiner::reset_work_counters() {
+  State& s = *state_;
+  s.work = EnergyReport{};
+  for (double& p : s.last_power)
+    p = 0.0;
+  s.strain_reset_pending = false;
+  s.strain_at_reset = energies().strain;
+}
+
+}  // namespace tumbler::structure

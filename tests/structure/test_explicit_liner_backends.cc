@@ -1,0 +1,123 @@
+// The explicit liner's backends: a run the same bit for bit on any thread count, an inverted cell
+// named with the state kept, bad input, and the CUDA backend against the CPU one where a device is
+// present (the deal.II comparisons are in test_explicit_liner.cc). Needs no deal.II.
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "explicit_liner_test_fields.h"
+
+namespace tumbler::structure {
+namespace {
+
+using testing::block_mesh;
+using testing::coarse_liner;
+using testing::expect_close;
+using testing::pilot_materials;
+using testing::test_displacement;
+using testing::test_surface_forces;
+using testing::test_velocity;
+
+TEST(ExplicitLiner, ARunIsTheSameBitForBitOnAnyThreadCount) {
+  const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
+  StructureOptions o;
+  o.rayleigh_alpha = 30;
+  std::vector<std::vector<double>> u;
+  std::vector<double> work;
+  const int threads = omp_get_max_threads();
+  for (int t : {1, std::max(2, threads)}) {
+    omp_set_num_threads(t);
+    ExplicitLiner liner(mesh, pilot_materials(), o);
+    liner.set_frame(FrameState{0.2, 2.0, 0.0, {0, -9.81, 0}});
+    liner.set_velocity(test_velocity);
+    liner.set_surface_forces(test_surface_forces(liner.contact_surface()));
+    liner.set_time_step(0.9 * liner.critical_time_step());
+    for (int s = 0; s < 60; ++s)
+      liner.step();
+    u.push_back(liner.displacements());
+    work.push_back(liner.energies().external_work);
+  }
+  omp_set_num_threads(threads);
+  EXPECT_EQ(u[0], u[1]);
+  EXPECT_EQ(work[0], work[1]);
+}
+
+TEST(ExplicitLiner, AnInvertedCellIsNamedAndTheStateKept) {
+  const meshes::HexMesh mesh = block_mesh(0.1, 0.06, 0.05, 5, 4, 3, 0.0);
+  StructureOptions o;
+  ExplicitLiner liner(mesh, pilot_materials(), o);
+  // Fold the block's far half through itself along x.
+  liner.set_displacement([](const Vector3& X) {
+    return Vector3{X[0] > 0.05 ? -2.5 * (X[0] - 0.05) : 0.0, 0, 0};
+  });
+  liner.set_time_step(0.5 * liner.critical_time_step());
+  const std::vector<double> before = liner.displacements();
+  try {
+    liner.step();
+    FAIL() << "no InvertedElementError";
+  } catch (const InvertedElementError& e) {
+    EXPECT_NE(std::string(e.what()).find("inverts the rubber"), std::string::npos) << e.what();
+    EXPECT_GT(e.where()[0], 0.04);  // a cell of the folded half (or the one it starts in)
+  }
+  EXPECT_EQ(liner.displacements(), before);
+  EXPECT_EQ(liner.step_count(), 0u);
+}
+
+TEST(ExplicitLiner, BadInputIsNamed) {
+  meshes::HexMesh empty;
+  EXPECT_THROW(ExplicitLiner(empty, pilot_materials(), StructureOptions{}), std::invalid_argument);
+  StructureOptions o;
+  o.time_step_safety = 1.5;
+  try {
+    ExplicitLiner(coarse_liner(), pilot_materials(), o);
+    FAIL() << "no error for Structure/Time step safety";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("Structure/Time step safety"), std::string::npos);
+  }
+  if (!explicit_liner_cuda_available()) {
+    EXPECT_THROW(ExplicitLiner(coarse_liner(), pilot_materials(), StructureOptions{},
+                               execution::Backend::cuda),
+                 std::invalid_argument);
+  }
+}
+
+// ---- The CUDA backend against the CPU (skips without a device) ---------------------------------
+
+TEST(ExplicitLinerGpu, ForcesAndHundredStepsAreTheCpus) {
+  if (!explicit_liner_cuda_available())
+    GTEST_SKIP() << "no CUDA device";
+  const meshes::HexMesh mesh = coarse_liner(0.03, 0.06, 3);
+  for (const AxialConstraint axial : {AxialConstraint::plane_strain, AxialConstraint::periodic}) {
+    StructureOptions o;
+    o.axial = axial;
+    o.rayleigh_alpha = 30;
+    o.rayleigh_beta = axial == AxialConstraint::plane_strain ? 1e-6 : 0.0;
+    ExplicitLiner cpu(mesh, pilot_materials(), o, execution::Backend::cpu);
+    ExplicitLiner gpu(mesh, pilot_materials(), o, execution::Backend::cuda);
+    for (ExplicitLiner* l : {&cpu, &gpu}) {
+      l->set_frame(FrameState{0.7, 2.1, 0.3, {0, -9.81, 0}});
+      l->set_displacement(test_displacement);
+      l->set_velocity(test_velocity);
+      l->set_surface_forces(test_surface_forces(l->contact_surface()));
+    }
+    expect_close(cpu.internal_force(), gpu.internal_force(), 1e-12, 1.0, "gpu_internal_force");
+    const double dt = 0.8 * cpu.critical_time_step();
+    cpu.set_time_step(dt);
+    gpu.set_time_step(dt);
+    for (int s = 0; s < 100; ++s) {
+      cpu.step();
+      gpu.step();
+    }
+    expect_close(cpu.displacements(), gpu.displacements(), 1e-12, 1e-5, "gpu_displacement");
+    const EnergyReport a = cpu.energies(), b = gpu.energies();
+    EXPECT_NEAR(a.kinetic + a.strain, b.kinetic + b.strain, 1e-10 * (a.kinetic + a.strain));
+    EXPECT_NEAR(a.external_work, b.external_work, 1e-10 * std::abs(a.external_work) + 1e-15);
+  }
+}
+
+}  // namespace
+}  // namespace tumbler::structure
