@@ -513,6 +513,25 @@ void LinerModel::set_velocity(const std::function<Vector3(const Vector3&)>& fiel
   reset_work_counters();
 }
 
+void LinerModel::set_state(const std::vector<double>& u, const std::vector<double>& v) {
+  Impl& m = *impl_;
+  const std::size_t n = 3 * std::size_t(m.mesh_vertex_count);
+  if (u.size() != n || v.size() != n)
+    throw std::invalid_argument("LinerModel::set_state: " + std::to_string(n) +
+                                " values (3 per mesh vertex) expected, got " +
+                                std::to_string(u.size()) + " and " + std::to_string(v.size()));
+  for (std::uint32_t vtx = 0; vtx < m.mesh_vertex_count; ++vtx) {
+    const int k = m.node_of_mesh_vertex[vtx];
+    if (k < 0)
+      continue;
+    for (unsigned d = 0; d < 3; ++d) {
+      const unsigned i = m.nodes[std::size_t(k)].dof[d];
+      m.u.local_element(i) = u[3 * vtx + d];
+      m.v.local_element(i) = v[3 * vtx + d];
+    }
+  }
+}
+
 std::vector<double> LinerModel::internal_force(InternalForceMethod method, bool assembled) const {
   const Impl& m = *impl_;
   DistributedVector out(m.partitioner);

@@ -18,6 +18,7 @@
 #include "tumbler/coupling/case/liner_mesh.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
 #include "tumbler/meshes/gmsh_io.h"
+#include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling {
@@ -146,7 +147,7 @@ TEST(CoupledExchange, BallOnADeformableLifterConservesMomentumEveryExchange) {
   // What the ball kept plus what the rubber holds never exceeds what it brought.
   const double brought = 0.5 * ball_momentum * v;
   const double kept = 0.5 * ball_momentum / v * soft.rebound_speed * soft.rebound_speed;
-  const structure::EnergyReport e = sys.coupler->model().energies();
+  const structure::EnergyReport e = sys.coupler->liner().energies();
   std::printf(
       "  n = %d charge steps of %.3e s per exchange; ball brought %.4g J, kept %.4g J, rubber "
       "holds %.4g J\n",
@@ -160,13 +161,15 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
       dir, "at_rest",
       small_mill(dir.file("out"), "subsection Structure\n  set Rayleigh alpha = 300\nend\n"));
   CoupledSystem sys = coupled_system(c);
-  structure::LinerModel& liner = sys.coupler->model();
-  // The liner under its own weight alone: the reaction it puts on the shell without charge.
-  structure::FrameState frame;
-  liner.set_frame(frame);
-  liner.set_surface_forces(std::vector<double>(3 * liner.contact_surface().vertex_count(), 0.0));
-  liner.solve_static();
-  const structure::Vector3 own_weight = liner.bolted_face_reaction();
+  // The liner under its own weight alone (the deal.II model's static solve): the reaction it puts
+  // on the shell without charge.
+  structure::LinerModel& statics = sys.coupler->model();
+  statics.set_frame(structure::FrameState{});
+  statics.set_surface_forces(
+      std::vector<double>(3 * statics.contact_surface().vertex_count(), 0.0));
+  statics.solve_static();
+  const structure::Vector3 own_weight = statics.bolted_face_reaction();
+  const structure::ExplicitLiner& liner = sys.coupler->liner();
 
   auto solver = charge::make_charge_solver(sys.model.setup, charge::Backend::cpu);
   const int n = sys.coupler->plan().charge_steps_per_exchange;
@@ -185,7 +188,8 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
       mean_forces[i] += f[i] / window;
       dynamic_positions[i] += x[i] / window;
     }
-    const structure::Vector3 b = liner.bolted_face_reaction();
+    sys.coupler->sync_measures();
+    const structure::Vector3 b = statics.bolted_face_reaction();
     for (int k = 0; k < 3; ++k)
       reaction[k] += b[k] / window;
   }
@@ -202,9 +206,9 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
 
   // The settled liner (time-averaged) against a static solve under the same time-averaged
   // contact forces.
-  liner.set_surface_forces(mean_forces);
-  liner.solve_static();
-  const std::vector<double> static_positions = liner.surface_positions();
+  statics.set_surface_forces(mean_forces);
+  statics.solve_static();
+  const std::vector<double> static_positions = statics.surface_positions();
   const structure::ContactSurface& s = liner.contact_surface();
   double largest = 0, worst = 0;
   for (std::size_t i = 0; i < s.vertex_count(); ++i) {

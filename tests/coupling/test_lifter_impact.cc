@@ -92,6 +92,7 @@ Impact strike_lifter(const Case& c, const std::vector<Ball>& balls) {
     if (f > 0) {
       ++touching;
       out.peak_force = std::max(out.peak_force, f);
+      coupler.sync_measures();
       out.smallest_volume_ratio = std::min(out.smallest_volume_ratio,
                                            coupler.model().stress_summary().smallest_volume_ratio);
     }

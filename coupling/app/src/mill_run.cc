@@ -346,6 +346,7 @@ void MillRun::loop() {
     if (full_speed && !steady_)
       start_full_speed();
     if (coupled && step == next_sensor) {
+      liner_.coupler->sync_measures();
       sensors_->sample(solver_->time(), solver_->shell_angle());
       next_sensor += sch.sensor_sample_steps();
     }
@@ -439,6 +440,7 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
 void MillRun::write_frame() {
   if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
     wear_->add(solver_->take_wall_wear());
+    coupler->sync_measures();
     frames_->write_deformable_liner(solver_->time(), coupler->model(), liner_.wall, *wear_);
   } else {
     frames_->write_rigid_liner(solver_->time(), m_.walls, solver_->shell_angle());

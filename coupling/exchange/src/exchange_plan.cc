@@ -9,7 +9,7 @@
 #include "tumbler/charge/contact_force.h"
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/meshes/angle_convention.h"
-#include "tumbler/structure/liner_model.h"
+#include "tumbler/structure/explicit/explicit_liner.h"
 
 namespace tumbler::coupling::exchange {
 namespace {
@@ -52,7 +52,9 @@ VertexContactLoad ball_liner_contact_load(const cases::Case& c, const cases::Mil
 }
 
 /// The user's n: checked against the stable step with the mass the limit allows.
-void plan_user_choice(const cases::Case& c, const structure::LinerModel& model, ExchangePlan& p) {
+void plan_user_choice(const cases::Case& c,
+                      const structure::ExplicitLiner& model,
+                      ExchangePlan& p) {
   const unsigned user_n = c.coupling.charge_steps_per_exchange;
   const double budget = c.coupling.added_mass_limit * p.liner_mass;
   p.reason = ExchangePlan::Reason::user_choice;
@@ -88,7 +90,7 @@ void plan_user_choice(const cases::Case& c, const structure::LinerModel& model, 
 /// mass added to the contact-surface vertices that need it when the budget allows, else with the
 /// charge stepping at the largest step the budget makes stable.
 void plan_one_step_per_exchange(const cases::Case& c,
-                                const structure::LinerModel& model,
+                                const structure::ExplicitLiner& model,
                                 ExchangePlan& p) {
   const double budget = c.coupling.added_mass_limit * p.liner_mass;
   auto needed_mass = [&](double dt) {
@@ -125,7 +127,7 @@ void plan_one_step_per_exchange(const cases::Case& c,
 
 ExchangePlan plan_exchange(const cases::Case& c,
                            const cases::MillModel& mm,
-                           const structure::LinerModel& model) {
+                           const structure::ExplicitLiner& model) {
   ExchangePlan p;
   p.charge_time_step = mm.setup.time_step;
   const VertexContactLoad law = ball_liner_contact_load(c, mm);

@@ -7,6 +7,7 @@
 
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/liner_mesh.h"
+#include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling::exchange {
@@ -52,6 +53,7 @@ LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh
   try {
     model_ = std::make_unique<structure::LinerModel>(mesh_, c.structure.materials, options,
                                                      MPI_COMM_WORLD);
+    liner_ = std::make_unique<structure::ExplicitLiner>(mesh_, c.structure.materials, options);
   } catch (const std::invalid_argument& e) {
     // The periodic ties' own checks (faces that do not match node for node, several ranks).
     const std::string what = e.what();
@@ -72,14 +74,23 @@ LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh
 LinerCoupler::~LinerCoupler() = default;
 
 std::uint64_t LinerCoupler::dof_count() const {
-  return model_->dof_count();
+  return liner_->dof_count();
 }
 std::uint64_t LinerCoupler::cell_count() const {
-  return model_->cell_count();
+  return liner_->cell_count();
 }
 
 ExchangePlan LinerCoupler::plan_exchange(const cases::MillModel& model) const {
-  return exchange::plan_exchange(case_, model, *model_);
+  return exchange::plan_exchange(case_, model, *liner_);
+}
+
+void LinerCoupler::sync_measures() {
+  if (liner_->step_count() == synced_step_)
+    return;
+  model_->set_state(liner_->displacements(), liner_->velocities());
+  model_->set_frame(liner_->frame());
+  model_->set_surface_forces(liner_->surface_forces());
+  synced_step_ = liner_->step_count();
 }
 
 void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {
@@ -90,9 +101,13 @@ void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {
   // The model's stable mass carries its own hair of margin against round-off in the critical
   // step's closed form (LinerModel::scale_contact_surface_mass), so dt_s is asked for as it is.
   added_mass_ =
-      plan.adds_mass() ? model_->scale_contact_surface_mass(plan.structure_time_step, k, c) : 0.0;
-  stable_time_step_ = case_.structure.options.time_step_safety * model_->critical_time_step(k, c);
-  model_->set_time_step(plan.structure_time_step, k, c);
+      plan.adds_mass() ? liner_->scale_contact_surface_mass(plan.structure_time_step, k, c) : 0.0;
+  // The deal.II model carries the same masses: its reactions and static solves see the body
+  // forces the steps do.
+  if (plan.adds_mass())
+    model_->scale_contact_surface_mass(plan.structure_time_step, k, c);
+  stable_time_step_ = case_.structure.options.time_step_safety * liner_->critical_time_step(k, c);
+  liner_->set_time_step(plan.structure_time_step, k, c);
   const std::size_t liner_vertices = wall_.vertex_count();
   fixed_vertices_.assign(mm.setup.wall_vertex.begin() + std::ptrdiff_t(liner_vertices),
                          mm.setup.wall_vertex.end());
@@ -100,8 +115,8 @@ void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {
 
 void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double omega_dot) {
   auto t0 = Clock::now();
-  const std::vector<double> x = model_->surface_positions();
-  const std::vector<double> v = model_->surface_velocities();
+  const std::vector<double> x = liner_->surface_positions();
+  const std::vector<double> v = liner_->surface_velocities();
   const std::size_t nv = wall_.vertex_count();
   positions_.resize(nv + fixed_vertices_.size());
   velocities_.assign(positions_.size(), charge::Vec3{0, 0, 0});
@@ -130,7 +145,7 @@ void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double o
     forces_[3 * i + 1] = impulse_[i].y / duration;
     forces_[3 * i + 2] = impulse_[i].z / duration;
   }
-  model_->set_surface_forces(forces_);
+  liner_->set_surface_forces(forces_);
   last_ = ExchangeImpulse{};
   for (std::size_t i = 0; i < nv; ++i) {
     last_.given_by_charge[0] += impulse_[i].x;
@@ -147,13 +162,13 @@ void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double o
   frame.omega_dot = omega_dot;
   frame.gravity = gravity_;
   frame.angle = angle0;
-  model_->set_frame(frame);
-  model_->step();
+  liner_->set_frame(frame);
+  liner_->step();
   timers_.structure += seconds_since(t0);
 }
 
 LinerEnergy LinerCoupler::energy() const {
-  const structure::EnergyReport e = model_->energies();
+  const structure::EnergyReport e = liner_->energies();
   return {e.kinetic + e.strain, e.external_work, e.damping_dissipation, e.body_force_work};
 }
 

@@ -175,6 +175,10 @@ class LinerModel {
   /// Sets u (and v) from fields of the reference position; constrained components are left zero.
   void set_displacement(const std::function<Vector3(const Vector3&)>& u);
   void set_velocity(const std::function<Vector3(const Vector3&)>& v);
+  /// Takes the state of an explicit run made elsewhere (ExplicitLiner, which steps the coupled
+  /// run): u and v^{n+1/2}, 3 per mesh vertex, so that the sensors, stresses and output read it.
+  /// The time, step count and work counters stay this model's own.
+  void set_state(const std::vector<double>& u, const std::vector<double>& v);
 
   // ---- Measures -------------------------------------------------------------------------------
   /// Builds the sensor for a definition (nearest vertices, the base in the tip's axial layer;

@@ -9,7 +9,7 @@
 #include "tumbler/coupling/case/case_parameters.h"
 
 namespace tumbler::structure {
-class LinerModel;
+class ExplicitLiner;
 }
 
 namespace tumbler::coupling::exchange {
@@ -44,6 +44,6 @@ struct ExchangePlan {
 /// and the largest n allowed when a user's n is too large. Changes nothing.
 ExchangePlan plan_exchange(const cases::Case& c,
                            const cases::MillModel& model,
-                           const structure::LinerModel& liner);
+                           const structure::ExplicitLiner& liner);
 
 }  // namespace tumbler::coupling::exchange

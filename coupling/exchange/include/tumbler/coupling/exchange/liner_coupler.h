@@ -15,6 +15,10 @@
 /// (exchange_plan.h); m = 1 always: holding a contact force over several structure steps let
 /// the surface nodes' contact mode grow until cells inverted.
 ///
+/// The liner's two models: the explicit liner (structure/explicit, no deal.II) takes the steps;
+/// the deal.II model (LinerModel) holds the sensors, stresses and output, and takes the explicit
+/// liner's state when they are read (sync_measures).
+///
 /// Axial treatment: a periodic charge slice meets a plane-strain liner slice (u_z = 0 on both
 /// axial faces, a slice of a long liner loaded alike along the axis); a charge between end walls
 /// meets a liner of the same length whose axial faces are as Structure/Axial says.
@@ -32,7 +36,8 @@
 
 namespace tumbler::structure {
 class LinerModel;
-}
+class ExplicitLiner;
+}  // namespace tumbler::structure
 
 namespace tumbler::coupling::exchange {
 
@@ -93,13 +98,23 @@ class LinerCoupler {
   LinerEnergy energy() const;
   CouplingTimers timers() const { return timers_; }
 
-  /// The liner model itself, for sensors, output and measures beyond the exchange.
+  /// The explicit liner that takes the steps: the state, surface forces, energies.
+  structure::ExplicitLiner& liner() { return *liner_; }
+  const structure::ExplicitLiner& liner() const { return *liner_; }
+  /// The deal.II model of the same liner, for sensors, stresses, output and static solves: its
+  /// state is the explicit liner's as of the last sync_measures().
   structure::LinerModel& model() { return *model_; }
   const structure::LinerModel& model() const { return *model_; }
+  /// Gives model() the explicit liner's current displacement, velocity, frame and surface forces
+  /// (nothing when it has them already). Call before reading sensors, stresses or reactions or
+  /// writing the liner's frame.
+  void sync_measures();
 
  private:
   meshes::HexMesh mesh_;
   std::unique_ptr<structure::LinerModel> model_;
+  std::unique_ptr<structure::ExplicitLiner> liner_;
+  std::uint64_t synced_step_ = 0;  ///< the explicit liner's step count at the last sync
   meshes::SurfaceMesh wall_;
   cases::Case case_;
   ExchangePlan plan_;
