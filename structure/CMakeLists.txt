@@ -1,7 +1,7 @@
 # structure/: the rubber liner.
 # - tumbler_structure_material: the material laws on 3x3 tensors, the cell kernels (kernel/:
 #   hex_cell_kernel.h, cell_lanes.h, volume_power.h; host and device), and what both liner models
-#   share (liner_types.h, liner_mesh_topology.h, explicit_step_checks.h). Plain C++; the laws and
+#   share (liner_types.h, liner_mesh_topology.h, explicit_step_rules.h). Plain C++; the laws and
 #   kernels include each other's headers, so this one target carries both folders.
 # - tumbler_structure_explicit (explicit/): the explicit time loop from the hex mesh over the
 #   execution policies, CPU and CUDA; needs Eigen (the cells' eigenvalue bound), no deal.II.
@@ -10,7 +10,7 @@ add_library(tumbler_structure_material STATIC
   src/hyperelastic_material.cc
   src/liner_types.cc
   src/liner_mesh_topology.cc
-  src/explicit_step_checks.cc
+  src/explicit_step_rules.cc
 )
 target_include_directories(tumbler_structure_material PUBLIC include kernel/include)
 target_compile_features(tumbler_structure_material PUBLIC cxx_std_17)

@@ -16,6 +16,7 @@
 
 #include "liner_model_impl.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
+#include "tumbler/structure/explicit_step_rules.h"
 
 namespace tumbler::structure {
 
@@ -228,33 +229,24 @@ double LinerModel::Impl::strain_energy_of(const DistributedVector& uu) const {
 
 EnergyReport LinerModel::energies() const {
   const Impl& m = *impl_;
-  EnergyReport e = m.work;
-  // Internal work accumulated in work.strain; the stored strain energy is computed afresh, and the
-  // difference between the two is what stiffness-proportional damping dissipated.
-  // The counters run half a step past t_n: take that half step of every power back.
-  const double back = m.started ? 0.5 * m.dt : 0.0;
-  e.external_work -= back * m.last_power[0];
-  e.damping_dissipation -= back * m.last_power[1];
-  e.body_force_work -= back * m.last_power[2];
-  const double internal_work = m.work.strain - back * m.last_power[3];
-  // After a step the state holds u^{n+1} and v^{n+1/2}; the energies are those of step n, with
-  // u^n = u^{n+1} - dt v^{n+1/2} and v^n the mean of the two half-step velocities, so that the
-  // kinetic and the strain energy belong to the same instant.
   if (m.strain_reset_pending) {
     m.strain_reset_pending = false;
     m.strain_at_reset = m.strain_energy_of(m.u);
   }
+  // After a step the state holds u^{n+1} and v^{n+1/2}; the energies are those of step n, with
+  // u^n = u^{n+1} - dt v^{n+1/2} and v^n the mean of the two half-step velocities (right after the
+  // first step, v^0 itself), so that the kinetic and the strain energy belong to one instant.
+  double strain;
   if (m.started) {
     DistributedVector un(m.u);
     un.add(-m.dt, m.v);
-    e.strain = m.strain_energy_of(un);
+    strain = m.strain_energy_of(un);
   } else {
-    e.strain = m.strain_energy_of(m.u);
+    strain = m.strain_energy_of(m.u);
   }
   double kinetic = 0.0;
   for (const OwnedNode& node : m.nodes)
     for (unsigned d = 0; d < 3; ++d) {
-      // v^n: the mean of the half-step velocities; right after the first step, v^0 itself.
       const double vn =
           !m.started ? m.v.local_element(node.dof[d])
           : m.steps_since_start == 1
@@ -262,9 +254,8 @@ EnergyReport LinerModel::energies() const {
               : 0.5 * (m.v.local_element(node.dof[d]) + m.v_previous.local_element(node.dof[d]));
       kinetic += 0.5 * node.mass * vn * vn;
     }
-  e.kinetic = m.sum_over_ranks(kinetic);
-  e.damping_dissipation += internal_work - (e.strain - m.strain_at_reset);
-  return e;
+  return energies_at_step(m.work, m.last_power, m.started ? 0.5 * m.dt : 0.0, strain,
+                          m.strain_at_reset, m.sum_over_ranks(kinetic));
 }
 
 void LinerModel::reset_work_counters() {

@@ -16,7 +16,7 @@
 
 #include "liner_model_impl.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
-#include "tumbler/structure/explicit_step_checks.h"
+#include "tumbler/structure/explicit_step_rules.h"
 
 namespace tumbler::structure {
 
@@ -216,32 +216,17 @@ double LinerModel::Impl::surface_mass_deficit(
     double contact_stiffness,
     double contact_damping,
     std::vector<std::pair<std::size_t, double>>* raise) const {
-  const double dt_bare = dt / options.time_step_safety;
-  double deficit = 0.0;
-  bool interior_unstable = false;
-  for (std::size_t n = 0; n < nodes.size(); ++n) {
-    const NodeOscillator o =
-        node_oscillator(nodes[n], node_on_surface[n], contact_stiffness, contact_damping);
-    if (!node_on_surface[n]) {
-      // Only the contact surface gets mass: a node inside must be stable at dt as it is.
-      interior_unstable =
-          interior_unstable || central_difference_critical_step(o, nodes[n].mass) < dt_bare;
-      continue;
-    }
-    // A hair above the closed form, so that round-off in the critical step's own closed form
-    // cannot put dt above it once the mass is set.
-    const double stable_mass = central_difference_stable_mass(o, dt_bare) * (1 + 1e-12);
-    if (!std::isfinite(stable_mass)) {
-      interior_unstable = true;
-    } else if (nodes[n].mass < stable_mass) {
-      deficit += stable_mass - nodes[n].mass;
-      if (raise)
-        raise->emplace_back(n, stable_mass);
-    }
-  }
-  if (Utilities::MPI::max(interior_unstable ? 1 : 0, comm) > 0)
+  SurfaceMassDeficit d = structure::surface_mass_deficit(
+      nodes.size(), dt / options.time_step_safety, [&](std::size_t n) {
+        return ScaledNode{
+            nodes[n].mass, node_on_surface[n] != 0,
+            node_oscillator(nodes[n], node_on_surface[n], contact_stiffness, contact_damping)};
+      });
+  if (Utilities::MPI::max(d.interior_unstable ? 1 : 0, comm) > 0)
     return std::numeric_limits<double>::infinity();
-  return Utilities::MPI::sum(deficit, comm);
+  if (raise)
+    *raise = std::move(d.raise);
+  return Utilities::MPI::sum(d.deficit, comm);
 }
 
 double LinerModel::contact_surface_mass_needed(double dt,

@@ -273,6 +273,13 @@ TEST(CoupledRun, BadSensorsAndMismatchedMeshesAreClearErrors) {
       read_text(dir, "stress_outside",
                 small_mill(out, "subsection Sensors\n  set Stress points = 0:0.2\nend\n")));
   EXPECT_NE(e.find("Sensors/Stress points"), std::string::npos) << e;
+  // The liner on a CUDA device where there is none.
+  if (!structure::explicit_liner_cuda_available()) {
+    e = run_error(read_text(dir, "no_device",
+                            small_mill(out, "subsection Structure\n  set Backend = cuda\nend\n")));
+    EXPECT_NE(e.find("Structure/Backend"), std::string::npos) << e;
+    EXPECT_NE(e.find("CUDA device"), std::string::npos) << e;
+  }
   // A .msh of another liner (lifters 0.03 m high) under this case's profile (0.04 m).
   const Case other = read_text(
       dir, "other_liner", small_mill(out, "subsection Liner\n  set Lifter height = 0.03\nend\n"));

@@ -27,6 +27,7 @@
 #include "tumbler/coupling/io/run_results.h"
 #include "tumbler/coupling/io/series_stream.h"
 #include "tumbler/meshes/angle_convention.h"
+#include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_model.h"
 
 #ifndef TUMBLER_VERSION
@@ -152,8 +153,7 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
   } catch (const cases::CaseError& e) {
     throw case_input_error(c, e);
   }
-  if (c.run.backend == "cuda" || (c.run.backend == "auto" && charge::cuda_device_available()))
-    backend_ = charge::Backend::cuda;
+  backend_ = cases::chosen_backend(c.run.backend, charge::cuda_device_available());
   schedule_.emplace(c, m_.setup.time_step, m_.omega,
                     liner_.coupler ? liner_.coupler->plan().charge_steps_per_exchange : 1,
                     bool(liner_.coupler));
@@ -226,6 +226,9 @@ void MillRun::print_setup() const {
       plan.structure_time_step, coupler->stable_structure_time_step(), plan.contact_stiffness,
       plan.contact_damping, plan.charge_steps_per_exchange);
   std::printf("  exchange: %s\n", plan.why.c_str());
+  std::printf("  liner steps on the %s (Structure/Backend = %s)\n",
+              coupler->liner().backend() == execution::Backend::cuda ? "CUDA device" : "CPU",
+              c_.structure.backend.c_str());
   if (coupler->added_mass() > 0)
     std::printf(
         "  selective mass scaling: %.4g kg added to the contact-surface vertices, %.2f%% of the "

@@ -109,6 +109,9 @@ void declare_structure_options(ParameterHandler& prm) {
       "periodic: the back face moves with the front face, node for node (a slice under a "
       "periodic charge; explicit coupled runs on one rank); automatic: periodic in a coupled run "
       "of a periodic charge slice, plane strain otherwise.");
+  prm.declare_entry("Backend", "auto", Selection("auto|cpu|cuda"),
+                    "Where a coupled run steps the liner (the explicit liner): auto takes the "
+                    "charge's (Charge/Backend).");
   prm.declare_entry(
       "Internal force", "cell loop", Selection("cell loop|matrix-free"),
       "Explicit internal-force evaluation; both agree to round-off (see the benchmark).");
@@ -323,6 +326,9 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
   s.materials = {rubber, rubber, parse_insert(prm)};
   parse_liner_mesh(prm, slice_length, full_length, s);
   s.axial_automatic = parse_structure_options(prm, s.options);
+  prm.enter_subsection("Structure");
+  s.backend = prm.get("Backend");
+  prm.leave_subsection();
   parse_liner_load(prm, s.load);
   parse_sensors(prm, s);
   return s;

@@ -12,6 +12,11 @@
 
 namespace tumbler::coupling::cases {
 
+execution::Backend chosen_backend(const std::string& choice, bool device_available) {
+  return choice == "cuda" || (choice == "auto" && device_available) ? execution::Backend::cuda
+                                                                    : execution::Backend::cpu;
+}
+
 using dealii::ParameterHandler;
 using dealii::Patterns::Bool;
 using dealii::Patterns::Double;

@@ -29,6 +29,18 @@ meshes::SurfaceMesh surface_of(const structure::ContactSurface& s) {
   return m;
 }
 
+/// Structure/Backend, auto taking the charge's (Charge/Backend) choice.
+execution::Backend liner_backend(const cases::Case& c) {
+  const std::string& choice = c.structure.backend == "auto" ? c.run.backend : c.structure.backend;
+  const execution::Backend b =
+      cases::chosen_backend(choice, structure::explicit_liner_cuda_available());
+  if (b == execution::Backend::cuda && !structure::explicit_liner_cuda_available())
+    throw cases::CaseError(c.structure.backend == "auto" ? "Charge/Backend" : "Structure/Backend",
+                           "cuda asks for a CUDA device, and this build or machine has none "
+                           "(allowed: auto, cpu, cuda)");
+  return b;
+}
+
 }  // namespace
 
 LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh(c)), case_(c) {
@@ -53,7 +65,8 @@ LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh
   try {
     model_ = std::make_unique<structure::LinerModel>(mesh_, c.structure.materials, options,
                                                      MPI_COMM_WORLD);
-    liner_ = std::make_unique<structure::ExplicitLiner>(mesh_, c.structure.materials, options);
+    liner_ = std::make_unique<structure::ExplicitLiner>(mesh_, c.structure.materials, options,
+                                                        liner_backend(c));
   } catch (const std::invalid_argument& e) {
     // The periodic ties' own checks (faces that do not match node for node, several ranks).
     const std::string what = e.what();

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "explicit_liner_core.h"
-#include "tumbler/structure/explicit_step_checks.h"
+#include "tumbler/structure/explicit_step_rules.h"
 
 namespace tumbler::structure {
 
@@ -111,37 +111,17 @@ double ExplicitLiner::critical_time_step(double contact_stiffness, double contac
 
 namespace {
 
-/// The mass the contact-surface nodes lack for stability at dt (LinerModel's rule), or infinity
-/// when a node inside is unstable at dt; with raise, each node to scale and its stable mass.
-template <class Oscillator>
-double surface_mass_deficit(const ExplicitLinerSetup& s,
-                            double dt,
-                            const Oscillator& oscillator,
-                            std::vector<std::pair<std::size_t, double>>* raise) {
-  const double dt_bare = dt / s.options.time_step_safety;
-  double deficit = 0.0;
-  for (std::size_t n = 0; n < s.node_count; ++n) {
-    if (!(s.mass[n] > 0.0))
-      continue;
-    const NodeOscillator o = oscillator(n);
-    if (s.surface_vertex_of_node[n] < 0) {
-      // Only the contact surface gets mass: a node inside must be stable at dt as it is.
-      if (central_difference_critical_step(o, s.mass[n]) < dt_bare)
-        return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    // A hair above the closed form, so that round-off in the critical step's own closed form
-    // cannot put dt above it once the mass is set.
-    const double stable_mass = central_difference_stable_mass(o, dt_bare) * (1 + 1e-12);
-    if (!std::isfinite(stable_mass))
-      return std::numeric_limits<double>::infinity();
-    if (s.mass[n] < stable_mass) {
-      deficit += stable_mass - s.mass[n];
-      if (raise)
-        raise->emplace_back(n, stable_mass);
-    }
-  }
-  return deficit;
+/// The contact surface's mass scaling (explicit_step_rules.h) of the setup's nodes.
+SurfaceMassDeficit mass_deficit(const ExplicitLinerSetup& s,
+                                double dt,
+                                double contact_stiffness,
+                                double contact_damping) {
+  return surface_mass_deficit(s.node_count, dt / s.options.time_step_safety, [&](std::size_t n) {
+    const bool surface = s.surface_vertex_of_node[n] >= 0;
+    return ScaledNode{s.mass[n], surface,
+                      node_oscillator(s.cell_stiffness[n], s.options, surface, contact_stiffness,
+                                      contact_damping)};
+  });
 }
 
 }  // namespace
@@ -149,10 +129,8 @@ double surface_mass_deficit(const ExplicitLinerSetup& s,
 double ExplicitLiner::contact_surface_mass_needed(double dt,
                                                   double contact_stiffness,
                                                   double contact_damping) const {
-  const State& s = *state_;
-  return surface_mass_deficit(
-      s.setup, dt,
-      [&](std::size_t n) { return s.oscillator(n, contact_stiffness, contact_damping); }, nullptr);
+  const SurfaceMassDeficit d = mass_deficit(state_->setup, dt, contact_stiffness, contact_damping);
+  return d.interior_unstable ? std::numeric_limits<double>::infinity() : d.deficit;
 }
 
 double ExplicitLiner::scale_contact_surface_mass(double dt,
@@ -161,17 +139,14 @@ double ExplicitLiner::scale_contact_surface_mass(double dt,
   State& s = *state_;
   if (s.started)
     throw std::logic_error("ExplicitLiner::scale_contact_surface_mass: only before the first step");
-  std::vector<std::pair<std::size_t, double>> raise;
-  const double added = surface_mass_deficit(
-      s.setup, dt,
-      [&](std::size_t n) { return s.oscillator(n, contact_stiffness, contact_damping); }, &raise);
-  if (!std::isfinite(added))
+  const SurfaceMassDeficit d = mass_deficit(s.setup, dt, contact_stiffness, contact_damping);
+  if (d.interior_unstable)
     throw interior_time_step_error(dt, s.setup.options.time_step_safety * critical_time_step());
-  for (const auto& [n, stable_mass] : raise)
+  for (const auto& [n, stable_mass] : d.raise)
     s.setup.mass[n] = stable_mass;
-  s.added_mass += added;
+  s.added_mass += d.deficit;
   core_->set_masses(s.setup.mass);
-  return added;
+  return d.deficit;
 }
 
 double ExplicitLiner::mass() const {
@@ -365,15 +340,6 @@ double checked_strain_energy(const ExplicitLiner::Core& core,
 
 EnergyReport ExplicitLiner::energies() const {
   const State& s = *state_;
-  EnergyReport e = s.work;
-  // Internal work accumulated in work.strain; the stored strain energy is computed afresh, and the
-  // difference between the two is what stiffness-proportional damping dissipated. The counters
-  // run half a step past t_n: take that half step of every power back.
-  const double back = s.started ? 0.5 * s.dt : 0.0;
-  e.external_work -= back * s.last_power[0];
-  e.damping_dissipation -= back * s.last_power[1];
-  e.body_force_work -= back * s.last_power[2];
-  const double internal_work = s.work.strain - back * s.last_power[3];
   if (s.strain_reset_pending) {
     s.strain_reset_pending = false;
     s.strain_at_reset = checked_strain_energy(*core_, 0.0, s.t, s.steps);
@@ -381,10 +347,10 @@ EnergyReport ExplicitLiner::energies() const {
   // After a step the state holds u^{n+1} and v^{n+1/2}; the energies are those of step n, with
   // u^n = u^{n+1} - dt v^{n+1/2} and v^n the mean of the two half-step velocities (right after
   // the first step, v^0 itself), so that the kinetic and the strain energy belong to one instant.
-  e.strain = checked_strain_energy(*core_, s.started ? s.dt : 0.0, s.t, s.steps);
-  e.kinetic = core_->kinetic_energy(!s.started ? 0 : s.steps_since_start == 1 ? 1 : 2);
-  e.damping_dissipation += internal_work - (e.strain - s.strain_at_reset);
-  return e;
+  const double strain = checked_strain_energy(*core_, s.started ? s.dt : 0.0, s.t, s.steps);
+  const double kinetic = core_->kinetic_energy(!s.started ? 0 : s.steps_since_start == 1 ? 1 : 2);
+  return energies_at_step(s.work, s.last_power, s.started ? 0.5 * s.dt : 0.0, strain,
+                          s.strain_at_reset, kinetic);
 }
 
 void ExplicitLiner::reset_work_counters() {

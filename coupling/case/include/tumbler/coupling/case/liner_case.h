@@ -50,6 +50,9 @@ struct LinerStructureCase {
   /// Structure/Axial constraint = automatic: options.axial is plane strain, and a coupled run of a
   /// periodic charge slice makes it periodic (structure::AxialConstraint).
   bool axial_automatic = true;
+  /// Structure/Backend: where a coupled run steps the liner, "cpu", "cuda", or "auto" (the
+  /// charge's, Charge/Backend).
+  std::string backend = "auto";
   LinerLoadCase load;
   unsigned sensor_lifter = 0;  ///< the first of sensor_lifters (`tumbler liner` uses it)
   std::vector<unsigned> sensor_lifters{0};  ///< lifters whose sensors a coupled run records

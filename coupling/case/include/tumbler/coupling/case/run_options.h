@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "tumbler/execution/backend.h"
+
 namespace dealii {
 class ParameterHandler;
 }
@@ -21,6 +23,10 @@ struct RunOptions {
   bool plots = true;
   double useful_impact_energy = 2.5e-5;  ///< [J]
 };
+
+/// A Backend entry's choice ("cpu", "cuda", or "auto": CUDA when a device exists), given whether
+/// one exists.
+execution::Backend chosen_backend(const std::string& choice, bool device_available);
 
 void declare_output(dealii::ParameterHandler& prm);
 /// Reads Output (Charge/Backend is read with the Charge subsection, into the same struct).
