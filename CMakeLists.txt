@@ -4,10 +4,10 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 # ---------------------------------------------------------------------------
 # Options
 # ---------------------------------------------------------------------------
-# TUMBLER_CHARGE_ONLY: build only the particle library, its tests and its
-#   benchmark. Needs nothing but a C++17 compiler, OpenMP and (optionally)
-#   CUDA; this is the configuration for a CUDA host that has no
-#   deal.II, VTK or parallel HDF5.
+# TUMBLER_LEAN: build without deal.II and VTK: the charge, the explicit liner,
+#   the meshes and the mill case, their tests and benchmarks. Needs a C++17
+#   compiler, OpenMP, Eigen and (optionally) CUDA; this is the configuration
+#   for a CUDA host that has no deal.II, VTK or parallel HDF5.
 # TUMBLER_CUDA: AUTO uses the CUDA toolkit when CMake finds nvcc, ON requires
 #   it, OFF builds the CPU backend only.
 # TUMBLER_PRECISION: floating-point type of the charge solver (double|single).
@@ -21,7 +21,7 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 #   contraction is off (-ffp-contract=off), so that a cell's force in SIMD lanes is its
 #   scalar force bit for bit, and (with GCC's SLP vectoriser off, below) a native and a
 #   portable build give the same rigid runs bit for bit (measured; docs/building.md).
-option(TUMBLER_CHARGE_ONLY "Build only the charge library, its tests and benchmark" OFF)
+option(TUMBLER_LEAN "Build without deal.II and VTK: the charge and the explicit liner, their tests and benchmarks" OFF)
 set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
 set_property(CACHE TUMBLER_CUDA PROPERTY STRINGS AUTO ON OFF)
 set(TUMBLER_PRECISION "double" CACHE STRING "Charge solver precision: double or single")
@@ -66,7 +66,7 @@ if(NOT TUMBLER_CUDA STREQUAL "OFF")
 endif()
 message(STATUS "Tumbler: CUDA backend ${TUMBLER_HAVE_CUDA}, precision ${TUMBLER_PRECISION}")
 
-if(NOT TUMBLER_CHARGE_ONLY)
+if(NOT TUMBLER_LEAN)
   enable_language(C)  # the MPI C bindings that parallel HDF5 needs
 endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -105,8 +105,9 @@ message(STATUS "Tumbler: host code for ${CMAKE_SYSTEM_PROCESSOR}, native ${TUMBL
 # Parts
 # ---------------------------------------------------------------------------
 # charge, meshes and the mill case need nothing but the compiler (and CUDA): they build
-# in the charge-only configuration too, as do the structure's material laws. The program, its
-# output and the structure's finite-element model need deal.II, HDF5 and VTK.
+# in the lean configuration too, as do the structure's material laws and the explicit liner
+# (which needs Eigen). The program, its output and the structure's deal.II model need deal.II,
+# HDF5 and VTK.
 add_subdirectory(charge)
 add_subdirectory(meshes)
 add_subdirectory(structure)

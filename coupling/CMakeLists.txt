@@ -6,12 +6,12 @@
 #   analysis (tumbler_analysis: sensors, signals)   tumbler::coupling::analysis
 #   case (tumbler_case: parameters, mill model)     tumbler::coupling::cases ("case" is a keyword)
 # The mill model builder in case/ needs only the charge and meshes libraries, so the charge
-# benchmark can use it in the charge-only build; everything else needs deal.II, HDF5 and VTK.
-if(NOT TUMBLER_CHARGE_ONLY)
+# benchmark can use it in the lean build; everything else needs deal.II, HDF5 and VTK.
+if(NOT TUMBLER_LEAN)
   find_package(fmt REQUIRED)  # here, so that every folder below sees its target
 endif()
 add_subdirectory(case)
-if(NOT TUMBLER_CHARGE_ONLY)
+if(NOT TUMBLER_LEAN)
   add_subdirectory(analysis)
   add_subdirectory(exchange)
   add_subdirectory(io)

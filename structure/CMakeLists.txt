@@ -39,6 +39,6 @@ if(TUMBLER_HAVE_CUDA)
     $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --expt-relaxed-constexpr -Xcompiler=-fopenmp>)
 endif()
 
-if(NOT TUMBLER_CHARGE_ONLY)
+if(NOT TUMBLER_LEAN)
   include(finite_element.cmake)
 endif()

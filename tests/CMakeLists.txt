@@ -8,7 +8,7 @@ add_compile_definitions(TUMBLER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_subdirectory(charge)
 add_subdirectory(structure)
-if(NOT TUMBLER_CHARGE_ONLY)
+if(NOT TUMBLER_LEAN)
   add_subdirectory(meshes)
   add_subdirectory(coupling)
   add_subdirectory(cases)

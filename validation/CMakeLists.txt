@@ -1,13 +1,13 @@
 add_subdirectory(perf)
 
 # Experiments that print what happens (no assertions), built only on request.
-if(NOT TUMBLER_CHARGE_ONLY)
+if(NOT TUMBLER_LEAN)
   add_executable(small_ball_under_impact EXCLUDE_FROM_ALL experiments/small_ball_under_impact.cc)
   target_link_libraries(small_ball_under_impact PRIVATE tumbler_app)
 endif()
 
 # Long validation cases (label `validation`, never in CI's `unit|case|gpu`).
-if(NOT TUMBLER_CHARGE_ONLY AND TUMBLER_BUILD_TESTS)
+if(NOT TUMBLER_LEAN AND TUMBLER_BUILD_TESTS)
   add_test(NAME validation.pilot_mill_rigid
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pilot_mill_rigid/run.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_BINARY_DIR}/validation/pilot_mill_rigid)

@@ -1,10 +1,10 @@
 # The case: its parameters (deal.II ParameterHandler, one declare/parse per subsection beside its
-# plain struct), the mill model builder and the liner's meshes. In the charge-only build only the
+# plain struct), the mill model builder and the liner's meshes. In the lean build only the
 # model builder (no deal.II).
 add_library(tumbler_case STATIC src/mill_case.cc)
 target_include_directories(tumbler_case PUBLIC include)
 target_link_libraries(tumbler_case PUBLIC tumbler_charge tumbler_meshes)
-if(NOT TUMBLER_CHARGE_ONLY)
+if(NOT TUMBLER_LEAN)
   include(${PROJECT_SOURCE_DIR}/cmake/deal_ii.cmake)
   target_sources(tumbler_case PRIVATE
     src/case_parameters.cc

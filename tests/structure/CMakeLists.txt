@@ -17,7 +17,7 @@ gtest_discover_tests(test_explicit_liner_backends TEST_FILTER "-*Gpu*" PROPERTIE
 gtest_discover_tests(test_explicit_liner_backends TEST_FILTER "*Gpu*" TEST_SUFFIX .gpu
                      PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
-if(TUMBLER_CHARGE_ONLY)
+if(TUMBLER_LEAN)
   return()
 endif()
 

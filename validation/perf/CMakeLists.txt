@@ -19,7 +19,7 @@ target_link_libraries(explicit_liner_benchmark PRIVATE tumbler_structure_explici
 target_compile_definitions(explicit_liner_benchmark PRIVATE
                            TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")
 
-if(NOT TUMBLER_CHARGE_ONLY)
+if(NOT TUMBLER_LEAN)
   add_executable(liner_benchmark liner_benchmark.cc)
   target_link_libraries(liner_benchmark PRIVATE tumbler_structure tumbler_structure_explicit
                         OpenMP::OpenMP_CXX)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The charge on a CUDA host without deal.II, in stages that each fit one call of a few minutes
 # (a later stage reuses the build of the first):
-#   validation/perf/gpu_charge_batch.sh OUT build      configure and build the charge-only tree,
+#   validation/perf/gpu_charge_batch.sh OUT build      configure and build the lean tree,
 #                                                      unit and GPU tests, the GPU tests under
 #                                                      compute-sanitizer (memcheck, racecheck)
 #   validation/perf/gpu_charge_batch.sh OUT bench      charge_benchmark on the steady turning
@@ -22,7 +22,7 @@ case "$stage" in
 build)
   {
     nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
-    cmake -S . -B "$b" -DTUMBLER_CHARGE_ONLY=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 &&
+    cmake -S . -B "$b" -DTUMBLER_LEAN=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 &&
       cmake --build "$b" -j "$(nproc)"
   } > "$out/build.log" 2>&1 || { tail -50 "$out/build.log"; exit 1; }
   (cd "$b" && ctest -L "unit|gpu" -j 8 --output-on-failure) > "$out/tests.log" 2>&1

@@ -3,12 +3,12 @@
 #   validation/perf/gpu_liner_batch.sh OUT
 # 1. configures the lean tree (build-gpu, shared with gpu_charge_batch.sh) and builds the liner's
 #    test and benchmark;
-# 2. runs the liner's tests (the CUDA backend against the CPU one) and, on the GPU test,
-#    compute-sanitizer memcheck;
+# 2. runs the liner's tests (the CUDA backend against the CPU one);
 # 3. explicit_liner_benchmark on the CPU (all cores) and CUDA, for the pilot slice (0.1 m) and the
 #    full-length pilot mill (1.22 m), JSON lines to OUT/explicit_liner_benchmark.jsonl;
 # 4. Nsight Compute over 20 full-length steps: each part's share of the step, DRAM bandwidth,
-#    occupancy (OUT/liner_profile.txt).
+#    occupancy (OUT/liner_profile.txt);
+# 5. compute-sanitizer memcheck on the GPU test (last: the slowest and least likely to fail).
 set -uo pipefail
 out="${1:?OUT}"
 mkdir -p "$out"
@@ -17,15 +17,12 @@ bench="$b/validation/perf/explicit_liner_benchmark"
 test="$b/tests/structure/test_explicit_liner_backends"
 {
   nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
-  cmake -S . -B "$b" -DTUMBLER_CHARGE_ONLY=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 &&
+  cmake -S . -B "$b" -DTUMBLER_LEAN=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 &&
     cmake --build "$b" -j "$(nproc)" --target test_explicit_liner_backends explicit_liner_benchmark
 } > "$out/liner_build.log" 2>&1 || { tail -50 "$out/liner_build.log"; exit 1; }
 
 "$test" > "$out/liner_tests.log" 2>&1
 echo "liner tests rc $?"; grep -E "^\[  (PASSED|FAILED|SKIPPED) |Failure|relative" "$out/liner_tests.log" | head -20
-timeout 200 compute-sanitizer --tool memcheck --error-exitcode 3 "$test" --gtest_filter='*Gpu*' \
-  > "$out/liner_sanitizer_memcheck.log" 2>&1
-echo "compute-sanitizer memcheck rc $? ($(grep -E 'ERROR SUMMARY|tests? (PASSED|FAILED)' "$out/liner_sanitizer_memcheck.log" | tr '\n' ' '))"
 
 for length in 0.1 1.22; do
   for backend in cpu cuda; do
@@ -47,3 +44,7 @@ timeout 300 ncu --profile-from-start off --metrics "$metrics" --csv --print-unit
   >> "$out/explicit_liner_benchmark_under_ncu.jsonl" 2> "$out/ncu_liner.log"
 echo "ncu rc $?"
 python3 validation/perf/kernel_profile_table.py "$out/ncu_liner.csv" | tee "$out/liner_profile.txt"
+
+timeout 200 compute-sanitizer --tool memcheck --error-exitcode 3 "$test" --gtest_filter='*Gpu*' \
+  > "$out/liner_sanitizer_memcheck.log" 2>&1
+echo "compute-sanitizer memcheck rc $? ($(grep -E 'ERROR SUMMARY|tests? (PASSED|FAILED)' "$out/liner_sanitizer_memcheck.log" | tr '\n' ' '))"
