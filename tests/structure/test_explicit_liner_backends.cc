@@ -65,6 +65,13 @@ TEST(ExplicitLiner, AnInvertedCellIsNamedAndTheStateKept) {
   }
   EXPECT_EQ(liner.displacements(), before);
   EXPECT_EQ(liner.step_count(), 0u);
+  // The energies of that state: the same error, naming a cell of the folded half.
+  try {
+    liner.energies();
+    FAIL() << "no InvertedElementError from energies()";
+  } catch (const InvertedElementError& e) {
+    EXPECT_GT(e.where()[0], 0.04) << e.what();
+  }
 }
 
 TEST(ExplicitLiner, BadInputIsNamed) {

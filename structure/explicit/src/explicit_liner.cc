@@ -322,17 +322,17 @@ void ExplicitLiner::evaluate_internal_force(unsigned repetitions) {
 
 namespace {
 
+/// The strain energy of u - back v; an InvertedElementError naming the cell where one inverts.
 double checked_strain_energy(const ExplicitLiner::Core& core,
+                             const ExplicitLinerSetup& setup,
                              double back,
                              double t,
                              std::uint64_t step) {
-  const double e = core.strain_energy(back);
+  long cell = -1;
+  const double e = core.strain_energy(back, &cell);
   if (!std::isfinite(e))
-    throw InvertedElementError(
-        "liner: the deformation inverts the rubber (det F <= 0) in a cell, "
-        "time " +
-            std::to_string(t) + " s, step " + std::to_string(step),
-        Vector3{0, 0, 0});
+    throw inverted_cell_error(cell >= 0 ? setup.cell_center[std::size_t(cell)] : Vector3{0, 0, 0},
+                              -1, t, step);
   return e;
 }
 
@@ -342,12 +342,13 @@ EnergyReport ExplicitLiner::energies() const {
   const State& s = *state_;
   if (s.strain_reset_pending) {
     s.strain_reset_pending = false;
-    s.strain_at_reset = checked_strain_energy(*core_, 0.0, s.t, s.steps);
+    s.strain_at_reset = checked_strain_energy(*core_, s.setup, 0.0, s.t, s.steps);
   }
   // After a step the state holds u^{n+1} and v^{n+1/2}; the energies are those of step n, with
   // u^n = u^{n+1} - dt v^{n+1/2} and v^n the mean of the two half-step velocities (right after
   // the first step, v^0 itself), so that the kinetic and the strain energy belong to one instant.
-  const double strain = checked_strain_energy(*core_, s.started ? s.dt : 0.0, s.t, s.steps);
+  const double strain =
+      checked_strain_energy(*core_, s.setup, s.started ? s.dt : 0.0, s.t, s.steps);
   const double kinetic = core_->kinetic_energy(!s.started ? 0 : s.steps_since_start == 1 ? 1 : 2);
   return energies_at_step(s.work, s.last_power, s.started ? 0.5 * s.dt : 0.0, strain,
                           s.strain_at_reset, kinetic);

@@ -7,6 +7,7 @@
 /// the loops are Exec::for_each and Exec::sum_of, so the sums have one order on every thread count.
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -276,8 +277,9 @@ class ExplicitLiner::Core {
   virtual void upload(Field field, const std::vector<double>& values) = 0;
   /// X + u (positions) or v at the surface vertices, 3 each.
   virtual std::vector<double> surface_values(bool positions) const = 0;
-  /// The strain energy of u - back v [J]; NaN when a cell inverts there.
-  virtual double strain_energy(double back) const = 0;
+  /// The strain energy of u - back v [J]; NaN when a cell inverts there, and then the first such
+  /// cell (in mesh order) in *inverted_cell.
+  virtual double strain_energy(double back, long* inverted_cell) const = 0;
   /// (1/2) sum m v_n^2 with v_n = v (mode 0), v_previous (1) or their mean (2) [J].
   virtual double kinetic_energy(int mode) const = 0;
 };
@@ -434,7 +436,7 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return host;
   }
 
-  double strain_energy(double back) const override {
+  double strain_energy(double back, long* inverted_cell) const override {
     const explicit_detail::CellView<V> c = cell_view();
     const double* u = u_.data();
     const double* v = v_.data();
@@ -457,7 +459,17 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
               ? stress.energy
               : std::numeric_limits<double>::quiet_NaN();
     });
-    return Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return energy[k]; });
+    const double sum = Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return energy[k]; });
+    if (!std::isfinite(sum)) {
+      std::vector<double> each;
+      cell_energy_.download(each);
+      for (std::size_t k = 0; k < each.size(); ++k)
+        if (!std::isfinite(each[k])) {
+          *inverted_cell = long(k);
+          break;
+        }
+    }
+    return sum;
   }
 
   double kinetic_energy(int mode) const override {
