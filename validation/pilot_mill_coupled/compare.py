@@ -23,14 +23,17 @@ The table: feature | measured | LS-DYNA SPH-FEM | Tumbler deformable | Tumbler r
     reports them.
 K is the first sensor lifter in the file unless --lifter is given (the case instruments 0).
 
-Checks (that the runs are what they should be, not how close they come to the measurement):
+Checks, each with its verdict in the table's last column:
   - /case liner is "deformable" in the first file and "rigid" in the second;
   - the deformable run found the signature's features;
+  - the deformable run's lifter-signature features against the measured ones, each within its
+    band (FEATURE_BANDS: toe +-3 deg, shoulder +-6, largest peak +-5, peak spacing +-3): the
+    agreement a signature must reach before a liner design is judged by it;
   - each run's net power lies in the band of the two estimates widened by 25% (as the
     rigid validation checks).
-Printed, not checked: the angles against the measurement (the reference says DEM and the
-LS-DYNA model miss them by a few degrees), the peak force against LS-DYNA's ~8.0 kN (its
-peaks were higher than measured), and the energy balance of each revolution (/energy).
+Printed, not checked: the peak force against LS-DYNA's ~8.0 kN (its peaks were higher than
+measured), the charge field's toe and shoulder, and the energy balance of each revolution
+(/energy).
 """
 
 import argparse
@@ -39,6 +42,21 @@ import math
 import os
 import sys
 
+
+
+# The lifter signature's features, their /sensors/lifter_K/features key, and the band [deg] within
+# which the deformable run's value must lie of the measured one.
+FEATURE_BANDS = (("toe", "toe_deg", 3.0), ("shoulder", "shoulder_deg", 6.0),
+                 ("largest peak", "largest_peak_deg", 5.0), ("peak spacing", "peak_spacing_deg", 3.0))
+
+
+def feature_verdict(value, measured, band):
+    """'PASS (-1.2 of +-3)' or 'FAIL (-5.6 of +-3)', or 'FAIL (not found)'; and whether it passed."""
+    if value is None:
+        return "FAIL (not found)", False
+    diff = value - measured
+    ok = abs(diff) <= band
+    return "%s (%+.1f of +-%g)" % ("PASS" if ok else "FAIL", diff, band), ok
 
 
 class InputError(Exception):
@@ -267,16 +285,18 @@ def main():
                             % (x["revolutions_used"], x["first_revolution"]))
         out("  %s: %s" % (name, ", ".join(desc)))
 
-    rows = [
-        ("toe angle, lifter signature [deg]", pilot.measured["toe"].text(), pilot.ls_dyna["toe"].text(),
-         cell(feature(d, "toe_deg")), cell(feature(r, "toe_deg"))),
-        ("shoulder angle, lifter signature [deg]", pilot.measured["shoulder"].text(),
-         pilot.ls_dyna["shoulder"].text(), cell(feature(d, "shoulder_deg")), cell(feature(r, "shoulder_deg"))),
-        ("largest peak [deg]", pilot.measured["largest peak"].text(), pilot.ls_dyna["largest peak"].text(),
-         cell(feature(d, "largest_peak_deg")), cell(feature(r, "largest_peak_deg"))),
-        ("peak spacing [deg]", pilot.measured["peak spacing"].text(), pilot.ls_dyna["peak spacing"].text(),
-         cell(feature(d, "peak_spacing_deg")), cell(feature(r, "peak_spacing_deg"))),
-    ]
+    failures = []
+    rows = []
+    for name, key, band in FEATURE_BANDS:
+        verdict, ok = feature_verdict(feature(d, key), measured[name], band)
+        if not ok:
+            failures.append("lifter signature %s %s" % (name, verdict))
+        rows.append(("%s, lifter signature [deg]" % name, pilot.measured[name].text(),
+                     pilot.ls_dyna[name].text(), cell(feature(d, key)), cell(feature(r, key)), verdict))
+    lo = min(p_morrell, arm[0]) * 0.75
+    hi = max(p_morrell, arm[1]) * 1.25
+    power_ok = {name: x["power_kW"] is not None and lo <= x["power_kW"] <= hi
+                for name, x in (("deformable", d), ("rigid", r))}
 
     def force_cell(x, key, deg_key):
         if not x.get("sensor") or x.get(key) is None:
@@ -285,17 +305,21 @@ def main():
 
     rows += [
         ("peak lifter force, %.3g m, mean curve [kN]" % pilot.L, "-", pilot.ls_dyna["peak force kN"].text("%.1f"),
-         force_cell(d, "peak_mean_kN", "peak_mean_deg"), force_cell(r, "peak_mean_kN", "peak_mean_deg")),
+         force_cell(d, "peak_mean_kN", "peak_mean_deg"), force_cell(r, "peak_mean_kN", "peak_mean_deg"), "-"),
         ("  largest single sample [kN]", "-", "-",
-         force_cell(d, "peak_sample_kN", "peak_sample_deg"), force_cell(r, "peak_sample_kN", "peak_sample_deg")),
-        ("net power, full length [kW]", "%.0f-%.0f (est.)" % (min(p_morrell, arm[0]), max(p_morrell, arm[1])), "-", cell(d["power_kW"], "%.2f"), cell(r["power_kW"], "%.2f")),
+         force_cell(d, "peak_sample_kN", "peak_sample_deg"), force_cell(r, "peak_sample_kN", "peak_sample_deg"),
+         "-"),
+        ("net power, full length [kW]", "%.0f-%.0f (est.)" % (min(p_morrell, arm[0]), max(p_morrell, arm[1])), "-",
+         cell(d["power_kW"], "%.2f"), cell(r["power_kW"], "%.2f"),
+         "%s (band %.2f .. %.2f)" % ("PASS" if all(power_ok.values()) else "FAIL", lo, hi)),
         ("toe, time-averaged charge [deg]", pilot.measured["toe"].text(), pilot.ls_dyna["toe"].text(),
-         cell(d["cf_toe"]), cell(r["cf_toe"])),
+         cell(d["cf_toe"]), cell(r["cf_toe"]), "-"),
         ("shoulder, time-averaged charge [deg]", pilot.measured["shoulder"].text(),
-         pilot.ls_dyna["shoulder"].text(), cell(d["cf_shoulder"]), cell(r["cf_shoulder"])),
+         pilot.ls_dyna["shoulder"].text(), cell(d["cf_shoulder"]), cell(r["cf_shoulder"]), "-"),
     ]
-    header = ("feature", "measured", "LS-DYNA SPH-FEM", "Tumbler deformable", "Tumbler rigid")
-    widths = [max(len(row[i]) for row in rows + [header]) for i in range(5)]
+    header = ("feature", "measured", "LS-DYNA SPH-FEM", "Tumbler deformable", "Tumbler rigid",
+              "verdict (deformable - measured)")
+    widths = [max(len(row[i]) for row in rows + [header]) for i in range(6)]
     fmt_row = lambda row: " | ".join(c.ljust(widths[i]) if i == 0 else c.rjust(widths[i]) for i, c in enumerate(row))
     out("")
     out(fmt_row(header))
@@ -345,18 +369,15 @@ def main():
             rel = ", ".join("%.2f%%" % (100 * v) for v in e["relative_residual"])
             out("  %s energy balance, residual / drive work per revolution: %s" % (name, rel))
 
-    failures = []
     if d["liner"] != "deformable":
         failures.append("%s: /case liner is %s, not deformable" % (a.deformable, d["liner"] or "missing"))
     if r["liner"] != "rigid":
         failures.append("%s: /case liner is %s, not rigid" % (a.rigid, r["liner"] or "missing"))
     if not d["features"]["found"]:
         failures.append("the deformable run found no signature features (%s)" % (d["features"]["message"] or "no message"))
-    lo = min(p_morrell, arm[0]) * 0.75
-    hi = max(p_morrell, arm[1]) * 1.25
     out("Power band (estimates widened by 25%%): %.2f .. %.2f kW" % (lo, hi))
     for name, x in (("deformable", d), ("rigid", r)):
-        if x["power_kW"] is None or not lo <= x["power_kW"] <= hi:
+        if not power_ok[name]:
             failures.append("%s net power %s kW outside the estimates' band" % (name, cell(x["power_kW"], "%.2f")))
 
     try:
