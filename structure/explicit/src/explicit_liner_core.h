@@ -4,7 +4,8 @@
 /// cuda_execution.cuh), written once. A cell group holds `lanes` cells of one material, evaluated
 /// together in the scalar type V: detail::Lanes on the CPU (the SIMD lanes), double on the GPU (a
 /// thread per cell). The per-cell, per-DoF and per-node laws are the TUMBLER_HD functions below;
-/// the loops are Exec::for_each and Exec::sum_of, so the sums have one order on every thread count.
+/// the loops are Exec::for_each, sum_of and sums_of, so the sums have one order on every thread
+/// count.
 
 #include <array>
 #include <cmath>
@@ -42,7 +43,7 @@ struct LaneAccess<detail::Lanes> {
 };
 #endif
 
-/// The cell groups on the device.
+/// The cell groups where the backend keeps them (host or device memory).
 template <class V>
 struct CellView {
   const std::uint32_t* dofs;     ///< kCellDofs per cell, lane-major
