@@ -111,17 +111,16 @@ double ExplicitLiner::critical_time_step(double contact_stiffness, double contac
 
 namespace {
 
-/// The contact surface's mass scaling (explicit_step_rules.h) of the setup's nodes.
-SurfaceMassDeficit mass_deficit(const ExplicitLinerSetup& s,
+/// The contact surface's mass scaling (explicit_step_rules.h) of the liner's nodes.
+SurfaceMassDeficit mass_deficit(const ExplicitLiner::State& s,
                                 double dt,
                                 double contact_stiffness,
                                 double contact_damping) {
-  return surface_mass_deficit(s.node_count, dt / s.options.time_step_safety, [&](std::size_t n) {
-    const bool surface = s.surface_vertex_of_node[n] >= 0;
-    return ScaledNode{s.mass[n], surface,
-                      node_oscillator(s.cell_stiffness[n], s.options, surface, contact_stiffness,
-                                      contact_damping)};
-  });
+  return surface_mass_deficit(
+      s.setup.node_count, dt / s.setup.options.time_step_safety, [&](std::size_t n) {
+        return ScaledNode{s.setup.mass[n], s.setup.surface_vertex_of_node[n] >= 0,
+                          s.oscillator(n, contact_stiffness, contact_damping)};
+      });
 }
 
 }  // namespace
@@ -129,7 +128,7 @@ SurfaceMassDeficit mass_deficit(const ExplicitLinerSetup& s,
 double ExplicitLiner::contact_surface_mass_needed(double dt,
                                                   double contact_stiffness,
                                                   double contact_damping) const {
-  const SurfaceMassDeficit d = mass_deficit(state_->setup, dt, contact_stiffness, contact_damping);
+  const SurfaceMassDeficit d = mass_deficit(*state_, dt, contact_stiffness, contact_damping);
   return d.interior_unstable ? std::numeric_limits<double>::infinity() : d.deficit;
 }
 
@@ -139,7 +138,7 @@ double ExplicitLiner::scale_contact_surface_mass(double dt,
   State& s = *state_;
   if (s.started)
     throw std::logic_error("ExplicitLiner::scale_contact_surface_mass: only before the first step");
-  const SurfaceMassDeficit d = mass_deficit(s.setup, dt, contact_stiffness, contact_damping);
+  const SurfaceMassDeficit d = mass_deficit(s, dt, contact_stiffness, contact_damping);
   if (d.interior_unstable)
     throw interior_time_step_error(dt, s.setup.options.time_step_safety * critical_time_step());
   for (const auto& [n, stable_mass] : d.raise)

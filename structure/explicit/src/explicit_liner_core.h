@@ -96,17 +96,17 @@ TUMBLER_HD_INLINE int lane_force(const CellView<V>& c,
 }
 
 /// Group g's internal forces into `force` (kCellDofs per cell, lane-major), and into cell_bad each
-/// of its cells' verdict: -1, or the Gauss point where it inverts. The elastic force takes the
-/// whole group in V; Rayleigh's beta K v (a dual pass) and a group with an inverted cell go lane by
-/// lane in double, to say which cell.
+/// of its cells' verdict: -1, or the Gauss point where it inverts; returns how many of its cells
+/// invert. The elastic force takes the whole group in V; Rayleigh's beta K v (a dual pass) and a
+/// group with an inverted cell go lane by lane in double, to say which cell.
 template <class V>
-TUMBLER_HD_INLINE void group_force(const CellView<V>& c,
-                                   const double* u,
-                                   const double* v,
-                                   double beta,
-                                   int g,
-                                   double* force,
-                                   int* cell_bad) {
+TUMBLER_HD_INLINE int group_force(const CellView<V>& c,
+                                  const double* u,
+                                  const double* v,
+                                  double beta,
+                                  int g,
+                                  double* force,
+                                  int* cell_bad) {
   constexpr int L = LaneAccess<V>::lanes;
   if (beta <= 0.0) {
     const std::uint32_t* idx = c.dofs + std::size_t(g) * kCellDofs * L;
@@ -124,15 +124,20 @@ TUMBLER_HD_INLINE void group_force(const CellView<V>& c,
         out[i] = fe[i];
       for (int l = 0; l < c.size[g]; ++l)
         cell_bad[c.cells[std::size_t(g) * L + l]] = -1;
-      return;
+      return 0;
     }
     if (L == 1) {
       cell_bad[c.cells[g]] = bad;
-      return;
+      return 1;
     }
   }
-  for (int l = 0; l < c.size[g]; ++l)
-    cell_bad[c.cells[std::size_t(g) * L + l]] = lane_force(c, u, v, beta, g, l, force);
+  int inverted = 0;
+  for (int l = 0; l < c.size[g]; ++l) {
+    const int bad = lane_force(c, u, v, beta, g, l, force);
+    cell_bad[c.cells[std::size_t(g) * L + l]] = bad;
+    inverted += bad >= 0 ? 1 : 0;
+  }
+  return inverted;
 }
 
 /// DoF k's internal force: its cells' shares in cell order.
@@ -364,12 +369,14 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     const double* v = v_.data();
     double* force = reinterpret_cast<double*>(group_force_.data());
     int* bad = cell_bad_.data();
-    Exec::for_each(groups_, [=] TUMBLER_LAMBDA(int g) {
-      explicit_detail::group_force(c, u, v, beta, g, force, bad);
-    });
-    const double inverted =
-        Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return bad[k] >= 0 ? 1.0 : 0.0; });
-    if (inverted > 0.0) {
+    // The groups' forces inside the count of inverted cells (sums_of calls its function once per
+    // group): one pass, no second one over the cells' verdicts.
+    const execution::Sums<1> inverted =
+        Exec::template sums_of<1>(groups_, [=] TUMBLER_LAMBDA(int g) {
+          return execution::Sums<1>{
+              {double(explicit_detail::group_force(c, u, v, beta, g, force, bad))}};
+        });
+    if (inverted.v[0] > 0.0) {
       std::vector<int> verdict;
       cell_bad_.download(verdict);
       for (std::size_t k = 0; k < verdict.size(); ++k)
@@ -405,6 +412,9 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return {sums.v[0], sums.v[1], sums.v[2], sums.v[3]};
   }
 
+  Buffer<double>& field(Field f) {
+    return const_cast<Buffer<double>&>(static_cast<const ExplicitLinerCore&>(*this).field(f));
+  }
   const Buffer<double>& field(Field f) const {
     switch (f) {
       case Field::u:
@@ -419,15 +429,13 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return f_int_;
   }
   void download(Field f, std::vector<double>& values) const override { field(f).download(values); }
-  void upload(Field f, const std::vector<double>& values) override {
-    const_cast<Buffer<double>&>(field(f)).upload(values);
-  }
+  void upload(Field f, const std::vector<double>& values) override { field(f).upload(values); }
 
   std::vector<double> surface_values(bool positions) const override {
     const std::int32_t* node = surface_node_.data();
     const double* X = X_.data();
     const double* values = positions ? u_.data() : v_.data();
-    double* out = const_cast<double*>(surface_out_.data());
+    double* out = surface_out_.data();
     Exec::for_each(surface_count_, [=] TUMBLER_LAMBDA(int i) {
       for (int d = 0; d < 3; ++d)
         out[3 * i + d] = (positions ? X[3 * node[i] + d] : 0.0) + values[3 * node[i] + d];
@@ -442,7 +450,7 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     const double* u = u_.data();
     const double* v = v_.data();
     const std::uint32_t* slot_cells = group_cells_.data();
-    double* energy = const_cast<double*>(cell_energy_.data());
+    double* energy = cell_energy_.data();
     // Every lane of every group, its real cells only (a padding repeat is skipped).
     Exec::for_each(groups_ * kLanes, [=] TUMBLER_LAMBDA(int at) {
       const int g = at / kLanes, l = at % kLanes;
@@ -498,8 +506,9 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   Buffer<std::uint8_t> group_size_, group_material_, held_;
   Buffer<V> group_inverse_jacobians_, group_jxw_, group_force_;
   Buffer<int> cell_bad_;
-  Buffer<double> cell_energy_, X_, mass_, u_, v_, v_previous_, f_int_, f_ext_, surface_force_,
-      surface_out_;
+  Buffer<double> X_, mass_, u_, v_, v_previous_, f_int_, f_ext_, surface_force_;
+  /// Scratch of the const measures: each cell's strain energy, the surface values.
+  mutable Buffer<double> cell_energy_, surface_out_;
   Buffer<std::int32_t> leader_, follower_, surface_node_;
 };
 

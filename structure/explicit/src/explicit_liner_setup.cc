@@ -122,11 +122,9 @@ void build_periodic_ties(const meshes::HexMesh& mesh, ExplicitLinerSetup& s) {
   for (const auto& [front, back] : periodic_vertex_twins(mesh)) {
     s.leader[back] = std::int32_t(front);
     s.follower[front] = std::int32_t(back);
-    s.periodic_ties.push_back({front, back});
     // A node held on one face is held on the other: the bolted face's nodes on both ends.
     s.held[front] = s.held[back] = static_cast<std::uint8_t>(s.held[front] | s.held[back]);
   }
-  std::sort(s.periodic_ties.begin(), s.periodic_ties.end());
 }
 
 }  // namespace

@@ -98,11 +98,11 @@ class ExplicitLiner {
   EnergyReport energies() const;
   void reset_work_counters();
 
-  /// The backend's arrays and loops (explicit_liner_core.h).
+  /// The backend's arrays and loops (explicit_liner_core.h), and the host side's state.
   class Core;
+  struct State;
 
  private:
-  struct State;
   std::unique_ptr<State> state_;
   std::unique_ptr<Core> core_;
 };

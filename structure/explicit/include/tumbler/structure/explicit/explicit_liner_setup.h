@@ -34,9 +34,8 @@ struct ExplicitLinerSetup {
   std::vector<double> cell_stiffness;
   std::vector<std::uint8_t> held;  ///< bit d: component d is held at zero
   /// AxialConstraint::periodic: per node the node it follows (its front-face twin, for a back-face
-  /// node) or -1, the node that follows it or -1, and the ties (leader, follower) in leader order.
+  /// node) or -1, and the node that follows it or -1.
   std::vector<std::int32_t> leader, follower;
-  std::vector<std::array<std::uint32_t, 2>> periodic_ties;
   std::vector<std::int32_t> surface_vertex_of_node;  ///< index into surface, -1 off the surface
 
   // Cells, in mesh order.
