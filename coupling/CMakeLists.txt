@@ -1,6 +1,7 @@
 # coupling/: the mill case and, beside the charge and the liner, the run program. One target and
 # one namespace per folder; dependencies read top-down:
 #   app (tumbler_app, the `tumbler` program)        tumbler::coupling::app
+#   signal (tumbler_signal: records, DAQ, compare)  tumbler::coupling::signal
 #   io (tumbler_io: HDF5 result, VTK frames)        tumbler::coupling::io
 #   exchange (tumbler_exchange: the coupler)        tumbler::coupling::exchange
 #   analysis (tumbler_analysis: sensors, signals)   tumbler::coupling::analysis
@@ -15,5 +16,6 @@ if(NOT TUMBLER_LEAN)
   add_subdirectory(analysis)
   add_subdirectory(exchange)
   add_subdirectory(io)
+  add_subdirectory(signal)
   add_subdirectory(app)
 endif()

@@ -11,6 +11,7 @@ add_subdirectory(structure)
 if(NOT TUMBLER_LEAN)
   add_subdirectory(meshes)
   add_subdirectory(coupling)
+  add_subdirectory(signal)
   add_subdirectory(cases)
   # The case-file reference page is the program's own listing.
   add_test(NAME docs.case_file_reference

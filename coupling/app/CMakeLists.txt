@@ -9,9 +9,10 @@ add_library(tumbler_app STATIC
   src/liner_run.cc
   src/mill_run.cc
   src/plot_module.cc
+  src/signal_commands.cc
   src/run_schedule.cc)
 target_include_directories(tumbler_app PUBLIC include)
-target_link_libraries(tumbler_app PUBLIC tumbler_io tumbler_exchange tumbler_analysis tumbler_case)
+target_link_libraries(tumbler_app PUBLIC tumbler_signal tumbler_io tumbler_exchange tumbler_analysis tumbler_case)
 target_compile_definitions(tumbler_app PRIVATE TUMBLER_VERSION="${PROJECT_VERSION}")
 
 set(TUMBLER_SHARE_DIR ${PROJECT_BINARY_DIR}/share/tumbler)

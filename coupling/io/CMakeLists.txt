@@ -11,7 +11,9 @@ find_package(MPI REQUIRED COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_library(tumbler_io STATIC
+  src/hdf5_support.cc
   src/result_file.cc
+  src/result_reader.cc
   src/run_frames.cc
   src/run_results.cc
   src/series_stream.cc

@@ -39,8 +39,10 @@ foreach(realization rigid_0_15 rigid_0_151 rigid_0_152 stiff_rubber_0_15 stiff_r
 endforeach()
 add_test(NAME CoupledRun.VeryStiffRubberRecoversTheRigidRun
          COMMAND test_stiff_rubber --gtest_filter=CoupledRun.VeryStiffRubberRecoversTheRigidRun)
+# After tests/signal's SignalCommand.OnACoupledRunsResult, which reads a run before this removes it.
 set_tests_properties(CoupledRun.VeryStiffRubberRecoversTheRigidRun PROPERTIES
-                     LABELS case FIXTURES_REQUIRED stiff_rubber_runs)
+                     LABELS case FIXTURES_REQUIRED stiff_rubber_runs
+                     DEPENDS SignalCommand.OnACoupledRunsResult)
 
 # A ball of the default's largest class on a rubber lifter top of the pilot mill.
 add_executable(test_lifter_impact test_lifter_impact.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)

@@ -128,6 +128,7 @@ void LinerSensors::start_steady_state(double shell_angle) {
 void LinerSensors::sample(double time, double shell_angle) {
   const double shell_deg = shell_angle * 180.0 / kPi;
   const bool steady = steady_angle_ >= 0;
+  shell_angle_deg_.push_back(shell_deg);
   for (LifterRecord& r : lifters_) {
     const structure::LifterSensorReading s = model_.read_lifter_sensor(r.sensor);
     const structure::PointProbeReading g = model_.read_point_probe(r.gauge);

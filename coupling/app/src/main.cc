@@ -1,6 +1,6 @@
 /// @file main.cc
-/// The `tumbler` program. Exit codes: 0 success; 1 the run failed; 2 bad case file or
-/// parameter (nothing written); CLI11's own codes (105-110) for bad command-line syntax.
+/// The `tumbler` program. Exit codes: 0 success; 1 the run failed; 2 bad case file, parameter
+/// or input file (nothing written); CLI11's own codes (105-110) for bad command-line syntax.
 
 #include <deal.II/base/mpi.h>
 
@@ -10,6 +10,7 @@
 
 #include "tumbler/coupling/app/liner_commands.h"
 #include "tumbler/coupling/app/mill_run.h"
+#include "tumbler/coupling/app/signal_commands.h"
 #include "tumbler/coupling/case/case_parameters.h"
 
 int main(int argc, char** argv) {
@@ -37,11 +38,72 @@ int main(int argc, char** argv) {
       "Solve the rubber liner alone under the case's Liner load (static or dynamic, no particles)");
   liner->add_option("case", case_file, "Case file (.prm); without one, the embedded default");
   liner->add_flag("--quiet", quiet, "Print nothing");
+
+  namespace commands = tumbler::coupling::app;
+  commands::SignalCommand signal;
+  auto* signal_cmd = app.add_subcommand(
+      "signal",
+      "Synthetic sensor records of a coupled run, as a data-acquisition system makes them: CSV, "
+      "HDF5 and PNG (docs/signals.md)");
+  signal_cmd->add_option("result", signal.result_file, "The run's result file (.h5)")->required();
+  signal_cmd->add_option("--sensor", signal.sensors,
+                         "lifter_<k>[/<quantity>] or all (default: every lifter's deflection)");
+  signal_cmd->add_option("--units", signal.daq.units,
+                         "m, mm, um, N, kN, 1, ue or V (default: mm, N or ue)");
+  signal_cmd->add_option("--gain", signal.daq.gain,
+                         "V per SI unit for a record in V; else a factor (default 1)");
+  signal_cmd->add_option("--offset", signal.daq.offset, "Added after the gain [record unit]");
+  signal_cmd->add_option("--sample-rate", signal.daq.sample_rate_hz,
+                         "[Hz] (default: the simulation's sensor rate)");
+  signal_cmd->add_option("--filter-order", signal.daq.filter_order,
+                         "Anti-alias Butterworth order, even 2-8; 0: none (default 4)");
+  signal_cmd->add_option("--cutoff", signal.daq.cutoff_hz,
+                         "Anti-alias -3 dB frequency [Hz] (default 0.4 x the sample rate)");
+  signal_cmd->add_option("--noise", signal.daq.noise_rms, "White noise rms [record unit]");
+  signal_cmd->add_option("--adc-bits", signal.daq.adc_bits, "ADC resolution; 0: none");
+  signal_cmd->add_option("--adc-range", signal.daq.adc_range,
+                         "ADC full scale +-this [record unit]");
+  signal_cmd->add_option("--seed", signal.daq.seed, "Noise seed");
+  signal_cmd->add_option("--out", signal.out_dir, "Directory (default: <result>_signals)");
+
+  commands::CompareCommand compare;
+  std::string calibration = "least-squares";
+  auto* compare_cmd = app.add_subcommand(
+      "compare",
+      "A measured sensor record against a simulated one: features with their spread over "
+      "passages, alignment, gain and offset, shape (docs/signals.md)");
+  compare_cmd->add_option("simulated", compare.simulated, "Result file (.h5) or record (.csv)")
+      ->required();
+  compare_cmd->add_option("measured", compare.measured, "Measured record (.csv)")->required();
+  compare_cmd->add_option("--sensor", compare.sensor,
+                          "In a result file: lifter_<k>[/<quantity>] (default: the measured "
+                          "record's, else the first lifter)");
+  compare_cmd->add_flag("--pool-lifters", compare.pool_lifters,
+                        "Every lifter's passages as the simulated ones (one lifter's spread "
+                        "beside 12 times the passages)");
+  compare_cmd->add_option("--calibration", calibration, "least-squares, baseline or none");
+  compare_cmd->add_option("--max-shift", compare.options.max_shift_deg,
+                          "Alignment searches +-this [deg] (default 30)");
+  compare_cmd->add_option("--out", compare.out_dir, "Directory (default: <measured>_compare)");
   CLI11_PARSE(app, argc, argv);
+  signal.daq.gain_given = signal_cmd->count("--gain") > 0;
 
   namespace cases = tumbler::coupling::cases;
-  namespace commands = tumbler::coupling::app;
   try {
+    if (*signal_cmd || *compare_cmd) {
+      try {
+        if (*signal_cmd) {
+          commands::run_signal_command(signal);
+        } else {
+          compare.options.calibration = tumbler::coupling::signal::calibration_named(calibration);
+          commands::run_compare_command(compare);
+        }
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "tumbler: bad input: %s\n", e.what());
+        return 2;
+      }
+      return 0;
+    }
     if (*print) {
       std::cout << cases::describe_parameters();
       return 0;

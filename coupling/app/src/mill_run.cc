@@ -522,7 +522,9 @@ void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
   const exchange::LinerCoupler& coupler = *liner_.coupler;
   wear_->add(solver_->take_wall_wear());
   const double scale = c_.mill.full_length / c_.mill.slice_length;
-  io::write_sensors(*result_, *sensors_, scale);
+  io::write_sensors(
+      *result_, *sensors_, scale,
+      {2 * c_.mill.profile.liner_radius, m_.omega * 60 / (2 * kPi), schedule_->ramp_end()});
   io::write_liner_stress(*result_, *sensors_);
   io::write_wear(*result_, *wear_, steady_duration);
   io::write_exchange(*result_, coupler, c_.mill.periodic);

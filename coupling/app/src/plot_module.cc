@@ -22,33 +22,41 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
-std::string find_plot_module() {
+std::string find_plot_script(const std::string& name) {
   std::error_code error;
   const fs::path program = fs::read_symlink("/proc/self/exe", error);
   if (error)
     return "";
   const fs::path dir = program.parent_path();
   for (const fs::path& candidate :
-       {dir / "share/tumbler/plot/plot_run.py", dir / "../share/tumbler/plot/plot_run.py"})
+       {dir / "share/tumbler/plot" / name, dir / "../share/tumbler/plot" / name})
     if (fs::exists(candidate, error))
       return fs::weakly_canonical(candidate, error).string();
   return "";
 }
 
-void run_plot_module(const std::string& result_file, const std::string& directory) {
+bool run_plot_script(const std::string& name, const std::vector<std::string>& arguments) {
   if (!fs::exists(kPython))
-    return;
-  const std::string script = find_plot_module();
+    return false;
+  const std::string script = find_plot_script(name);
   if (script.empty()) {
     std::printf(
-        "  (no plots: the plotting module is not installed beside the program; the HDF5 result is "
-        "complete)\n");
-    return;
+        "  (no plots: the plotting module is not installed beside the program; the "
+        "results are complete)\n");
+    return false;
   }
-  const std::string cmd = std::string(kPython) + " " + quoted(script) + " " + quoted(result_file) +
-                          " --out " + quoted(directory);
-  if (std::system(cmd.c_str()) != 0)
-    std::printf("  (plotting failed; the HDF5 result is complete)\n");
+  std::string cmd = std::string(kPython) + " " + quoted(script);
+  for (const std::string& a : arguments)
+    cmd += " " + quoted(a);
+  if (std::system(cmd.c_str()) != 0) {
+    std::printf("  (plotting failed; the results are complete)\n");
+    return false;
+  }
+  return true;
+}
+
+void run_plot_module(const std::string& result_file, const std::string& directory) {
+  run_plot_script("plot_run.py", {result_file, "--out", directory});
 }
 
 }  // namespace tumbler::coupling::app

@@ -13,109 +13,21 @@
 #include <type_traits>
 #include <utility>
 
+#include "hdf5_support.h"
+
 namespace tumbler::coupling::io {
 
 static_assert(std::is_same<hid_t, std::int64_t>::value,
               "result_file.h stores hid_t as std::int64_t");
 static_assert(sizeof(hsize_t) == sizeof(unsigned long long), "hsize_t size");
 
+using detail::Handle;
+using detail::hdf5_error;
+using detail::normalize;
+using detail::QuietErrors;
+using detail::string_type;
+
 namespace {
-
-// Owns one HDF5 identifier and closes it with the matching H5?close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  ~Handle() { reset(); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-  void reset() {
-    if (id_ >= 0)
-      closer_(id_);
-    id_ = -1;
-  }
-
- private:
-  hid_t id_;
-  Closer closer_;
-};
-
-// Switches HDF5's automatic error printing off for the duration of one call
-// and restores whatever handler was installed before.
-class QuietErrors {
- public:
-  QuietErrors() {
-    if (H5Eget_auto2(H5E_DEFAULT, &func_, &data_) < 0) {
-      func_ = nullptr;
-      data_ = nullptr;
-    }
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-struct ErrorWalk {
-  std::string outer;  // the API function that failed
-  std::string inner;  // the innermost, most specific description
-};
-
-herr_t collect_error(unsigned n, const H5E_error2_t* err, void* client) {
-  auto* walk = static_cast<ErrorWalk*>(client);
-  const std::string desc = err->desc ? err->desc : "";
-  if (n == 0) {
-    walk->outer = std::string(err->func_name ? err->func_name : "?") + ": " + desc;
-  }
-  walk->inner = desc;
-  return 0;
-}
-
-// The current HDF5 error stack in one line; clears the stack.
-std::string hdf5_error() {
-  ErrorWalk walk;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &walk);
-  H5Eclear2(H5E_DEFAULT);
-  if (walk.outer.empty())
-    return "HDF5 error";
-  if (walk.inner.empty() || walk.outer.find(walk.inner) != std::string::npos) {
-    return walk.outer;
-  }
-  return walk.outer + " (" + walk.inner + ")";
-}
-
-// "/a//b/" -> "/a/b"; "a" -> "/a"; "" or "/" -> "/".
-std::string normalize(const std::string& object) {
-  std::string out = "/";
-  for (char c : object) {
-    if (c == '/') {
-      if (out.back() != '/')
-        out.push_back('/');
-    } else {
-      out.push_back(c);
-    }
-  }
-  if (out.size() > 1 && out.back() == '/')
-    out.pop_back();
-  return out;
-}
-
-hid_t string_type() {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  if (type < 0)
-    return type;
-  if (H5Tset_size(type, H5T_VARIABLE) < 0 || H5Tset_cset(type, H5T_CSET_UTF8) < 0) {
-    H5Tclose(type);
-    return -1;
-  }
-  return type;
-}
 
 hid_t intermediate_lcpl() {
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
@@ -202,20 +114,7 @@ void ResultFile::require_open(const std::string& what) const {
 }
 
 bool ResultFile::exists(const std::string& object) const {
-  if (object == "/")
-    return true;
-  // H5Lexists needs every intermediate link to exist: test prefix by prefix.
-  std::size_t pos = 0;
-  while (pos != std::string::npos) {
-    pos = object.find('/', pos + 1);
-    const std::string prefix = object.substr(0, pos);
-    const htri_t e = H5Lexists(file_, prefix.c_str(), H5P_DEFAULT);
-    if (e <= 0) {
-      H5Eclear2(H5E_DEFAULT);
-      return false;
-    }
-  }
-  return true;
+  return detail::object_exists(file_, object);
 }
 
 void ResultFile::write_units(std::int64_t object_id,

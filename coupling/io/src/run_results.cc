@@ -130,6 +130,7 @@ void stream_liner_records(SeriesStream& out, const analysis::LinerSensors& senso
     out.put(g + "/section_force_radial", r.section_r, "N");
     out.put(g + "/strain", r.strain, "1");
   }
+  out.put("/sensors/shell_angle_deg", sensors.shell_angle_deg(), "deg");
   out.put("/liner_stress/time", sensors.stress_time(), "s");
   out.put("/liner_stress/max_von_mises", sensors.max_von_mises(), "Pa");
   out.put("/liner_stress/smallest_volume_ratio", sensors.smallest_volume_ratio(), "1");
@@ -235,7 +236,13 @@ void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, b
                : std::string("end walls, liner of the same length"));
 }
 
-void write_sensors(ResultFile& result, const analysis::LinerSensors& sensors, double scale) {
+void write_sensors(ResultFile& result,
+                   const analysis::LinerSensors& sensors,
+                   double scale,
+                   const SensorSetting& setting) {
+  result.set_attribute("/sensors", "mill_diameter_m", setting.mill_diameter_m);
+  result.set_attribute("/sensors", "speed_rpm", setting.speed_rpm);
+  result.set_attribute("/sensors", "full_speed_time_s", setting.full_speed_time_s);
   result.set_attribute(
       "/sensors", "angle_convention",
       std::string(
@@ -247,6 +254,7 @@ void write_sensors(ResultFile& result, const analysis::LinerSensors& sensors, do
   for (const analysis::LifterRecord& r : sensors.lifters()) {
     const std::string g = "/sensors/lifter_" + std::to_string(r.lifter);
     result.set_attribute(g, "lifter", double(r.lifter));
+    result.set_attribute(g, "sensor_angle_deg", r.frame.sensor_angle_deg);
     result.set_attribute(g, "scale_to_full_length", scale);
     result.set_attribute(g, "contact_force_lifter_vertices", double(r.vertices.size()));
     write_signature(result, g, r, sensors.signature(r));

@@ -104,6 +104,9 @@ class LinerSensors {
 
   const std::vector<LifterRecord>& lifters() const { return lifters_; }
   const std::vector<StressProbe>& probes() const { return probes_; }
+  /// The shell's angle since the run's start at each sample [deg, not wrapped]: with a lifter's
+  /// sensor_angle_deg, its angle at every sample; the trigger of a synthetic record.
+  const std::vector<double>& shell_angle_deg() const { return shell_angle_deg_; }
   const std::vector<double>& stress_time() const { return stress_time_; }
   const std::vector<double>& max_von_mises() const { return max_von_mises_; }
   const std::vector<double>& revolution_max_von_mises() const { return revolution_max_von_mises_; }
@@ -125,6 +128,7 @@ class LinerSensors {
   structure::LinerModel& model_;
   std::vector<LifterRecord> lifters_;
   std::vector<StressProbe> probes_;
+  std::vector<double> shell_angle_deg_;
   std::vector<double> stress_time_, max_von_mises_, revolution_max_von_mises_;
   std::vector<double> smallest_volume_ratio_;
   structure::StressSummary least_volume_ratio_;

@@ -66,11 +66,17 @@ void write_charge_field(ResultFile& result,
 void write_energy_ledger(ResultFile& result, const analysis::EnergyLedger& ledger);
 /// /coupling and the exchange's wall times in /performance.
 void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, bool periodic);
-/// /sensors: every sensor lifter's by-angle statistics and signature features (the records:
-/// stream_liner_records).
+/// What a sensor record's header needs from the run: the mill's internal diameter, its speed
+/// at full speed and when full speed began.
+struct SensorSetting {
+  double mill_diameter_m, speed_rpm, full_speed_time_s;
+};
+/// /sensors: the setting, every sensor lifter's angle at shell angle 0, by-angle statistics and
+/// signature features (the records: stream_liner_records).
 void write_sensors(ResultFile& result,
                    const analysis::LinerSensors& sensors,
-                   double scale_to_full_length);
+                   double scale_to_full_length,
+                   const SensorSetting& setting);
 /// /liner_stress attributes: the nearest approach to inverting, the steady maxima, the probes'
 /// positions (the series: stream_liner_records).
 void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensors);

@@ -1,0 +1,41 @@
+#pragma once
+/// @file signal_commands.h
+/// `tumbler signal` (synthetic sensor records of a coupled run) and `tumbler compare` (a
+/// measured record against a simulated one). docs/signals.md is their manual.
+
+#include <string>
+#include <vector>
+
+#include "tumbler/coupling/signal/daq_chain.h"
+#include "tumbler/coupling/signal/signal_compare.h"
+
+namespace tumbler::coupling::app {
+
+struct SignalCommand {
+  std::string result_file;
+  std::vector<std::string> sensors;  ///< empty: every lifter's deflection
+  signal::DaqSettings daq;
+  std::string out_dir;  ///< empty: <result file without .h5>_signals
+};
+
+/// Writes each sensor's record as <out>/<lifter_k>_<quantity>.csv, all of them in
+/// <out>/signals.h5 (one group per sensor, the header as attributes), and a PNG of each against
+/// the sensor's angle; prints what it wrote. Throws std::invalid_argument for bad input before
+/// writing anything.
+void run_signal_command(const SignalCommand& command);
+
+struct CompareCommand {
+  std::string simulated;  ///< a result file (.h5) or a record (.csv)
+  std::string measured;   ///< a record (.csv)
+  std::string sensor;     ///< in a result file: which; empty: the measured header's, else lifter 0
+  bool pool_lifters = false;  ///< the simulated passages of every lifter's record together
+  signal::CompareOptions options;
+  std::string out_dir;  ///< empty: <measured without .csv>_compare
+};
+
+/// Prints the features of both records with their spread over passages and their differences,
+/// the alignment, calibration and shape measures; writes <out>/features.csv,
+/// <out>/overlay.csv and <out>/overlay.png. Throws std::invalid_argument for bad input.
+void run_compare_command(const CompareCommand& command);
+
+}  // namespace tumbler::coupling::app

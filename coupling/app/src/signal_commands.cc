@@ -1,0 +1,269 @@
+#include "tumbler/coupling/app/signal_commands.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "tumbler/coupling/app/plot_module.h"
+#include "tumbler/coupling/io/result_file.h"
+#include "tumbler/coupling/io/result_reader.h"
+#include "tumbler/coupling/io/run_results.h"
+#include "tumbler/coupling/signal/result_sensors.h"
+#include "tumbler/coupling/signal/signal_record.h"
+#include "tumbler/coupling/signal/signal_units.h"
+
+namespace tumbler::coupling::app {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace tumbler::coupling::signal;
+
+std::string stem_beside(const std::string& file, const std::string& suffix) {
+  fs::path p(file);
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
+}
+
+std::string file_name(const std::string& sensor) {
+  std::string s = sensor;
+  for (char& c : s)
+    if (c == '/')
+      c = '_';
+  return s;
+}
+
+void require_file(const std::string& path) {
+  if (!fs::is_regular_file(path))
+    throw std::invalid_argument(path + ": no such file");
+}
+
+/// A result file opened for its sensors, refused when the run did not finish.
+void require_complete(const io::ResultReader& result) {
+  const std::string status = result.run_status();
+  if (status != io::kRunComplete)
+    throw std::invalid_argument(result.path() + ": the run's status is '" + status +
+                                "', not complete; its sensor records may be cut short");
+}
+
+void write_signals_h5(const std::string& path, const std::vector<SignalRecord>& records) {
+  io::ResultFile h5(path);
+  h5.set_attribute("/", "format", std::string(kSignalFormat));
+  for (const SignalRecord& r : records) {
+    const std::string g = "/" + r.get("sensor");
+    for (const auto& [key, value] : r.header)
+      h5.set_attribute(g, key, value);
+    const std::string unit = r.get("units");
+    h5.write_vector(g + "/time_s", r.time, "s");
+    h5.write_vector(g + "/revolution", r.revolution, "1");
+    h5.write_vector(g + "/shell_angle_deg", r.shell_angle_deg, "deg");
+    h5.write_vector(g + "/value", r.value, unit);
+  }
+  h5.finalize();
+}
+
+const char* spread_text(const FeatureSpread& f, char* buffer, std::size_t size) {
+  if (f.count == 0)
+    std::snprintf(buffer, size, "-");
+  else if (f.count == 1)
+    std::snprintf(buffer, size, "%.1f (1 passage)", f.mean);
+  else
+    std::snprintf(buffer, size, "%.1f +- %.1f (%d)", f.mean, f.spread, f.count);
+  return buffer;
+}
+
+}  // namespace
+
+void run_signal_command(const SignalCommand& command) {
+  require_file(command.result_file);
+  const io::ResultReader result(command.result_file);
+  require_complete(result);
+  const ResultSensorSetting setting = result_sensor_setting(result);
+  const std::vector<std::string> names = expand_sensor_names(result, command.sensors);
+  if (names.empty())
+    throw std::invalid_argument(command.result_file + ": no sensor lifter recorded");
+  // Every record is made (and every setting checked) before anything is written.
+  std::vector<SignalRecord> records;
+  for (const std::string& name : names) {
+    const ResultSensor sensor = read_result_sensor(result, name);
+    const DaqRecord daq =
+        acquire(sensor.field, quantity_dimension(sensor.quantity, name), command.daq);
+    records.push_back(
+        make_signal_record(sensor, setting, daq, "tumbler signal " + command.result_file));
+  }
+  const std::string out =
+      command.out_dir.empty() ? stem_beside(command.result_file, "_signals") : command.out_dir;
+  fs::create_directories(out);
+  std::vector<std::string> csvs;
+  for (const SignalRecord& r : records) {
+    csvs.push_back((fs::path(out) / (file_name(r.get("sensor")) + ".csv")).string());
+    write_signal_csv(csvs.back(), r);
+  }
+  const std::string h5 = (fs::path(out) / "signals.h5").string();
+  write_signals_h5(h5, records);
+  const SignalRecord& first = records.front();
+  std::printf("tumbler signal: %zu record%s of %s (%s, %s Hz, %zu samples each)\n", records.size(),
+              records.size() == 1 ? "" : "s", command.result_file.c_str(),
+              first.get("units").c_str(), first.get("sample_rate_Hz").c_str(), first.value.size());
+  for (const auto& [key, value] : first.header)
+    if (key == "anti_alias" || key == "noise_rms" || key == "adc")
+      std::printf("  %s: %s\n", key.c_str(), value.c_str());
+  std::printf("  CSV: %s/<sensor>.csv; HDF5: %s\n", out.c_str(), h5.c_str());
+  std::vector<std::string> args = {"--out", out};
+  args.insert(args.end(), csvs.begin(), csvs.end());
+  if (run_plot_script("plot_signal.py", args))
+    std::printf("  PNG: %s/<sensor>.png\n", out.c_str());
+}
+
+void run_compare_command(const CompareCommand& command) {
+  require_file(command.simulated);
+  require_file(command.measured);
+  const SignalRecord measured = read_signal_csv(command.measured);
+  const Unit measured_unit = unit_named(measured.get("units"), command.measured + ": units");
+
+  // The simulated side: the raw field of a result file (full speed, the first passage left
+  // out), or a record.
+  PassageProfiles simulated;
+  double simulated_load_sign = 1, simulated_si = 1;
+  std::string simulated_unit, simulated_name;
+  if (fs::path(command.simulated).extension() == ".h5") {
+    const io::ResultReader result(command.simulated);
+    require_complete(result);
+    const ResultSensorSetting setting = result_sensor_setting(result);
+    std::string sensor = command.sensor.empty() ? measured.get("sensor") : command.sensor;
+    std::vector<std::string> names =
+        expand_sensor_names(result, {sensor.empty() ? std::string("all") : sensor});
+    const std::string quantity = names.front().substr(names.front().find('/') + 1);
+    if (command.pool_lifters) {
+      names.clear();
+      for (const std::string& lifter : expand_sensor_names(result, {"all"}))
+        names.push_back(lifter.substr(0, lifter.find('/') + 1) + quantity);
+    } else {
+      names.resize(1);
+    }
+    const Dimension dimension = quantity_dimension(quantity, names.front());
+    simulated_unit =
+        measured_unit.dimension == dimension ? measured_unit.name : default_unit(dimension);
+    simulated_si = unit_named(simulated_unit, "units").si_per_unit;
+    std::vector<TurningSamples> samples;
+    for (const std::string& name : names) {
+      const ResultSensor s = read_result_sensor(result, name);
+      simulated_load_sign = s.load_sign;
+      samples.push_back(turning_samples(s, setting.full_speed_time_s, simulated_si));
+    }
+    simulated = passage_profiles(samples, 1);
+    simulated_name = names.size() == 1 ? names.front()
+                                       : "every lifter's " + quantity + " (" +
+                                             std::to_string(names.size()) + " lifters)";
+  } else {
+    const SignalRecord r = read_signal_csv(command.simulated);
+    simulated = passage_profiles({turning_samples(r)}, 0);
+    simulated_load_sign = std::isfinite(r.number("load_sign")) ? r.number("load_sign") : 1.0;
+    simulated_unit = r.get("units");
+    simulated_si = unit_named(simulated_unit, command.simulated + ": units").si_per_unit;
+    simulated_name = r.get("sensor").empty() ? command.simulated : r.get("sensor");
+  }
+  const Unit sim_unit = unit_named(simulated_unit, "units");
+  const bool same =
+      sim_unit.dimension == measured_unit.dimension && sim_unit.dimension != Dimension::voltage;
+  const PassageProfiles measured_profiles = passage_profiles({turning_samples(measured)}, 0);
+  const Comparison c = compare_records(simulated, simulated_load_sign, same ? simulated_si : NAN,
+                                       measured_profiles, measured.number("load_sign"),
+                                       same ? measured_unit.si_per_unit : NAN, command.options);
+  const std::string out =
+      command.out_dir.empty() ? stem_beside(command.measured, "_compare") : command.out_dir;
+  fs::create_directories(out);
+
+  const char* calibration = command.options.calibration == Calibration::least_squares
+                                ? "least-squares"
+                            : command.options.calibration == Calibration::baseline ? "baseline"
+                                                                                   : "none";
+  std::printf("tumbler compare: simulated %s (%s, %d passages) against measured %s (%d passages)\n",
+              simulated_name.c_str(), command.simulated.c_str(), c.simulated_features.passages,
+              command.measured.c_str(), c.measured_features.passages);
+  std::printf(
+      "  angles: sensor convention, 0 at 9 o'clock, growing with the rotation; each "
+      "record's features in its own angle\n");
+  std::printf(
+      "  alignment: the measured record shifted by %+.2f deg lines up (searched +-%.0f deg); "
+      "correlation %.3f after alignment\n",
+      c.shift_deg, command.options.max_shift_deg, c.correlation);
+  std::printf(
+      "  calibration (%s): simulated = %.6g x measured [%s per %s] %+.6g %s; load reads "
+      "%s in the measured record\n",
+      calibration, c.gain, simulated_unit.c_str(), measured_unit.name.c_str(), c.offset,
+      simulated_unit.c_str(), c.measured_load_sign > 0 ? "positive" : "negative");
+  std::printf(
+      "  shape: rms %.4g %s after alignment and calibration (%.1f%% of the simulated "
+      "range, %.4g %s)\n",
+      c.rms, simulated_unit.c_str(), 100 * c.rms / std::max(c.simulated_range, 1e-300),
+      c.simulated_range, simulated_unit.c_str());
+
+  struct Row {
+    const char* name;
+    double simulated, measured;
+    FeatureSpread s, m;
+  };
+  const RecordFeatures& fs_ = c.simulated_features;
+  const RecordFeatures& fm = c.measured_features;
+  const Row rows[] = {
+      {"toe", fs_.of_mean.toe_deg, fm.of_mean.toe_deg, fs_.toe, fm.toe},
+      {"shoulder", fs_.of_mean.shoulder_deg, fm.of_mean.shoulder_deg, fs_.shoulder, fm.shoulder},
+      {"largest peak", fs_.of_mean.largest_peak_deg, fm.of_mean.largest_peak_deg, fs_.largest_peak,
+       fm.largest_peak},
+      {"peak spacing", fs_.of_mean.peak_spacing_deg, fm.of_mean.peak_spacing_deg, fs_.peak_spacing,
+       fm.peak_spacing}};
+  std::printf("  %-13s %-10s %-22s %-10s %-22s %s\n", "feature [deg]", "simulated", "over passages",
+              "measured", "over passages", "measured - simulated");
+  std::ofstream csv((fs::path(out) / "features.csv").string());
+  csv << "# features of the per-angle mean of each record [deg, sensor convention]; over "
+         "passages: mean, standard deviation, count; the difference's standard error from the "
+         "two passage spreads\n";
+  csv << "feature,simulated,simulated_passage_mean,simulated_passage_spread,simulated_passages,"
+         "measured,measured_passage_mean,measured_passage_spread,measured_passages,difference,"
+         "difference_standard_error,beyond_two_standard_errors\n";
+  for (const Row& r : rows) {
+    // The two means' difference against its standard error from the passage-to-passage spreads.
+    const double d = r.measured - r.simulated;
+    const double se =
+        r.s.count > 1 && r.m.count > 1
+            ? std::sqrt(r.s.spread * r.s.spread / r.s.count + r.m.spread * r.m.spread / r.m.count)
+            : NAN;
+    char a[48], b[48], verdict[80];
+    if (!std::isfinite(d))
+      std::snprintf(verdict, sizeof verdict, "-");
+    else if (!std::isfinite(se))
+      std::snprintf(verdict, sizeof verdict, "%+.1f (no spread: too few passages)", d);
+    else
+      std::snprintf(
+          verdict, sizeof verdict, "%+.1f +- %.1f (%s)", d, se,
+          std::abs(d) > 2 * se ? "differs: beyond 2 standard errors" : "within 2 standard errors");
+    std::printf("  %-13s %-10.1f %-22s %-10.1f %-22s %s\n", r.name, r.simulated,
+                spread_text(r.s, a, sizeof a), r.measured, spread_text(r.m, b, sizeof b), verdict);
+    csv << r.name << "," << r.simulated << "," << r.s.mean << "," << r.s.spread << "," << r.s.count
+        << "," << r.measured << "," << r.m.mean << "," << r.m.spread << "," << r.m.count << "," << d
+        << "," << se << ","
+        << (std::isfinite(se) ? (std::abs(d) > 2 * se ? "yes" : "no") : "unknown") << "\n";
+  }
+  for (const auto* f : {&fs_, &fm})
+    if (!f->of_mean.found)
+      std::printf("  (the %s record's mean signature has no features: %s)\n",
+                  f == &fs_ ? "simulated" : "measured", f->of_mean.message.c_str());
+  const std::string overlay = (fs::path(out) / "overlay.csv").string();
+  {
+    std::ofstream o(overlay);
+    o << "# per-angle means; the measured one aligned (shifted " << c.shift_deg
+      << " deg) and calibrated into the simulated unit\n";
+    o << "# units: " << simulated_unit << "\n";
+    o << "# simulated: " << simulated_name << "\n# measured: " << command.measured << "\n";
+    o << "sensor_angle_deg,simulated_mean,simulated_spread,measured\n";
+    for (std::size_t i = 0; i < c.angle_deg.size(); ++i)
+      o << c.angle_deg[i] << "," << c.simulated[i] << "," << simulated.spread[i] << ","
+        << c.measured[i] << "\n";
+  }
+  std::printf("  written: %s/features.csv, %s\n", out.c_str(), overlay.c_str());
+  if (run_plot_script("plot_signal.py", {"--out", out, "--overlay", overlay}))
+    std::printf("  PNG: %s/overlay.png\n", out.c_str());
+}
+
+}  // namespace tumbler::coupling::app

@@ -1,0 +1,163 @@
+// `tumbler signal` and `tumbler compare` as a user runs them: on a result file with the layout a
+// coupled run writes (docs/outputs.md /sensors), then on a coupled run's own result (after the
+// stiff-rubber runs, a ctest fixture). Bad input exits with 2 and names what is wrong.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "synthetic_signature.h"
+#include "test_work_dir.h"
+#include "tumbler/coupling/io/result_file.h"
+#include "tumbler/coupling/io/result_reader.h"
+#include "tumbler/coupling/io/run_results.h"
+#include "tumbler/coupling/signal/signal_record.h"
+
+namespace tumbler::coupling::signal {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Ran {
+  int code;
+  std::string output;
+};
+
+Ran tumbler(const std::string& arguments) {
+  const std::string log = test::test_file("command.log");
+  const int status = std::system(
+      (std::string(TUMBLER_EXECUTABLE) + " " + arguments + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WEXITSTATUS(status), text.str()};
+}
+
+/// A result file holding what a coupled run writes for its sensors: two lifters 180 deg apart
+/// (their deflection the synthetic signature, 2 mm at the peak) over `revolutions` at 26 rpm
+/// after 1 s at rest.
+std::string fake_result(const std::string& name, double revolutions, const char* status) {
+  const std::string path = test::test_file(name);
+  io::ResultFile f(path);
+  f.set_attribute("/case", "status", std::string(status));
+  f.set_attribute("/sensors", "mill_diameter_m", 1.41);
+  f.set_attribute("/sensors", "speed_rpm", 26.0);
+  f.set_attribute("/sensors", "full_speed_time_s", 1.0);
+  const test::SyntheticSignature sig;
+  std::vector<double> time, shell;
+  for (double t = 0; t < 1.0 + revolutions * 60 / 26.0; t += 0.002) {
+    time.push_back(t);
+    shell.push_back(t < 1.0 ? 0.0 : (t - 1.0) * 26.0 * 6.0);
+  }
+  f.append("/sensors/shell_angle_deg", shell, "deg");
+  for (int k = 0; k < 2; ++k) {
+    const std::string g = "/sensors/lifter_" + std::to_string(6 * k);
+    const double at_zero = 15 + 180 * k;
+    std::vector<double> deflection;
+    for (double a : shell)
+      deflection.push_back(-2e-3 * (sig.value_at(std::fmod(at_zero + a, 360.0)) - sig.baseline) /
+                           sig.peak_height());
+    f.set_attribute(g, "sensor_angle_deg", at_zero);
+    f.append(g + "/time", time, "s");
+    f.append(g + "/deflection", deflection, "m");
+  }
+  f.finalize();
+  return path;
+}
+
+TEST(SignalCommand, WritesRecordsThatCompareBackToTheRun) {
+  const std::string result = fake_result("result.h5", 6, io::kRunComplete);
+  const std::string out = test::test_file("signals");
+  const Ran s =
+      tumbler("signal " + result + " --noise 0.005 --adc-bits 16 --adc-range 5 --out " + out);
+  ASSERT_EQ(s.code, 0) << s.output;
+  EXPECT_NE(s.output.find("2 records"), std::string::npos) << s.output;
+  for (const char* f : {"lifter_0_deflection.csv", "lifter_6_deflection.csv", "signals.h5"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const SignalRecord r = read_signal_csv(out + "/lifter_6_deflection.csv");
+  EXPECT_EQ(r.get("units"), "mm");
+  EXPECT_EQ(r.number("sensor_angle_deg"), 195.0);
+  EXPECT_EQ(r.number("speed_rpm"), 26.0);
+  EXPECT_NE(r.get("adc").find("16 bits"), std::string::npos);
+  const io::ResultReader h5(out + "/signals.h5");
+  EXPECT_EQ(h5.read_vector("/lifter_6/deflection/value").size(), r.value.size());
+  EXPECT_EQ(h5.units("/lifter_6/deflection/value"), "mm");
+
+  // Lifter 6's record against the run, lifter 0's and pooled: the same signature, so no shift,
+  // unit gain, features within their spread.
+  const std::string cmp = test::test_file("compare");
+  const Ran c = tumbler("compare " + result + " " + out + "/lifter_6_deflection.csv --out " + cmp);
+  ASSERT_EQ(c.code, 0) << c.output;
+  EXPECT_NE(c.output.find("simulated lifter_6/deflection"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("toe"), std::string::npos);
+  std::printf("%s", c.output.c_str());
+  EXPECT_TRUE(fs::exists(cmp + "/features.csv"));
+  EXPECT_TRUE(fs::exists(cmp + "/overlay.csv"));
+  const Ran p = tumbler("compare " + result + " " + out +
+                        "/lifter_6_deflection.csv --pool-lifters --calibration none --out " + cmp);
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_NE(p.output.find("every lifter's deflection (2 lifters)"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find("= 1 x measured"), std::string::npos) << p.output;
+}
+
+TEST(SignalCommand, BadInputExitsWithTwoNamingIt) {
+  const std::string result = fake_result("result.h5", 2, io::kRunComplete);
+  Ran r = tumbler("signal " + result + " --sensor lifter_3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("no sensor lifter 'lifter_3' (it has: lifter_0, lifter_6)"),
+            std::string::npos)
+      << r.output;
+  r = tumbler("signal " + result + " --sensor lifter_0/torque");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown quantity 'torque'"), std::string::npos) << r.output;
+  r = tumbler("signal " + result + " --units V");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--gain"), std::string::npos) << r.output;
+  r = tumbler("signal " + test::test_file("nothing.h5"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("nothing.h5: no such file"), std::string::npos) << r.output;
+  const std::string partial = fake_result("partial.h5", 2, io::kRunIncomplete);
+  r = tumbler("signal " + partial);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not complete"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(test::test_file("partial_signals")));
+  std::ofstream(test::test_file("bad.csv")) << "# units: mm\nlifter_angle_deg,value\n1,2\n2,nan\n";
+  r = tumbler("compare " + result + " " + test::test_file("bad.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("bad.csv:4: field 2"), std::string::npos) << r.output;
+}
+
+#ifdef TUMBLER_COUPLED_RESULT
+// A coupled run's own result: the record's sensor angle (sensor_angle_deg + shell angle) is
+// the angle the run recorded for the lifter.
+TEST(SignalCommand, OnACoupledRunsResult) {
+  const std::string result = TUMBLER_COUPLED_RESULT;
+  ASSERT_TRUE(fs::exists(result)) << result << " (the stiff-rubber run did not pass)";
+  const std::string out = test::test_file("signals");
+  const Ran s = tumbler("signal " + result + " --filter-order 0 --out " + out);
+  ASSERT_EQ(s.code, 0) << s.output;
+  const io::ResultReader h5(result);
+  for (const std::string& lifter : h5.children("/sensors")) {
+    if (lifter.rfind("lifter_", 0) != 0)
+      continue;
+    const SignalRecord r = read_signal_csv(out + "/" + lifter + "_deflection.csv");
+    const std::vector<double> angle = h5.read_vector("/sensors/" + lifter + "/angle_deg");
+    const std::vector<double> deflection = h5.read_vector("/sensors/" + lifter + "/deflection");
+    ASSERT_GE(angle.size(), r.value.size());
+    for (std::size_t i = 0; i < r.value.size(); ++i) {
+      ASSERT_NEAR(std::remainder(r.sensor_angle_deg[i] - angle[i], 360.0), 0.0, 1e-3) << i;
+      ASSERT_NEAR(r.value[i], 1e3 * deflection[i], 1e-9 + 1e-6 * std::abs(r.value[i])) << i;
+    }
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace tumbler::coupling::signal
