@@ -3,6 +3,7 @@
 # of two records (passages, features with their spread, alignment, calibration, shape).
 add_library(tumbler_signal STATIC
   src/daq_chain.cc
+  src/lifter_passages.cc
   src/result_sensors.cc
   src/signal_compare.cc
   src/signal_record.cc

@@ -87,7 +87,6 @@ const AcceptedByDesign kAcceptedByDesign[] = {
     {"Liner mesh/Gmsh file", {""}, "empty: the generated mesh"},
     {"Liner/Extra walls STL", {""}, "empty: no extra walls"},
     {"Sensors/Stress points", {""}, "empty: no stress points"},
-    {"Sensors/Lifters", {""}, "empty: no sensor lifters"},
     {"Liner/First lifter angle", {"-1", "1e-300"}, "an angle, taken modulo 360 deg"},
     {"Liner load/Lifter angle", {"-1", "1e-300"}, "an angle, taken modulo 360 deg"},
     {"Liner load/Magnitude", {"-1", "1e-300"}, "the sign is the direction (a pull); any size"},

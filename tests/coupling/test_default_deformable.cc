@@ -53,6 +53,17 @@ TEST_P(DefaultDeformable, RunsToTheEnd) {
   EXPECT_LT(s.toe_deg, 90.0);
   for (double r : s.energy_relative_residual)
     EXPECT_LT(std::abs(r), 0.1);
+  // Every lifter is a sensor lifter: each turns `revolutions` times at full speed, which holds
+  // revolutions - 1 or revolutions complete passages of it, the first left out as start-up.
+  const signal::RecordFeatures& all = s.passage_features;
+  EXPECT_GE(all.passages, 12 * (revolutions - 2));
+  EXPECT_LE(all.passages, 12 * (revolutions - 1));
+  if (revolutions >= 3) {
+    EXPECT_GE(all.toe.count, all.passages / 2);
+    EXPECT_GT(all.toe.mean, 50.0);
+    EXPECT_LT(all.toe.mean, 90.0);
+    EXPECT_GT(all.toe.spread, 0.0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Revolutions,

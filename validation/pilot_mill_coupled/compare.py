@@ -21,7 +21,8 @@ The table: feature | measured | LS-DYNA SPH-FEM | Tumbler deformable | Tumbler r
   - the full-length net power (/power mean_net_power_W) against the estimates,
   - the toe and shoulder of the time-averaged charge (/charge_field), as the rigid validation
     reports them.
-K is the first sensor lifter in the file unless --lifter is given (the case instruments 0).
+K is the first sensor lifter in the file unless --lifter is given (the case instruments every lifter;
+the features over all their passages, with their spread, are printed beside).
 
 Checks, each with its verdict in the table's last column:
   - /case liner is "deformable" in the first file and "rigid" in the second;
@@ -212,6 +213,12 @@ def read(path, lifter, need_sensor):
             elif need_sensor:
                 raise InputError("%s: '/%s' is missing" % (path, ft))
             r["features"] = feats
+            # Every sensor lifter's passages together (Sensors/Lifters = all): the features'
+            # spread over passages.
+            r["passages"] = None
+            if "sensors/passages" in f:
+                a = f["sensors/passages"].attrs
+                r["passages"] = {k: number(a, k) for k in a.keys() if k not in ("signal", "message")}
 
         r["energy"] = None
         if "energy/drive_work" in f and len(f["energy/drive_work"][()]):
@@ -339,6 +346,17 @@ def main():
                                                   "; " + peaks + " deg" if peaks and ft["found"] else ""))
         else:
             out("  %s: no sensor lifter %d in the file" % (name, x["lifter"]))
+    for name, x in (("deformable", d), ("rigid", r)):
+        ps = x.get("passages")
+        if not ps or not ps.get("passages"):
+            continue
+        parts = []
+        for label, key, _ in FEATURE_BANDS:
+            n = int(ps.get(key + "_count") or 0)
+            parts.append("%s %s" % (label, "%.1f +- %.1f (%d)" % (ps[key + "_mean"], ps[key + "_spread"], n)
+                                    if n > 1 else "-"))
+        out("  %s, over %d passages of %d lifters (mean +- spread, passages where found): %s deg"
+            % (name, int(ps["passages"]), int(ps["lifters"]), ", ".join(parts)))
     out("  angles: 0 at 9 o'clock, growing with the rotation; the measured toe/shoulder are the lifter "
         "signal's, also set against the charge field's")
     out("  largest single sample: the largest contact_force sample of the revolutions the signature used, x %s"

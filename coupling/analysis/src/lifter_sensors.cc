@@ -74,7 +74,11 @@ LinerSensors::LinerSensors(const cases::Case& c,
   const cases::LinerStructureCase& sc = c.structure;
   const meshes::LinerProfile& p = c.mill.profile;
   const double z_mid = 0.5 * (sc.mesh.z0 + sc.mesh.z1);
-  for (unsigned k : sc.sensor_lifters) {
+  std::vector<unsigned> lifters = sc.sensor_lifters;
+  if (lifters.empty())
+    for (unsigned k = 0; k < p.lifter_count; ++k)
+      lifters.push_back(k);
+  for (unsigned k : lifters) {
     LifterRecord r;
     r.lifter = k;
     r.frame = lifter_frame(p, k);
@@ -96,7 +100,7 @@ LinerSensors::LinerSensors(const cases::Case& c,
     r.vertices = lifter_vertices(mesh, model.contact_surface(), p, k, r.frame);
     lifters_.push_back(std::move(r));
   }
-  const LifterFrame first = lifter_frame(p, sc.sensor_lifters.front());
+  const LifterFrame first = lifter_frame(p, sc.sensor_lifter);
   for (std::size_t i = 0; i < sc.stress_points.size(); ++i) {
     StressProbe q;
     q.point = lifter_point(p, first, sc.stress_points[i], z_mid);

@@ -1,5 +1,6 @@
 #include "tumbler/coupling/app/mill_run.h"
 
+#include <fmt/format.h>
 #include <mpi.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "tumbler/coupling/analysis/charge_containment.h"
 #include "tumbler/coupling/analysis/charge_field_average.h"
@@ -26,6 +28,7 @@
 #include "tumbler/coupling/io/run_frames.h"
 #include "tumbler/coupling/io/run_results.h"
 #include "tumbler/coupling/io/series_stream.h"
+#include "tumbler/coupling/signal/lifter_passages.h"
 #include "tumbler/meshes/angle_convention.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_model.h"
@@ -541,6 +544,25 @@ void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
     else
       std::printf("  lifter %u signature: no features (%s)\n", r.lifter, f.message.c_str());
   }
+  // Every passage of every sensor lifter: the features' spread over passages.
+  const signal::RecordFeatures all =
+      signal::lifter_passage_features(*sensors_, schedule_->ramp_end());
+  signal::write_passage_features(*result_, all, sensors_->lifters().size());
+  auto spread = [](const signal::FeatureSpread& x) {
+    return x.count > 1    ? fmt::format("{:.1f} +- {:.1f} ({})", x.mean, x.spread, x.count)
+           : x.count == 1 ? fmt::format("{:.1f} (1)", x.mean)
+                          : std::string("-");
+  };
+  if (all.passages > 0)
+    std::printf(
+        "  signature over %d passages of %zu lifters (mean; mean +- spread over the passages "
+        "where found): toe %.1f; %s deg, shoulder %.1f; %s deg, largest peak %.1f; %s deg, peak "
+        "spacing %.1f; %s deg\n",
+        all.passages, sensors_->lifters().size(), all.of_mean.toe_deg, spread(all.toe).c_str(),
+        all.of_mean.shoulder_deg, spread(all.shoulder).c_str(), all.of_mean.largest_peak_deg,
+        spread(all.largest_peak).c_str(), all.of_mean.peak_spacing_deg,
+        spread(all.peak_spacing).c_str());
+  s.passage_features = all;
   const exchange::CouplingTimers tm = coupler.timers();
   s.timers = tm;
   s.coupled = true;

@@ -158,9 +158,11 @@ void declare_liner_load(ParameterHandler& prm) {
 void declare_sensors(ParameterHandler& prm) {
   prm.enter_subsection("Sensors");
   prm.declare_entry(
-      "Lifters", "0", List(Integer(0, 100000), 1),
+      "Lifters", "all", Anything(),
       "Instrumented lifters: tip-base deflection, the charge's force on the lifter, the "
-      "section force behind it and a strain gauge. `tumbler liner` uses the first.");
+      "section force behind it and a strain gauge. all: every lifter (a signature's features "
+      "then come with their spread over every lifter's passages); or a list of lifter numbers. "
+      "`tumbler liner` uses the first.");
   prm.declare_entry("Section depth", "0.02", Double(0, 10),
                     "Section plane behind the plate surface [m].");
   prm.declare_entry(
@@ -284,9 +286,18 @@ void parse_liner_load(ParameterHandler& prm, LinerLoadCase& l) {
 void parse_sensors(ParameterHandler& prm, LinerStructureCase& s) {
   prm.enter_subsection("Sensors");
   s.sensor_lifters.clear();
-  for (const std::string& item : split_list(prm.get("Lifters")))
-    s.sensor_lifters.push_back(unsigned(std::stoul(item)));
-  s.sensor_lifter = s.sensor_lifters.front();
+  const std::vector<std::string> lifters = split_list(prm.get("Lifters"));
+  const char* allowed =
+      ": give all, or a list of lifter numbers (0, 1, ... up to Liner/Lifters - 1)";
+  if (lifters.empty())
+    throw CaseError("Sensors/Lifters", std::string("empty") + allowed);
+  if (!(lifters.size() == 1 && lifters.front() == "all"))
+    for (const std::string& item : lifters) {
+      if (item.find_first_not_of("0123456789") != std::string::npos || item.size() > 6)
+        throw CaseError("Sensors/Lifters", "'" + item + "' is not a lifter number" + allowed);
+      s.sensor_lifters.push_back(unsigned(std::stoul(item)));
+    }
+  s.sensor_lifter = s.sensor_lifters.empty() ? 0 : s.sensor_lifters.front();
   s.section_depth = prm.get_double("Section depth");
   const std::vector<std::string> gauge = split_list(prm.get("Strain gauge position"));
   s.strain_gauge_position = {std::stod(gauge[0]), std::stod(gauge[1])};

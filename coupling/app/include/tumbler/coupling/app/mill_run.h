@@ -10,6 +10,7 @@
 #include "tumbler/coupling/analysis/lifter_sensors.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
+#include "tumbler/coupling/signal/signal_compare.h"
 
 namespace tumbler::coupling::app {
 
@@ -26,6 +27,9 @@ struct RunSummary {
   double structure_time_step = 0;
   exchange::CouplingTimers timers;
   analysis::SignatureSummary signature;
+  /// The signature's features over every passage of every sensor lifter at full speed (each
+  /// lifter's first left out).
+  signal::RecordFeatures passage_features;
   /// The smallest Gauss-point det F the rubber reached at a sensor sample (1: undeformed, 0:
   /// inverted): the run's margin to a cell inverting.
   double least_volume_ratio = 1;

@@ -55,8 +55,9 @@ struct LinerStructureCase {
   std::string backend = "auto";
   LinerLoadCase load;
   unsigned sensor_lifter = 0;  ///< the first of sensor_lifters (`tumbler liner` uses it)
-  std::vector<unsigned> sensor_lifters{0};  ///< lifters whose sensors a coupled run records
-  double section_depth = 0.02;              ///< behind the plate surface [m]
+  /// Lifters whose sensors a coupled run records; empty: every lifter (Sensors/Lifters = all).
+  std::vector<unsigned> sensor_lifters;
+  double section_depth = 0.02;  ///< behind the plate surface [m]
   /// The virtual strain gauge in each sensor lifter: (u, v) in the lifter's own frame (u across,
   /// positive toward the leading face, i.e. along the rotation; v up from the plate surface) at
   /// the slice's middle, and its direction (radial: along the centre line; tangential: across).
