@@ -96,17 +96,16 @@ TUMBLER_HD_INLINE int lane_force(const CellView<V>& c,
 }
 
 /// Group g's internal forces into `force` (kCellDofs per cell, lane-major), and into cell_bad each
-/// of its cells' verdict: -1, or the Gauss point where it inverts; returns how many of its cells
-/// invert. The elastic force takes the whole group in V; Rayleigh's beta K v (a dual pass) and a
+/// of its cells' verdict: -1, or the Gauss point where it inverts. The elastic force takes the whole group in V; Rayleigh's beta K v (a dual pass) and a
 /// group with an inverted cell go lane by lane in double, to say which cell.
 template <class V>
-TUMBLER_HD_INLINE int group_force(const CellView<V>& c,
-                                  const double* u,
-                                  const double* v,
-                                  double beta,
-                                  int g,
-                                  double* force,
-                                  int* cell_bad) {
+TUMBLER_HD_INLINE void group_force(const CellView<V>& c,
+                                   const double* u,
+                                   const double* v,
+                                   double beta,
+                                   int g,
+                                   double* force,
+                                   int* cell_bad) {
   constexpr int L = LaneAccess<V>::lanes;
   if (beta <= 0.0) {
     const std::uint32_t* idx = c.dofs + std::size_t(g) * kCellDofs * L;
@@ -124,20 +123,15 @@ TUMBLER_HD_INLINE int group_force(const CellView<V>& c,
         out[i] = fe[i];
       for (int l = 0; l < c.size[g]; ++l)
         cell_bad[c.cells[std::size_t(g) * L + l]] = -1;
-      return 0;
+      return;
     }
     if (L == 1) {
       cell_bad[c.cells[g]] = bad;
-      return 1;
+      return;
     }
   }
-  int inverted = 0;
-  for (int l = 0; l < c.size[g]; ++l) {
-    const int bad = lane_force(c, u, v, beta, g, l, force);
-    cell_bad[c.cells[std::size_t(g) * L + l]] = bad;
-    inverted += bad >= 0 ? 1 : 0;
-  }
-  return inverted;
+  for (int l = 0; l < c.size[g]; ++l)
+    cell_bad[c.cells[std::size_t(g) * L + l]] = lane_force(c, u, v, beta, g, l, force);
 }
 
 /// DoF k's internal force: its cells' shares in cell order.
@@ -369,14 +363,15 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     const double* v = v_.data();
     double* force = reinterpret_cast<double*>(group_force_.data());
     int* bad = cell_bad_.data();
-    // The groups' forces inside the count of inverted cells (sums_of calls its function once per
-    // group): one pass, no second one over the cells' verdicts.
-    const execution::Sums<1> inverted =
-        Exec::template sums_of<1>(groups_, [=] TUMBLER_LAMBDA(int g) {
-          return execution::Sums<1>{
-              {double(explicit_detail::group_force(c, u, v, beta, g, force, bad))}};
-        });
-    if (inverted.v[0] > 0.0) {
+    // The groups' forces, then the count of inverted cells over the cells' verdicts. (Counting
+    // inside the force pass with sums_of would split the few thousand groups into its fixed
+    // blocks of 1024, which two threads share unevenly: 14% slower on two cores.)
+    Exec::for_each(groups_, [=] TUMBLER_LAMBDA(int g) {
+      explicit_detail::group_force(c, u, v, beta, g, force, bad);
+    });
+    const double inverted =
+        Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return bad[k] >= 0 ? 1.0 : 0.0; });
+    if (inverted > 0.0) {
       std::vector<int> verdict;
       cell_bad_.download(verdict);
       for (std::size_t k = 0; k < verdict.size(); ++k)
