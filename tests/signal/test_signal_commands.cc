@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -42,15 +43,18 @@ Ran tumbler(const std::string& arguments) {
 
 /// A result file holding what a coupled run writes for its sensors: two lifters 180 deg apart
 /// (their deflection the synthetic signature, 2 mm at the peak) over `revolutions` at 26 rpm
-/// after 1 s at rest.
-std::string fake_result(const std::string& name, double revolutions, const char* status) {
+/// after 1 s at rest, turned `rotate_deg` along the angle.
+std::string fake_result(const std::string& name,
+                        double revolutions,
+                        const char* status,
+                        double rotate_deg = 0) {
   const std::string path = test::test_file(name);
   io::ResultFile f(path);
   f.set_attribute("/case", "status", std::string(status));
   f.set_attribute("/sensors", "mill_diameter_m", 1.41);
   f.set_attribute("/sensors", "speed_rpm", 26.0);
   f.set_attribute("/sensors", "full_speed_time_s", 1.0);
-  const test::SyntheticSignature sig;
+  const test::SyntheticSignature sig = test::SyntheticSignature().rotated(rotate_deg);
   std::vector<double> time, shell;
   for (double t = 0; t < 1.0 + revolutions * 60 / 26.0; t += 0.002) {
     time.push_back(t);
@@ -105,6 +109,37 @@ TEST(SignalCommand, WritesRecordsThatCompareBackToTheRun) {
   ASSERT_EQ(p.code, 0) << p.output;
   EXPECT_NE(p.output.find("every lifter's deflection (2 lifters)"), std::string::npos) << p.output;
   EXPECT_NE(p.output.find("= 1 x measured"), std::string::npos) << p.output;
+}
+
+TEST(SignalCommand, RealisationsGiveTheRunToRunSpread) {
+  // Two runs whose signatures stand 2 deg apart, a record of the first as the measured one.
+  const std::string a = fake_result("a.h5", 5, io::kRunComplete, -1.0);
+  const std::string b = fake_result("b.h5", 5, io::kRunComplete, 1.0);
+  const std::string out = test::test_file("signals");
+  ASSERT_EQ(tumbler("signal " + a + " --sensor lifter_0 --out " + out).code, 0);
+  const std::string cmp = test::test_file("compare");
+  const Ran c = tumbler("compare " + a + " " + b + " " + out + "/lifter_0_deflection.csv --out " +
+                        cmp + " --sensor lifter_0");
+  ASSERT_EQ(c.code, 0) << c.output;
+  std::printf("%s", c.output.c_str());
+  EXPECT_NE(c.output.find("2 realisations"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("over realisations"), std::string::npos) << c.output;
+  // The toe of each realisation's mean 2 deg apart: a spread of sqrt(2) deg over the two.
+  std::ifstream csv(cmp + "/features.csv");
+  std::string line;
+  bool toe = false;
+  while (std::getline(csv, line))
+    if (line.rfind("toe,", 0) == 0) {
+      std::vector<double> v;
+      std::stringstream in(line.substr(4));
+      for (std::string field; std::getline(in, field, ',');)
+        v.push_back(std::strtod(field.c_str(), nullptr));
+      ASSERT_GE(v.size(), 7u);
+      EXPECT_NEAR(v[5], std::sqrt(2.0), 0.3) << line;  // simulated_realisation_spread
+      EXPECT_EQ(v[6], 2.0) << line;                    // simulated_realisations
+      toe = true;
+    }
+  EXPECT_TRUE(toe);
 }
 
 TEST(SignalCommand, BadInputExitsWithTwoNamingIt) {

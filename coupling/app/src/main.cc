@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "tumbler/coupling/app/liner_commands.h"
 #include "tumbler/coupling/app/mill_run.h"
@@ -72,9 +74,13 @@ int main(int argc, char** argv) {
       "compare",
       "A measured sensor record against a simulated one: features with their spread over "
       "passages, alignment, gain and offset, shape (docs/signals.md)");
-  compare_cmd->add_option("simulated", compare.simulated, "Result file (.h5) or record (.csv)")
-      ->required();
-  compare_cmd->add_option("measured", compare.measured, "Measured record (.csv)")->required();
+  std::vector<std::string> compared;
+  compare_cmd
+      ->add_option("records", compared,
+                   "SIMULATED... MEASURED: one or more simulated realisations (result files .h5 "
+                   "or records .csv), then the measured record (.csv)")
+      ->required()
+      ->expected(-2);
   compare_cmd->add_option("--sensor", compare.sensor,
                           "In a result file: lifter_<k>[/<quantity>] (default: the measured "
                           "record's, else the first lifter)");
@@ -96,6 +102,8 @@ int main(int argc, char** argv) {
           commands::run_signal_command(signal);
         } else {
           compare.options.calibration = tumbler::coupling::signal::calibration_named(calibration);
+          compare.measured = compared.back();
+          compare.simulated.assign(compared.begin(), compared.end() - 1);
           commands::run_compare_command(compare);
         }
       } catch (const std::invalid_argument& e) {

@@ -72,6 +72,59 @@ const char* spread_text(const FeatureSpread& f, char* buffer, std::size_t size) 
   return buffer;
 }
 
+/// One simulated realisation: a result file's raw field (full speed, each lifter's first passage
+/// left out) or a record's, in the unit it is compared in.
+struct SimulatedRecord {
+  PassageProfiles passages;
+  double load_sign = 1, si_per_unit = 1;
+  std::string unit, name;
+};
+
+SimulatedRecord read_simulated(const std::string& file,
+                               const CompareCommand& command,
+                               const SignalRecord& measured,
+                               const Unit& measured_unit) {
+  require_file(file);
+  SimulatedRecord out;
+  if (fs::path(file).extension() != ".h5") {
+    const SignalRecord r = read_signal_csv(file);
+    out.passages = passage_profiles({turning_samples(r)}, 0);
+    out.load_sign = std::isfinite(r.number("load_sign")) ? r.number("load_sign") : 1.0;
+    out.unit = r.get("units");
+    out.si_per_unit = unit_named(out.unit, file + ": units").si_per_unit;
+    out.name = r.get("sensor").empty() ? file : r.get("sensor");
+    return out;
+  }
+  const io::ResultReader result(file);
+  require_complete(result);
+  const ResultSensorSetting setting = result_sensor_setting(result);
+  const std::string sensor = command.sensor.empty() ? measured.get("sensor") : command.sensor;
+  std::vector<std::string> names =
+      expand_sensor_names(result, {sensor.empty() ? std::string("all") : sensor});
+  const std::string quantity = names.front().substr(names.front().find('/') + 1);
+  if (command.pool_lifters) {
+    names.clear();
+    for (const std::string& lifter : expand_sensor_names(result, {"all"}))
+      names.push_back(lifter.substr(0, lifter.find('/') + 1) + quantity);
+  } else {
+    names.resize(1);
+  }
+  const Dimension dimension = quantity_dimension(quantity, names.front());
+  out.unit = measured_unit.dimension == dimension ? measured_unit.name : default_unit(dimension);
+  out.si_per_unit = unit_named(out.unit, "units").si_per_unit;
+  std::vector<TurningSamples> samples;
+  for (const std::string& name : names) {
+    const ResultSensor s = read_result_sensor(result, name);
+    out.load_sign = s.load_sign;
+    samples.push_back(turning_samples(s, setting.full_speed_time_s, out.si_per_unit));
+  }
+  out.passages = passage_profiles(samples, 1);
+  out.name = names.size() == 1
+                 ? names.front()
+                 : "every lifter's " + quantity + " (" + std::to_string(names.size()) + " lifters)";
+  return out;
+}
+
 }  // namespace
 
 void run_signal_command(const SignalCommand& command) {
@@ -116,53 +169,31 @@ void run_signal_command(const SignalCommand& command) {
 }
 
 void run_compare_command(const CompareCommand& command) {
-  require_file(command.simulated);
+  if (command.simulated.empty())
+    throw std::invalid_argument("compare: no simulated record");
   require_file(command.measured);
   const SignalRecord measured = read_signal_csv(command.measured);
   const Unit measured_unit = unit_named(measured.get("units"), command.measured + ": units");
 
-  // The simulated side: the raw field of a result file (full speed, the first passage left
-  // out), or a record.
-  PassageProfiles simulated;
-  double simulated_load_sign = 1, simulated_si = 1;
-  std::string simulated_unit, simulated_name;
-  if (fs::path(command.simulated).extension() == ".h5") {
-    const io::ResultReader result(command.simulated);
-    require_complete(result);
-    const ResultSensorSetting setting = result_sensor_setting(result);
-    std::string sensor = command.sensor.empty() ? measured.get("sensor") : command.sensor;
-    std::vector<std::string> names =
-        expand_sensor_names(result, {sensor.empty() ? std::string("all") : sensor});
-    const std::string quantity = names.front().substr(names.front().find('/') + 1);
-    if (command.pool_lifters) {
-      names.clear();
-      for (const std::string& lifter : expand_sensor_names(result, {"all"}))
-        names.push_back(lifter.substr(0, lifter.find('/') + 1) + quantity);
-    } else {
-      names.resize(1);
-    }
-    const Dimension dimension = quantity_dimension(quantity, names.front());
-    simulated_unit =
-        measured_unit.dimension == dimension ? measured_unit.name : default_unit(dimension);
-    simulated_si = unit_named(simulated_unit, "units").si_per_unit;
-    std::vector<TurningSamples> samples;
-    for (const std::string& name : names) {
-      const ResultSensor s = read_result_sensor(result, name);
-      simulated_load_sign = s.load_sign;
-      samples.push_back(turning_samples(s, setting.full_speed_time_s, simulated_si));
-    }
-    simulated = passage_profiles(samples, 1);
-    simulated_name = names.size() == 1 ? names.front()
-                                       : "every lifter's " + quantity + " (" +
-                                             std::to_string(names.size()) + " lifters)";
-  } else {
-    const SignalRecord r = read_signal_csv(command.simulated);
-    simulated = passage_profiles({turning_samples(r)}, 0);
-    simulated_load_sign = std::isfinite(r.number("load_sign")) ? r.number("load_sign") : 1.0;
-    simulated_unit = r.get("units");
-    simulated_si = unit_named(simulated_unit, command.simulated + ": units").si_per_unit;
-    simulated_name = r.get("sensor").empty() ? command.simulated : r.get("sensor");
+  // The simulated side: each realisation's passages, pooled.
+  std::vector<SimulatedRecord> realisations;
+  for (const std::string& file : command.simulated)
+    realisations.push_back(read_simulated(file, command, measured, measured_unit));
+  std::vector<PassageProfiles> parts;
+  for (std::size_t k = 0; k < realisations.size(); ++k) {
+    if (realisations[k].unit != realisations.front().unit)
+      throw std::invalid_argument(command.simulated[k] + ": in " + realisations[k].unit +
+                                  ", the first simulated record in " + realisations.front().unit);
+    parts.push_back(realisations[k].passages);
   }
+  const PassageProfiles simulated = pool_passages(parts);
+  const double simulated_load_sign = realisations.front().load_sign;
+  const double simulated_si = realisations.front().si_per_unit;
+  const std::string simulated_unit = realisations.front().unit;
+  const std::string simulated_name = realisations.front().name;
+  std::string simulated_files;
+  for (const std::string& f : command.simulated)
+    simulated_files += (simulated_files.empty() ? "" : ", ") + f;
   const Unit sim_unit = unit_named(simulated_unit, "units");
   const bool same =
       sim_unit.dimension == measured_unit.dimension && sim_unit.dimension != Dimension::voltage;
@@ -178,9 +209,12 @@ void run_compare_command(const CompareCommand& command) {
                                 ? "least-squares"
                             : command.options.calibration == Calibration::baseline ? "baseline"
                                                                                    : "none";
-  std::printf("tumbler compare: simulated %s (%s, %d passages) against measured %s (%d passages)\n",
-              simulated_name.c_str(), command.simulated.c_str(), c.simulated_features.passages,
-              command.measured.c_str(), c.measured_features.passages);
+  std::printf(
+      "tumbler compare: simulated %s (%s: %zu realisation%s, %d passages) against measured %s "
+      "(%d passages)\n",
+      simulated_name.c_str(), simulated_files.c_str(), realisations.size(),
+      realisations.size() == 1 ? "" : "s", c.simulated_features.passages, command.measured.c_str(),
+      c.measured_features.passages);
   std::printf(
       "  angles: sensor convention, 0 at 9 o'clock, growing with the rotation; each "
       "record's features in its own angle\n");
@@ -202,45 +236,66 @@ void run_compare_command(const CompareCommand& command) {
   struct Row {
     const char* name;
     double simulated, measured;
-    FeatureSpread s, m;
+    FeatureSpread s, m, realisation;
   };
   const RecordFeatures& fs_ = c.simulated_features;
   const RecordFeatures& fm = c.measured_features;
+  // Each realisation's features of its own mean: their spread is the run-to-run one (passages of
+  // one run share its charge and are not independent of each other).
+  std::vector<RecordFeatures> each;
+  for (const SimulatedRecord& r : realisations)
+    each.push_back(record_features(r.passages, r.load_sign));
+  auto over = [&each](double analysis::SignatureFeatures::*feature) {
+    std::vector<double> v;
+    for (const RecordFeatures& f : each)
+      if (f.of_mean.found && std::isfinite(f.of_mean.*feature))
+        v.push_back(f.of_mean.*feature);
+    return feature_spread(v);
+  };
+  using F = analysis::SignatureFeatures;
   const Row rows[] = {
-      {"toe", fs_.of_mean.toe_deg, fm.of_mean.toe_deg, fs_.toe, fm.toe},
-      {"shoulder", fs_.of_mean.shoulder_deg, fm.of_mean.shoulder_deg, fs_.shoulder, fm.shoulder},
+      {"toe", fs_.of_mean.toe_deg, fm.of_mean.toe_deg, fs_.toe, fm.toe, over(&F::toe_deg)},
+      {"shoulder", fs_.of_mean.shoulder_deg, fm.of_mean.shoulder_deg, fs_.shoulder, fm.shoulder,
+       over(&F::shoulder_deg)},
       {"largest peak", fs_.of_mean.largest_peak_deg, fm.of_mean.largest_peak_deg, fs_.largest_peak,
-       fm.largest_peak},
+       fm.largest_peak, over(&F::largest_peak_deg)},
       {"peak spacing", fs_.of_mean.peak_spacing_deg, fm.of_mean.peak_spacing_deg, fs_.peak_spacing,
-       fm.peak_spacing}};
-  std::printf("  %-13s %-10s %-22s %-10s %-22s %s\n", "feature [deg]", "simulated", "over passages",
-              "measured", "over passages", "measured - simulated");
+       fm.peak_spacing, over(&F::peak_spacing_deg)}};
+  const bool by_realisation = realisations.size() > 1;
+  std::printf("  %-13s %-10s %-22s %-10s %-22s %s\n", "feature [deg]", "simulated",
+              by_realisation ? "over realisations" : "over passages", "measured", "over passages",
+              "measured - simulated");
   std::ofstream csv((fs::path(out) / "features.csv").string());
   csv << "# features of the per-angle mean of each record [deg, sensor convention]; over "
-         "passages: mean, standard deviation, count; the difference's standard error from the "
-         "two passage spreads\n";
+         "passages and over realisations: mean, standard deviation, count; the difference's "
+         "standard error from the simulated realisations' spread (two or more) or passage spread, "
+         "and the measured passage spread\n";
   csv << "feature,simulated,simulated_passage_mean,simulated_passage_spread,simulated_passages,"
+         "simulated_realisation_mean,simulated_realisation_spread,simulated_realisations,"
          "measured,measured_passage_mean,measured_passage_spread,measured_passages,difference,"
          "difference_standard_error,beyond_two_standard_errors\n";
   for (const Row& r : rows) {
-    // The two means' difference against its standard error from the passage-to-passage spreads.
+    // The two means' difference against its standard error: the simulated side's from the
+    // run-to-run spread when there are realisations, else from its passages'.
     const double d = r.measured - r.simulated;
+    const FeatureSpread& sim = by_realisation ? r.realisation : r.s;
     const double se =
-        r.s.count > 1 && r.m.count > 1
-            ? std::sqrt(r.s.spread * r.s.spread / r.s.count + r.m.spread * r.m.spread / r.m.count)
+        sim.count > 1 && r.m.count > 1
+            ? std::sqrt(sim.spread * sim.spread / sim.count + r.m.spread * r.m.spread / r.m.count)
             : NAN;
     char a[48], b[48], verdict[80];
     if (!std::isfinite(d))
       std::snprintf(verdict, sizeof verdict, "-");
     else if (!std::isfinite(se))
-      std::snprintf(verdict, sizeof verdict, "%+.1f (no spread: too few passages)", d);
+      std::snprintf(verdict, sizeof verdict, "%+.1f (no spread: too few passages or runs)", d);
     else
       std::snprintf(
           verdict, sizeof verdict, "%+.1f +- %.1f (%s)", d, se,
           std::abs(d) > 2 * se ? "differs: beyond 2 standard errors" : "within 2 standard errors");
     std::printf("  %-13s %-10.1f %-22s %-10.1f %-22s %s\n", r.name, r.simulated,
-                spread_text(r.s, a, sizeof a), r.measured, spread_text(r.m, b, sizeof b), verdict);
+                spread_text(sim, a, sizeof a), r.measured, spread_text(r.m, b, sizeof b), verdict);
     csv << r.name << "," << r.simulated << "," << r.s.mean << "," << r.s.spread << "," << r.s.count
+        << "," << r.realisation.mean << "," << r.realisation.spread << "," << r.realisation.count
         << "," << r.measured << "," << r.m.mean << "," << r.m.spread << "," << r.m.count << "," << d
         << "," << se << ","
         << (std::isfinite(se) ? (std::abs(d) > 2 * se ? "yes" : "no") : "unknown") << "\n";

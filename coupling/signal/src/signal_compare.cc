@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "tumbler/coupling/analysis/angle_binned_signal.h"
 
@@ -12,7 +13,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-FeatureSpread spread_of(const std::vector<double>& x) {
+}  // namespace
+
+FeatureSpread feature_spread(const std::vector<double>& x) {
   FeatureSpread s{kNaN, kNaN, int(x.size())};
   if (x.empty())
     return s;
@@ -28,6 +31,8 @@ FeatureSpread spread_of(const std::vector<double>& x) {
   }
   return s;
 }
+
+namespace {
 
 /// A circular profile read at angle a [deg] (1-degree bins, linear between centres).
 double circular_at(const std::vector<double>& p, double a) {
@@ -115,6 +120,18 @@ PassageProfiles passage_profiles(const std::vector<TurningSamples>& records, int
     for (int turn = first + first_turn; turn <= last; ++turn)
       p.passages.push_back(bins.revolution_means(turn));
   }
+  return with_statistics(std::move(p));
+}
+
+PassageProfiles pool_passages(const std::vector<PassageProfiles>& parts) {
+  PassageProfiles p;
+  p.angle_deg = analysis::AngleBinnedSignal(1.0).bin_centres_deg();
+  for (const PassageProfiles& part : parts)
+    p.passages.insert(p.passages.end(), part.passages.begin(), part.passages.end());
+  return with_statistics(std::move(p));
+}
+
+PassageProfiles with_statistics(PassageProfiles p) {
   const std::size_t n = p.angle_deg.size();
   p.mean.assign(n, kNaN);
   p.spread.assign(n, kNaN);
@@ -123,7 +140,7 @@ PassageProfiles passage_profiles(const std::vector<TurningSamples>& records, int
     for (const auto& passage : p.passages)
       if (std::isfinite(passage[b]))
         v.push_back(passage[b]);
-    const FeatureSpread s = spread_of(v);
+    const FeatureSpread s = feature_spread(v);
     p.mean[b] = s.mean;
     p.spread[b] = s.spread;
   }
@@ -153,10 +170,10 @@ RecordFeatures record_features(const PassageProfiles& p, double load_sign) {
     if (std::isfinite(s.peak_spacing_deg))
       spacing.push_back(s.peak_spacing_deg);
   }
-  f.toe = spread_of(toe);
-  f.shoulder = spread_of(shoulder);
-  f.largest_peak = spread_of(peak);
-  f.peak_spacing = spread_of(spacing);
+  f.toe = feature_spread(toe);
+  f.shoulder = feature_spread(shoulder);
+  f.largest_peak = feature_spread(peak);
+  f.peak_spacing = feature_spread(spacing);
   return f;
 }
 

@@ -25,15 +25,19 @@ struct SignalCommand {
 void run_signal_command(const SignalCommand& command);
 
 struct CompareCommand {
-  std::string simulated;  ///< a result file (.h5) or a record (.csv)
-  std::string measured;   ///< a record (.csv)
-  std::string sensor;     ///< in a result file: which; empty: the measured header's, else lifter 0
+  /// Realisations of the simulated side (runs that differ only in their chaos), each a result
+  /// file (.h5) or a record (.csv): their passages pooled, their spread run to run reported.
+  std::vector<std::string> simulated;
+  std::string measured;  ///< a record (.csv)
+  std::string sensor;    ///< in a result file: which; empty: the measured header's, else lifter 0
   bool pool_lifters = false;  ///< the simulated passages of every lifter's record together
   signal::CompareOptions options;
   std::string out_dir;  ///< empty: <measured without .csv>_compare
 };
 
-/// Prints the features of both records with their spread over passages and their differences,
+/// Prints the features of both sides with their spread over passages (and over realisations when
+/// there are several; the difference's standard error then takes that spread) and their
+/// differences,
 /// the alignment, calibration and shape measures; writes <out>/features.csv,
 /// <out>/overlay.csv and <out>/overlay.png. Throws std::invalid_argument for bad input.
 void run_compare_command(const CompareCommand& command);

@@ -40,12 +40,19 @@ struct PassageProfiles {
 /// (start-up).
 PassageProfiles passage_profiles(const std::vector<TurningSamples>& records, int first_turn = 0);
 
+/// Several records' passages as one set (realisations of a run side by side).
+PassageProfiles pool_passages(const std::vector<PassageProfiles>& parts);
+
+/// `p` with its per-bin mean and spread over its passages made afresh.
+PassageProfiles with_statistics(PassageProfiles p);
+
 /// Mean and standard deviation (divisor n - 1) of a feature over the passages where it was
 /// found; NaN when none (spread NaN with one).
 struct FeatureSpread {
   double mean, spread;
   int count = 0;
 };
+FeatureSpread feature_spread(const std::vector<double>& values);
 
 struct RecordFeatures {
   analysis::SignatureFeatures of_mean;  ///< off the per-angle mean (load positive)
