@@ -54,10 +54,10 @@ TEST_P(DefaultDeformable, RunsToTheEnd) {
   for (double r : s.energy_relative_residual)
     EXPECT_LT(std::abs(r), 0.1);
   // Every lifter is a sensor lifter: each turns `revolutions` times at full speed, which holds
-  // revolutions - 1 or revolutions complete passages of it, the first left out as start-up.
+  // revolutions - 1 or revolutions complete passages of it.
   const signal::RecordFeatures& all = s.passage_features;
-  EXPECT_GE(all.passages, 12 * (revolutions - 2));
-  EXPECT_LE(all.passages, 12 * (revolutions - 1));
+  EXPECT_GE(all.passages, 12 * (revolutions - 1));
+  EXPECT_LE(all.passages, 12 * revolutions);
   if (revolutions >= 3) {
     EXPECT_GE(all.toe.count, all.passages / 2);
     EXPECT_GT(all.toe.mean, 50.0);

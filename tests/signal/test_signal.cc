@@ -153,6 +153,10 @@ TEST(DaqChain, BadSettingsAreNamed) {
   s = {};
   s.noise_rms = -1;
   EXPECT_NE(message(s).find("--noise"), std::string::npos);
+  s = {};
+  s.sample_rate_hz = 1e7;  // 8e7 internal samples a second over the record's 2.3 s
+  EXPECT_NE(message(s).find("--sample-rate: 1e+07 Hz over the record's"), std::string::npos)
+      << message(s);
   FieldSeries backwards = field;
   backwards.time[5] = backwards.time[4];
   try {

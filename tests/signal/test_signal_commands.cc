@@ -107,7 +107,7 @@ TEST(SignalCommand, WritesRecordsThatCompareBackToTheRun) {
   const Ran p = tumbler("compare " + result + " " + out +
                         "/lifter_6_deflection.csv --pool-lifters --calibration none --out " + cmp);
   ASSERT_EQ(p.code, 0) << p.output;
-  EXPECT_NE(p.output.find("every lifter's deflection (2 lifters)"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find("every lifter's deflection, 2 lifters"), std::string::npos) << p.output;
   EXPECT_NE(p.output.find("= 1 x measured"), std::string::npos) << p.output;
 }
 

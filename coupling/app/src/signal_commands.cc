@@ -72,8 +72,7 @@ const char* spread_text(const FeatureSpread& f, char* buffer, std::size_t size) 
   return buffer;
 }
 
-/// One simulated realisation: a result file's raw field (full speed, each lifter's first passage
-/// left out) or a record's, in the unit it is compared in.
+/// One simulated realisation: a result file's raw field (its complete passages at full speed) or a record's, in the unit it is compared in.
 struct SimulatedRecord {
   PassageProfiles passages;
   double load_sign = 1, si_per_unit = 1;
@@ -118,10 +117,10 @@ SimulatedRecord read_simulated(const std::string& file,
     out.load_sign = s.load_sign;
     samples.push_back(turning_samples(s, setting.full_speed_time_s, out.si_per_unit));
   }
-  out.passages = passage_profiles(samples, 1);
+  out.passages = passage_profiles(samples, 0);
   out.name = names.size() == 1
                  ? names.front()
-                 : "every lifter's " + quantity + " (" + std::to_string(names.size()) + " lifters)";
+                 : "every lifter's " + quantity + ", " + std::to_string(names.size()) + " lifters";
   return out;
 }
 
@@ -210,11 +209,12 @@ void run_compare_command(const CompareCommand& command) {
                             : command.options.calibration == Calibration::baseline ? "baseline"
                                                                                    : "none";
   std::printf(
-      "tumbler compare: simulated %s (%s: %zu realisation%s, %d passages) against measured %s "
-      "(%d passages)\n",
+      "tumbler compare: simulated %s (%s: %zu realisation%s, %d passage%s) against measured %s "
+      "(%d passage%s)\n",
       simulated_name.c_str(), simulated_files.c_str(), realisations.size(),
-      realisations.size() == 1 ? "" : "s", c.simulated_features.passages, command.measured.c_str(),
-      c.measured_features.passages);
+      realisations.size() == 1 ? "" : "s", c.simulated_features.passages,
+      c.simulated_features.passages == 1 ? "" : "s", command.measured.c_str(),
+      c.measured_features.passages, c.measured_features.passages == 1 ? "" : "s");
   std::printf(
       "  angles: sensor convention, 0 at 9 o'clock, growing with the rotation; each "
       "record's features in its own angle\n");

@@ -178,6 +178,14 @@ DaqRecord acquire(const FieldSeries& field, Dimension quantity, const DaqSetting
 
   // 2. The field on the internal grid, through the anti-alias filter.
   const double t0 = field.time.front(), duration = field.time.back() - t0;
+  // The filter's grid held in memory: at most kMaxInternal samples (0.4 GB of doubles).
+  constexpr double kMaxInternal = 5e7;
+  if (duration * r.internal_rate_hz > kMaxInternal)
+    throw std::invalid_argument(
+        "--sample-rate: " + number(r.sample_rate_hz) + " Hz over the record's " + number(duration) +
+        " s needs " + number(duration * r.internal_rate_hz) +
+        " samples at the filter's internal rate (" + number(r.internal_rate_hz) +
+        " Hz), more than " + number(kMaxInternal) + "; sample slower or take a shorter run");
   const std::size_t internal = std::size_t(std::floor(duration * r.internal_rate_hz)) + 1;
   std::vector<double> at(internal);
   for (std::size_t i = 0; i < internal; ++i)

@@ -15,7 +15,7 @@ PassageProfiles lifter_deflection_passages(const analysis::LinerSensors& sensors
       }
     records.push_back(std::move(t));
   }
-  return passage_profiles(records, 1);
+  return passage_profiles(records, 0);
 }
 
 RecordFeatures lifter_passage_features(const analysis::LinerSensors& sensors, double from_time) {
@@ -27,8 +27,8 @@ void write_passage_features(io::ResultFile& result, const RecordFeatures& f, std
   result.set_attribute(g, "passages", double(f.passages));
   result.set_attribute(g, "lifters", double(lifters));
   result.set_attribute(g, "signal",
-                       std::string("-deflection, every sensor lifter's passages from "
-                                   "its second at full speed on"));
+                       std::string("-deflection, every sensor lifter's complete passages at "
+                                   "full speed"));
   result.set_attribute(g, "found", f.of_mean.found ? 1.0 : 0.0);
   result.set_attribute(g, "message", f.of_mean.message);
   const std::pair<const char*, std::pair<double, const FeatureSpread*>> features[] = {

@@ -27,8 +27,7 @@ struct RunSummary {
   double structure_time_step = 0;
   exchange::CouplingTimers timers;
   analysis::SignatureSummary signature;
-  /// The signature's features over every passage of every sensor lifter at full speed (each
-  /// lifter's first left out).
+  /// The signature's features over every complete passage of every sensor lifter at full speed.
   signal::RecordFeatures passage_features;
   /// The smallest Gauss-point det F the rubber reached at a sensor sample (1: undeformed, 0:
   /// inverted): the run's margin to a cell inverting.

@@ -11,7 +11,8 @@
 namespace tumbler::coupling::signal {
 
 /// Every sensor lifter's deflection [m] from `from_time` [s] on (full speed), binned per passage;
-/// each lifter's first complete passage is left out as start-up, as LinerSensors::signature does.
+/// complete passages only, so the one in which full speed began (the start-up passage) is left
+/// out, and the first complete one is the one LinerSensors::signature starts from.
 PassageProfiles lifter_deflection_passages(const analysis::LinerSensors& sensors, double from_time);
 
 /// Their features, load (-deflection) positive.
