@@ -21,11 +21,12 @@
 #include "tumbler/coupling/signal/signal_compare.h"
 #include "tumbler/coupling/signal/signal_record.h"
 #include "tumbler/coupling/signal/signal_units.h"
+#include "tumbler/meshes/angle_convention.h"
 
 namespace tumbler::coupling::signal {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using meshes::kPi;
 
 /// The amplitude a sine of `f` keeps through the filter, over its last cycles (start-up over).
 double amplitude_after(const std::vector<Biquad>& sections, double f, double rate) {

@@ -77,27 +77,6 @@ BinGrid uniform_grid_of(const std::vector<double>& angle_deg, std::size_t value_
   return grid;
 }
 
-/// Fills non-finite entries by linear interpolation between the nearest finite ones on
-/// either side, round the circle. False if there is no finite entry at all.
-bool fill_gaps_circularly(std::vector<double>& v) {
-  const long n = long(v.size());
-  std::vector<long> finite;
-  for (long i = 0; i < n; ++i)
-    if (std::isfinite(v[std::size_t(i)]))
-      finite.push_back(i);
-  if (finite.empty())
-    return false;
-  for (std::size_t j = 0; j < finite.size(); ++j) {
-    const long from = finite[j];
-    // The next finite entry, one turn on for the last (the only one: itself).
-    const long to = j + 1 < finite.size() ? finite[j + 1] : finite.front() + n;
-    const double a = v[std::size_t(from)], b = v[std::size_t(to % n)];
-    for (long k = from + 1; k < to; ++k)
-      v[std::size_t(k % n)] = a + (b - a) * double(k - from) / double(to - from);
-  }
-  return true;
-}
-
 /// Central weights of a quadratic Savitzky-Golay filter over 2m+1 bins (m >= 2; m < 2 is
 /// the identity, as a quadratic through 3 points passes through them all).
 std::vector<double> savitzky_golay_weights(long half_width) {
@@ -412,6 +391,25 @@ double largest_height_in(const CircularSignal& s, const Run& run, double baselin
 }
 
 }  // namespace
+
+bool fill_gaps_circularly(std::vector<double>& v) {
+  const long n = long(v.size());
+  std::vector<long> finite;
+  for (long i = 0; i < n; ++i)
+    if (std::isfinite(v[std::size_t(i)]))
+      finite.push_back(i);
+  if (finite.empty())
+    return false;
+  for (std::size_t j = 0; j < finite.size(); ++j) {
+    const long from = finite[j];
+    // The next finite entry, one turn on for the last (the only one: itself).
+    const long to = j + 1 < finite.size() ? finite[j + 1] : finite.front() + n;
+    const double a = v[std::size_t(from)], b = v[std::size_t(to % n)];
+    for (long k = from + 1; k < to; ++k)
+      v[std::size_t(k % n)] = a + (b - a) * double(k - from) / double(to - from);
+  }
+  return true;
+}
 
 SignatureFeatures::SignatureFeatures()
     : toe_deg(kNaN),

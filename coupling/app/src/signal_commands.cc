@@ -204,10 +204,7 @@ void run_compare_command(const CompareCommand& command) {
       command.out_dir.empty() ? stem_beside(command.measured, "_compare") : command.out_dir;
   fs::create_directories(out);
 
-  const char* calibration = command.options.calibration == Calibration::least_squares
-                                ? "least-squares"
-                            : command.options.calibration == Calibration::baseline ? "baseline"
-                                                                                   : "none";
+  const std::string calibration = to_string(command.options.calibration);
   std::printf(
       "tumbler compare: simulated %s (%s: %zu realisation%s, %d passage%s) against measured %s "
       "(%d passage%s)\n",
@@ -225,7 +222,7 @@ void run_compare_command(const CompareCommand& command) {
   std::printf(
       "  calibration (%s): simulated = %.6g x measured [%s per %s] %+.6g %s; load reads "
       "%s in the measured record\n",
-      calibration, c.gain, simulated_unit.c_str(), measured_unit.name.c_str(), c.offset,
+      calibration.c_str(), c.gain, simulated_unit.c_str(), measured_unit.name.c_str(), c.offset,
       simulated_unit.c_str(), c.measured_load_sign > 0 ? "positive" : "negative");
   std::printf(
       "  shape: rms %.4g %s after alignment and calibration (%.1f%% of the simulated "

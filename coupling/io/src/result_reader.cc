@@ -99,9 +99,9 @@ std::vector<double> ResultReader::read_vector(const std::string& dataset_in) con
 
 namespace {
 
-/// Reads one variable-length string (dataset or attribute) with `read`, freeing HDF5's copy.
+/// Reads one variable-length string (an attribute) with `read`, freeing HDF5's copy.
 template <class Read>
-bool read_string(hid_t space, Read read, std::string& out) {
+bool read_string(Read read, std::string& out) {
   Handle mem(detail::string_type(), H5Tclose);
   char* text = nullptr;
   if (!mem.ok() || read(mem.get(), &text) < 0)
@@ -109,33 +109,10 @@ bool read_string(hid_t space, Read read, std::string& out) {
   out = text ? text : "";
   if (text)
     H5free_memory(text);
-  (void)space;
   return true;
 }
 
 }  // namespace
-
-std::string ResultReader::read_text(const std::string& dataset_in) const {
-  QuietErrors quiet;
-  const std::string dataset = normalize(dataset_in);
-  if (!detail::object_exists(file_, dataset))
-    fail("read dataset", dataset, "no such dataset");
-  Handle d(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
-  Handle type(d.ok() ? H5Dget_type(d.get()) : -1, H5Tclose);
-  if (!d.ok() || !type.ok())
-    fail("read dataset", dataset, hdf5_error());
-  if (H5Tget_class(type.get()) != H5T_STRING || !H5Tis_variable_str(type.get()))
-    fail("read dataset", dataset, "it is not a variable-length string");
-  std::string out;
-  if (!read_string(
-          -1,
-          [&](hid_t mem, char** text) {
-            return H5Dread(d.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, text);
-          },
-          out))
-    fail("read dataset", dataset, hdf5_error());
-  return out;
-}
 
 bool ResultReader::has_attribute(const std::string& object_in, const std::string& name) const {
   QuietErrors quiet;
@@ -179,8 +156,7 @@ std::string ResultReader::text_attribute(const std::string& object, const std::s
     fail("read attribute '" + name + "' of", normalize(object),
          "it is not a variable-length string");
   std::string out;
-  if (!read_string(
-          -1, [&](hid_t mem, char** text) { return H5Aread(a.get(), mem, text); }, out))
+  if (!read_string([&](hid_t mem, char** text) { return H5Aread(a.get(), mem, text); }, out))
     fail("read attribute '" + name + "' of", normalize(object), hdf5_error());
   return out;
 }

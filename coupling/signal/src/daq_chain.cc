@@ -6,17 +6,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "number_text.h"
+#include "tumbler/meshes/angle_convention.h"
+
 namespace tumbler::coupling::signal {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string number(double x) {
-  std::ostringstream o;
-  o.precision(6);
-  o << x;
-  return o.str();
-}
+using detail::number;
+using meshes::kPi;
 
 /// The median spacing of increasing times; throws if they do not increase.
 double median_interval(const std::vector<double>& t) {

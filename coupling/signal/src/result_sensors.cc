@@ -5,14 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "number_text.h"
+
 namespace tumbler::coupling::signal {
 namespace {
 
+/// Header values are read back: nine digits.
 std::string number(double x) {
-  std::ostringstream o;
-  o.precision(9);
-  o << x;
-  return o.str();
+  return detail::number(x, 9);
 }
 
 std::string available(const io::ResultReader& result) {

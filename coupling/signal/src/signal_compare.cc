@@ -45,23 +45,12 @@ double circular_at(const std::vector<double>& p, double a) {
   return (1 - w) * p[i] + w * p[j];
 }
 
-/// The profile with NaN bins filled going round the circle (for alignment and shape only).
-std::vector<double> gap_filled(const std::vector<double>& p) {
-  std::vector<double> out = p;
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::isfinite(p[i]))
-      continue;
-    std::size_t a = 1, b = 1;
-    while (a < n && !std::isfinite(p[(i + n - a) % n]))
-      ++a;
-    while (b < n && !std::isfinite(p[(i + b) % n]))
-      ++b;
-    if (a >= n)
-      return std::vector<double>(n, 0.0);
-    out[i] = (b * p[(i + n - a) % n] + a * p[(i + b) % n]) / double(a + b);
-  }
-  return out;
+/// The profile with NaN bins filled going round the circle (for alignment and shape only);
+/// all zero when it has no value at all.
+std::vector<double> gap_filled(std::vector<double> p) {
+  if (!analysis::fill_gaps_circularly(p))
+    p.assign(p.size(), 0.0);
+  return p;
 }
 
 double pearson(const std::vector<double>& x, const std::vector<double>& y) {
@@ -177,13 +166,22 @@ RecordFeatures record_features(const PassageProfiles& p, double load_sign) {
   return f;
 }
 
+std::string to_string(Calibration c) {
+  switch (c) {
+    case Calibration::least_squares:
+      return "least-squares";
+    case Calibration::baseline:
+      return "baseline";
+    case Calibration::none:
+      return "none";
+  }
+  return "";
+}
+
 Calibration calibration_named(const std::string& name) {
-  if (name == "least-squares")
-    return Calibration::least_squares;
-  if (name == "baseline")
-    return Calibration::baseline;
-  if (name == "none")
-    return Calibration::none;
+  for (Calibration c : {Calibration::least_squares, Calibration::baseline, Calibration::none})
+    if (to_string(c) == name)
+      return c;
   throw std::invalid_argument("--calibration: '" + name +
                               "' is none of least-squares, baseline, none");
 }

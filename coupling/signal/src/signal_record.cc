@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "tumbler/coupling/signal/signal_units.h"
+#include "tumbler/meshes/angle_convention.h"
 
 namespace tumbler::coupling::signal {
 namespace {
@@ -37,11 +38,6 @@ std::vector<std::string> split_commas(const std::string& line) {
   if (!line.empty() && line.back() == ',')
     out.push_back("");
   return out;
-}
-
-double wrap360(double a) {
-  a = std::fmod(a, 360.0);
-  return a < 0 ? a + 360.0 : a;
 }
 
 }  // namespace
@@ -86,7 +82,7 @@ void set_sensor_angles(SignalRecord& r) {
         "angle 0): the sensor's angle is unknown");
   r.sensor_angle_deg.resize(r.shell_angle_deg.size());
   for (std::size_t i = 0; i < r.shell_angle_deg.size(); ++i)
-    r.sensor_angle_deg[i] = wrap360(at_zero + r.shell_angle_deg[i]);
+    r.sensor_angle_deg[i] = meshes::wrap_degrees(at_zero + r.shell_angle_deg[i]);
 }
 
 void write_signal_csv(const std::string& path, const SignalRecord& r) {
@@ -212,7 +208,7 @@ SignalRecord read_signal_csv(const std::string& path) {
     if (lifter_angle || shell_angle) {
       std::vector<double> angle = col(lifter_angle ? "lifter_angle_deg" : "shell_angle_deg");
       for (double& a : angle)
-        a = wrap360(a);
+        a = meshes::wrap_degrees(a);
       if (lifter_angle)
         r.sensor_angle_deg = angle;
       else
@@ -272,7 +268,8 @@ SignalRecord read_signal_csv(const std::string& path) {
     // angle at shell angle 0, when the header says it, else the sensor's angle itself.
     const double at_zero = r.number("sensor_angle_deg");
     for (double a : r.sensor_angle_deg)
-      r.shell_angle_deg.push_back(wrap360(a - (std::isfinite(at_zero) ? at_zero : 0.0)));
+      r.shell_angle_deg.push_back(
+          meshes::wrap_degrees(a - (std::isfinite(at_zero) ? at_zero : 0.0)));
   }
   // One whole revolution at least: the angles seen must cover the circle.
   std::vector<bool> seen(36, false);

@@ -142,6 +142,11 @@ struct SignatureFeatures {
   SignatureFeatures();  ///< not found; every angle and level NaN
 };
 
+/// Fills the non-finite entries of a circular profile by linear interpolation between the
+/// nearest finite ones on either side, round the circle (step 1 above). False, and `values` as
+/// it was, if there is no finite entry at all.
+bool fill_gaps_circularly(std::vector<double>& values);
+
 /// Features of one revolution's signature (see the file comment). `angle_deg` are the bin
 /// centres: uniform, ascending, covering [0, 360) once (they may start anywhere and run
 /// past 360). std::invalid_argument if the sizes differ, there are fewer than 16 bins or

@@ -30,8 +30,6 @@ class ResultReader {
 
   /// A 1-D numeric dataset as float64 (integers converted); throws for other shapes or types.
   std::vector<double> read_vector(const std::string& dataset) const;
-  /// A scalar string dataset.
-  std::string read_text(const std::string& dataset) const;
   /// The "units" attribute of a dataset; empty when it has none.
   std::string units(const std::string& dataset) const;
   /// A scalar numeric attribute of a group or dataset.

@@ -68,6 +68,7 @@ enum class Calibration {
   none            ///< gain from the units, offset 0
 };
 Calibration calibration_named(const std::string& name);  ///< std::invalid_argument if unknown
+std::string to_string(Calibration c);                    ///< the name calibration_named reads
 
 struct CompareOptions {
   Calibration calibration = Calibration::least_squares;
