@@ -17,6 +17,13 @@ target_compile_features(tumbler_structure_material PUBLIC cxx_std_17)
 target_link_libraries(tumbler_structure_material PUBLIC tumbler_meshes tumbler_execution)
 
 find_package(Eigen3 REQUIRED NO_MODULE)
+# - tumbler_structure_shell (shell/): the steel shell as a Fourier-resolved elastic ring, stepped
+#   exactly mode by mode (ring_shell.h); plain C++ and Eigen.
+add_library(tumbler_structure_shell STATIC shell/src/ring_shell.cc)
+target_include_directories(tumbler_structure_shell PUBLIC shell/include)
+target_link_libraries(tumbler_structure_shell PUBLIC tumbler_structure_material PRIVATE Eigen3::Eigen)
+set_source_files_properties(shell/src/ring_shell.cc PROPERTIES COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)
+
 add_library(tumbler_structure_explicit STATIC
   explicit/src/cell_eigenvalue.cc
   explicit/src/explicit_liner.cc
@@ -25,7 +32,7 @@ add_library(tumbler_structure_explicit STATIC
 )
 target_include_directories(tumbler_structure_explicit PUBLIC explicit/include)
 target_link_libraries(tumbler_structure_explicit PUBLIC tumbler_structure_material
-                      PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
+                      tumbler_structure_shell PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Eigen serves the 24x24 cell eigenvalue solves of the critical step (every cell at setup, the
 # strained ones for the current state), where SIMD does not matter; unvectorized it also avoids
 # GCC 12's false "uninitialized" warnings inside Eigen's AVX-512 reductions in a native build.

@@ -8,7 +8,9 @@ add_library(tumbler_analysis STATIC
   src/lifter_sensors.cc
   src/liner_wear_map.cc
   src/power_record.cc
+  src/shell_sensors.cc
   src/signature_features.cc
   src/wear_totals.cc)
 target_include_directories(tumbler_analysis PUBLIC include)
-target_link_libraries(tumbler_analysis PUBLIC tumbler_case tumbler_structure fmt::fmt)
+target_link_libraries(tumbler_analysis PUBLIC tumbler_case tumbler_structure tumbler_structure_explicit
+                      fmt::fmt)

@@ -24,6 +24,33 @@ void check_structure_options(const StructureOptions& o) {
     fail("Newton tolerance", "must lie in (0, 1), got " + std::to_string(o.newton_tolerance));
   if (o.newton_max_iterations == 0)
     fail("Newton iterations", "must be at least 1");
+  const ShellOptions& sh = o.shell;
+  if (sh.model == ShellModel::rigid)
+    return;
+  auto shell_fail = [](const std::string& parameter, const std::string& what, double got) {
+    std::ostringstream msg;
+    msg << "Shell/" << parameter << ": " << what << ", got " << got;
+    throw std::invalid_argument(msg.str());
+  };
+  auto positive = [&](const char* parameter, double x, const char* unit) {
+    if (!(x > 0.0) || !std::isfinite(x))
+      shell_fail(parameter, std::string("must be > 0 ") + unit, x);
+  };
+  positive("Thickness", sh.thickness, "[m]");
+  positive("Young's modulus", sh.youngs_modulus, "[Pa]");
+  positive("Density", sh.density, "[kg/m^3]");
+  positive("Length between heads", sh.length_between_heads, "[m]");
+  if (!(sh.poisson_ratio > -1.0 && sh.poisson_ratio < 0.5))
+    shell_fail("Poisson's ratio", "must lie in (-1, 0.5)", sh.poisson_ratio);
+  if (!(sh.damping_ratio >= 0.0 && sh.damping_ratio < 1.0))
+    shell_fail("Damping ratio", "must lie in [0, 1) (underdamped modes)", sh.damping_ratio);
+  if (!(sh.slice_position > 0.0 && sh.slice_position < 1.0))
+    shell_fail("Slice position", "must lie in (0, 1) (a fraction of the length between the heads)",
+               sh.slice_position);
+  if (!o.dirichlet.empty())
+    throw std::invalid_argument(
+        "Shell/Model: ring holds the bolted face itself; it does not take the liner's own "
+        "Dirichlet conditions");
 }
 
 std::vector<DirichletCondition> held_components(const StructureOptions& options) {

@@ -15,6 +15,12 @@ const char* to_string(AxialConstraint a) {
   }
   return "?";
 }
+const char* to_string(ShellModel m) {
+  return m == ShellModel::ring ? "ring" : "rigid";
+}
+const char* to_string(ShellSupport s) {
+  return s == ShellSupport::heads ? "heads" : "free";
+}
 const char* to_string(InternalForceMethod m) {
   return m == InternalForceMethod::cell_loop ? "cell loop" : "matrix-free";
 }

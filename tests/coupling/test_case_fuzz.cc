@@ -116,6 +116,9 @@ const AcceptedByDesign kAcceptedByDesign[] = {
     {"Rubber/Poisson's ratio", {"1e-300"}, "no lateral contraction"},
     {"Sensors/Section depth", {"1e-300"}, "the section at the plate surface"},
     {"Structure/Rayleigh", {"1e-300"}, "negligible damping"},
+    {"Shell/Damping ratio", {"1e-300"}, "negligible damping"},
+    {"Shell/Poisson's ratio", {"1e-300"}, "no lateral contraction"},
+    {"Shell/Sensor positions", {"-1", "1e-300", ""}, "an angle, taken modulo 360 deg; empty: none"},
     {"Liner load/", {"1e-300"}, "a negligible load or time"},
     {"Wear/", {"1e-300"}, "a negligible wear coefficient"},
 };

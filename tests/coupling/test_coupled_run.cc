@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "small_mill_case.h"
+#include "tumbler/coupling/analysis/shell_sensors.h"
 #include "tumbler/coupling/app/liner_commands.h"
 #include "tumbler/coupling/app/mill_run.h"
 #include "tumbler/coupling/case/case_parameters.h"
@@ -226,6 +227,64 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
               1e3 * largest, 1e3 * worst);
   ASSERT_GT(largest, 0.0);
   EXPECT_LT(worst, 0.01 * largest);
+}
+
+TEST(CoupledExchange, ChargeAtRestOnTheRingShellIsWeighedByItsSensors) {
+  // The same charge at rest with the steel ring behind the bolted face: the bolted face puts the
+  // charge's and the liner's weight on the ring, and the ring's accelerometers read gravity as an
+  // accelerometer at rest does (the specific force -g along their axes).
+  const TestWorkDir dir;
+  const Case c = read_text(dir, "at_rest_ring",
+                           small_mill(dir.file("out"),
+                                      "subsection Structure\n  set Rayleigh alpha = 300\nend\n"
+                                      "subsection Shell\n  set Model = ring\n"
+                                      "  set Damping ratio = 0.05\n"
+                                      "  set Sensor positions = 0, 90, 180, 270\nend\n"));
+  CoupledSystem sys = coupled_system(c);
+  const structure::ExplicitLiner& liner = sys.coupler->liner();
+  ASSERT_NE(liner.shell(), nullptr);
+  ShellSensors sensors(c, liner);
+  auto solver = charge::make_charge_solver(sys.model.setup, charge::Backend::cpu);
+  const int n = sys.coupler->plan().charge_steps_per_exchange;
+  const double dt = sys.model.setup.time_step;
+  const int settle = int(0.5 / (n * dt)), window = int(0.05 / (n * dt));
+  double carried[2] = {0, 0};
+  for (int e = 0; e < settle + window; ++e) {
+    sys.coupler->exchange(*solver, 0.0, 0.0);
+    if (e < settle)
+      continue;
+    const std::vector<double>& f = liner.shell_interface_forces();
+    for (std::size_t j = 0; j < f.size() / 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        carried[k] += f[2 * j + std::size_t(k)] / window;
+    sensors.sample((e + 1) * n * dt, 0.0);
+  }
+  double weight = liner.mass() * 9.81;
+  for (double m : solver->snapshot().mass)
+    weight += m * 9.81;
+  std::printf("  charge and liner weight %.3f N, on the ring %.3f N, sideways %.3g N\n", weight,
+              -carried[1], carried[0]);
+  EXPECT_NEAR(-carried[1], weight, 0.005 * weight);
+  EXPECT_NEAR(carried[0], 0.0, 0.005 * weight);
+  // Sensor angles 0, 90, 180, 270: 9 o'clock, bottom, 3 o'clock, top; radial outward, tangential
+  // along the rotation (counterclockwise): down at 9 o'clock, up at 3 o'clock.
+  const double radial[4] = {0.0, -9.81, 0.0, 9.81}, tangential[4] = {-9.81, 0.0, 9.81, 0.0};
+  for (const ShellSensorRecord& r : sensors.sensors()) {
+    auto mean = [](const std::vector<double>& v) {
+      double m = 0;
+      for (double x : v)
+        m += x / double(v.size());
+      return m;
+    };
+    EXPECT_NEAR(mean(r.acceleration_radial), radial[r.index], 0.05) << "sensor " << r.index;
+    EXPECT_NEAR(mean(r.acceleration_tangential), tangential[r.index], 0.05) << "sensor " << r.index;
+    EXPECT_EQ(r.time.size(), std::size_t(window));
+  }
+  // The bottom bolt is pressed (the charge pushes the liner out), the top one barely loaded.
+  const double bottom = sensors.sensors()[1].bolt_load.back(),
+               top = sensors.sensors()[3].bolt_load.back();
+  EXPECT_LT(bottom, 0.0);
+  EXPECT_LT(std::abs(top), std::abs(bottom));
 }
 
 std::string run_error(const Case& c) {

@@ -17,6 +17,12 @@ gtest_discover_tests(test_explicit_liner_backends TEST_FILTER "-*Gpu*" PROPERTIE
 gtest_discover_tests(test_explicit_liner_backends TEST_FILTER "*Gpu*" TEST_SUFFIX .gpu
                      PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
+# The steel shell: the ring against closed forms, and tied to the rubber.
+add_executable(test_ring_shell test_ring_shell.cc)
+target_link_libraries(test_ring_shell PRIVATE tumbler_structure_explicit tumbler_structure_shell
+                      GTest::gtest_main)
+gtest_discover_tests(test_ring_shell PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 if(TUMBLER_LEAN)
   return()
 endif()

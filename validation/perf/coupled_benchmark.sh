@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Wall time per revolution of the coupled pilot-mill slice against the rigid run on the same
-# backend, split into charge, structure and exchange: one JSON line per run on stdout.
+# backend, split into charge, structure and exchange, and with the steel shell (Shell/Model =
+# ring) with the shell's share: one JSON line per run on stdout.
 #   validation/perf/coupled_benchmark.sh [TUMBLER] [CLASSES] [REVOLUTIONS] [ADDED_MASS_LIMIT]
 # TUMBLER: the program (default build/tumbler); CLASSES: Charge/Size classes (default the
 # embedded default's 20/30 mm; the validation's graded 10/20/30 mm is
@@ -19,8 +20,11 @@ revolutions="${3:-0.05}"
 added_mass_limit="${4:-0.05}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for liner in rigid deformable; do
-  cat > "$work/$liner.prm" <<PRM
+for run in rigid deformable shell; do
+  liner=deformable shell=rigid
+  [ "$run" = rigid ] && liner=rigid
+  [ "$run" = shell ] && shell=ring
+  cat > "$work/$run.prm" <<PRM
 subsection Mill
   set Settling time = 0.3
   set Spin-up time = 0.2
@@ -33,14 +37,17 @@ subsection Coupling
   set Liner = $liner
   set Added mass limit = $added_mass_limit
 end
+subsection Shell
+  set Model = $shell
+end
 subsection Output
-  set Directory = $work/$liner
+  set Directory = $work/$run
   set Frame interval = 0
   set Plots = false
 end
 PRM
-  "$tumbler" run "$work/$liner.prm" --quiet > "$work/$liner.log"
-  /usr/bin/python3 - "$work/$liner/result.h5" "$liner" "$revolutions" <<'PY'
+  "$tumbler" run "$work/$run.prm" --quiet > "$work/$run.log"
+  /usr/bin/python3 - "$work/$run/result.h5" "$run" "$revolutions" <<'PY'
 import json, sys, h5py
 f = h5py.File(sys.argv[1], "r")
 perf = dict(f["/performance"].attrs)
@@ -49,6 +56,7 @@ coupling = dict(f["/coupling"].attrs) if "/coupling" in f else {}
 t = f["/time_series/time"][:]
 wall = float(perf["wall_seconds"])
 parts = {k: float(perf[k]) for k in ("charge_seconds", "structure_seconds", "exchange_seconds") if k in perf}
+shell = float(perf["shell_seconds"]) if "shell_seconds" in perf else None
 total = sum(parts.values()) if parts else wall
 host = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")),
             "unknown processor")
@@ -63,6 +71,8 @@ out["steady_wall_seconds"] = steady
 out["wall_seconds_per_revolution"] = steady / float(sys.argv[3])
 for k, v in parts.items():
     out[k.replace("_seconds", "_share")] = v / total
+if shell is not None:
+    out["shell_share"] = shell / total  # part of the structure's
 out.update({k: (float(v) if not isinstance(v, (str, bytes)) else str(v)) for k, v in coupling.items()})
 print(json.dumps(out))
 PY

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tumbler/coupling/app/liner_commands.h"
+#include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/liner_mesh.h"
 #include "tumbler/coupling/case/mill_case.h"
 #include "tumbler/coupling/io/result_file.h"
@@ -161,8 +162,19 @@ class LinerRun {
   LinerRunSummary sum_;
 };
 
+/// The ring shell is the explicit liner's (a coupled run); this command's deal.II model holds the
+/// bolted face rigid.
+const Case& rigid_shell_case(const Case& c) {
+  if (c.structure.options.shell.model != structure::ShellModel::rigid)
+    throw cases::CaseError("Shell/Model",
+                           "ring is stepped by the explicit liner of a coupled run (tumbler run "
+                           "with Coupling/Liner = deformable); tumbler liner holds the bolted face "
+                           "rigid: set Shell/Model = rigid");
+  return c;
+}
+
 LinerRun::LinerRun(const Case& c, bool print)
-    : c_(c),
+    : c_(rigid_shell_case(c)),
       sc_(c.structure),
       l_(c.structure.load),
       root_(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0),

@@ -126,6 +126,7 @@ class MillRun {
   charge::Backend backend_ = charge::Backend::cpu;
   std::unique_ptr<charge::ChargeSolver> solver_;
   std::unique_ptr<analysis::LinerSensors> sensors_;
+  std::unique_ptr<analysis::ShellSensors> shell_sensors_;  ///< with Shell/Model = ring
   std::unique_ptr<analysis::WearTotals> wear_;
   std::optional<RunSchedule> schedule_;
   std::unique_ptr<io::ResultFile> result_;
@@ -174,6 +175,8 @@ void MillRun::build_model() {
   if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
     coupler->apply(coupler->plan_exchange(m_), m_);
     sensors_ = std::make_unique<analysis::LinerSensors>(c_, coupler->mesh(), coupler->model());
+    if (coupler->liner().shell())
+      shell_sensors_ = std::make_unique<analysis::ShellSensors>(c_, coupler->liner());
     sensors_->check_step_at_compression(coupler->plan().structure_time_step,
                                         coupler->plan().contact_stiffness,
                                         coupler->plan().contact_damping);
@@ -354,6 +357,8 @@ void MillRun::loop() {
     if (coupled && step == next_sensor) {
       liner_.coupler->sync_measures();
       sensors_->sample(solver_->time(), solver_->shell_angle());
+      if (shell_sensors_)
+        shell_sensors_->sample(solver_->time(), solver_->shell_angle());
       next_sensor += sch.sensor_sample_steps();
     }
     if (step != next_power && step != total)
@@ -384,6 +389,8 @@ void MillRun::stream_series(bool final) {
   io::stream_energy_ledger(*series_, *ledger_);
   if (sensors_)
     io::stream_liner_records(*series_, *sensors_, final);
+  if (shell_sensors_)
+    io::stream_shell_records(*series_, *shell_sensors_);
   series_->put("/performance/resident_memory", resident_memory_, "bytes");
   last_streamed_ = Clock::now();
 }
@@ -413,6 +420,8 @@ void MillRun::start_full_speed() {
     solver_->take_wall_wear();  // wear is counted at full speed only
     wear_->restart();
     sensors_->start_steady_state(angle_at_ramp_end_);
+    if (shell_sensors_)
+      shell_sensors_->start_steady_state(angle_at_ramp_end_);
   }
 }
 
@@ -529,6 +538,8 @@ void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
       *result_, *sensors_, scale,
       {2 * c_.mill.profile.liner_radius, m_.omega * 60 / (2 * kPi), schedule_->ramp_end()});
   io::write_liner_stress(*result_, *sensors_);
+  if (shell_sensors_)
+    io::write_shell(*result_, *shell_sensors_, *coupler.liner().shell(), c_.structure);
   io::write_wear(*result_, *wear_, steady_duration);
   io::write_exchange(*result_, coupler, c_.mill.periodic);
   for (const analysis::LifterRecord& r : sensors_->lifters()) {

@@ -125,6 +125,71 @@ void declare_structure_options(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
+void declare_shell(ParameterHandler& prm) {
+  const structure::ShellOptions o;
+  prm.enter_subsection("Shell");
+  prm.declare_entry(
+      "Model", "rigid", Selection("rigid|ring"),
+      "What holds the liner's bolted face: rigid (fixed), or ring: the steel shell as an elastic "
+      "ring (Timoshenko, in Fourier harmonics) that the bolted face moves with; explicit runs "
+      "(tumbler run with Coupling/Liner = deformable).");
+  prm.declare_entry("Thickness", str(o.thickness), Double(1e-4, 1),
+                    "Steel thickness [m] (the pilot mill's is not published).");
+  prm.declare_entry("Young's modulus", str(o.youngs_modulus), Double(1e6, 1e13), "[Pa]");
+  prm.declare_entry("Poisson's ratio", str(o.poisson_ratio), Double(0, 0.49), "");
+  prm.declare_entry("Density", str(o.density), Double(100, 30000), "[kg/m^3]");
+  prm.declare_entry("Damping ratio", str(o.damping_ratio), Double(0, 0.99),
+                    "Of every elastic mode of the ring [-].");
+  prm.declare_entry(
+      "Support", "heads", Selection("heads|free"),
+      "heads: the full-length shell held circular at both heads, seen at the slice (a radial "
+      "foundation per harmonic), its rotation held by the drive; free: a free ring (checks).");
+  prm.declare_entry("Length between heads", "0", Double(0, 100), "[m]; 0: Mill/Full length.");
+  prm.declare_entry("Slice position", str(o.slice_position), Double(0.01, 0.99),
+                    "The slice's axial position between the heads, as a fraction of that length.");
+  prm.declare_entry("Harmonics", "0", Integer(0, 100000),
+                    "Fourier harmonics of the ring, n = 0..this; 0: what the bolted face's nodes "
+                    "resolve, at most the circumference over twice the thickness.");
+  prm.declare_entry("Sensor positions", "0", List(Double(-1e4, 1e4)),
+                    "Sensor angles at shell angle 0 [deg] (0 at 9 o'clock, growing with the "
+                    "rotation) of the shell's sensors on its outer surface: at each an "
+                    "accelerometer (radial, tangential), a hoop strain gauge and a bolt's load.");
+  prm.declare_entry("Bolt spacing", "30", Double(1e-3, 360),
+                    "[deg] round the shell: a bolt carries the radial force of the liner on the "
+                    "shell over +-half of it, the whole slice length.");
+  prm.leave_subsection();
+}
+
+void parse_shell(ParameterHandler& prm,
+                 double slice_length,
+                 double full_length,
+                 LinerStructureCase& s) {
+  prm.enter_subsection("Shell");
+  structure::ShellOptions& o = s.options.shell;
+  o.model = prm.get("Model") == "ring" ? structure::ShellModel::ring : structure::ShellModel::rigid;
+  o.thickness = prm.get_double("Thickness");
+  o.youngs_modulus = prm.get_double("Young's modulus");
+  o.poisson_ratio = prm.get_double("Poisson's ratio");
+  o.density = prm.get_double("Density");
+  o.damping_ratio = prm.get_double("Damping ratio");
+  o.support =
+      prm.get("Support") == "free" ? structure::ShellSupport::free : structure::ShellSupport::heads;
+  const double between = prm.get_double("Length between heads");
+  if (between > 0.0 && between < slice_length)
+    throw CaseError("Shell/Length between heads",
+                    "Length between heads = " + str(between) +
+                        " m is shorter than the slice (Mill/Length = " + str(slice_length) +
+                        " m); 0 takes Mill/Full length");
+  o.length_between_heads = between > 0.0 ? between : full_length;
+  o.slice_position = prm.get_double("Slice position");
+  o.harmonics = unsigned(prm.get_integer("Harmonics"));
+  s.shell_sensor_angles_deg.clear();
+  for (const std::string& item : split_list(prm.get("Sensor positions")))
+    s.shell_sensor_angles_deg.push_back(std::stod(item));
+  s.bolt_spacing_deg = prm.get_double("Bolt spacing");
+  prm.leave_subsection();
+}
+
 void declare_liner_load(ParameterHandler& prm) {
   const LinerLoadCase l;
   prm.enter_subsection("Liner load");
@@ -325,6 +390,7 @@ void declare_liner_structure(ParameterHandler& prm) {
   declare_insert(prm);
   declare_liner_mesh(prm);
   declare_structure_options(prm);
+  declare_shell(prm);
   declare_liner_load(prm);
   declare_sensors(prm);
 }
@@ -340,6 +406,7 @@ LinerStructureCase parse_liner_structure(ParameterHandler& prm,
   prm.enter_subsection("Structure");
   s.backend = prm.get("Backend");
   prm.leave_subsection();
+  parse_shell(prm, slice_length, full_length, s);
   parse_liner_load(prm, s.load);
   parse_sensors(prm, s);
   return s;

@@ -1,5 +1,6 @@
 #include "tumbler/coupling/io/run_results.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tumbler/coupling/io/series_stream.h"
@@ -147,6 +148,52 @@ void stream_liner_records(SeriesStream& out, const analysis::LinerSensors& senso
   }
 }
 
+void stream_shell_records(SeriesStream& out, const analysis::ShellSensors& sensors) {
+  for (const analysis::ShellSensorRecord& r : sensors.sensors()) {
+    const std::string g = "/sensors/shell_" + std::to_string(r.index);
+    out.put(g + "/time", r.time, "s");
+    out.put(g + "/angle_deg", r.angle_deg, "deg");
+    out.put(g + "/revolution", r.revolution, "1");
+    out.put(g + "/acceleration_radial", r.acceleration_radial, "m/s^2");
+    out.put(g + "/acceleration_tangential", r.acceleration_tangential, "m/s^2");
+    out.put(g + "/hoop_strain", r.hoop_strain, "1");
+    out.put(g + "/bolt_load", r.bolt_load, "N");
+  }
+}
+
+void write_shell(ResultFile& result,
+                 const analysis::ShellSensors& sensors,
+                 const structure::RingShell& ring,
+                 const cases::LinerStructureCase& structure) {
+  const structure::ShellOptions& o = structure.options.shell;
+  result.set_attribute("/shell", "model", std::string(structure::to_string(o.model)));
+  result.set_attribute("/shell", "support", std::string(structure::to_string(o.support)));
+  result.set_attribute("/shell", "thickness_m", o.thickness);
+  result.set_attribute("/shell", "youngs_modulus_Pa", o.youngs_modulus);
+  result.set_attribute("/shell", "poisson_ratio", o.poisson_ratio);
+  result.set_attribute("/shell", "density_kg_m3", o.density);
+  result.set_attribute("/shell", "damping_ratio", o.damping_ratio);
+  result.set_attribute("/shell", "length_between_heads_m", o.length_between_heads);
+  result.set_attribute("/shell", "slice_position", o.slice_position);
+  result.set_attribute("/shell", "midline_radius_m", ring.midline_radius());
+  result.set_attribute("/shell", "steel_mass_kg", ring.steel_mass());
+  result.set_attribute("/shell", "harmonics", double(ring.harmonics()));
+  result.set_attribute("/shell", "bolt_spacing_deg", structure.bolt_spacing_deg);
+  std::vector<double> foundation;
+  for (unsigned n = 0; n <= ring.harmonics(); ++n)
+    foundation.push_back(ring.foundation_stiffness(n));
+  result.write_vector("/shell/foundation_stiffness", foundation, "N/m^3");
+  std::vector<double> f = ring.frequencies();
+  f.resize(std::min<std::size_t>(f.size(), 40));
+  result.write_vector("/shell/lowest_frequencies", f, "Hz");
+  for (const analysis::ShellSensorRecord& r : sensors.sensors()) {
+    const std::string g = "/sensors/shell_" + std::to_string(r.index);
+    result.set_attribute(g, "sensor_angle_deg", r.sensor_angle_deg);
+    result.set_attribute(g, "radius_m", sensors.outer_radius());
+    result.set_attribute(g, "bolt_nodes", double(r.bolt_nodes.size()));
+  }
+}
+
 void write_power(ResultFile& result, double mean_net_power_W, const cases::MillCase& mill) {
   result.set_attribute("/power", "mean_net_power_W", mean_net_power_W);
   result.set_attribute("/power", "slice_length_m", mill.slice_length);
@@ -219,6 +266,8 @@ void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, b
   result.set_attribute("/performance", "charge_seconds", tm.charge);
   result.set_attribute("/performance", "structure_seconds", tm.structure);
   result.set_attribute("/performance", "exchange_seconds", tm.exchange);
+  if (coupler.liner().shell())
+    result.set_attribute("/performance", "shell_seconds", coupler.liner().shell_seconds());
   result.set_attribute("/coupling", "charge_steps_per_exchange",
                        double(plan.charge_steps_per_exchange));
   result.set_attribute("/coupling", "structure_time_step_s", plan.structure_time_step);

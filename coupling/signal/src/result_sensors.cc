@@ -15,12 +15,28 @@ std::string number(double x) {
   return detail::number(x, 9);
 }
 
+/// lifter_<k> or shell_<k> (not /sensors/shell_angle_deg).
+bool is_sensor_group(const std::string& g) {
+  for (const char* prefix : {"lifter_", "shell_"}) {
+    const std::size_t n = std::string(prefix).size();
+    if (g.rfind(prefix, 0) == 0 && g.size() > n &&
+        g.find_first_not_of("0123456789", n) == std::string::npos)
+      return true;
+  }
+  return false;
+}
+
 std::string available(const io::ResultReader& result) {
   std::string list;
   for (const std::string& g : result.children("/sensors"))
-    if (g.rfind("lifter_", 0) == 0)
+    if (is_sensor_group(g))
       list += (list.empty() ? "" : ", ") + g;
   return list;
+}
+
+/// What a sensor's name alone means: a lifter's deflection, a shell sensor's radial acceleration.
+std::string default_quantity(const std::string& group) {
+  return group.rfind("shell_", 0) == 0 ? "acceleration_radial" : "deflection";
 }
 
 }  // namespace
@@ -45,10 +61,13 @@ ResultSensorSetting result_sensor_setting(const io::ResultReader& result) {
 
 std::vector<std::string> expand_sensor_names(const io::ResultReader& result,
                                              const std::vector<std::string>& requested) {
-  std::vector<std::string> lifters;
-  for (const std::string& g : result.children("/sensors"))
-    if (g.rfind("lifter_", 0) == 0)
+  std::vector<std::string> lifters, groups;
+  for (const std::string& g : result.children("/sensors")) {
+    if (is_sensor_group(g) && g.rfind("lifter_", 0) == 0)
       lifters.push_back(g);
+    if (is_sensor_group(g))
+      groups.push_back(g);
+  }
   std::sort(lifters.begin(), lifters.end(), [](const std::string& a, const std::string& b) {
     return std::stoul(a.substr(7)) < std::stoul(b.substr(7));
   });
@@ -59,13 +78,15 @@ std::vector<std::string> expand_sensor_names(const io::ResultReader& result,
         out.push_back(l + "/deflection");
       continue;
     }
-    const std::string full = name.find('/') == std::string::npos ? name + "/deflection" : name;
+    const std::string full =
+        name.find('/') == std::string::npos ? name + "/" + default_quantity(name) : name;
     const std::string group = full.substr(0, full.find('/'));
     const std::string quantity = full.substr(full.find('/') + 1);
-    if (std::find(lifters.begin(), lifters.end(), group) == lifters.end())
-      throw std::invalid_argument("--sensor '" + name + "': " + result.path() +
-                                  " has no sensor lifter '" + group +
-                                  "' (it has: " + available(result) + ")");
+    if (std::find(groups.begin(), groups.end(), group) == groups.end())
+      throw std::invalid_argument(
+          "--sensor '" + name + "': " + result.path() + " has no " +
+          (group.rfind("shell_", 0) == 0 ? "shell sensor" : "sensor lifter") + " '" + group +
+          "' (it has: " + available(result) + ")");
     quantity_dimension(quantity, "--sensor '" + name + "'");
     if (!result.exists("/sensors/" + full))
       throw std::invalid_argument("--sensor '" + name + "': " + result.path() +

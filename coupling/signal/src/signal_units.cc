@@ -36,12 +36,17 @@ Dimension quantity_dimension(const std::string& quantity, const std::string& whe
       quantity == "section_force_radial" || quantity == "contact_force_tangential" ||
       quantity == "contact_force_radial")
     return Dimension::force;
-  if (quantity == "strain")
+  if (quantity == "strain" || quantity == "hoop_strain")
     return Dimension::strain;
+  if (quantity == "bolt_load")
+    return Dimension::force;
+  if (quantity == "acceleration_radial" || quantity == "acceleration_tangential")
+    return Dimension::acceleration;
   throw std::invalid_argument(where + ": unknown quantity '" + quantity +
                               "' (known: deflection, contact_force, contact_force_tangential, "
                               "contact_force_radial, section_force_tangential, "
-                              "section_force_radial, strain)");
+                              "section_force_radial, strain; on the shell acceleration_radial, "
+                              "acceleration_tangential, hoop_strain, bolt_load)");
 }
 
 std::string default_unit(Dimension d) {

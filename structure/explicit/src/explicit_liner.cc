@@ -3,6 +3,7 @@
 
 #include "tumbler/structure/explicit/explicit_liner.h"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -42,6 +43,14 @@ struct ExplicitLiner::State {
   mutable double strain_at_reset = 0.0;
   mutable bool strain_reset_pending = false;
 
+  // The ring shell: the bolted face's forces on it, and the work of its steel's body force and of
+  // its modal damping, counted as the liner's (to t_n + dt/2; energies() takes the half step back).
+  std::unique_ptr<RingShell> shell;
+  std::vector<double> shell_forces;
+  EnergyReport shell_work;
+  RingPowers shell_last_power;
+  double shell_seconds = 0.0;
+
   NodeOscillator oscillator(std::size_t n, double k, double c) const {
     return node_oscillator(setup.cell_stiffness[n], setup.options,
                            setup.surface_vertex_of_node[n] >= 0, k, c);
@@ -74,6 +83,18 @@ ExplicitLiner::ExplicitLiner(ExplicitLinerSetup setup, execution::Backend backen
   state_->backend = backend;
   state_->surface_forces.assign(3 * state_->setup.surface.vertex_count(), 0.0);
   core_ = make_core(state_->setup, backend);
+  const ExplicitLinerSetup& st = state_->setup;
+  if (!st.driven_node.empty()) {
+    RingInterface ring;
+    ring.radius = st.bolted_face_radius;
+    ring.slice_length = st.slice_length;
+    for (std::uint32_t k : st.driven_node) {
+      const Vector3& x = st.reference_position[k];
+      ring.angle.push_back(std::atan2(x[1], x[0]));
+      ring.node_mass += st.mass[k];
+    }
+    state_->shell = std::make_unique<RingShell>(st.options.shell, std::move(ring));
+  }
   set_frame(FrameState{});
 }
 
@@ -211,6 +232,39 @@ void raise_if_inverted(
 
 }  // namespace
 
+/// The shell's step: the bolted face's forces at t_n (rubber, body, damping, external) load the
+/// ring, which steps to t_n+1 and gives the driven nodes' displacements there to advance().
+void ExplicitLiner::step_shell(const explicit_detail::StepTerms& terms) {
+  State& s = *state_;
+  const auto start = std::chrono::steady_clock::now();
+  RingShell& ring = *s.shell;
+  core_->driven_forces(terms, s.shell_forces);
+  ring.set_loads(s.shell_forces, s.frame_gravity, s.frame.omega);
+  const RingPowers powers = ring.step(s.dt);
+  s.shell_work.body_force_work += terms.h * powers.body;
+  s.shell_work.damping_dissipation += terms.h * powers.damping;
+  s.shell_last_power = powers;
+  const std::vector<double> at_end = ring.node_displacements();
+  const std::size_t n = s.setup.driven_node.size();
+  std::vector<double> target(3 * n, 0.0);
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t d = 0; d < 2; ++d)
+      target[3 * j + d] = at_end[2 * j + d];
+  core_->set_driven_displacements(target);
+  s.shell_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+const RingShell* ExplicitLiner::shell() const {
+  return state_->shell.get();
+}
+const std::vector<double>& ExplicitLiner::shell_interface_forces() const {
+  return state_->shell_forces;
+}
+double ExplicitLiner::shell_seconds() const {
+  return state_->shell_seconds;
+}
+
 void ExplicitLiner::step() {
   State& s = *state_;
   if (!(s.dt > 0.0))
@@ -229,6 +283,8 @@ void ExplicitLiner::step() {
   terms.h = s.started ? 0.5 * (s.dt_previous + s.dt) : 0.5 * s.dt;
   terms.alpha = s.setup.options.rayleigh_alpha;
   terms.started = s.started;
+  if (s.shell)
+    step_shell(terms);
   const std::array<double, 4> powers = core_->advance(terms);
   const double span = terms.h;
   s.work.external_work += span * powers[0];
@@ -276,7 +332,7 @@ std::vector<double> nodal_field(const ExplicitLinerSetup& s,
     const std::size_t from = s.leader[n] >= 0 ? std::size_t(s.leader[n]) : n;
     const Vector3 val = field(s.reference_position[from]);
     for (unsigned d = 0; d < 3; ++d)
-      values[3 * n + d] = ((s.held[n] >> d) & 1u) ? 0.0 : val[d];
+      values[3 * n + d] = ((s.held[n] >> d) & 1u) || s.driven_index[n] >= 0 ? 0.0 : val[d];
   }
   return values;
 }
@@ -349,17 +405,28 @@ EnergyReport ExplicitLiner::energies() const {
   const double strain =
       checked_strain_energy(*core_, s.setup, s.started ? s.dt : 0.0, s.t, s.steps);
   const double kinetic = core_->kinetic_energy(!s.started ? 0 : s.steps_since_start == 1 ? 1 : 2);
-  return energies_at_step(s.work, s.last_power, s.started ? 0.5 * s.dt : 0.0, strain,
-                          s.strain_at_reset, kinetic);
+  EnergyReport e = energies_at_step(s.work, s.last_power, s.started ? 0.5 * s.dt : 0.0, strain,
+                                    s.strain_at_reset, kinetic);
+  if (s.shell) {
+    const RingEnergies ring = s.shell->energies();
+    const double back = s.started ? 0.5 * s.dt : 0.0;
+    e.kinetic += ring.kinetic;
+    e.strain += ring.strain;
+    e.body_force_work += s.shell_work.body_force_work - back * s.shell_last_power.body;
+    e.damping_dissipation += s.shell_work.damping_dissipation - back * s.shell_last_power.damping;
+  }
+  return e;
 }
 
 void ExplicitLiner::reset_work_counters() {
   State& s = *state_;
   s.work = EnergyReport{};
+  s.shell_work = EnergyReport{};
+  s.shell_last_power = RingPowers{};
   for (double& p : s.last_power)
     p = 0.0;
   s.strain_reset_pending = false;
-  s.strain_at_reset = energies().strain;
+  s.strain_at_reset = checked_strain_energy(*core_, s.setup, s.started ? s.dt : 0.0, s.t, s.steps);
 }
 
 }  // namespace tumbler::structure

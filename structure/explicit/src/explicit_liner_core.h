@@ -168,8 +168,10 @@ struct NodeView {
   const std::uint8_t* held;    ///< bit d: component d held
   const std::int32_t* leader;  ///< per node, -1 unless it follows another
   const std::int32_t* follower;
-  const double* f_ext;  ///< 3 per node: the surface forces at their nodes, zero elsewhere
-  const double* f_int;  ///< 3 per node
+  const double* f_ext;         ///< 3 per node: the surface forces at their nodes, zero elsewhere
+  const double* f_int;         ///< 3 per node
+  const std::int32_t* driven;  ///< per node: its index among the nodes the shell moves, or -1
+  const double* driven_u;      ///< 3 per driven node: its displacement at the step's end
   double* u;
   double* v;
   double* v_previous;
@@ -207,6 +209,27 @@ TUMBLER_HD_INLINE void node_body_acceleration(
 /// depend on z). Returns its powers at v^n = (v^{n-1/2} + v^{n+1/2}) / 2: external, damping, body,
 /// internal.
 TUMBLER_HD_INLINE NodePowers node_update(const NodeView& n, const StepTerms& s, int k) {
+  const int j = n.driven[k];
+  if (j >= 0) {
+    // The shell moves it (its mass is the shell's); its forces do work at the shell's velocity.
+    double vel[3], b[3];
+    node_body_acceleration(n, s, k, vel, b);
+    NodePowers p = NodePowers::zero();
+    for (int d = 0; d < 3; ++d) {
+      const int i = 3 * k + d;
+      const double target = n.driven_u[3 * j + d], v_old = vel[d];
+      const double v_new = (target - n.u[i]) / s.dt;
+      n.v_previous[i] = v_old;
+      n.v[i] = v_new;
+      n.u[i] = target;
+      const double vn = s.started ? 0.5 * (v_old + v_new) : v_old;
+      p.v[0] += external_force(n, k, d) * vn;
+      p.v[1] += s.alpha * n.mass[k] * v_old * vn;
+      p.v[2] += n.mass[k] * b[d] * vn;
+      p.v[3] += n.f_int[i] * vn;
+    }
+    return p;
+  }
   if (n.leader[k] >= 0)
     return NodePowers::zero();
   const int twin = n.follower[k];
@@ -240,7 +263,7 @@ TUMBLER_HD_INLINE NodePowers node_update(const NodeView& n, const StepTerms& s, 
 TUMBLER_HD_INLINE NodePowers follower_update(const NodeView& n, const StepTerms& s, int k) {
   NodePowers p = NodePowers::zero();
   const int leader = n.leader[k];
-  if (leader < 0)
+  if (leader < 0 || n.driven[k] >= 0)
     return p;
   double vel[3], b[3];
   node_body_acceleration(n, s, k, vel, b);
@@ -259,6 +282,19 @@ TUMBLER_HD_INLINE NodePowers follower_update(const NodeView& n, const StepTerms&
   return p;
 }
 
+/// The force on driven node k that would accelerate it, x and y (2 values from out): external,
+/// less internal, the body force m b, less the damping alpha m v^{n-1/2}.
+TUMBLER_HD_INLINE void driven_node_force(const NodeView& n,
+                                         const StepTerms& s,
+                                         int k,
+                                         double* out) {
+  double vel[3], b[3];
+  node_body_acceleration(n, s, k, vel, b);
+  const double m = n.mass[k];
+  for (int d = 0; d < 2; ++d)
+    out[d] = external_force(n, k, d) - n.f_int[3 * k + d] + m * b[d] - s.alpha * m * vel[d];
+}
+
 }  // namespace explicit_detail
 
 /// What ExplicitLiner asks of a backend.
@@ -273,6 +309,10 @@ class ExplicitLiner::Core {
   virtual long internal_force(double beta, int* q) = 0;
   /// The nodes' update after internal_force; returns the four powers summed over the nodes.
   virtual std::array<double, 4> advance(const explicit_detail::StepTerms& terms) = 0;
+  /// After internal_force: the driven nodes' forces (driven_node_force, 2 per driven node).
+  virtual void driven_forces(const explicit_detail::StepTerms& terms, std::vector<double>& out) = 0;
+  /// The driven nodes' displacements at the coming step's end (3 each), which advance moves them to.
+  virtual void set_driven_displacements(const std::vector<double>& u) = 0;
   virtual void download(Field field, std::vector<double>& values) const = 0;
   virtual void upload(Field field, const std::vector<double>& values) = 0;
   /// X + u (positions) or v at the surface vertices, 3 each.
@@ -326,6 +366,12 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
                                            s.surface.mesh_vertex.end());
     surface_node_.upload(surface_node);
     surface_force_.upload(std::vector<double>(3 * s.surface.vertex_count(), 0.0));
+    driven_count_ = int(s.driven_node.size());
+    driven_.upload(s.driven_index);
+    std::vector<std::int32_t> driven_node(s.driven_node.begin(), s.driven_node.end());
+    driven_node_.upload(driven_node);
+    driven_u_.upload(std::vector<double>(3 * s.driven_node.size(), 0.0));
+    driven_out_.resize(2 * s.driven_node.size());
     surface_out_.resize(3 * s.surface.vertex_count());
     const std::vector<double> zero(3 * s.node_count, 0.0);
     for (Buffer<double>* b : {&u_, &v_, &v_previous_, &f_int_, &f_ext_})
@@ -390,9 +436,21 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   }
 
   explicit_detail::NodeView node_view() {
-    return {X_.data(),     mass_.data(),  held_.data(), leader_.data(), follower_.data(),
-            f_ext_.data(), f_int_.data(), u_.data(),    v_.data(),      v_previous_.data()};
+    return {X_.data(),        mass_.data(),  held_.data(),  leader_.data(),
+            follower_.data(), f_ext_.data(), f_int_.data(), driven_.data(),
+            driven_u_.data(), u_.data(),     v_.data(),     v_previous_.data()};
   }
+
+  void driven_forces(const explicit_detail::StepTerms& terms, std::vector<double>& out) override {
+    const explicit_detail::NodeView n = node_view();
+    const std::int32_t* node = driven_node_.data();
+    double* to = driven_out_.data();
+    Exec::for_each(driven_count_, [=] TUMBLER_LAMBDA(int j) {
+      explicit_detail::driven_node_force(n, terms, node[j], to + 2 * j);
+    });
+    driven_out_.download(out);
+  }
+  void set_driven_displacements(const std::vector<double>& u) override { driven_u_.upload(u); }
 
   std::array<double, 4> advance(const explicit_detail::StepTerms& terms) override {
     // The update runs inside the sums (sums_of calls its function once per node), so the powers
@@ -480,9 +538,11 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     const double* v = v_.data();
     const double* vp = v_previous_.data();
     const double* m = mass_.data();
+    const std::int32_t* driven = driven_.data();
+    // A driven node's mass moves with the shell, whose kinetic energy counts it.
     return Exec::sum_of(3 * nodes_, [=] TUMBLER_LAMBDA(int i) {
       const double vn = mode == 0 ? v[i] : mode == 1 ? vp[i] : 0.5 * (v[i] + vp[i]);
-      return 0.5 * m[i / 3] * vn * vn;
+      return driven[i / 3] >= 0 ? 0.0 : 0.5 * m[i / 3] * vn * vn;
     });
   }
 
@@ -494,17 +554,17 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return out;
   }
 
-  int groups_ = 0, cells_ = 0, nodes_ = 0, surface_count_ = 0;
+  int groups_ = 0, cells_ = 0, nodes_ = 0, surface_count_ = 0, driven_count_ = 0;
   MaterialConstants materials_[3];
   bool mean_dilatation_ = true;
   Buffer<std::uint32_t> group_dofs_, group_cells_, share_start_, share_;
   Buffer<std::uint8_t> group_size_, group_material_, held_;
   Buffer<V> group_inverse_jacobians_, group_jxw_, group_force_;
   Buffer<int> cell_bad_;
-  Buffer<double> X_, mass_, u_, v_, v_previous_, f_int_, f_ext_, surface_force_;
+  Buffer<double> X_, mass_, u_, v_, v_previous_, f_int_, f_ext_, surface_force_, driven_u_;
   /// Scratch of the const measures: each cell's strain energy, the surface values.
-  mutable Buffer<double> cell_energy_, surface_out_;
-  Buffer<std::int32_t> leader_, follower_, surface_node_;
+  mutable Buffer<double> cell_energy_, surface_out_, driven_out_;
+  Buffer<std::int32_t> leader_, follower_, surface_node_, driven_, driven_node_;
 };
 
 }  // namespace tumbler::structure

@@ -3,6 +3,8 @@
 #include "tumbler/structure/explicit/explicit_liner_setup.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -127,6 +129,44 @@ void build_periodic_ties(const meshes::HexMesh& mesh, ExplicitLinerSetup& s) {
   }
 }
 
+/// A ring shell: the bolted face's nodes move with it in x and y (bit 3 of held marks them), u_z
+/// stays held; the face must be a cylinder about the axis.
+void build_driven_nodes(const meshes::HexMesh& mesh, ExplicitLinerSetup& s) {
+  s.driven_index.assign(s.node_count, -1);
+  double z_low = std::numeric_limits<double>::infinity(), z_high = -z_low;
+  for (const Vector3& x : s.reference_position) {
+    z_low = std::min(z_low, x[2]);
+    z_high = std::max(z_high, x[2]);
+  }
+  s.slice_length = z_high - z_low;
+  if (s.options.shell.model != ShellModel::ring)
+    return;
+  double r_low = std::numeric_limits<double>::infinity(), r_high = 0.0;
+  for (const auto& face : mesh.faces)
+    if (face.boundary == meshes::LinerBoundary::bolted_face)
+      for (std::uint32_t vtx : face.vertices)
+        if (s.driven_index[vtx] < 0 && s.mass[vtx] > 0.0) {
+          s.driven_index[vtx] = std::int32_t(s.driven_node.size());
+          s.driven_node.push_back(vtx);
+          s.held[vtx] = 4u | 8u;  // u_z held, x and y driven
+          const Vector3& x = s.reference_position[vtx];
+          const double r = std::hypot(x[0], x[1]);
+          r_low = std::min(r_low, r);
+          r_high = std::max(r_high, r);
+        }
+  if (s.driven_node.empty())
+    throw std::invalid_argument(
+        "Shell/Model: ring needs the mesh's bolted_face, and this mesh has none");
+  if (r_high - r_low > 1e-4 * r_high) {
+    std::ostringstream msg;
+    msg << "Shell/Model: ring needs a bolted face on one radius about the axis; its nodes lie "
+           "between r = "
+        << r_low << " and " << r_high << " m";
+    throw std::invalid_argument(msg.str());
+  }
+  s.bolted_face_radius = 0.5 * (r_low + r_high);
+}
+
 }  // namespace
 
 ExplicitLinerSetup make_explicit_liner_setup(const meshes::HexMesh& mesh,
@@ -150,6 +190,7 @@ ExplicitLinerSetup make_explicit_liner_setup(const meshes::HexMesh& mesh,
   s.held.assign(s.node_count, 0);
   build_cells(mesh, s);
   build_held_components(mesh, s);
+  build_driven_nodes(mesh, s);
   build_periodic_ties(mesh, s);
 
   s.surface = contact_surface_of(mesh);

@@ -56,6 +56,41 @@ struct DirichletCondition {
   unsigned component_mask;  ///< bit 0: x, bit 1: y, bit 2: z
 };
 
+/// What holds the liner's bolted face.
+enum class ShellModel {
+  rigid,  ///< the bolted face is fixed: a rigid shell
+  /// The steel shell as an elastic ring (ring_shell.h): the bolted face's nodes move with its inner
+  /// surface in x and y (u_z stays 0), the ring takes the rubber's forces on them.
+  ring
+};
+const char* to_string(ShellModel);
+
+/// How the ring is held in a slice.
+enum class ShellSupport {
+  free,  ///< a free ring (no support; the rigid-body modes are free): for checks
+  /// The full-length shell between the heads, which hold its ends circular (diaphragm ends), seen at
+  /// one axial position of the slice: a radial foundation per Fourier harmonic from the
+  /// full-length cylinder's static response (ring_shell.h), the ring's rotation held by the drive.
+  heads
+};
+const char* to_string(ShellSupport);
+
+/// The steel shell (mantel) behind the bolted face (Shell subsection of a case).
+struct ShellOptions {
+  ShellModel model = ShellModel::rigid;
+  double thickness = 0.02;        ///< [m]
+  double youngs_modulus = 210e9;  ///< [Pa]
+  double poisson_ratio = 0.3;     ///< [-]
+  double density = 7850;          ///< [kg/m^3]
+  double damping_ratio = 0.005;   ///< of every elastic mode [-]
+  ShellSupport support = ShellSupport::heads;
+  double length_between_heads = 1.22;  ///< [m]
+  double slice_position = 0.5;         ///< the slice's axial position between the heads, z / L [-]
+  /// Fourier harmonics n = 0..harmonics of the ring; 0: the most the bolted face's nodes resolve
+  /// (half their count round the circumference), at most the circumference over twice the thickness.
+  unsigned harmonics = 0;
+};
+
 struct StructureOptions {
   /// Fraction of the critical time step the explicit solver may use, in (0, 1].
   double time_step_safety = 0.9;
@@ -70,6 +105,7 @@ struct StructureOptions {
   /// Newton stops when |R| <= tolerance * max(|R_0|, |f_ext + f_body|) (l2 norms, free DoFs).
   double newton_tolerance = 1e-10;
   unsigned newton_max_iterations = 30;
+  ShellOptions shell;
   /// Extra fixed components; when empty the defaults apply: the bolted face fully fixed and, for
   /// plane strain, u_z = 0 on both axial faces.
   std::vector<DirichletCondition> dirichlet;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file liner_case.h
 /// The case-file subsections of the deformable liner: Rubber, Insert, Liner mesh, Structure,
-/// Liner load and Sensors, and what `tumbler mesh` and `tumbler liner` do with them.
+/// Shell, Liner load and Sensors, and what `tumbler mesh` and `tumbler liner` do with them.
 
 #include <array>
 #include <string>
@@ -67,6 +67,12 @@ struct LinerStructureCase {
   std::vector<std::array<double, 2>> stress_points{{0.045, 0.005}, {0.0, -0.02}};
   double sample_angle_deg =
       0.5;  ///< sensors are sampled every this much rotation at full speed [deg]
+  /// Shell/Sensor positions: where the shell's sensors sit on its outer surface, each an
+  /// accelerometer (radial, tangential), a hoop strain gauge and the load of the bolt there, as
+  /// sensor angles at shell angle 0 [deg] (a lifter's convention: 0 at 9 o'clock, growing with the
+  /// rotation). Only with options.shell.model = ring.
+  std::vector<double> shell_sensor_angles_deg{0.0};
+  double bolt_spacing_deg = 30.0;  ///< Shell/Bolt spacing: a bolt carries +-half of it [deg]
 };
 
 void declare_liner_structure(dealii::ParameterHandler& prm);

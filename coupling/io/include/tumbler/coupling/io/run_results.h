@@ -12,6 +12,7 @@
 #include "tumbler/coupling/analysis/energy_ledger.h"
 #include "tumbler/coupling/analysis/lifter_sensors.h"
 #include "tumbler/coupling/analysis/power_record.h"
+#include "tumbler/coupling/analysis/shell_sensors.h"
 #include "tumbler/coupling/analysis/wear_totals.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
@@ -51,6 +52,9 @@ void stream_energy_ledger(SeriesStream& out, const analysis::EnergyLedger& ledge
 /// ... and the coupled run's sensor records and /liner_stress series (a revolution's maximum
 /// once it closed; final: the last one too).
 void stream_liner_records(SeriesStream& out, const analysis::LinerSensors& sensors, bool final);
+/// The shell sensors' series: /sensors/shell_<k>/{time, angle_deg, revolution,
+/// acceleration_radial, acceleration_tangential, hoop_strain, bolt_load}.
+void stream_shell_records(SeriesStream& out, const analysis::ShellSensors& sensors);
 
 /// /power attributes (mean_net_power_W: the record's mean from the 2nd revolution on).
 void write_power(ResultFile& result, double mean_net_power_W, const cases::MillCase& mill);
@@ -77,6 +81,12 @@ void write_sensors(ResultFile& result,
                    const analysis::LinerSensors& sensors,
                    double scale_to_full_length,
                    const SensorSetting& setting);
+/// /shell: the ring's parameters, its support's foundation per harmonic and its lowest modes'
+/// frequencies; each shell sensor's position (/sensors/shell_<k> attributes).
+void write_shell(ResultFile& result,
+                 const analysis::ShellSensors& sensors,
+                 const structure::RingShell& ring,
+                 const cases::LinerStructureCase& structure);
 /// /liner_stress attributes: the nearest approach to inverting, the steady maxima, the probes'
 /// positions (the series: stream_liner_records).
 void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensors);

@@ -5,8 +5,10 @@
 ///
 /// A sensor is named `lifter_<k>/<quantity>` (quantity: deflection, contact_force,
 /// contact_force_tangential, contact_force_radial, section_force_tangential,
-/// section_force_radial, strain); `lifter_<k>` alone is its deflection, and `all` (or no name)
-/// every lifter's deflection.
+/// section_force_radial, strain), or `shell_<k>/<quantity>` for a shell sensor (quantity:
+/// acceleration_radial, acceleration_tangential, hoop_strain, bolt_load); `lifter_<k>` alone is its
+/// deflection, `shell_<k>` alone its radial acceleration, and `all` (or no name) every lifter's
+/// deflection.
 
 #include <string>
 #include <vector>

@@ -20,8 +20,13 @@
 
 #include "tumbler/execution/backend.h"
 #include "tumbler/structure/explicit/explicit_liner_setup.h"
+#include "tumbler/structure/shell/ring_shell.h"
 
 namespace tumbler::structure {
+
+namespace explicit_detail {
+struct StepTerms;
+}
 
 /// True when the library was built with CUDA and a device is present.
 bool explicit_liner_cuda_available();
@@ -94,8 +99,19 @@ class ExplicitLiner {
   /// Evaluates the internal force `repetitions` times (the step's hot part); for benchmarks.
   void evaluate_internal_force(unsigned repetitions);
 
-  /// Energies at the last completed integer step, as LinerModel::energies.
+  /// Energies at the last completed integer step, as LinerModel::energies; with a ring shell the
+  /// shell's kinetic and strain energy are in kinetic and strain, its modal damping in
+  /// damping_dissipation and the body forces on its steel in body_force_work.
   EnergyReport energies() const;
+  /// The steel shell (Structure options' shell: ShellModel::ring), or nullptr for a rigid one. Its
+  /// state is at the step's end; like the rubber it starts undeformed and at rest.
+  const RingShell* shell() const;
+  /// The force each driven node (the bolted face, setup().driven_node) put on the shell over the
+  /// last step, x and y (2 per node) [N]; empty with a rigid shell.
+  const std::vector<double>& shell_interface_forces() const;
+  /// Wall time spent in the shell's part of the steps so far (forces to the ring, its step, its
+  /// motion back) [s].
+  double shell_seconds() const;
   void reset_work_counters();
 
   /// The backend's arrays and loops (explicit_liner_core.h), and the host side's state.
@@ -103,6 +119,8 @@ class ExplicitLiner {
   struct State;
 
  private:
+  void step_shell(const explicit_detail::StepTerms& terms);
+
   std::unique_ptr<State> state_;
   std::unique_ptr<Core> core_;
 };

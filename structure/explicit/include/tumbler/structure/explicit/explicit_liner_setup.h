@@ -37,6 +37,12 @@ struct ExplicitLinerSetup {
   /// node) or -1, and the node that follows it or -1.
   std::vector<std::int32_t> leader, follower;
   std::vector<std::int32_t> surface_vertex_of_node;  ///< index into surface, -1 off the surface
+  /// ShellModel::ring: the bolted face's nodes, which move with the shell in x and y (u_z held);
+  /// per node its index among them or -1. Empty with a rigid shell.
+  std::vector<std::uint32_t> driven_node;
+  std::vector<std::int32_t> driven_index;
+  double bolted_face_radius = 0.0;  ///< [m], with a ring shell
+  double slice_length = 0.0;        ///< the mesh's axial extent [m]
 
   // Cells, in mesh order.
   std::size_t cell_count = 0;
@@ -53,9 +59,10 @@ struct ExplicitLinerSetup {
   std::size_t dof_count() const { return 3 * node_count; }
 };
 
-/// Builds the setup. Throws std::invalid_argument (naming the mesh or the Structure/ parameter)
-/// for a mesh with no cells, a bad material id, an inverted cell, no held component, or axial
-/// faces that a periodic slice cannot tie; MaterialError for a bad material.
+/// Builds the setup. Throws std::invalid_argument (naming the mesh or the Structure/ or Shell/
+/// parameter) for a mesh with no cells, a bad material id, an inverted cell, no held component,
+/// axial faces that a periodic slice cannot tie, or (with a ring shell) a bolted face that is not
+/// a cylinder about the axis; MaterialError for a bad material.
 ExplicitLinerSetup make_explicit_liner_setup(const meshes::HexMesh& mesh,
                                              const std::array<MaterialParameters, 3>& materials,
                                              const StructureOptions& options);
