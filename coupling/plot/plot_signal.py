@@ -8,8 +8,7 @@ Usage:
 A record (docs/signals.md: `# key: value` header lines, then the columns time_s, revolution,
 shell_angle_deg, value) becomes DIR/<record name>.png: above, the value against the sensor's
 angle (sensor_angle_deg + shell_angle_deg, 0 at 9 o'clock, growing with the rotation, 90 at the
-bottom), one thin line per passage of the sensor from the second at full speed on and their
-mean; below, the value against time over the whole record. An overlay (sensor_angle_deg,
+bottom), one thin line per complete passage of the sensor at full speed and their mean; below, the value against time over the whole record. An overlay (sensor_angle_deg,
 simulated_mean, simulated_spread, measured) becomes DIR/overlay.png: the simulated mean with
 its spread band over passages and the measured record aligned and calibrated onto it.
 Prints each file written; exit code 2 for a file it cannot read.
@@ -73,7 +72,8 @@ def plot_record(path, out):
     full_speed = float(header.get("full_speed_time_s", "0"))
     units = header.get("units", "")
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7.5))
-    steady_turns = np.unique(turn[c["time_s"] >= full_speed])[2:-1]  # complete, after the first
+    # Every complete passage at full speed: not the one in which full speed began, nor the last.
+    steady_turns = np.unique(turn[c["time_s"] >= full_speed])[1:-1]
     grid = np.arange(0.5, 360.0, 1.0)
     profiles = []
     for t in steady_turns:

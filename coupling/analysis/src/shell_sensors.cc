@@ -75,6 +75,7 @@ void ShellSensors::sample(double time, double shell_angle) {
       }
     r.bolt_load.push_back(pull);
     r.time.push_back(time);
+    r.shell_angle_deg.push_back(shell_deg);
     r.angle_deg.push_back(meshes::wrap_degrees(r.sensor_angle_deg + shell_deg));
     r.revolution.push_back(steady_angle_ >= 0 ? (shell_angle - steady_angle_) / (2 * kPi) : 0.0);
   }

@@ -345,10 +345,12 @@ void MillRun::loop() {
   const bool coupled = bool(liner_.coupler);
   wall_start_ = steady_wall_start_ = last_streamed_ = Clock::now();
   long long step = 0, next_power = sch.power_sample_steps(),
-            next_sensor = sch.sensor_sample_steps();
+            next_sensor = sch.sensor_sample_steps(), next_shell = sch.shell_sample_steps();
+  const bool shell = coupled && shell_sensors_ && next_shell > 0;
   while (step < total) {
     const RunSchedule::ShellSpeed speed = sch.shell_speed(solver_->time());
-    const long long target = std::min({next_power, coupled ? next_sensor : total, total});
+    const long long target =
+        std::min({next_power, coupled ? next_sensor : total, shell ? next_shell : total, total});
     advance(target - step, speed);
     step = target;
     const bool full_speed = solver_->time() > sch.ramp_end();
@@ -357,9 +359,11 @@ void MillRun::loop() {
     if (coupled && step == next_sensor) {
       liner_.coupler->sync_measures();
       sensors_->sample(solver_->time(), solver_->shell_angle());
-      if (shell_sensors_)
-        shell_sensors_->sample(solver_->time(), solver_->shell_angle());
       next_sensor += sch.sensor_sample_steps();
+    }
+    if (shell && step == next_shell) {
+      shell_sensors_->sample(solver_->time(), solver_->shell_angle());
+      next_shell += sch.shell_sample_steps();
     }
     if (step != next_power && step != total)
       continue;

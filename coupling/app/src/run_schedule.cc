@@ -29,6 +29,9 @@ RunSchedule::RunSchedule(
       sensors
           ? whole_exchanges(c.structure.sample_angle_deg * kPi / 180 / std::max(omega, 1e-12) / dt)
           : 0;
+  shell_steps_ = sensors && c.structure.options.shell.model == structure::ShellModel::ring
+                     ? whole_exchanges(1.0 / (c.structure.shell_sample_rate * dt))
+                     : 0;
   field_every_ = std::max(1, int(std::lround(c.run.field_interval / c.run.sample_interval)));
   frame_every_ = c.run.frame_interval > 0
                      ? std::max(1, int(std::lround(c.run.frame_interval / c.run.sample_interval)))

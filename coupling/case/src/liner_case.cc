@@ -157,6 +157,10 @@ void declare_shell(ParameterHandler& prm) {
   prm.declare_entry("Bolt spacing", "30", Double(1e-3, 360),
                     "[deg] round the shell: a bolt carries the radial force of the liner on the "
                     "shell over +-half of it, the whole slice length.");
+  prm.declare_entry("Sample rate", "5000", Double(1, 1e7),
+                    "[Hz]: the shell sensors' own sample rate (the whole exchanges nearest to "
+                    "it), independent of Sensors/Sample angle: the ring's lowest modes are at "
+                    "some hundred Hz.");
   prm.leave_subsection();
 }
 
@@ -187,6 +191,7 @@ void parse_shell(ParameterHandler& prm,
   for (const std::string& item : split_list(prm.get("Sensor positions")))
     s.shell_sensor_angles_deg.push_back(std::stod(item));
   s.bolt_spacing_deg = prm.get_double("Bolt spacing");
+  s.shell_sample_rate = prm.get_double("Sample rate");
   prm.leave_subsection();
 }
 

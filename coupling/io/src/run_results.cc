@@ -154,6 +154,7 @@ void stream_shell_records(SeriesStream& out, const analysis::ShellSensors& senso
     out.put(g + "/time", r.time, "s");
     out.put(g + "/angle_deg", r.angle_deg, "deg");
     out.put(g + "/revolution", r.revolution, "1");
+    out.put(g + "/shell_angle_deg", r.shell_angle_deg, "deg");
     out.put(g + "/acceleration_radial", r.acceleration_radial, "m/s^2");
     out.put(g + "/acceleration_tangential", r.acceleration_tangential, "m/s^2");
     out.put(g + "/hoop_strain", r.hoop_strain, "1");

@@ -115,7 +115,10 @@ ResultSensor read_result_sensor(const io::ResultReader& result, const std::strin
   s.quantity = name.substr(name.find('/') + 1);
   s.field.time = result.read_vector(group + "/time");
   s.field.value = result.read_vector("/sensors/" + name);
-  s.field.shell_angle_deg = result.read_vector("/sensors/shell_angle_deg");
+  // A shell sensor keeps its own cadence and its own shell angles; the lifters share theirs.
+  s.field.shell_angle_deg =
+      result.read_vector(result.exists(group + "/shell_angle_deg") ? group + "/shell_angle_deg"
+                                                                   : "/sensors/shell_angle_deg");
   if (!result.has_attribute(group, "sensor_angle_deg"))
     throw std::invalid_argument(result.path() + ": " + group +
                                 " has no attribute 'sensor_angle_deg' (a result of an older "

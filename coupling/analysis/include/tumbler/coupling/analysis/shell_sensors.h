@@ -12,7 +12,8 @@
 /// part is steady, and the vibration rides on both. Its axial axis reads nothing in a slice (the
 /// ring has no axial motion). The bolt's load is the liner's pull on the shell (inward positive:
 /// the bolt's tension above its preload, which is not modelled) over +-half the bolt spacing round
-/// the shell and the slice's length.
+/// the shell and the slice's length. The sensors have their own sample rate (Shell/Sample rate):
+/// the ring's lowest modes are at some hundred Hz, above the lifter sensors' usual rate.
 
 #include <cstdint>
 #include <vector>
@@ -29,6 +30,7 @@ struct ShellSensorRecord {
   std::vector<std::uint32_t> bolt_nodes;  ///< indices among the liner's driven nodes
   /// The sensor's angle (wrapped) and the revolutions since full speed (0 before), as a lifter's.
   std::vector<double> time, angle_deg, revolution;
+  std::vector<double> shell_angle_deg;  ///< the shell's angle since the start (not wrapped) [deg]
   std::vector<double> acceleration_radial, acceleration_tangential;  ///< [m/s^2]
   std::vector<double> hoop_strain;                                   ///< outer surface [1]
   std::vector<double> bolt_load;                                     ///< [N]

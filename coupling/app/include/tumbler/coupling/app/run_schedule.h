@@ -28,6 +28,8 @@ class RunSchedule {
   long long quantum() const { return quantum_; }
   long long power_sample_steps() const { return power_steps_; }
   long long sensor_sample_steps() const { return sensor_steps_; }  ///< 0 without sensors
+  /// The shell sensors' cadence (Shell/Sample rate), 0 without them.
+  long long shell_sample_steps() const { return shell_steps_; }
   /// Whether power sample number `sample` (1, 2, ...) also samples the charge field, or writes a frame.
   bool field_sample(long long sample) const { return sample % field_every_ == 0; }
   bool frame_sample(long long sample) const {
@@ -36,7 +38,7 @@ class RunSchedule {
 
  private:
   double dt_, omega_, ramp_start_, ramp_end_, spin_up_;
-  long long quantum_, total_steps_, power_steps_, sensor_steps_;
+  long long quantum_, total_steps_, power_steps_, sensor_steps_, shell_steps_;
   int field_every_, frame_every_;
 };
 

@@ -73,6 +73,8 @@ struct LinerStructureCase {
   /// rotation). Only with options.shell.model = ring.
   std::vector<double> shell_sensor_angles_deg{0.0};
   double bolt_spacing_deg = 30.0;  ///< Shell/Bolt spacing: a bolt carries +-half of it [deg]
+  /// Shell/Sample rate: the shell sensors' own cadence (whole exchanges nearest to it) [Hz].
+  double shell_sample_rate = 5000.0;
 };
 
 void declare_liner_structure(dealii::ParameterHandler& prm);

@@ -52,7 +52,7 @@ void stream_energy_ledger(SeriesStream& out, const analysis::EnergyLedger& ledge
 /// ... and the coupled run's sensor records and /liner_stress series (a revolution's maximum
 /// once it closed; final: the last one too).
 void stream_liner_records(SeriesStream& out, const analysis::LinerSensors& sensors, bool final);
-/// The shell sensors' series: /sensors/shell_<k>/{time, angle_deg, revolution,
+/// The shell sensors' series: /sensors/shell_<k>/{time, angle_deg, revolution, shell_angle_deg,
 /// acceleration_radial, acceleration_tangential, hoop_strain, bolt_load}.
 void stream_shell_records(SeriesStream& out, const analysis::ShellSensors& sensors);
 
