@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -47,7 +48,8 @@ Ran tumbler(const std::string& arguments) {
 std::string fake_result(const std::string& name,
                         double revolutions,
                         const char* status,
-                        double rotate_deg = 0) {
+                        double rotate_deg = 0,
+                        bool shell_sensor = false) {
   const std::string path = test::test_file(name);
   io::ResultFile f(path);
   f.set_attribute("/case", "status", std::string(status));
@@ -71,6 +73,24 @@ std::string fake_result(const std::string& name,
     f.set_attribute(g, "sensor_angle_deg", at_zero);
     f.append(g + "/time", time, "s");
     f.append(g + "/deflection", deflection, "m");
+  }
+  if (shell_sensor) {
+    // A shell sensor at its own cadence (5 kHz, its own shell angles), at the bottom at shell
+    // angle 0: an accelerometer reading gravity once a revolution about the centripetal part, and
+    // a hoop strain.
+    std::vector<double> t_shell, a_shell, radial, hoop;
+    for (double t = 0; t < 1.0 + revolutions * 60 / 26.0; t += 2e-4) {
+      t_shell.push_back(t);
+      const double a = t < 1.0 ? 0.0 : (t - 1.0) * 26.0 * 6.0;
+      a_shell.push_back(a);
+      radial.push_back(-7.1 + 9.81 * std::sin((90.0 + a) * M_PI / 180));
+      hoop.push_back(2e-6 * std::cos(a * M_PI / 180));
+    }
+    f.set_attribute("/sensors/shell_0", "sensor_angle_deg", 90.0);
+    f.append("/sensors/shell_0/time", t_shell, "s");
+    f.append("/sensors/shell_0/shell_angle_deg", a_shell, "deg");
+    f.append("/sensors/shell_0/acceleration_radial", radial, "m/s^2");
+    f.append("/sensors/shell_0/hoop_strain", hoop, "1");
   }
   f.finalize();
   return path;
@@ -140,6 +160,32 @@ TEST(SignalCommand, RealisationsGiveTheRunToRunSpread) {
       toe = true;
     }
   EXPECT_TRUE(toe);
+}
+
+TEST(SignalCommand, ShellSensorsKeepTheirOwnRateAndUnits) {
+  const std::string result = fake_result("result_shell.h5", 3, io::kRunComplete, 0, true);
+  const std::string out = test::test_file("shell_signals");
+  const Ran s = tumbler("signal " + result + " --sensor shell_0 shell_0/hoop_strain --out " + out);
+  ASSERT_EQ(s.code, 0) << s.output;
+  const SignalRecord a = read_signal_csv(out + "/shell_0_acceleration_radial.csv");
+  const SignalRecord h = read_signal_csv(out + "/shell_0_hoop_strain.csv");
+  EXPECT_EQ(a.get("units"), "m/s2");
+  EXPECT_EQ(h.get("units"), "ue");
+  EXPECT_NEAR(a.number("sample_rate_Hz"), 5000.0, 1.0);  // its own rate, not the lifters' 500 Hz
+  // The record's sensor angle is the sensor's own: at the bottom (90 deg) at shell angle 0, and
+  // the values follow it (the filter's lag aside: order 4 at 2 kHz).
+  ASSERT_GT(a.value.size(), 10000u);
+  for (std::size_t i = 6000; i < a.value.size(); i += 997) {
+    const double expected = -7.1 + 9.81 * std::sin(a.sensor_angle_deg[i] * M_PI / 180);
+    EXPECT_NEAR(a.value[i], expected, 0.05) << i;
+  }
+  EXPECT_NEAR(*std::max_element(h.value.begin(), h.value.end()), 2.0, 0.02);
+  // A shell sensor the file does not have is named with those it has.
+  const Ran bad = tumbler("signal " + result + " --sensor shell_5");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("no shell sensor 'shell_5' (it has: lifter_0, lifter_6, shell_0)"),
+            std::string::npos)
+      << bad.output;
 }
 
 TEST(SignalCommand, BadInputExitsWithTwoNamingIt) {
