@@ -33,8 +33,12 @@ ShellSensors::ShellSensors(const cases::Case& c, const structure::ExplicitLiner&
     r.math_angle = meshes::math_angle_from_sensor_deg(r.sensor_angle_deg) * kPi / 180.0;
     for (std::size_t j = 0; j < s.driven_node.size(); ++j) {
       const structure::Vector3& x = s.reference_position[s.driven_node[j]];
-      if (std::abs(angle_between(std::atan2(x[1], x[0]), r.math_angle)) <= half_patch)
+      const double a = std::atan2(x[1], x[0]);
+      if (std::abs(angle_between(a, r.math_angle)) <= half_patch) {
         r.bolt_nodes.push_back(std::uint32_t(j));
+        r.bolt_cos.push_back(std::cos(a));
+        r.bolt_sin.push_back(std::sin(a));
+      }
     }
     if (r.bolt_nodes.empty())
       throw cases::CaseError("Shell/Bolt spacing",
@@ -54,7 +58,6 @@ void ShellSensors::sample(double time, double shell_angle) {
   const double gs[2] = {c * g[0] + sn * g[1], -sn * g[0] + c * g[1]};  // R(-theta) g
   const double zeta = outer_radius_ - ring.midline_radius();
   const std::vector<double>& force = liner_.shell_interface_forces();
-  const structure::ExplicitLinerSetup& s = liner_.setup();
   const double shell_deg = shell_angle * 180.0 / kPi;
   for (ShellSensorRecord& r : sensors_) {
     const structure::RingPoint p = ring.point(r.math_angle, zeta);
@@ -68,10 +71,9 @@ void ShellSensors::sample(double time, double shell_angle) {
     r.hoop_strain.push_back(p.hoop_strain);
     double pull = 0.0;
     if (!force.empty())
-      for (std::uint32_t j : r.bolt_nodes) {
-        const structure::Vector3& x = s.reference_position[s.driven_node[j]];
-        const double a = std::atan2(x[1], x[0]);
-        pull -= force[2 * j] * std::cos(a) + force[2 * j + 1] * std::sin(a);
+      for (std::size_t i = 0; i < r.bolt_nodes.size(); ++i) {
+        const std::uint32_t j = r.bolt_nodes[i];
+        pull -= force[2 * j] * r.bolt_cos[i] + force[2 * j + 1] * r.bolt_sin[i];
       }
     r.bolt_load.push_back(pull);
     r.time.push_back(time);

@@ -35,6 +35,22 @@ struct Harmonic {
   }
 };
 
+/// Harmonic n's stiffness density per unit arc, (W, V, Psi), by the angular shape it integrates:
+/// membrane (a = E'A/R^2) and bending (b = E'I/R^2) go with w's shape, shear (s = kappa G A) with
+/// that of (v, psi). The constructor takes it per slice, the foundation per unit area.
+struct RingTerms {
+  Eigen::Matrix3d with_w, with_v;
+};
+RingTerms ring_terms(unsigned n, double R, double a, double b, double s) {
+  const double nn = double(n);
+  const Eigen::Vector3d e(1.0, nn, 0.0), g(-nn / R, -1.0 / R, 1.0);
+  RingTerms t;
+  t.with_w = a * e * e.transpose();
+  t.with_w(2, 2) += b * nn * nn;
+  t.with_v = s * g * g.transpose();
+  return t;
+}
+
 }  // namespace
 
 RingShell::RingShell(const ShellOptions& options, RingInterface interface)
@@ -99,19 +115,9 @@ RingShell::RingShell(const ShellOptions& options, RingInterface interface)
       const double cn = n == 0 ? 2.0 * kPi : kPi, sn = n == 0 ? 0.0 : kPi;
       // Integrals of the squared angular shapes: w takes c, (v, psi) take s in the cos family.
       const double cw = family == 0 ? cn : sn, cv = family == 0 ? sn : cn;
-      const double nn = double(n);
-      const double kf = foundation_stiffness(n) * L;
-      double K[3][3] = {};
-      const double e[3] = {1.0, nn, 0.0};
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          K[i][j] += R_ * cw * a * e[i] * e[j];
-      K[2][2] += R_ * cw * b * nn * nn;
-      K[0][0] += R_ * cw * kf;
-      const double g[3] = {-nn / R_, -1.0 / R_, 1.0};
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          K[i][j] += R_ * cv * s * g[i] * g[j];
+      const RingTerms terms = ring_terms(n, R_, a, b, s);
+      Eigen::Matrix3d K = R_ * cw * terms.with_w + R_ * cv * terms.with_v;
+      K(0, 0) += R_ * cw * foundation_stiffness(n) * L;
       const double M[3] = {R_ * cw * rho_a_, R_ * cv * rho_a_, R_ * cv * rho_i_};
       // Active coordinates: a coordinate without inertia does not exist in this block (n = 0); the
       // ring's rotation is held by the drive under the heads.
@@ -125,7 +131,7 @@ RingShell::RingShell(const ShellOptions& options, RingInterface interface)
       for (int i = 0; i < 3; ++i) {
         blk.mass[std::size_t(i)] = M[i];
         for (int j = 0; j < 3; ++j)
-          blk.stiffness[std::size_t(i)][std::size_t(j)] = K[i][j];
+          blk.stiffness[std::size_t(i)][std::size_t(j)] = K(i, j);
       }
       const int m = int(active.size());
       blk.modes = m;
@@ -134,7 +140,7 @@ RingShell::RingShell(const ShellOptions& options, RingInterface interface)
       Eigen::MatrixXd Kt(m, m);
       for (int i = 0; i < m; ++i)
         for (int j = 0; j < m; ++j)
-          Kt(i, j) = K[active[std::size_t(i)]][active[std::size_t(j)]] /
+          Kt(i, j) = K(active[std::size_t(i)], active[std::size_t(j)]) /
                      std::sqrt(M[active[std::size_t(i)]] * M[active[std::size_t(j)]]);
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kt);
       const double largest = std::max(1.0, eig.eigenvalues().cwiseAbs().maxCoeff());
@@ -162,13 +168,11 @@ double RingShell::foundation_stiffness(unsigned n) const {
   const double E_plane = E / (1.0 - nu * nu), G = E / (2.0 * (1.0 + nu));
   const double D = E * t * t * t / (12.0 * (1.0 - nu * nu));
   // The ring's own static radial stiffness per unit area, (v, psi) free: its block condensed.
-  const double nn = double(n), a = E_plane * t / (R_ * R_),
-               b = E_plane * t * t * t / 12.0 / (R_ * R_);
-  const double s = kShearCoefficient * G * t;
-  Eigen::Matrix3d K = Eigen::Matrix3d::Zero();
-  const Eigen::Vector3d e(1.0, nn, 0.0), g(-nn / R_, -1.0 / R_, 1.0);
-  K += a * e * e.transpose() + s * g * g.transpose();
-  K(2, 2) += b * nn * nn;
+  const double nn = double(n);
+  const RingTerms terms =
+      ring_terms(n, R_, E_plane * t / (R_ * R_), E_plane * t * t * t / 12.0 / (R_ * R_),
+                 kShearCoefficient * G * t);
+  const Eigen::Matrix3d K = terms.with_w + terms.with_v;
   const Eigen::Matrix2d rest = K.block<2, 2>(1, 1);
   const Eigen::Vector2d coupling = K.block<2, 1>(1, 0);
   const double ring = std::max(0.0, K(0, 0) - coupling.dot(rest.ldlt().solve(coupling)));
@@ -275,22 +279,6 @@ bool follows_statically(double omega, double dt) {
   return omega * dt > 1.0;
 }
 }  // namespace
-
-std::size_t RingShell::static_modes(double dt) const {
-  std::size_t count = 0;
-  for (const Block& b : blocks_)
-    for (int j = 0; j < b.modes; ++j)
-      count += follows_statically(b.omega[std::size_t(j)], dt) ? 1 : 0;
-  return count;
-}
-
-std::size_t RingShell::elastic_modes() const {
-  std::size_t count = 0;
-  for (const Block& b : blocks_)
-    for (int j = 0; j < b.modes; ++j)
-      count += b.omega[std::size_t(j)] > 0.0 ? 1 : 0;
-  return count;
-}
 
 double RingShell::velocity_at_step(const Block& b, int mode) const {
   const std::size_t J = std::size_t(mode);

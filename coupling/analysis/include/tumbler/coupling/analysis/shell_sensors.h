@@ -25,9 +25,10 @@ namespace tumbler::coupling::analysis {
 
 struct ShellSensorRecord {
   unsigned index = 0;
-  double sensor_angle_deg = 0;            ///< at shell angle 0, sensor convention
-  double math_angle = 0;                  ///< polar angle in the shell frame [rad]
-  std::vector<std::uint32_t> bolt_nodes;  ///< indices among the liner's driven nodes
+  double sensor_angle_deg = 0;             ///< at shell angle 0, sensor convention
+  double math_angle = 0;                   ///< polar angle in the shell frame [rad]
+  std::vector<std::uint32_t> bolt_nodes;   ///< indices among the liner's driven nodes
+  std::vector<double> bolt_cos, bolt_sin;  ///< their outward radial directions
   /// The sensor's angle (wrapped) and the revolutions since full speed (0 before), as a lifter's.
   std::vector<double> time, angle_deg, revolution;
   std::vector<double> shell_angle_deg;  ///< the shell's angle since the start (not wrapped) [deg]

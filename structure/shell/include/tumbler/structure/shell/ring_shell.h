@@ -98,9 +98,6 @@ class RingShell {
   void solve_static();
   /// Advances the ring by dt under the loads set (see the scheme above); returns the powers at t_n.
   RingPowers step(double dt);
-  /// Modes that follow their load statically at step dt (omega dt > 1), and all elastic modes.
-  std::size_t static_modes(double dt) const;
-  std::size_t elastic_modes() const;
 
   /// The interface nodes' displacement (x, y, 2 per node).
   std::vector<double> node_displacements() const;
