@@ -8,6 +8,7 @@
 # - tumbler_structure (finite_element.cmake): the deal.II model (static solves, MPI, output).
 add_library(tumbler_structure_material STATIC
   src/hyperelastic_material.cc
+  src/liner_measures.cc
   src/liner_types.cc
   src/liner_mesh_topology.cc
   src/explicit_step_rules.cc
@@ -27,6 +28,7 @@ set_source_files_properties(shell/src/ring_shell.cc PROPERTIES COMPILE_DEFINITIO
 add_library(tumbler_structure_explicit STATIC
   explicit/src/cell_eigenvalue.cc
   explicit/src/explicit_liner.cc
+  explicit/src/explicit_liner_measures.cc
   explicit/src/explicit_liner_setup.cc
   explicit/src/cpu/explicit_liner_cpu.cc
 )

@@ -45,9 +45,7 @@ struct OwnedNode {
 
 struct LifterSensor {
   LifterSensorDefinition definition;
-  std::uint32_t tip_vertex = 0, base_vertex = 0;
-  std::vector<std::uint32_t> section_vertices;  ///< sorted mesh vertex indices of the section
-  std::vector<unsigned> inside_cells;           ///< indices into Impl's owned-cell arrays
+  LifterSensorNodes nodes;  ///< inside_cells: indices into Impl's owned-cell arrays
 };
 
 /// A point probe. Only the rank owning the holding cell has owned = true and the cell data; the
@@ -218,6 +216,8 @@ class LinerModel::Impl {
   std::vector<std::int32_t> node_of_mesh_vertex;  ///< index into nodes, -1 when not owned here
   std::uint32_t mesh_vertex_count = 0;
   std::vector<Vector3> mesh_vertices;  ///< reference positions of all mesh vertices
+  std::vector<std::array<std::uint32_t, kNodes>> mesh_cell_keys;  ///< sorted vertices per mesh cell
+  std::vector<std::uint32_t> cell_mesh_index;  ///< per owned cell its mesh cell (set when needed)
   std::vector<std::uint8_t> vertex_on_bolted_face;
   double added_mass = 0.0;  ///< contact-surface mass scaling, summed over ranks [kg]
   /// The oscillator of a contact-surface node under a contact spring and dashpot.

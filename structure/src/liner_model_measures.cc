@@ -26,8 +26,6 @@ using namespace dealii;
 
 unsigned LinerModel::add_lifter_sensor(const LifterSensorDefinition& def) {
   Impl& m = *impl_;
-  LifterSensor sensor;
-  sensor.definition = def;
   // Typical cell size, to judge whether a sensor point lies in the rubber.
   double local_size = 0.0;
   for (std::size_t c = 0; c < m.cell_jxw.size() / kQuadPoints; ++c) {
@@ -37,82 +35,10 @@ unsigned LinerModel::add_lifter_sensor(const LifterSensorDefinition& def) {
     local_size = std::max(local_size, std::cbrt(vol));
   }
   const double size = Utilities::MPI::max(local_size, m.comm);
-  auto nearest = [&](const Vector3& p, const char* what) {
-    double best = std::numeric_limits<double>::infinity();
-    std::uint32_t at = 0;
-    for (std::uint32_t i = 0; i < m.mesh_vertex_count; ++i) {
-      const auto& x = m.mesh_vertices[i];
-      const double d = std::hypot(x[0] - p[0], x[1] - p[1], x[2] - p[2]);
-      if (d < best) {
-        best = d;
-        at = i;
-      }
-    }
-    if (best > 2.0 * size) {
-      std::ostringstream msg;
-      msg << "Sensors/Lifter: lifter sensor " << def.lifter << ": the " << what << " point ("
-          << p[0] << ", " << p[1] << ", " << p[2] << ") m is " << best
-          << " m from the nearest mesh vertex, more than two cell sizes (" << 2.0 * size
-          << " m): it is not in the rubber";
-      throw std::invalid_argument(msg.str());
-    }
-    return at;
-  };
-  sensor.tip_vertex = nearest(def.tip, "tip");
-  // The base node in the tip node's axial layer, so both come from the same cross-section.
-  sensor.base_vertex =
-      nearest(Vector3{def.base[0], def.base[1], m.mesh_vertices[sensor.tip_vertex][2]}, "base");
-
-  // Section: the node layer closest to the section radius under the lifter's footprint.
-  auto radius = [](const Vector3& x) { return std::hypot(x[0], x[1]); };
-  auto in_footprint = [&](const Vector3& x) {
-    double da = std::atan2(x[1], x[0]) - def.lifter_angle;
-    da = std::remainder(da, 2.0 * M_PI);
-    return std::abs(da) <= def.footprint_half_angle * (1.0 + 1e-9) + 1e-12;
-  };
-  double layer = std::numeric_limits<double>::infinity(), gap = layer;
-  for (std::uint32_t i = 0; i < m.mesh_vertex_count; ++i) {
-    const auto& x = m.mesh_vertices[i];
-    if (!in_footprint(x))
-      continue;
-    const double g = std::abs(radius(x) - def.section_radius);
-    if (g < gap) {
-      gap = g;
-      layer = radius(x);
-    }
-  }
-  const double tol = 1e-6 * std::max(1.0, std::abs(layer));
-  std::vector<char> on_section(m.mesh_vertex_count, 0);
-  for (std::uint32_t i = 0; i < m.mesh_vertex_count; ++i) {
-    const auto& x = m.mesh_vertices[i];
-    if (in_footprint(x) && std::abs(radius(x) - layer) <= tol) {
-      on_section[i] = 1;
-      sensor.section_vertices.push_back(i);
-    }
-  }
-  if (sensor.section_vertices.empty())
-    throw std::invalid_argument("Sensors/Section depth: lifter sensor " +
-                                std::to_string(def.lifter) +
-                                ": the section behind the lifter catches no mesh node");
-  // Inside cells: owned cells with every vertex at or inside the layer and a vertex on it.
-  std::size_t c = 0;
-  for (const auto& cell : m.dof_handler.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
-      continue;
-    bool inside = true, touches = false;
-    for (unsigned a = 0; a < kNodes; ++a) {
-      const Point<3> p = cell->vertex(a);
-      if (std::hypot(p[0], p[1]) > layer + tol)
-        inside = false;
-      if (on_section[cell->vertex_index(a)])
-        touches = true;
-    }
-    // Only cells behind the lifter: a plate cell beside the footprint that touches its edge node
-    // carries force sideways through the plate, not through the section.
-    if (inside && touches && in_footprint(m.cell_center[c]))
-      sensor.inside_cells.push_back(static_cast<unsigned>(c));
-    ++c;
-  }
+  LifterSensor sensor;
+  sensor.definition = def;
+  // The owned cells' inside cells: each rank sums the section force of its own.
+  sensor.nodes = lifter_sensor_nodes(def, m.mesh_vertices, m.cell_vertices, m.cell_center, size);
   m.sensors.push_back(sensor);
   return static_cast<unsigned>(m.sensors.size() - 1);
 }
@@ -123,8 +49,8 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
     throw std::out_of_range("read_lifter_sensor: no sensor " + std::to_string(index));
   const LifterSensor& s = m.sensors[index];
   LifterSensorReading r;
-  r.tip_displacement = vertex_displacement(s.tip_vertex);
-  r.base_displacement = vertex_displacement(s.base_vertex);
+  r.tip_displacement = vertex_displacement(s.nodes.tip_vertex);
+  r.base_displacement = vertex_displacement(s.nodes.base_vertex);
   for (unsigned d = 0; d < 3; ++d)
     r.deflection += (r.tip_displacement[d] - r.base_displacement[d]) * s.definition.tangential[d];
 
@@ -133,7 +59,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
   m.u.update_ghost_values();
   double ue[kCellDofs], fe_[kCellDofs];
   Impl::Inversion inverted;
-  for (unsigned c : s.inside_cells) {
+  for (std::uint32_t c : s.nodes.inside_cells) {
     m.gather_cell(m.u, c, ue);
     const int bad =
         detail::cell_damped_force(m.materials[m.cell_material[c]], m.mean_dilatation,
@@ -144,7 +70,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
       continue;
     }
     for (int a = 0; a < kNodes; ++a)
-      if (std::binary_search(s.section_vertices.begin(), s.section_vertices.end(),
+      if (std::binary_search(s.nodes.section_vertices.begin(), s.nodes.section_vertices.end(),
                              m.cell_vertices[c * kNodes + a]))
         for (unsigned d = 0; d < 3; ++d)
           force[d] -= fe_[3 * a + d];
@@ -156,7 +82,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
     r.section_tangential += force[d] * s.definition.tangential[d];
     r.section_radial += force[d] * s.definition.radial_inward[d];
   }
-  r.section_nodes = s.section_vertices.size();
+  r.section_nodes = s.nodes.section_vertices.size();
   return r;
 }
 
@@ -264,33 +190,6 @@ void LinerModel::reset_work_counters() {
     p = 0.0;
   impl_->strain_reset_pending = false;
   impl_->strain_at_reset = energies().strain;
-}
-
-LifterSensorDefinition lifter_sensor_definition(const meshes::LinerProfile& profile,
-                                                unsigned k,
-                                                double z,
-                                                double section_depth) {
-  meshes::check_profile(profile);
-  if (k >= profile.lifter_count)
-    throw std::invalid_argument("Sensors/Lifter: lifter " + std::to_string(k) +
-                                " does not exist; the liner has " +
-                                std::to_string(profile.lifter_count) + " lifters (0 to " +
-                                std::to_string(static_cast<int>(profile.lifter_count) - 1) + ")");
-  if (!(section_depth >= 0.0 && section_depth <= profile.plate_thickness))
-    throw std::invalid_argument(
-        "Sensors/Section depth: " + std::to_string(section_depth) +
-        " m is not in [0, plate thickness = " + std::to_string(profile.plate_thickness) + "] m");
-  LifterSensorDefinition d;
-  d.lifter = k;
-  const auto points = meshes::lifter_tip_and_base(profile, k, z);
-  d.tip = points[0];
-  d.base = points[1];
-  d.lifter_angle = meshes::lifter_centre_math_angle_rad(profile, k);
-  d.tangential = {-std::sin(d.lifter_angle), std::cos(d.lifter_angle), 0.0};
-  d.radial_inward = {-std::cos(d.lifter_angle), -std::sin(d.lifter_angle), 0.0};
-  d.section_radius = profile.liner_radius + section_depth;
-  d.footprint_half_angle = std::asin(0.5 * profile.lifter_base_width / profile.liner_radius);
-  return d;
 }
 
 }  // namespace tumbler::structure

@@ -85,6 +85,13 @@ void LinerModel::Impl::build_triangulation(const meshes::HexMesh& mesh) {
     cells[c].material_id = m;
   }
   triangulation.create_triangulation(points, cells, SubCellData());
+  // Each mesh cell by its sorted vertices: the owned cells' order need not be the mesh's
+  // (set_stress_maxima takes values in mesh order).
+  mesh_cell_keys.resize(mesh.cells.size());
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    std::copy(mesh.cells[c].begin(), mesh.cells[c].end(), mesh_cell_keys[c].begin());
+    std::sort(mesh_cell_keys[c].begin(), mesh_cell_keys[c].end());
+  }
 
   std::map<std::array<std::uint32_t, 4>, types::boundary_id> boundary_of_face;
   for (const auto& face : mesh.faces)

@@ -1,13 +1,11 @@
 // LinerModel: point probes (virtual strain gauges in the rubber) and the running per-cell maxima
 // of the stress that the coupler samples during a run.
 
-#include <deal.II/base/bounding_box.h>
-#include <deal.II/base/geometry_info.h>
 #include <deal.II/base/mpi.h>
-#include <deal.II/fe/mapping.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "liner_model_impl.h"
@@ -18,10 +16,6 @@ using namespace dealii;
 
 namespace {
 
-/// "The cell holds the point" within this much of the cell size: unit-cell coordinates are
-/// relative to the cell, and the bounding-box test's tolerance is relative to the box.
-constexpr double kInsideTolerance = 1e-9;
-
 /// Material index (into Impl::materials) of the steel inserts, which carry no rubber strain.
 constexpr unsigned char kSteel = static_cast<unsigned char>(meshes::LinerMaterial::steel) - 1;
 
@@ -31,67 +25,28 @@ std::string point_text(const Vector3& p) {
   return s.str();
 }
 
-Vector3 gauge_direction(const PointProbeDefinition& def) {
-  const Vector3& d = def.direction;
-  const double length = std::hypot(d[0], d[1], d[2]);
-  if (!(length > 0.0) || !std::isfinite(length))
-    throw std::invalid_argument("point probe at " + point_text(def.point) +
-                                " m: the gauge direction " + point_text(d) +
-                                " is zero or not finite");
-  return {d[0] / length, d[1] / length, d[2] / length};
-}
-
-/// The unit-cell coordinates of p in the cell (clamped onto the unit cube), or false when the cell
-/// does not hold p. A trilinear cell lies in the bounding box of its vertices (each point is a convex
-/// combination of the corners), so the box rules out most cells before the Newton inverse.
-bool locate_in_cell(const Mapping<3>& mapping,
-                    const DoFHandler<3>::active_cell_iterator& cell,
-                    const Point<3>& p,
-                    double xi[3]) {
-  if (!cell->bounding_box().point_inside(p, kInsideTolerance))
-    return false;
-  Point<3> unit;
-  try {
-    unit = mapping.transform_real_to_unit_cell(cell, p);
-  } catch (const Mapping<3>::ExcTransformationFailed&) {
-    return false;  // Newton did not converge: the point is far outside this cell
-  }
-  if (!GeometryInfo<3>::is_inside_unit_cell(unit, kInsideTolerance))
-    return false;
-  for (int d = 0; d < 3; ++d)
-    xi[d] = std::clamp(unit[d], 0.0, 1.0);
-  return true;
-}
-
 }  // namespace
 
 unsigned LinerModel::add_point_probe(const PointProbeDefinition& def) {
   Impl& m = *impl_;
   PointProbe probe;
   probe.point = def.point;
-  probe.direction = gauge_direction(def);  // the same on every rank: all throw or none
+  probe.direction = probe_direction(def);  // the same on every rank: all throw or none
 
   // The first owned rubber cell holding the point; a steel cell holding it only shapes the message.
-  const Point<3> p(def.point[0], def.point[1], def.point[2]);
   long found = -1;
   bool in_steel = false;
   double xi[3] = {0, 0, 0}, x[kNodes][3];
-  std::size_t c = 0;
-  for (const auto& cell : m.dof_handler.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
-      continue;
-    const std::size_t index = c++;
-    if (!locate_in_cell(m.mapping, cell, p, xi))
-      continue;
-    if (m.cell_material[index] == kSteel) {
-      in_steel = true;
-      continue;
-    }
-    found = static_cast<long>(index);
+  for (std::size_t c = 0; c < m.cell_material.size() && found < 0; ++c) {
     for (unsigned a = 0; a < kNodes; ++a)
       for (unsigned d = 0; d < 3; ++d)
-        x[a][d] = cell->vertex(a)[d];
-    break;
+        x[a][d] = m.mesh_vertices[m.cell_vertices[c * kNodes + a]][d];
+    if (!locate_in_hex(x, def.point, xi))
+      continue;
+    if (m.cell_material[c] == kSteel)
+      in_steel = true;
+    else
+      found = static_cast<long>(c);
   }
 
   // One owner, the lowest rank holding the point, so that the summed reading counts it once.
@@ -174,6 +129,31 @@ void LinerModel::reset_stress_maxima() {
   Impl& m = *impl_;
   std::fill(m.cell_max_von_mises.begin(), m.cell_max_von_mises.end(), 0.0);
   std::fill(m.cell_max_abs_pressure.begin(), m.cell_max_abs_pressure.end(), 0.0);
+}
+
+void LinerModel::set_stress_maxima(const std::vector<double>& von_mises,
+                                   const std::vector<double>& abs_pressure) {
+  Impl& m = *impl_;
+  if (von_mises.size() != m.mesh_cell_keys.size() || abs_pressure.size() != von_mises.size())
+    throw std::invalid_argument("set_stress_maxima: " + std::to_string(von_mises.size()) + " and " +
+                                std::to_string(abs_pressure.size()) + " values for " +
+                                std::to_string(m.mesh_cell_keys.size()) + " mesh cells");
+  if (m.cell_mesh_index.empty() && !m.cell_material.empty()) {
+    std::map<std::array<std::uint32_t, kNodes>, std::uint32_t> mesh_cell;
+    for (std::size_t c = 0; c < m.mesh_cell_keys.size(); ++c)
+      mesh_cell.emplace(m.mesh_cell_keys[c], std::uint32_t(c));
+    m.cell_mesh_index.resize(m.cell_material.size());
+    for (std::size_t c = 0; c < m.cell_material.size(); ++c) {
+      std::array<std::uint32_t, kNodes> key;
+      std::copy(&m.cell_vertices[c * kNodes], &m.cell_vertices[c * kNodes] + kNodes, key.begin());
+      std::sort(key.begin(), key.end());
+      m.cell_mesh_index[c] = mesh_cell.at(key);
+    }
+  }
+  for (std::size_t c = 0; c < m.cell_mesh_index.size(); ++c) {
+    m.cell_max_von_mises[c] = von_mises[m.cell_mesh_index[c]];
+    m.cell_max_abs_pressure[c] = abs_pressure[m.cell_mesh_index[c]];
+  }
 }
 
 StressSummary LinerModel::stress_maxima() const {

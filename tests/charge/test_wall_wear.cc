@@ -298,7 +298,12 @@ TEST(WallWearGpu, CpuAndCudaTotalsAgree) {
   for (int q = 0; q < wall_wear_quantity_count; ++q) {
     const double ta = total(a.*wall_wear_fields[q].member),
                  tb = total(b.*wall_wear_fields[q].member);
-    EXPECT_GT(ta, 0.0) << wall_wear_fields[q].name;
+    // No ball is rammed through the shell here (that count has its own parity test, in
+    // test_one_sided_wall.cc); every other total has grown.
+    if (wall_wear_fields[q].quantity == WallWearQuantity::behind_face_steps)
+      EXPECT_EQ(ta, 0.0) << wall_wear_fields[q].name;
+    else
+      EXPECT_GT(ta, 0.0) << wall_wear_fields[q].name;
     EXPECT_NEAR(ta, tb, 1e-6 * std::abs(ta)) << wall_wear_fields[q].name;
   }
 }

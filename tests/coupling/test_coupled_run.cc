@@ -164,7 +164,7 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
   CoupledSystem sys = coupled_system(c);
   // The liner under its own weight alone (the deal.II model's static solve): the reaction it puts
   // on the shell without charge.
-  structure::LinerModel& statics = sys.coupler->model();
+  structure::LinerModel& statics = sys.coupler->output_model();
   statics.set_frame(structure::FrameState{});
   statics.set_surface_forces(
       std::vector<double>(3 * statics.contact_surface().vertex_count(), 0.0));
@@ -189,7 +189,7 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
       mean_forces[i] += f[i] / window;
       dynamic_positions[i] += x[i] / window;
     }
-    sys.coupler->sync_measures();
+    sys.coupler->sync_output_model();
     const structure::Vector3 b = statics.bolted_face_reaction();
     for (int k = 0; k < 3; ++k)
       reaction[k] += b[k] / window;

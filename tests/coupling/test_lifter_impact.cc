@@ -13,6 +13,7 @@
 #include "small_mill_case.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
+#include "tumbler/structure/explicit/explicit_liner_measures.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling {
@@ -92,9 +93,8 @@ Impact strike_lifter(const Case& c, const std::vector<Ball>& balls) {
     if (f > 0) {
       ++touching;
       out.peak_force = std::max(out.peak_force, f);
-      coupler.sync_measures();
-      out.smallest_volume_ratio = std::min(out.smallest_volume_ratio,
-                                           coupler.model().stress_summary().smallest_volume_ratio);
+      out.smallest_volume_ratio = std::min(
+          out.smallest_volume_ratio, coupler.measures().stress_summary().smallest_volume_ratio);
     }
     const Vec3 vel = solver->snapshot().velocity[0];
     if (touching > 0 && f == 0 && vel.y > 0) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "explicit_liner_test_fields.h"
+#include "tumbler/structure/explicit/explicit_liner_measures.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::structure {
@@ -144,6 +145,104 @@ TEST(ExplicitLiner, HundredStepsAreTheDealIIModelsOnAPeriodicSlice) {
   o.axial = AxialConstraint::periodic;
   o.rayleigh_alpha = 20;
   expect_same_hundred_steps(coarse_liner(0.03, 0.06, 3), o);
+}
+
+/// a and b component by component within `tolerance`.
+void expect_near3(const Vector3& a, const Vector3& b, double tolerance, const char* what) {
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(a[std::size_t(k)], b[std::size_t(k)], tolerance) << what << " component " << k;
+}
+
+TEST(ExplicitLinerMeasures, SensorsProbesStressesAndStepMarginAreTheDealIIModels) {
+  const meshes::HexMesh mesh = coarse_liner(0.03, 0.05);
+  const meshes::LinerProfile profile;
+  StructureOptions o;
+  LinerModel model(mesh, pilot_materials(), o, MPI_COMM_WORLD);
+  ExplicitLiner liner(mesh, pilot_materials(), o);
+  ExplicitLinerMeasures measures(liner);
+  model.set_displacement(test_displacement);
+  liner.set_displacement(test_displacement);
+
+  for (unsigned k : {0u, 5u}) {
+    const LifterSensorDefinition def = lifter_sensor_definition(profile, k, 0.025, 0.02);
+    const LifterSensorReading a = model.read_lifter_sensor(model.add_lifter_sensor(def));
+    const LifterSensorReading b = measures.read_lifter_sensor(measures.add_lifter_sensor(def));
+    ASSERT_GT(std::abs(a.deflection), 1e-5);
+    EXPECT_NEAR(b.deflection, a.deflection, 1e-13 * std::abs(a.deflection)) << "lifter " << k;
+    expect_near3(a.tip_displacement, b.tip_displacement, 1e-15, "tip");
+    expect_near3(a.base_displacement, b.base_displacement, 1e-15, "base");
+    const double f = std::hypot(a.section_force[0], a.section_force[1], a.section_force[2]);
+    ASSERT_GT(f, 1.0);
+    expect_near3(a.section_force, b.section_force, 1e-12 * f, "section force");
+    EXPECT_EQ(a.section_nodes, b.section_nodes);
+
+    // A strain gauge inside the lifter, along its tangential direction.
+    Vector3 point;
+    for (int d = 0; d < 3; ++d)
+      point[std::size_t(d)] = 0.37 * def.tip[std::size_t(d)] + 0.63 * def.base[std::size_t(d)];
+    const PointProbeDefinition gauge{point, def.tangential};
+    const PointProbeReading pa = model.read_point_probe(model.add_point_probe(gauge));
+    const PointProbeReading pb = measures.read_point_probe(measures.add_point_probe(gauge));
+    ASSERT_GT(std::abs(pa.strain), 1e-4);
+    EXPECT_NEAR(pb.strain, pa.strain, 1e-12 * std::abs(pa.strain));
+    EXPECT_NEAR(pb.von_mises, pa.von_mises, 1e-12 * pa.von_mises);
+    EXPECT_NEAR(pb.pressure, pa.pressure, 1e-12 * pa.von_mises);
+    expect_near3(pa.displacement, pb.displacement, 1e-15, "probe displacement");
+  }
+  // A point on the axis is in no cell: both say so, naming the point.
+  const PointProbeDefinition outside{{0.0, 0.0, 0.025}, {1.0, 0.0, 0.0}};
+  for (LinerMeasures* m :
+       {static_cast<LinerMeasures*>(&model), static_cast<LinerMeasures*>(&measures)}) {
+    try {
+      m->add_point_probe(outside);
+      ADD_FAILURE() << "a probe on the axis was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("(0, 0, 0.025) is outside the rubber"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+
+  const StressSummary a = model.stress_summary(), b = measures.stress_summary();
+  ASSERT_GT(a.max_von_mises, 1e3);
+  EXPECT_NEAR(b.max_von_mises, a.max_von_mises, 1e-12 * a.max_von_mises);
+  expect_near3(a.max_von_mises_at, b.max_von_mises_at, 1e-15, "largest von Mises at");
+  EXPECT_NEAR(b.strain_energy, a.strain_energy, 1e-12 * a.strain_energy);
+  EXPECT_NEAR(b.max_strain_energy_density, a.max_strain_energy_density,
+              1e-12 * a.max_strain_energy_density);
+  EXPECT_NEAR(b.smallest_volume_ratio, a.smallest_volume_ratio, 1e-14);
+  expect_near3(a.smallest_volume_ratio_at, b.smallest_volume_ratio_at, 1e-15, "least det F at");
+
+  model.reset_stress_maxima();
+  model.update_stress_maxima();
+  measures.update_stress_maxima();
+  EXPECT_NEAR(measures.stress_maxima().max_von_mises, model.stress_maxima().max_von_mises,
+              1e-12 * a.max_von_mises);
+  // The deal.II model shows the explicit liner's maxima in its output (mesh cell order there).
+  model.reset_stress_maxima();
+  std::vector<double> doubled = measures.cell_max_von_mises();
+  for (double& x : doubled)
+    x *= 2;
+  model.set_stress_maxima(doubled, measures.cell_max_abs_pressure());
+  EXPECT_NEAR(model.stress_maxima().max_von_mises, 2 * a.max_von_mises, 1e-12 * a.max_von_mises);
+  expect_near3(model.stress_maxima().max_von_mises_at, a.max_von_mises_at, 1e-15,
+               "tracked maximum at");
+
+  const StepMargin ma = model.step_margin(2e6, 40.0), mb = measures.step_margin(2e6, 40.0);
+  ASSERT_GT(ma.strained_cells, 0u);
+  EXPECT_EQ(mb.strained_cells, ma.strained_cells);
+  EXPECT_NEAR(mb.critical_time_step, ma.critical_time_step, 1e-12 * ma.critical_time_step);
+  EXPECT_NEAR(mb.largest_stiffening, ma.largest_stiffening, 1e-10 * ma.largest_stiffening);
+  expect_near3(ma.critical_node, mb.critical_node, 1e-15, "critical node");
+
+  // After a step the measures read the new state, not their copy of the old one.
+  liner.set_time_step(0.8 * liner.critical_time_step());
+  liner.set_surface_forces(test_surface_forces(liner.contact_surface()));
+  liner.step();
+  model.set_state(liner.displacements(), liner.velocities());
+  EXPECT_NE(measures.stress_summary().strain_energy, b.strain_energy);
+  EXPECT_NEAR(measures.stress_summary().strain_energy, model.stress_summary().strain_energy,
+              1e-12 * a.strain_energy);
 }
 
 }  // namespace

@@ -25,7 +25,9 @@ build)
     cmake -S . -B "$b" -DTUMBLER_LEAN=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 &&
       cmake --build "$b" -j "$(nproc)"
   } > "$out/build.log" 2>&1 || { tail -50 "$out/build.log"; exit 1; }
-  (cd "$b" && ctest -L "unit|gpu" -j 8 --output-on-failure) > "$out/tests.log" 2>&1
+  # Two OpenMP threads per test: eight tests at once with a thread per core each spin-wait on one
+  # another (the 106 tests took over 10 minutes that way, 5 s like this).
+  (cd "$b" && OMP_NUM_THREADS=2 ctest -L "unit|gpu" -j 8 --output-on-failure) > "$out/tests.log" 2>&1
   echo "tests rc $?"; grep -E "tests passed|Failed|FAILED|Skipped" "$out/tests.log" | tail -8
   # Out-of-bounds and misaligned accesses (memcheck), shared-memory hazards (racecheck); each
   # ends with "ERROR SUMMARY: 0 errors" when clean.

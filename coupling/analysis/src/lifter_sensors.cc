@@ -8,7 +8,6 @@
 
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/meshes/angle_convention.h"
-#include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling::analysis {
 namespace {
@@ -69,8 +68,8 @@ Point3 lifter_point(const meshes::LinerProfile& p,
 
 LinerSensors::LinerSensors(const cases::Case& c,
                            const meshes::HexMesh& mesh,
-                           structure::LinerModel& model)
-    : model_(model) {
+                           structure::LinerMeasures& measures)
+    : measures_(measures) {
   const cases::LinerStructureCase& sc = c.structure;
   const meshes::LinerProfile& p = c.mill.profile;
   const double z_mid = 0.5 * (sc.mesh.z0 + sc.mesh.z1);
@@ -83,7 +82,7 @@ LinerSensors::LinerSensors(const cases::Case& c,
     r.lifter = k;
     r.frame = lifter_frame(p, k);
     try {
-      r.sensor = model.add_lifter_sensor(
+      r.sensor = measures.add_lifter_sensor(
           structure::lifter_sensor_definition(p, k, z_mid, sc.section_depth));
     } catch (const std::invalid_argument& e) {
       throw cases::CaseError("Sensors/Lifters", e.what());
@@ -92,12 +91,12 @@ LinerSensors::LinerSensors(const cases::Case& c,
     const Point3 dir =
         sc.strain_gauge_radial ? Point3{-r.frame.er[0], -r.frame.er[1], 0.0} : r.frame.et;
     try {
-      r.gauge = model.add_point_probe({gauge, dir});
+      r.gauge = measures.add_point_probe({gauge, dir});
     } catch (const std::invalid_argument& e) {
       throw cases::CaseError("Sensors/Strain gauge position",
                              fmt::format("lifter {}: {}", k, e.what()));
     }
-    r.vertices = lifter_vertices(mesh, model.contact_surface(), p, k, r.frame);
+    r.vertices = lifter_vertices(mesh, measures.contact_surface(), p, k, r.frame);
     lifters_.push_back(std::move(r));
   }
   const LifterFrame first = lifter_frame(p, sc.sensor_lifter);
@@ -105,7 +104,7 @@ LinerSensors::LinerSensors(const cases::Case& c,
     StressProbe q;
     q.point = lifter_point(p, first, sc.stress_points[i], z_mid);
     try {
-      q.probe = model.add_point_probe({q.point, {-first.er[0], -first.er[1], 0.0}});
+      q.probe = measures.add_point_probe({q.point, {-first.er[0], -first.er[1], 0.0}});
     } catch (const std::invalid_argument& e) {
       throw cases::CaseError("Sensors/Stress points", fmt::format("point {}: {}", i + 1, e.what()));
     }
@@ -126,7 +125,7 @@ void LinerSensors::record_impulse(const std::vector<charge::Vec3>& impulse, doub
 
 void LinerSensors::start_steady_state(double shell_angle) {
   steady_angle_ = shell_angle;
-  model_.reset_stress_maxima();
+  measures_.reset_stress_maxima();
 }
 
 void LinerSensors::sample(double time, double shell_angle) {
@@ -134,8 +133,8 @@ void LinerSensors::sample(double time, double shell_angle) {
   const bool steady = steady_angle_ >= 0;
   shell_angle_deg_.push_back(shell_deg);
   for (LifterRecord& r : lifters_) {
-    const structure::LifterSensorReading s = model_.read_lifter_sensor(r.sensor);
-    const structure::PointProbeReading g = model_.read_point_probe(r.gauge);
+    const structure::LifterSensorReading s = measures_.read_lifter_sensor(r.sensor);
+    const structure::PointProbeReading g = measures_.read_point_probe(r.gauge);
     const double dt = std::max(r.impulse_time, 1e-300);
     const Point3 F{r.impulse[0] / dt, r.impulse[1] / dt, r.impulse[2] / dt};
     r.impulse = {0, 0, 0};
@@ -162,13 +161,13 @@ void LinerSensors::sample(double time, double shell_angle) {
     }
   }
   for (StressProbe& q : probes_) {
-    const structure::PointProbeReading g = model_.read_point_probe(q.probe);
+    const structure::PointProbeReading g = measures_.read_point_probe(q.probe);
     q.von_mises.push_back(g.von_mises);
     q.pressure.push_back(g.pressure);
     q.strain.push_back(g.strain);
   }
   stress_time_.push_back(time);
-  const structure::StressSummary now = model_.stress_summary();
+  const structure::StressSummary now = measures_.stress_summary();
   max_von_mises_.push_back(now.max_von_mises);
   smallest_volume_ratio_.push_back(now.smallest_volume_ratio);
   if (now.smallest_volume_ratio < least_volume_ratio_.smallest_volume_ratio) {
@@ -178,13 +177,13 @@ void LinerSensors::sample(double time, double shell_angle) {
         now.smallest_volume_ratio < last_checked_volume_ratio_ - kStepCheckSpacing) {
       // Every cell strained beyond 1e-3 takes its tangent: at nu = 0.463 the bulk tangent grows
       // about as J^-13.5, so even a cell at J = 0.98 is 1.3 times stiffer than undeformed.
-      step_margin_ = model_.step_margin(check_k_, check_c_, 1e-3);
+      step_margin_ = measures_.step_margin(check_k_, check_c_, 1e-3);
       least_volume_ratio_step_ratio_ = check_dt_ / step_margin_.critical_time_step;
       last_checked_volume_ratio_ = now.smallest_volume_ratio;
     }
   }
   if (steady) {
-    model_.update_stress_maxima();
+    measures_.update_stress_maxima();
     const int rev = int(std::floor((shell_angle - steady_angle_) / (2 * kPi)));
     if (rev != revolution_of_max_) {
       revolution_max_von_mises_.push_back(0.0);

@@ -31,6 +31,7 @@
 #include "tumbler/coupling/signal/lifter_passages.h"
 #include "tumbler/meshes/angle_convention.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
+#include "tumbler/structure/explicit/explicit_liner_measures.h"
 #include "tumbler/structure/liner_model.h"
 
 #ifndef TUMBLER_VERSION
@@ -174,7 +175,7 @@ void MillRun::build_model() {
   m_ = cases::build_mill_model(c_.mill, &liner_.wall);
   if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
     coupler->apply(coupler->plan_exchange(m_), m_);
-    sensors_ = std::make_unique<analysis::LinerSensors>(c_, coupler->mesh(), coupler->model());
+    sensors_ = std::make_unique<analysis::LinerSensors>(c_, coupler->mesh(), coupler->measures());
     if (coupler->liner().shell())
       shell_sensors_ = std::make_unique<analysis::ShellSensors>(c_, coupler->liner());
     sensors_->check_step_at_compression(coupler->plan().structure_time_step,
@@ -357,7 +358,6 @@ void MillRun::loop() {
     if (full_speed && !steady_)
       start_full_speed();
     if (coupled && step == next_sensor) {
-      liner_.coupler->sync_measures();
       sensors_->sample(solver_->time(), solver_->shell_angle());
       next_sensor += sch.sensor_sample_steps();
     }
@@ -459,8 +459,8 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
 void MillRun::write_frame() {
   if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
     wear_->add(solver_->take_wall_wear());
-    coupler->sync_measures();
-    frames_->write_deformable_liner(solver_->time(), coupler->model(), liner_.wall, *wear_);
+    coupler->sync_output_model();
+    frames_->write_deformable_liner(solver_->time(), coupler->output_model(), liner_.wall, *wear_);
   } else {
     frames_->write_rigid_liner(solver_->time(), m_.walls, solver_->shell_angle());
   }

@@ -8,6 +8,7 @@
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/liner_mesh.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
+#include "tumbler/structure/explicit/explicit_liner_measures.h"
 #include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling::exchange {
@@ -80,7 +81,8 @@ LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh
             what +
             "; mesh the axial faces alike, or set Structure/Axial constraint = plane strain");
   }
-  wall_ = surface_of(model_->contact_surface());
+  measures_ = std::make_unique<structure::ExplicitLinerMeasures>(*liner_);
+  wall_ = surface_of(liner_->contact_surface());
   cases::check_surface_matches_charge_wall(wall_, c);
 }
 
@@ -97,13 +99,14 @@ ExchangePlan LinerCoupler::plan_exchange(const cases::MillModel& model) const {
   return exchange::plan_exchange(case_, model, *liner_);
 }
 
-void LinerCoupler::sync_measures() {
-  if (liner_->step_count() == synced_step_)
+void LinerCoupler::sync_output_model() {
+  model_->set_stress_maxima(measures_->cell_max_von_mises(), measures_->cell_max_abs_pressure());
+  if (liner_->state_revision() == synced_revision_)
     return;
   model_->set_state(liner_->displacements(), liner_->velocities());
   model_->set_frame(liner_->frame());
   model_->set_surface_forces(liner_->surface_forces());
-  synced_step_ = liner_->step_count();
+  synced_revision_ = liner_->state_revision();
 }
 
 void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {

@@ -324,7 +324,7 @@ void write_liner_stress(ResultFile& result, const analysis::LinerSensors& sensor
                        least.smallest_volume_ratio_at[2]);
   result.set_attribute("/liner_stress", "least_volume_ratio_step_ratio",
                        sensors.least_volume_ratio_step_ratio());
-  const structure::StressSummary peak = sensors.model().stress_maxima();
+  const structure::StressSummary peak = sensors.measures().stress_maxima();
   result.set_attribute("/liner_stress", "steady_max_von_mises_Pa", peak.max_von_mises);
   result.set_attribute("/liner_stress", "steady_max_von_mises_at_x", peak.max_von_mises_at[0]);
   result.set_attribute("/liner_stress", "steady_max_von_mises_at_y", peak.max_von_mises_at[1]);

@@ -32,6 +32,7 @@ struct ExplicitLiner::State {
   execution::Backend backend;
   double dt = 0.0, dt_previous = 0.0, t = 0.0;
   std::uint64_t steps = 0;
+  std::uint64_t revision = 0;           ///< counts the changes of u (steps and set displacements)
   std::uint64_t steps_since_start = 0;  ///< steps since the velocity was last set
   bool started = false;  ///< false until the first step (which advances v by half a step)
   FrameState frame;
@@ -299,6 +300,11 @@ void ExplicitLiner::step() {
   s.started = true;
   s.t += s.dt;
   ++s.steps;
+  ++s.revision;
+}
+
+std::uint64_t ExplicitLiner::state_revision() const {
+  return state_->revision;
 }
 
 const ContactSurface& ExplicitLiner::contact_surface() const {
@@ -342,6 +348,7 @@ std::vector<double> nodal_field(const ExplicitLinerSetup& s,
 void ExplicitLiner::set_displacement(const std::function<Vector3(const Vector3&)>& field) {
   State& s = *state_;
   core_->upload(Core::Field::u, nodal_field(s.setup, field));
+  ++s.revision;
   // The state jumped: the work counters restart, from the strain energy of the new state (taken
   // when energies are next asked for, so that setting a bad state is not itself an error).
   s.work = EnergyReport{};

@@ -32,50 +32,10 @@
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_profile.h"
 #include "tumbler/structure/hyperelastic_material.h"
+#include "tumbler/structure/liner_measures.h"
 #include "tumbler/structure/liner_types.h"
 
 namespace tumbler::structure {
-
-/// The sensor of one lifter, as the pilot mill's instrumented lifter measures it: two nodes, at the tip and the true base of the lifter,
-/// and a section through the liner behind it.
-struct LifterSensorDefinition {
-  unsigned lifter = 0;
-  Vector3 tip{}, base{};  ///< points in the shell frame; the nearest mesh vertices are used
-  Vector3 tangential{};  ///< unit vector along which the deflection is measured (e_t of the lifter)
-  Vector3 radial_inward{};  ///< unit vector along the lifter's centre line, toward the axis
-  /// Section plane behind the lifter: the mesh's node layer at this radius [m] under the lifter's
-  /// footprint; the force is what the rubber inside (radius < section radius) puts on the rest.
-  double section_radius = 0.0;
-  double footprint_half_angle =
-      0.0;  ///< [rad] half the angle the section spans about the lifter's centre line
-  double lifter_angle = 0.0;  ///< math angle of the lifter's centre line [rad]
-};
-
-struct LifterSensorReading {
-  double deflection = 0.0;  ///< (u_tip - u_base) . tangential [m]
-  Vector3 tip_displacement{}, base_displacement{};
-  Vector3 section_force{};          ///< shell frame [N]
-  double section_tangential = 0.0;  ///< section force along tangential [N]
-  double section_radial = 0.0;      ///< along radial_inward [N]
-  std::size_t section_nodes = 0;
-};
-
-/// A virtual strain gauge / stress probe at a point of the rubber (shell frame, reference
-/// configuration).
-struct PointProbeDefinition {
-  Vector3 point{};      ///< reference position [m]
-  Vector3 direction{};  ///< gauge direction (normalised here) in the reference configuration
-};
-
-struct PointProbeReading {
-  /// Engineering normal strain along the gauge, |F d| - 1, F at the point (trilinear
-  /// interpolation of u inside the cell).
-  double strain = 0.0;
-  /// Cauchy von Mises of the containing cell (the same cell average as the VTU output) [Pa].
-  double von_mises = 0.0;
-  double pressure = 0.0;   ///< -tr(sigma)/3 of that cell [Pa]
-  Vector3 displacement{};  ///< u at the point [m]
-};
 
 struct StaticSolveReport {
   unsigned iterations = 0;
@@ -87,7 +47,7 @@ struct StaticSolveReport {
   bool stopped_at_round_off = false;
 };
 
-class LinerModel {
+class LinerModel final : public LinerMeasures {
  public:
   /// @param materials   per LinerMaterial: lifter, plate, steel (index = material id - 1); each checked
   ///                    with check_material first ("Rubber" for lifter and plate, "Insert" for steel)
@@ -119,7 +79,7 @@ class LinerModel {
   /// magnitude at any Gauss point) keep their reference lambda_e. Collective.
   StepMargin step_margin(double contact_stiffness_per_vertex = 0.0,
                          double contact_damping_per_vertex = 0.0,
-                         double strain_floor = 1e-3) const;
+                         double strain_floor = 1e-3) const override;
   /// Sets the explicit step. Throws TimeStepError, naming the stable step
   /// (time_step_safety * critical_time_step(k, c)), when dt exceeds it.
   void set_time_step(double dt,
@@ -164,7 +124,7 @@ class LinerModel {
   StaticSolveReport solve_static();
 
   // ---- State ----------------------------------------------------------------------------------
-  const ContactSurface& contact_surface() const;
+  const ContactSurface& contact_surface() const override;
   /// Current positions X + u of the surface vertices, shell frame, 3 per vertex [m].
   std::vector<double> surface_positions() const;
   /// Velocities v^{n+1/2} of the surface vertices (the velocity over the step just taken, which
@@ -184,11 +144,11 @@ class LinerModel {
   /// Builds the sensor for a definition (nearest vertices, the base in the tip's axial layer;
   /// section nodes). Throws std::invalid_argument if the tip or base is farther than two of the
   /// largest cells' sizes from a mesh vertex, or the section catches no node.
-  unsigned add_lifter_sensor(const LifterSensorDefinition& definition);
-  LifterSensorReading read_lifter_sensor(unsigned sensor) const;
+  unsigned add_lifter_sensor(const LifterSensorDefinition& definition) override;
+  LifterSensorReading read_lifter_sensor(unsigned sensor) const override;
   /// Sum over the bolted face of the force the rubber puts on the shell (shell frame) [N].
   Vector3 bolted_face_reaction() const;
-  StressSummary stress_summary() const;
+  StressSummary stress_summary() const override;
   EnergyReport energies() const;
   void reset_work_counters();
 
@@ -197,17 +157,21 @@ class LinerModel {
   /// (tolerance 1e-9 of the cell size in reference coordinates), or the direction is zero. A point
   /// on a face shared by rubber cells takes the first of them found on the lowest rank holding one.
   /// Collective: every rank must call it.
-  unsigned add_point_probe(const PointProbeDefinition& definition);
+  unsigned add_point_probe(const PointProbeDefinition& definition) override;
   /// The probe's reading at the current state, the same on every rank. Collective.
-  PointProbeReading read_point_probe(unsigned probe) const;
+  PointProbeReading read_point_probe(unsigned probe) const override;
   /// Running per-cell maxima of the cell von Mises and of the pressure magnitude |p| since the last
   /// reset, updated from the current state when called (a run's lifter sensors call it at their
   /// sample interval). Over all cells, steel included, like stress_summary. Collective.
-  void update_stress_maxima();
-  void reset_stress_maxima();
+  void update_stress_maxima() override;
+  void reset_stress_maxima() override;
   /// Largest tracked von Mises over the liner since the reset, and the reference centre of its
   /// cell (max_von_mises and max_von_mises_at; the energy fields stay 0). Collective.
-  StressSummary stress_maxima() const;
+  StressSummary stress_maxima() const override;
+  /// Sets the tracked maxima from another model's (ExplicitLinerMeasures'), one value per mesh
+  /// cell in mesh order, so that this model's output shows them.
+  void set_stress_maxima(const std::vector<double>& von_mises,
+                         const std::vector<double>& abs_pressure);
 
   /// The internal force vector f_int(u) gathered whole (3 per mesh vertex, mesh vertex order), by
   /// the given method, or (assembled = true) by an independent deal.II FEValues assembly (full
@@ -229,14 +193,6 @@ class LinerModel {
  private:
   std::unique_ptr<Impl> impl_;
 };
-
-/// The sensor of lifter k of a profile-generated liner: tip and true base at axial position z, the
-/// lifter's tangential and radial directions, and the section at the node layer nearest to
-/// liner_radius + section_depth under the lifter's base.
-LifterSensorDefinition lifter_sensor_definition(const meshes::LinerProfile& profile,
-                                                unsigned k,
-                                                double z,
-                                                double section_depth);
 
 /// Writes a ParaView .pvd collection of (time, file) pairs; rank 0 writes, the others return.
 void write_pvd(const std::string& path,

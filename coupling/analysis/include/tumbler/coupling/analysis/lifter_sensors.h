@@ -17,7 +17,7 @@
 #include "tumbler/coupling/analysis/signature_features.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/meshes/hex_mesh.h"
-#include "tumbler/structure/liner_model.h"
+#include "tumbler/structure/liner_measures.h"
 
 namespace tumbler::coupling::analysis {
 
@@ -77,9 +77,12 @@ struct SignatureSummary {
 
 class LinerSensors {
  public:
-  /// Registers the sensors of the case's Sensors subsection on `model` (built on `mesh`). Throws
-  /// CaseError naming the parameter for a sensor point outside the rubber.
-  LinerSensors(const cases::Case& c, const meshes::HexMesh& mesh, structure::LinerModel& model);
+  /// Registers the sensors of the case's Sensors subsection on the measures of a liner model
+  /// built on `mesh` (in a coupled run the explicit liner's). Throws CaseError naming the parameter
+  /// for a sensor point outside the rubber.
+  LinerSensors(const cases::Case& c,
+               const meshes::HexMesh& mesh,
+               structure::LinerMeasures& measures);
 
   /// Adds one exchange's vertex impulses (contact-surface vertex i, shell frame [N s]) over
   /// `duration` [s] to each lifter's contact force.
@@ -92,7 +95,7 @@ class LinerSensors {
   /// The structure's step dt [s] and the contact spring [N/m] and dashpot [N s/m] per surface
   /// vertex: with them, each sample that compresses the rubber more than any before (det F below
   /// kStepCheckVolumeRatio and kStepCheckSpacing below the last one checked) also takes the
-  /// critical step at that state (LinerModel::step_margin), where the stiffened rubber is nearest
+  /// critical step at that state (LinerMeasures::step_margin), where the stiffened rubber is nearest
   /// to making the explicit step unstable.
   void check_step_at_compression(double dt, double contact_stiffness, double contact_damping);
   static constexpr double kStepCheckVolumeRatio = 0.9, kStepCheckSpacing = 0.02;
@@ -115,7 +118,7 @@ class LinerSensors {
   const std::vector<double>& smallest_volume_ratio() const { return smallest_volume_ratio_; }
   const structure::StressSummary& least_volume_ratio() const { return least_volume_ratio_; }
   double least_volume_ratio_time() const { return least_volume_ratio_time_; }
-  const structure::LinerModel& model() const { return model_; }
+  const structure::LinerMeasures& measures() const { return measures_; }
 
   /// The signature of one lifter's record from its second full passage at full speed on (or the
   /// first, or any there is).
@@ -125,7 +128,7 @@ class LinerSensors {
  private:
   int first_steady_revolution(const LifterRecord& r) const;
 
-  structure::LinerModel& model_;
+  structure::LinerMeasures& measures_;
   std::vector<LifterRecord> lifters_;
   std::vector<StressProbe> probes_;
   std::vector<double> shell_angle_deg_;

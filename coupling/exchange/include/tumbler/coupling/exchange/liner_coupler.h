@@ -15,9 +15,10 @@
 /// (exchange_plan.h); m = 1 always: holding a contact force over several structure steps let
 /// the surface nodes' contact mode grow until cells inverted.
 ///
-/// The liner's two models: the explicit liner (structure/explicit, no deal.II) takes the steps;
-/// the deal.II model (LinerModel) holds the sensors, stresses and output, and takes the explicit
-/// liner's state when they are read (sync_measures).
+/// The liner's two models: the explicit liner (structure/explicit, no deal.II) takes the steps,
+/// and its measures (ExplicitLinerMeasures) serve the sensors and stresses; the deal.II model
+/// (LinerModel) writes the liner's frames and takes the explicit liner's state and stress maxima
+/// when it does (sync_output_model).
 ///
 /// Axial treatment: a periodic charge slice meets a plane-strain liner slice (u_z = 0 on both
 /// axial faces, a slice of a long liner loaded alike along the axis); a charge between end walls
@@ -37,6 +38,7 @@
 namespace tumbler::structure {
 class LinerModel;
 class ExplicitLiner;
+class ExplicitLinerMeasures;
 }  // namespace tumbler::structure
 
 namespace tumbler::coupling::exchange {
@@ -101,20 +103,24 @@ class LinerCoupler {
   /// The explicit liner that takes the steps: the state, surface forces, energies.
   structure::ExplicitLiner& liner() { return *liner_; }
   const structure::ExplicitLiner& liner() const { return *liner_; }
-  /// The deal.II model of the same liner, for sensors, stresses, output and static solves: its
-  /// state is the explicit liner's as of the last sync_measures().
-  structure::LinerModel& model() { return *model_; }
-  const structure::LinerModel& model() const { return *model_; }
-  /// Gives model() the explicit liner's current displacement, velocity, frame and surface forces
-  /// (nothing when it has them already). Call before reading sensors, stresses or reactions or
+  /// The explicit liner's measures: lifter sensors, probes, stresses, the step margin.
+  structure::ExplicitLinerMeasures& measures() { return *measures_; }
+  const structure::ExplicitLinerMeasures& measures() const { return *measures_; }
+  /// The deal.II model of the same liner, for output and static solves: its state is the explicit
+  /// liner's as of the last sync_output_model().
+  structure::LinerModel& output_model() { return *model_; }
+  const structure::LinerModel& output_model() const { return *model_; }
+  /// Gives output_model() the explicit liner's current displacement, velocity, frame and surface
+  /// forces (nothing when it has them already) and the measures' stress maxima. Call before
   /// writing the liner's frame.
-  void sync_measures();
+  void sync_output_model();
 
  private:
   meshes::HexMesh mesh_;
   std::unique_ptr<structure::LinerModel> model_;
   std::unique_ptr<structure::ExplicitLiner> liner_;
-  std::uint64_t synced_step_ = 0;  ///< the explicit liner's step count at the last sync
+  std::unique_ptr<structure::ExplicitLinerMeasures> measures_;
+  std::uint64_t synced_revision_ = 0;  ///< the explicit liner's state revision at the last sync
   meshes::SurfaceMesh wall_;
   cases::Case case_;
   ExchangePlan plan_;

@@ -89,6 +89,9 @@ class ExplicitLiner {
   std::vector<double> surface_velocities() const;  ///< v^{n+1/2}, 3 per surface vertex [m/s]
   std::vector<double> displacements() const;       ///< u, 3 per mesh vertex [m]
   std::vector<double> velocities() const;          ///< v^{n+1/2}, 3 per mesh vertex [m/s]
+  /// Grows whenever u changes (a step, set_displacement): a reader of u that keeps a copy knows
+  /// from it when the copy is stale.
+  std::uint64_t state_revision() const;
   /// Sets u (or v) from a field of the reference position; held components are left zero, and
   /// a periodic follower takes its leader's value.
   void set_displacement(const std::function<Vector3(const Vector3&)>& u);
