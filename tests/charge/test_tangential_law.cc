@@ -8,7 +8,7 @@
 //  - over a whole prescribed collision with stick and slip, the force never exceeds mu F_n,
 //    the spring is released when the normal load vanishes at the end, and the shear
 //    dissipation booked is exactly the work the tangential force took from the relative
-//    motion (the stored energy telescopes), to round-off.
+//    motion at the steps' mid-point velocities (the stored energy telescopes), to round-off.
 
 #include <gtest/gtest.h>
 
@@ -73,8 +73,9 @@ TEST(TangentialLaw, FirstStepOfAHertzImpactStretchesTheSpringByLessThanTheSlip) 
   const Vec3 xi = h.tangential_spring;
   EXPECT_GT(dot(xi, t), 0.0);
   EXPECT_LT(norm(xi), vt * dt);
-  // The dissipation booked is the work less the spring's energy, and both are positive.
-  const double work = -dot(f.tangential, t) * dt;
+  // The dissipation booked is the step's first half of the work (the second half goes with the
+  // next step's velocity) less the spring's energy, and both are positive.
+  const double work = -0.5 * dot(f.tangential, t) * dt;
   EXPECT_NEAR(h.shear_dissipation, work - 0.5 * kt * norm2(xi), 1e-12 * work);
   EXPECT_GT(h.shear_dissipation, 0.0);
 }
@@ -116,7 +117,10 @@ TEST_P(TangentialLawBothLaws, CollisionDissipationIsTheTangentialWork) {
   const double delta_max = 5e-5, T = 2e-3, dt = T / steps;  // an impact at about 0.1 m/s
   const Vec3 n{0, 0, 1};
   ContactHistory h{};
+  // The work of each step's force with the step's mid-point velocity, (v^{n-1/2} + v^{n+1/2}) / 2
+  // (the prescribed vt of step s is v^{s-1/2}).
   double work = 0, previous = 0;
+  Vec3 last_force{0, 0, 0}, last_vt{0, 0, 0};
   int sliding = 0, sticking = 0;
   for (int s = 1; s < steps; ++s) {
     const double delta = delta_max * std::sin(M_PI * s / steps);
@@ -133,8 +137,12 @@ TEST_P(TangentialLawBothLaws, CollisionDissipationIsTheTangentialWork) {
     } else if (ft > 0) {
       ++sticking;
     }
-    work += -dot(f.tangential, vt) * dt;
+    work += -dot(last_force, real(0.5) * (last_vt + vt)) * dt;
+    last_force = f.tangential;
+    last_vt = vt;
   }
+  // The last force is zero (the normal load has vanished): nothing is left for the step after.
+  EXPECT_EQ(norm(last_force), 0.0);
   EXPECT_GT(sliding, 100);  // 2069 and 1071 steps with Hertz, 175 and 3485 linear
   EXPECT_GT(sticking, 100);
   // The normal load vanishes before the overlap does (the dashpot pulls), releasing the spring.

@@ -2,15 +2,15 @@
 //  - a head-on impact on a flat wall of two triangles, gravity off: one impact; its excess
 //    and angle-weighted energies in closed form; the normal impulse is the momentum change
 //    (to round-off: the leapfrog changes momentum by exactly F dt) and the normal dissipation
-//    the kinetic energy lost (to the dashpot's first-order accuracy in dt); nothing tangential;
+//    the kinetic energy lost; nothing tangential;
 //  - an impact at the peak angle alpha0 has weight 1;
 //  - a frictional oblique bounce: once the contact has ended, the triangles' dissipations are
 //    the collision spectrum's; the normal one is the normal kinetic energy lost, the shear one
-//    the tangential and rotational kinetic energy lost, to the leapfrog's first-order error
-//    (which halves with twice the steps);
+//    the tangential and rotational kinetic energy lost, to a few parts in a million (the forces
+//    booked with the steps' mid-point velocities), less with more steps;
 //  - a ball sliding into rolling over a wall of many triangles: one impact however many edges
 //    it glides over; the normal impulse is its weight times the time; the kinetic energy lost
-//    is the dissipation recorded, but for the leapfrog's first-order term 3.5 mu g dt / v0;
+//    is the dissipation recorded, to round-off;
 //    Archard's integral is m v0^2 / (7 mu) (the slip decays linearly under the Coulomb force
 //    mu m g);
 //  - off, the take is empty; a take zeroes the accumulators;
@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numeric>
 #include <random>
@@ -95,10 +96,12 @@ TEST(WallWear, HeadOnImpactMatchesItsClosedForms) {
   EXPECT_NEAR(total(w.impact_excess_energy), 0.5 * m * (v * v - 0.1 * 0.1), 1e-12 * m);
   EXPECT_NEAR(total(w.impact_angle_energy), 0.5 * m * v * v * angle_weight(90, 22), 1e-12 * m);
   EXPECT_NEAR(total(w.normal_impulse) / (m * (v + rebound)), 1.0, 1e-12);
-  // The dashpot's energy is booked with the leapfrog's half-step velocity, a first-order
-  // estimate: 0.79 / N too much for N steps per contact (4e-4 here; 2e-4 with twice the steps).
+  // The dashpot's energy is booked with the steps' mid-point velocities: -5.0e-7 (with the
+  // half-step ones it was 0.79 / N too much for N steps per contact, 4e-4 here).
   const double lost = 0.5 * m * (v * v - rebound * rebound);
-  EXPECT_NEAR(total(w.normal_dissipation) / lost, 1.0, 1e-3);
+  std::printf("  normal dissipation against the energy lost - 1: %.3e\n",
+              total(w.normal_dissipation) / lost - 1);
+  EXPECT_NEAR(total(w.normal_dissipation) / lost, 1.0, 2e-5);
   // |F_n . v| integrates to the kinetic energy given up while loading plus that regained.
   EXPECT_NEAR(total(w.normal_work) / (0.5 * m * (v * v + rebound * rebound)), 1.0, 1e-3);
   // A head-on impact without spin has no tangential motion (only round-off of the normal).
@@ -157,17 +160,20 @@ BounceBalance frictional_bounce(int steps, bool check_spectrum) {
 }
 
 TEST(WallWear, FrictionalBounceDissipationIsTheSpectrums) {
-  // The force is booked with the leapfrog's half-step velocities, so the dissipations are first
-  // order in dt. Measured with 2000 steps: shear +1.26e-3 (2.5 / N), all +7.0e-4 (1.4 / N);
-  // before the energy-consistent bookkeeping the shear one was +0.44 and did not converge.
+  // The forces are booked with the steps' mid-point velocities. Measured with 2000 steps: shear
+  // +2.8e-6, all +6.6e-7 (4000 steps: +1.4e-6, +4.1e-7); booked with the half-step velocities
+  // they were +1.26e-3 (2.5 / N) and +7.0e-4 (1.4 / N), and before the energy-consistent
+  // bookkeeping of the spring the shear one was +0.44 and did not converge.
   const BounceBalance a = frictional_bounce(2000, true);
-  EXPECT_GT(a.shear, 0.0);
-  EXPECT_LT(a.shear, 2.5e-3);
-  EXPECT_NEAR(a.total, 0.0, 1.5e-3);
-  // Twice the steps halve both: an integration error, not a modelling one.
   const BounceBalance b = frictional_bounce(4000, false);
-  EXPECT_NEAR(b.shear / a.shear, 0.5, 0.02);
-  EXPECT_NEAR(b.total / a.total, 0.5, 0.02);
+  std::printf(
+      "  shear and all against the energy lost - 1: %.3e, %.3e (2000 steps), %.3e, %.3e "
+      "(4000)\n",
+      a.shear, a.total, b.shear, b.total);
+  EXPECT_LT(std::abs(a.shear), 1e-5);
+  EXPECT_LT(std::abs(a.total), 2e-6);
+  EXPECT_LT(std::abs(b.shear), std::abs(a.shear));
+  EXPECT_LT(std::abs(b.total), std::abs(a.total));
 }
 
 TEST(WallWear, SlidingIntoRollingCreditsEveryTriangleItCrosses) {
@@ -202,12 +208,10 @@ TEST(WallWear, SlidingIntoRollingCreditsEveryTriangleItCrosses) {
   EXPECT_NEAR(total(w.normal_impulse) / (m * g * solver->time()), 1.0, 1e-3);
   const double lost = e0 - kinetic_energy(p, 0);
   EXPECT_NEAR(lost / (m * v0 * v0 / 7), 1.0, 0.01);
-  // The dissipation is booked with the half-step slip s(t - dt/2), which exceeds s(t) by
-  // (7/4) mu g dt while sliding: (7/4) mu^2 m g^2 dt^2 a step too much, 3.5 mu g dt / v0 of the
-  // loss in all (2.0601e-5 here; measured 2.0636e-5, the rest from the lever R - delta).
-  const double leapfrog = 3.5 * mu * g * s.time_step / v0;
-  EXPECT_NEAR((total(w.normal_dissipation) + total(w.shear_dissipation)) / lost - 1, leapfrog,
-              1e-6);
+  // The dissipation is booked with the mid-point slip (s(t - dt/2) + s(t + dt/2)) / 2: the kinetic
+  // energy lost to round-off (1.2e-11). Booked with the half-step slip s(t - dt/2) alone, it was
+  // (7/4) mu^2 m g^2 dt^2 a step too much, 3.5 mu g dt / v0 = 2.06e-5 of the loss in all.
+  EXPECT_NEAR((total(w.normal_dissipation) + total(w.shear_dissipation)) / lost - 1, 0.0, 1e-9);
   EXPECT_NEAR(mu * total(w.sliding_load) / (m * v0 * v0 / 7), 1.0, 0.01);
 }
 

@@ -49,6 +49,11 @@ add_executable(test_lifter_impact test_lifter_impact.cc ${PROJECT_SOURCE_DIR}/te
 target_link_libraries(test_lifter_impact PRIVATE tumbler_app GTest::gtest)
 gtest_discover_tests(test_lifter_impact PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
 
+# The energy ledger of a steady rigid run (the small mill, three revolutions at two steps).
+add_executable(test_energy_ledger test_energy_ledger.cc ${PROJECT_SOURCE_DIR}/tests/structure/structure_test_main.cc)
+target_link_libraries(test_energy_ledger PRIVATE tumbler_app GTest::gtest)
+gtest_discover_tests(test_energy_ledger PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
+
 # The embedded default with the liner deformable: one revolution (case, one thread so that
 # ctest -j spreads it; about 13 minutes on one core of the 2-core machine) and three
 # (validation).

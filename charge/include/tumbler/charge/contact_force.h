@@ -117,7 +117,15 @@ TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& m
 ///
 /// Rolling: see RollingResistanceModel.
 ///
-/// Dissipation bookkeeping (ContactHistory):
+/// Dissipation bookkeeping (ContactHistory). The leapfrog's velocities are half-step ones: the
+/// force F^n of step n acts while the velocity goes from v^{n-1/2} to v^{n+1/2}, and the kinetic
+/// energy it takes is exactly F^n . (v^{n-1/2} + v^{n+1/2}) / 2 dt. Booked with v^{n-1/2} alone, a
+/// damped impact's dissipation came out too large by about zeta pi / N of it (N steps per contact;
+/// 3% of a head-on impact at N = 20, 10-20% of an oblique one) and the run's energy ledger short
+/// by 2-4% of the drive work. So each step books, for its dissipative force D (the dashpot part
+/// of the normal force, the whole tangential force), (D^{n-1} + D^n) / 2 . v^{n-1/2} dt, the same
+/// sum by parts, and the contact's end books the last D^n / 2 . v^{n+1/2} dt
+/// (book_contact_end):
 ///  - normal: (F_n - F_elastic) v_n dt, the dashpot's force times the step's approach;
 ///  - tangential: the work the force takes from the relative motion less the change of the
 ///    spring's stored energy E = k_t |xi|^2 / 2:
@@ -127,8 +135,8 @@ TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& m
 ///    telescopes: over a collision D = -sum F_t . v_t dt - E(end), and E(end) = 0 (damped, the
 ///    normal load vanishes before the overlap does and releases the spring; undamped,
 ///    k_t |xi| <= mu F_n -> 0), so D is the tangential and rotational kinetic energy lost, to the
-///    leapfrog's first-order error (v_t is the half-step velocity: about 1 / N for N steps per
-///    contact). In steady sliding dD = mu F_n |v_t| dt.
+///    leapfrog's second-order error (with the mid-point velocity a spring in stick books no
+///    spurious k_t |v_t|^2 dt^2 / 2 a step). In steady sliding dD = mu F_n |v_t| dt.
 ///    Increments can be negative where k_t grows under a stretched spring (the incremental
 ///    spring is not conservative when its stiffness changes). Booking E with the current k_t
 ///    for both terms would leave that stiffness work out of the sum: 2% too much in a 40 deg
@@ -140,6 +148,17 @@ TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& m
 ///    is then 0.26-0.30% above the tangential and rotational energy lost, whatever the step
 ///    (0.06% and converging when it is booked as the work less the change of |M|^2 / (2 k_r),
 ///    as above).
+/// The end of a contact: the second half of its last step's dissipation (see above), with the
+/// relative velocity v^{n+1/2} of the step that found the partners apart and the unit normal
+/// from i towards the partner.
+TUMBLER_HD_INLINE void book_contact_end(ContactHistory& h,
+                                        const Vec3& relative_velocity,
+                                        const Vec3& normal,
+                                        real dt) {
+  h.normal_dissipation += real(0.5) * h.normal_damping_force * dot(relative_velocity, normal) * dt;
+  h.shear_dissipation += -real(0.5) * dot(h.tangential_force, relative_velocity) * dt;
+}
+
 TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
                                              const ContactPairParameters& p,
                                              const ContactKinematics& k,
@@ -156,24 +175,29 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
     h.rolling_torque = Vec3{0, 0, 0};
     h.normal_dissipation = 0;
     h.shear_dissipation = 0;
+    h.normal_damping_force = 0;
+    h.tangential_force = Vec3{0, 0, 0};
     h.impact_speed = vn > real(0) ? vn : real(0);
     h.active = 1;
   }
 
   // --- normal ---
   const ContactCoefficients cc = contact_coefficients(model, p, k.effective_radius, m, delta);
-  real fn;  // magnitude of the normal force, repulsive > 0
+  real fn;             // magnitude of the normal force, repulsive > 0
+  real damping_force;  // its dashpot part, F_n - F_elastic
   if (model.normal == NormalContactModel::hertz_mindlin) {
     const real kh = real(4) / real(3) * p.effective_youngs_modulus * std::sqrt(k.effective_radius);
     const real f_elastic = kh * delta * std::sqrt(delta);
     fn = f_elastic + cc.normal_damping * vn;
     if (fn < real(0))
       fn = real(0);
-    h.normal_dissipation += (fn - f_elastic) * vn * dt;
+    damping_force = fn - f_elastic;
   } else {
     fn = p.normal_stiffness * delta + cc.normal_damping * vn;
-    h.normal_dissipation += cc.normal_damping * vn * vn * dt;
+    damping_force = cc.normal_damping * vn;
   }
+  h.normal_dissipation += real(0.5) * (h.normal_damping_force + damping_force) * vn * dt;
+  h.normal_damping_force = damping_force;
   const real kn_tangent = cc.normal_stiffness;  // for the tangential and rolling springs
   const real kt = cc.tangential_stiffness;
 
@@ -203,8 +227,12 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
                  ? real(8) * p.effective_shear_modulus * std::sqrt(k.effective_radius * delta_old)
                  : real(0);
   }
+  // The last step's force with the whole relative velocity: its part along today's normal is
+  // the turn of the contact plane since.
   h.shear_dissipation +=
-      -dot(ft, vt) * dt - real(0.5) * (kt * norm2(xi_new) - kt_old * norm2(xi_old));
+      -real(0.5) * (dot(h.tangential_force, k.relative_velocity) + dot(ft, vt)) * dt -
+      real(0.5) * (kt * norm2(xi_new) - kt_old * norm2(xi_old));
+  h.tangential_force = ft;
 
   // --- rolling ---
   Vec3 mr{0, 0, 0};

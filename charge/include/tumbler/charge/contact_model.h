@@ -57,7 +57,12 @@ struct ContactHistory {
   real
       shear_dissipation;  ///< energy dissipated so far by friction, tangential dashpot and rolling [J]
   real impact_speed;      ///< normal approach speed when the contact began [m/s]
-  int active;             ///< 1 while in contact, 0 otherwise
+  /// The last step's dissipative forces, for booking each step's dissipation with the step's
+  /// mid-point velocity (contact_force.h): the normal force's dashpot part F_n - F_elastic [N]
+  /// and the tangential force [N].
+  real normal_damping_force;
+  Vec3 tangential_force;
+  int active;  ///< 1 while in contact, 0 otherwise
 };
 
 }  // namespace tumbler::charge

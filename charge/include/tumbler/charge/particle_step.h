@@ -378,6 +378,9 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i,
     const real reach = ri + rj;
     if (d2 >= reach * reach) {
       if (h.active) {
+        // The last step's second half, with the velocity that parted them (contact_force.h).
+        const Vec3 n = (real(1) / std::sqrt(d2)) * r;
+        book_contact_end(h, (vi - p.velocity[j]) + cross(ri * wi + rj * p.spin[j], n), n, s.dt);
         record_collision(spectrum, pair_type_index(mat_i, p.material[j], s.material_count),
                          h.normal_dissipation, h.shear_dissipation);
         h.active = 0;
@@ -425,6 +428,19 @@ TUMBLER_HD_INLINE void gather_pair_reactions(int j,
   }
   p.force[j] = force;
   p.torque[j] = torque;
+}
+
+/// The inertial velocity of the wall at the closest point cp of triangle v (its vertex indices):
+/// the shell's turn and the triangle's own deformation.
+TUMBLER_HD_INLINE Vec3 wall_velocity(const StepParameters& s,
+                                     const TriangleWallView& w,
+                                     const int* v,
+                                     const TriangleClosestPoint& cp) {
+  const Vec3 point = rotate_z(cp.point, s.shell_cos, s.shell_sin);
+  const Vec3 deformation = cp.w0 * w.vertex_velocity[v[0]] + cp.w1 * w.vertex_velocity[v[1]] +
+                           cp.w2 * w.vertex_velocity[v[2]];
+  return Vec3{-s.shell_omega * point.y, s.shell_omega * point.x, 0} +
+         rotate_z(deformation, s.shell_cos, s.shell_sin);
 }
 
 /// All triangle-wall contact forces on slot i, with the smooth-wall rule, the hand-over of
@@ -485,7 +501,10 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
       break;
     }
   }
-  // Collisions that ended.
+  const Vec3 vi = p.velocity[i];
+  const Vec3 wi = p.spin[i];
+  // Collisions that ended: the last step's second half of their dissipation (contact_force.h),
+  // with the ball's velocity against the wall's at the triangle's closest point, then the books.
   for (int e = first; e < last; ++e) {
     if (!list.history[e].active)
       continue;
@@ -495,14 +514,30 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
     if (still)
       continue;
     ContactHistory& h = list.history[e];
-    record_collision(spectrum,
-                     pair_type_index(mat_i, w.triangle_material[list.partner[e]], s.material_count),
+    const int t = list.partner[e];
+    const int* v = &w.triangle[3 * t];
+    const TriangleClosestPoint cp =
+        closest_point_on_triangle(q, w.vertex[v[0]], w.vertex[v[1]], w.vertex[v[2]]);
+    const Vec3 towards = cp.point - q;
+    const real distance = std::sqrt(norm2(towards));
+    if (distance > real(0)) {
+      const Vec3 normal = rotate_z((real(1) / distance) * towards, s.shell_cos, s.shell_sin);
+      const real lever = distance < ri ? distance : ri;
+      const WallContactStart start = wall_contact_start(h);
+      book_contact_end(h, vi + cross(lever * wi, normal) - wall_velocity(s, w, v, cp), normal,
+                       s.dt);
+      if (w.wear) {  // the triangle's share, as the spectrum's
+        add_wear(w, WallWearQuantity::normal_dissipation, t,
+                 h.normal_dissipation - start.normal_dissipation);
+        add_wear(w, WallWearQuantity::shear_dissipation, t,
+                 h.shear_dissipation - start.shear_dissipation);
+      }
+    }
+    record_collision(spectrum, pair_type_index(mat_i, w.triangle_material[t], s.material_count),
                      h.normal_dissipation, h.shear_dissipation);
     h.active = 0;
   }
 
-  const Vec3 vi = p.velocity[i];
-  const Vec3 wi = p.spin[i];
   for (int a = 0; a < nc; ++a) {
     if (!c[a].accepted)
       continue;
@@ -512,17 +547,13 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
     // Contact point and normal in the inertial frame; wall velocity there.
     const Vec3 point = rotate_z(cp.point, s.shell_cos, s.shell_sin);
     const Vec3 normal = rotate_z(c[a].normal, s.shell_cos, s.shell_sin);
-    const Vec3 deformation = cp.w0 * w.vertex_velocity[v[0]] + cp.w1 * w.vertex_velocity[v[1]] +
-                             cp.w2 * w.vertex_velocity[v[2]];
-    const Vec3 wall_velocity = Vec3{-s.shell_omega * point.y, s.shell_omega * point.x, 0} +
-                               rotate_z(deformation, s.shell_cos, s.shell_sin);
     ContactKinematics k;
     k.normal = normal;
     // distance < 0: a centre behind a one-sided wall, pushed back with more than a radius.
     k.overlap = ri - c[a].distance;
     // The lever is the distance to the contact point on the wall surface (none from behind it).
     const real lever = c[a].distance > real(0) ? c[a].distance : real(0);
-    k.relative_velocity = vi + cross(lever * wi, normal) - wall_velocity;
+    k.relative_velocity = vi + cross(lever * wi, normal) - wall_velocity(s, w, v, cp);
     // The wall turns with the shell: rolling resistance acts on the spin relative to it.
     k.relative_spin = wi - Vec3{0, 0, s.shell_omega};
     k.effective_radius = ri;
