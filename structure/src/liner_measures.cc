@@ -12,6 +12,7 @@
 
 #include "tumbler/meshes/liner_hex_mesh.h"
 #include "tumbler/structure/kernel/hex_cell_kernel.h"
+#include "tumbler/structure/liner_measure_steps.h"
 
 namespace tumbler::structure {
 
@@ -193,6 +194,32 @@ Vector3 probe_direction(const PointProbeDefinition& def) {
                                 " m: the gauge direction " + point_text(d) +
                                 " is zero or not finite");
   return {d[0] / length, d[1] / length, d[2] / length};
+}
+
+double largest_green_strain(const Mat3* F) {
+  double e = 0.0;
+  for (int q = 0; q < detail::kQuadPoints; ++q)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        double c = 0.0;
+        for (int k = 0; k < 3; ++k)
+          c += F[q].m[3 * k + i] * F[q].m[3 * k + j];
+        e = std::max(e, std::abs(0.5 * (c - (i == j ? 1.0 : 0.0))));
+      }
+  return e;
+}
+
+void set_section_force(const LifterSensorDefinition& def,
+                       const LifterSensorNodes& nodes,
+                       const double force[3],
+                       LifterSensorReading& r) {
+  r.section_force = {force[0], force[1], force[2]};
+  r.section_tangential = r.section_radial = 0.0;
+  for (unsigned d = 0; d < 3; ++d) {
+    r.section_tangential += force[d] * def.tangential[d];
+    r.section_radial += force[d] * def.radial_inward[d];
+  }
+  r.section_nodes = nodes.section_vertices.size();
 }
 
 }  // namespace tumbler::structure

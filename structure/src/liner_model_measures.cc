@@ -17,6 +17,7 @@
 #include "liner_model_impl.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
 #include "tumbler/structure/explicit_step_rules.h"
+#include "tumbler/structure/liner_measure_steps.h"
 
 namespace tumbler::structure {
 
@@ -77,12 +78,7 @@ LifterSensorReading LinerModel::read_lifter_sensor(unsigned index) const {
   }
   m.raise_if_inverted(inverted);
   m.sum_over_ranks(force);
-  r.section_force = {force[0], force[1], force[2]};
-  for (unsigned d = 0; d < 3; ++d) {
-    r.section_tangential += force[d] * s.definition.tangential[d];
-    r.section_radial += force[d] * s.definition.radial_inward[d];
-  }
-  r.section_nodes = s.nodes.section_vertices.size();
+  set_section_force(s.definition, s.nodes, force.data(), r);
   return r;
 }
 

@@ -10,6 +10,7 @@
 
 #include "liner_model_impl.h"
 #include "tumbler/structure/explicit/cell_eigenvalue.h"
+#include "tumbler/structure/liner_measure_steps.h"
 
 namespace tumbler::structure {
 
@@ -20,24 +21,6 @@ double LinerModel::Impl::cell_lambda_at(std::size_t c, const double* ue) const {
                                  &cell_inverse_jacobians[c * kInverseJacobianPerCell],
                                  &cell_jxw[c * kQuadPoints], &cell_node_mass[c * kNodes], ue);
 }
-
-namespace {
-
-/// The largest magnitude of a Green strain component E = (F^T F - I) / 2 over the Gauss points.
-double largest_green_strain(const Mat3* F) {
-  double e = 0.0;
-  for (int q = 0; q < kQuadPoints; ++q)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        double c = 0.0;
-        for (int k = 0; k < 3; ++k)
-          c += F[q].m[3 * k + i] * F[q].m[3 * k + j];
-        e = std::max(e, std::abs(0.5 * (c - (i == j ? 1.0 : 0.0))));
-      }
-  return e;
-}
-
-}  // namespace
 
 StepMargin LinerModel::step_margin(double contact_stiffness,
                                    double contact_damping,

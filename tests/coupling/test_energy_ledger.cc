@@ -1,9 +1,11 @@
-// The energy ledger of a steady rigid run closes: from the second revolution on, the drive work
-// of each revolution is the change of the charge's energy plus the contacts' dissipation, to
-// within 0.5% of it at the default 20 steps per contact and 1% at 10 (measured: +0.05% and
-// +0.15%; +0.57% and +0.62%). Before the contacts booked their dissipation with the step's
-// mid-point velocity (contact_force.h) the same runs were short by 5.5-5.7% and 11.8% (more
-// dissipation booked than the drive gave), a first-order error in the step.
+// The energy ledger of a steady rigid run closes: in every revolution at full speed the drive
+// work is the change of the charge's energy plus the contacts' dissipation, to within 0.5% of it
+// at the default 20 steps per contact and 1% at 10 (measured: +0.02%, +0.05%, +0.15%; +0.34%,
+// +0.57%, +0.62%). Before the contacts booked their dissipation with the step's mid-point
+// velocity (contact_force.h) the same runs were short by 3.5-5.7% and 8.5-11.9% (more dissipation
+// booked than the drive gave), a first-order error in the step; and before the ledger started at
+// the first power sample at full speed, the first revolution counted a sample's drive work done
+// before it began (+1.0% and +1.3% with the present booking).
 
 #include <gtest/gtest.h>
 
@@ -36,7 +38,7 @@ std::vector<double> ledger_residuals(const std::string& name, const std::string&
   return s.energy_relative_residual;
 }
 
-TEST(EnergyLedger, ASteadyRigidRunClosesWithinHalfAPercentFromTheSecondRevolution) {
+TEST(EnergyLedger, ASteadyRigidRunClosesWithinHalfAPercentEveryRevolution) {
   struct Variant {
     std::string name, extra;
     double allowed;
@@ -46,7 +48,7 @@ TEST(EnergyLedger, ASteadyRigidRunClosesWithinHalfAPercentFromTheSecondRevolutio
         Variant{"steps_10", "subsection Charge\n  set Steps per contact = 10\nend\n", 0.01}}) {
     const std::vector<double> r = ledger_residuals(v.name, v.extra);
     ASSERT_GE(r.size(), 3u) << v.name;
-    for (std::size_t i = 1; i < r.size(); ++i)
+    for (std::size_t i = 0; i < r.size(); ++i)
       EXPECT_LT(std::abs(r[i]), v.allowed) << v.name << ", revolution " << i + 1;
   }
 }

@@ -144,6 +144,10 @@ class MillRun {
   long long sample_ = 0;
   std::vector<double> resident_memory_;  ///< at the end of each revolution [bytes]
   bool steady_ = false;
+  /// The ledger starts at the first power sample at full speed, where the drive work counted so
+  /// far and the charge's state belong to the same instant (a sample's work covers its whole
+  /// interval, part of it before full speed began).
+  bool ledger_start_pending_ = false;
   Clock::time_point wall_start_, steady_wall_start_;
 };
 
@@ -419,7 +423,7 @@ void MillRun::start_full_speed() {
   steady_ = true;
   steady_wall_start_ = Clock::now();
   angle_at_ramp_end_ = solver_->shell_angle();
-  ledger_->start(energy_state());
+  ledger_start_pending_ = true;
   if (liner_.coupler) {
     solver_->take_wall_wear();  // wear is counted at full speed only
     wear_->restart();
@@ -438,6 +442,10 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
   if (const long long lost = analysis::first_particle_outside(now, containment_); lost >= 0)
     throw std::runtime_error(
         analysis::lost_particle_message(now, lost, containment_, solver_->time()));
+  if (full_speed && ledger_start_pending_) {
+    ledger_->start(energy_state());
+    ledger_start_pending_ = false;
+  }
   if (full_speed) {
     power_->add_to_revolution(P, power_steps, dt);
     const int rev = int((solver_->shell_angle() - angle_at_ramp_end_) / (2 * kPi));

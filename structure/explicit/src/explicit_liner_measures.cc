@@ -15,6 +15,7 @@
 #include "tumbler/structure/explicit_stability.h"
 #include "tumbler/structure/explicit_step_rules.h"
 #include "tumbler/structure/kernel/hex_cell_kernel.h"
+#include "tumbler/structure/liner_measure_steps.h"
 
 namespace tumbler::structure {
 
@@ -32,20 +33,6 @@ std::string point_text(const Vector3& p) {
   std::ostringstream s;
   s << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
   return s.str();
-}
-
-/// The largest magnitude of a Green strain component E = (F^T F - I) / 2 over the Gauss points.
-double largest_green_strain(const Mat3* F) {
-  double e = 0.0;
-  for (int q = 0; q < kQuadPoints; ++q)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        double c = 0.0;
-        for (int k = 0; k < 3; ++k)
-          c += F[q].m[3 * k + i] * F[q].m[3 * k + j];
-        e = std::max(e, std::abs(0.5 * (c - (i == j ? 1.0 : 0.0))));
-      }
-  return e;
 }
 
 }  // namespace
@@ -154,12 +141,7 @@ LifterSensorReading ExplicitLinerMeasures::read_lifter_sensor(unsigned index) co
         for (int d = 0; d < 3; ++d)
           force[d] -= fe[3 * a + d];
   }
-  r.section_force = {force[0], force[1], force[2]};
-  for (unsigned d = 0; d < 3; ++d) {
-    r.section_tangential += force[d] * s.definition.tangential[d];
-    r.section_radial += force[d] * s.definition.radial_inward[d];
-  }
-  r.section_nodes = s.nodes.section_vertices.size();
+  set_section_force(s.definition, s.nodes, force, r);
   return r;
 }
 
