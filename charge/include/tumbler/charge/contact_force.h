@@ -148,17 +148,6 @@ TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& m
 ///    is then 0.26-0.30% above the tangential and rotational energy lost, whatever the step
 ///    (0.06% and converging when it is booked as the work less the change of |M|^2 / (2 k_r),
 ///    as above).
-/// The end of a contact: the second half of its last step's dissipation (see above), with the
-/// relative velocity v^{n+1/2} of the step that found the partners apart and the unit normal
-/// from i towards the partner.
-TUMBLER_HD_INLINE void book_contact_end(ContactHistory& h,
-                                        const Vec3& relative_velocity,
-                                        const Vec3& normal,
-                                        real dt) {
-  h.normal_dissipation += real(0.5) * h.normal_damping_force * dot(relative_velocity, normal) * dt;
-  h.shear_dissipation += -real(0.5) * dot(h.tangential_force, relative_velocity) * dt;
-}
-
 TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
                                              const ContactPairParameters& p,
                                              const ContactKinematics& k,
@@ -265,6 +254,17 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
   out.force = ft - fn * n;
   out.rolling_torque = mr;
   return out;
+}
+
+/// The end of a contact: the second half of its last step's dissipation (contact_force's
+/// bookkeeping, above), with the relative velocity v^{n+1/2} of the step that found the partners
+/// apart and the unit normal from i towards the partner.
+TUMBLER_HD_INLINE void book_contact_end(ContactHistory& h,
+                                        const Vec3& relative_velocity,
+                                        const Vec3& normal,
+                                        real dt) {
+  h.normal_dissipation += real(0.5) * h.normal_damping_force * dot(relative_velocity, normal) * dt;
+  h.shear_dissipation += -real(0.5) * dot(h.tangential_force, relative_velocity) * dt;
 }
 
 }  // namespace tumbler::charge
