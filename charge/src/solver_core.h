@@ -58,12 +58,15 @@ struct ParticleBuffers {
 
 template <class Exec>
 struct ListBuffers {
-  typename Exec::template Buffer<int> offset, partner;
+  typename Exec::template Buffer<int> offset, partner, active;
   typename Exec::template Buffer<ContactHistory> history;
-  NeighbourListView view() { return {offset.data(), partner.data(), history.data()}; }
+  NeighbourListView view() {
+    return {offset.data(), partner.data(), active.data(), history.data()};
+  }
   void swap(ListBuffers& o) {
     offset.swap(o.offset);
     partner.swap(o.partner);
+    active.swap(o.active);
     history.swap(o.history);
   }
 };
@@ -126,9 +129,9 @@ class SolverCore final : public ChargeSolver {
                          active_entries(wall_list_, stats_.wall_list_entries)};
   }
   static std::int64_t active_entries(const ListBuffers<Exec>& list, std::int64_t entries) {
-    const ContactHistory* h = list.history.data();
+    const int* active = list.active.data();
     return std::int64_t(
-        Exec::sum_of(int(entries), [=] TUMBLER_LAMBDA(int e) { return h[e].active ? 1.0 : 0.0; }));
+        Exec::sum_of(int(entries), [=] TUMBLER_LAMBDA(int e) { return active[e] ? 1.0 : 0.0; }));
   }
 
   ParticleSnapshot snapshot() const override {
@@ -475,9 +478,9 @@ class SolverCore final : public ChargeSolver {
     const NeighbourListView pl = particle_list_.view(), wl = wall_list_.view();
     const PairReactionView r = reaction_view();
     const CollisionSpectrumView sp = spectrum_;
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { compute_pair_forces(i, p, g, s, pl, r, sp); });
     Exec::for_each(
-        n_, [=] TUMBLER_LAMBDA(int i) { compute_particle_forces(i, p, g, w, s, pl, r, wl, sp); });
-    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int j) { gather_pair_reactions(j, p, r); });
+        n_, [=] TUMBLER_LAMBDA(int i) { complete_particle_forces(i, p, w, s, pl, r, wl, sp); });
   }
 
   PairReactionView reaction_view() {
@@ -654,7 +657,7 @@ class SolverCore final : public ChargeSolver {
     const CellGridView g = grid_;
     const TriangleWallView w = walls_;
     const StepParameters s = step_;
-    const NeighbourListView none{nullptr, nullptr, nullptr};
+    const NeighbourListView none{nullptr, nullptr, nullptr, nullptr};
     const NeighbourListView previous = old_slot ? old.view() : none;
     int* overflow = overflow_.data();
     Exec::write(overflow, 0);
@@ -674,15 +677,22 @@ class SolverCore final : public ChargeSolver {
           "a particle is near more than " + std::to_string(max_wall_entries) +
           " wall triangles: refine the particle size or coarsen the wall mesh");
     list.partner.resize(std::max(total, 1));
+    list.active.resize(std::max(total, 1));
     list.history.resize(std::max(total, 1));
     const FoundEntry* found = found_.data();
     int* partner = list.partner.data();
+    int* active = list.active.data();
     ContactHistory* history = list.history.data();
+    const int* old_active = previous.active;
     const ContactHistory* old_history = previous.history;
     Exec::for_each(total, [=] TUMBLER_LAMBDA(int e) {
       const FoundEntry f = found[e];
       partner[e] = f.partner;
-      history[e] = f.old_entry >= 0 ? old_history[f.old_entry] : ContactHistory{};
+      // Only a contact's history is carried over; an entry out of contact holds none.
+      const int carried = f.old_entry >= 0 ? old_active[f.old_entry] : 0;
+      active[e] = carried;
+      if (carried)
+        history[e] = old_history[f.old_entry];
     });
     return total;
   }

@@ -84,7 +84,8 @@ TUMBLER_HD_INLINE ContactCoefficients contact_coefficients(const ContactModel& m
   return c;
 }
 
-/// Contact force for one time step dt (the history is advanced by dt).
+/// Contact force for one time step dt (the history is advanced by dt; a new contact passes a
+/// zero one).
 ///
 /// Normal, Hertz:  F_n = max(0, K delta^(3/2) + gamma sqrt(K m*) delta^(1/4) v_n),
 ///                 K = (4/3) E* sqrt(R*)                       [Hertz 1882; Tsuji et al. 1992]
@@ -158,17 +159,6 @@ TUMBLER_HD_INLINE ContactForce contact_force(const ContactModel& model,
   const real vn = dot(k.relative_velocity, n);
   const Vec3 vt = k.relative_velocity - vn * n;
   const real m = k.effective_mass;
-
-  if (!h.active) {
-    h.tangential_spring = Vec3{0, 0, 0};
-    h.rolling_torque = Vec3{0, 0, 0};
-    h.normal_dissipation = 0;
-    h.shear_dissipation = 0;
-    h.normal_damping_force = 0;
-    h.tangential_force = Vec3{0, 0, 0};
-    h.impact_speed = vn > real(0) ? vn : real(0);
-    h.active = 1;
-  }
 
   // --- normal ---
   const ContactCoefficients cc = contact_coefficients(model, p, k.effective_radius, m, delta);

@@ -49,20 +49,20 @@ struct ContactModel {
   RollingResistanceModel rolling = RollingResistanceModel::none;
 };
 
-/// State a contact carries from step to step. Zero-initialised for a new contact.
+/// State a contact carries from step to step; a new contact starts from a zero one
+/// (ContactHistory{}). Whether an entry of a list is in contact is kept beside it
+/// (NeighbourListView::active), so that the entries out of contact never touch this.
 struct ContactHistory {
   Vec3 tangential_spring;   ///< accumulated tangential displacement xi [m]
   Vec3 rolling_torque;      ///< elastic-plastic rolling spring torque [N m]
   real normal_dissipation;  ///< energy dissipated so far in the normal dashpot [J]
   real
       shear_dissipation;  ///< energy dissipated so far by friction, tangential dashpot and rolling [J]
-  real impact_speed;      ///< normal approach speed when the contact began [m/s]
   /// The last step's dissipative forces, for booking each step's dissipation with the step's
   /// mid-point velocity (contact_force.h): the normal force's dashpot part F_n - F_elastic [N]
   /// and the tangential force [N].
   real normal_damping_force;
   Vec3 tangential_force;
-  int active;  ///< 1 while in contact, 0 otherwise
 };
 
 }  // namespace tumbler::charge

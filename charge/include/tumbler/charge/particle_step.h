@@ -118,18 +118,15 @@ TUMBLER_HD_INLINE void record_collision(const CollisionSpectrumView& sp,
 // ---------------------------------------------------------------------------
 
 /// What a wall contact's history held before this step's contact_force(): the step's
-/// dissipations are the differences, and a history not active then means a collision begins.
+/// dissipations are the differences, and a contact not active then means a collision begins.
 struct WallContactStart {
   real normal_dissipation;
   real shear_dissipation;
   int began;
 };
 
-TUMBLER_HD_INLINE WallContactStart wall_contact_start(const ContactHistory& h) {
-  // contact_force() starts the sums of a new contact at zero, whatever they held.
-  if (!h.active)
-    return WallContactStart{real(0), real(0), 1};
-  return WallContactStart{h.normal_dissipation, h.shear_dissipation, 0};
+TUMBLER_HD_INLINE WallContactStart wall_contact_start(const ContactHistory& h, int was_active) {
+  return WallContactStart{h.normal_dissipation, h.shear_dissipation, was_active ? 0 : 1};
 }
 
 /// Ductile-erosion weight of the impact angle alpha to the surface:
@@ -370,24 +367,23 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i,
   const int mat_i = p.material[i];
   for (int e = list.offset[i]; e < list.offset[i + 1]; ++e) {
     const int j = list.partner[e];
-    ContactHistory& h = list.history[e];
     Vec3 r = p.position[j] - xi;
     r.z = periodic_delta(r.z, g.periodic_z, g.period_z);
     const real rj = p.radius[j];
     const real d2 = norm2(r);
     const real reach = ri + rj;
+    const int was_active = list.active[e];
     if (d2 >= reach * reach) {
-      if (h.active) {
+      if (was_active) {
         // The last step's second half, with the velocity that parted them (contact_force.h).
+        ContactHistory h = list.history[e];
         const Vec3 n = (real(1) / std::sqrt(d2)) * r;
         book_contact_end(h, (vi - p.velocity[j]) + cross(ri * wi + rj * p.spin[j], n), n, s.dt);
         record_collision(spectrum, pair_type_index(mat_i, p.material[j], s.material_count),
                          h.normal_dissipation, h.shear_dissipation);
-        h.active = 0;
+        list.active[e] = 0;
       }
-      reaction.force[e] = Vec3{0, 0, 0};
-      reaction.torque[e] = Vec3{0, 0, 0};
-      continue;
+      continue;  // its partner gathers nothing from an entry out of contact
     }
     const real d = std::sqrt(d2);
     ContactKinematics k;
@@ -400,8 +396,11 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i,
     const real mj = p.mass[j];
     k.effective_mass = mi * mj / (mi + mj);
     const int mat_j = p.material[j];
+    ContactHistory h = was_active ? list.history[e] : ContactHistory{};
     const ContactForce f =
         contact_force(s.model, s.pair[mat_i * s.material_count + mat_j], k, s.dt, h);
+    list.history[e] = h;
+    list.active[e] = 1;
     const Vec3 lever_torque = cross(k.normal, f.tangential);
     force += f.force;
     torque += li * lever_torque + f.rolling_torque;
@@ -412,22 +411,18 @@ TUMBLER_HD_INLINE void particle_particle_forces(int i,
   }
 }
 
-/// Adds to slot j's force and torque what its pairs with lower slots stored for it, in entry
-/// order.
-TUMBLER_HD_INLINE void gather_pair_reactions(int j,
-                                             const ParticleView& p,
-                                             const PairReactionView& reaction) {
+/// Adds to slot j's force and torque what its pairs with lower slots in contact stored for it,
+/// in entry order (`active`: the particle list's flags after this step's forces).
+TUMBLER_HD_INLINE void gather_pair_reactions(
+    int j, const PairReactionView& reaction, const int* active, Vec3& force, Vec3& torque) {
   const int first = reaction.incoming_start[j], last = reaction.incoming_start[j + 1];
-  if (first == last)
-    return;
-  Vec3 force = p.force[j], torque = p.torque[j];
   for (int k = first; k < last; ++k) {
     const int e = reaction.incoming[k];
+    if (!active[e])
+      continue;
     force += reaction.force[e];
     torque += reaction.torque[e];
   }
-  p.force[j] = force;
-  p.torque[j] = torque;
 }
 
 /// The inertial velocity of the wall at the closest point cp of triangle v (its vertex indices):
@@ -486,10 +481,10 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
   // A contact that is new on this triangle takes over the history of one that just ended
   // on another triangle: the same collision gliding across a shared edge.
   for (int a = 0; a < nc; ++a) {
-    if (!c[a].accepted || list.history[c[a].entry].active)
+    if (!c[a].accepted || list.active[c[a].entry])
       continue;
     for (int e = first; e < last; ++e) {
-      if (!list.history[e].active)
+      if (!list.active[e])
         continue;
       bool still = false;
       for (int b = 0; b < nc && !still; ++b)
@@ -497,7 +492,8 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
       if (still)
         continue;
       list.history[c[a].entry] = list.history[e];
-      list.history[e].active = 0;
+      list.active[c[a].entry] = 1;
+      list.active[e] = 0;
       break;
     }
   }
@@ -506,14 +502,14 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
   // Collisions that ended: the last step's second half of their dissipation (contact_force.h),
   // with the ball's velocity against the wall's at the triangle's closest point, then the books.
   for (int e = first; e < last; ++e) {
-    if (!list.history[e].active)
+    if (!list.active[e])
       continue;
     bool still = false;
     for (int b = 0; b < nc && !still; ++b)
       still = c[b].accepted && c[b].entry == e;
     if (still)
       continue;
-    ContactHistory& h = list.history[e];
+    ContactHistory h = list.history[e];
     const int t = list.partner[e];
     const int* v = &w.triangle[3 * t];
     const TriangleClosestPoint cp =
@@ -523,7 +519,7 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
     if (distance > real(0)) {
       const Vec3 normal = rotate_z((real(1) / distance) * towards, s.shell_cos, s.shell_sin);
       const real lever = distance < ri ? distance : ri;
-      const WallContactStart start = wall_contact_start(h);
+      const WallContactStart start = wall_contact_start(h, 1);
       book_contact_end(h, vi + cross(lever * wi, normal) - wall_velocity(s, w, v, cp), normal,
                        s.dt);
       if (w.wear) {  // the triangle's share, as the spectrum's
@@ -535,7 +531,7 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
     }
     record_collision(spectrum, pair_type_index(mat_i, w.triangle_material[t], s.material_count),
                      h.normal_dissipation, h.shear_dissipation);
-    h.active = 0;
+    list.active[e] = 0;
   }
 
   for (int a = 0; a < nc; ++a) {
@@ -559,11 +555,15 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
     k.effective_radius = ri;
     k.effective_mass = p.mass[i];
     const int mat_w = w.triangle_material[t];
-    ContactHistory& h = list.history[c[a].entry];
     // After the hand-over above, so a contact gliding onto this triangle is no new impact.
-    const WallContactStart start = w.wear ? wall_contact_start(h) : WallContactStart{};
+    const int entry = c[a].entry;
+    const int was_active = list.active[entry];
+    ContactHistory h = was_active ? list.history[entry] : ContactHistory{};
+    const WallContactStart start = wall_contact_start(h, was_active);
     const ContactForce f =
         contact_force(s.model, s.pair[mat_i * s.material_count + mat_w], k, s.dt, h);
+    list.history[entry] = h;
+    list.active[entry] = 1;
     if (w.wear)
       record_wall_wear(w, t, k, f, h, start, p.mass[i], s.dt);
     force += f.force;
@@ -584,21 +584,40 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
   }
 }
 
-/// Gravity, slot i's own pairs and its wall contacts; stores the sums in force[i], torque[i]
-/// (the pairs with lower slots are added by gather_pair_reactions).
-TUMBLER_HD_INLINE void compute_particle_forces(int i,
-                                               const ParticleView& p,
-                                               const CellGridView& g,
-                                               const TriangleWallView& w,
-                                               const StepParameters& s,
-                                               const NeighbourListView& particle_list,
-                                               const PairReactionView& reaction,
-                                               const NeighbourListView& wall_list,
-                                               const CollisionSpectrumView& spectrum) {
+// A step's forces come in two passes over the slots, the pairs first, then the walls and what
+// the pairs with lower slots stored: a pass needs the registers of its own work alone (on the
+// GPU the wall contacts' candidates would otherwise weigh on every pair's thread), and the sums
+// keep one order, gravity, own pairs, walls, lower pairs, whatever the backend.
+
+/// First pass: gravity and slot i's own pairs (partners j > i), stored in force[i], torque[i].
+TUMBLER_HD_INLINE void compute_pair_forces(int i,
+                                           const ParticleView& p,
+                                           const CellGridView& g,
+                                           const StepParameters& s,
+                                           const NeighbourListView& particle_list,
+                                           const PairReactionView& reaction,
+                                           const CollisionSpectrumView& spectrum) {
   Vec3 force = p.mass[i] * s.gravity;
   Vec3 torque{0, 0, 0};
   particle_particle_forces(i, p, g, s, particle_list, reaction, spectrum, force, torque);
+  p.force[i] = force;
+  p.torque[i] = torque;
+}
+
+/// Second pass, after every slot's first: adds slot i's wall contacts and the reactions of its
+/// pairs with lower slots to force[i], torque[i].
+TUMBLER_HD_INLINE void complete_particle_forces(int i,
+                                                const ParticleView& p,
+                                                const TriangleWallView& w,
+                                                const StepParameters& s,
+                                                const NeighbourListView& particle_list,
+                                                const PairReactionView& reaction,
+                                                const NeighbourListView& wall_list,
+                                                const CollisionSpectrumView& spectrum) {
+  Vec3 force = p.force[i];
+  Vec3 torque = p.torque[i];
   particle_wall_forces(i, p, w, s, wall_list, spectrum, force, torque);
+  gather_pair_reactions(i, reaction, particle_list.active, force, torque);
   p.force[i] = force;
   p.torque[i] = torque;
 }

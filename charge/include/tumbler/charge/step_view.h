@@ -31,18 +31,26 @@ struct ParticleView {
 /// Verlet lists in compressed rows: entries offset[i] .. offset[i+1]-1 belong to particle i.
 /// Each entry carries the history of its contact, so a step updates it in place. The particle
 /// list holds each pair once, in the row of its lower slot (partner > i).
+///
+/// The flag that says whether an entry is in contact is an array of its own, read for every
+/// entry; the history is read and written for the entries in contact alone (about half of a
+/// settled bed's entries are not). The history stays one record per entry, not an array per
+/// field: each thread walks its own row, so a contact's fields are best one 96-byte read (three
+/// 32-byte sectors in double) rather than seven arrays of a sector each.
 struct NeighbourListView {
-  int* offset;              ///< count + 1
-  int* partner;             ///< particle slot (particle list) or triangle index (wall list)
-  ContactHistory* history;  ///< one per entry
+  int* offset;   ///< count + 1
+  int* partner;  ///< particle slot (particle list) or triangle index (wall list)
+  int* active;   ///< 1 while the entry's pair is in contact (after a step: touched in it)
+  ContactHistory* history;  ///< one per entry, meaningful only where active
 };
 
 /// What each pair of the particle list gives its partner (the slot of the higher index), written
 /// by the pair's owner and gathered by the partner in a fixed order, so that the forces sum the
 /// same on any thread count without atomics. The partner j of entries incoming[k],
-/// k in incoming_start[j] .. incoming_start[j + 1], in entry order.
+/// k in incoming_start[j] .. incoming_start[j + 1], in entry order. Written and read only for
+/// the entries in contact (NeighbourListView::active).
 struct PairReactionView {
-  Vec3* force;          ///< force on the partner, per entry [N] (zero when the pair does not touch)
+  Vec3* force;          ///< force on the partner, per entry [N]
   Vec3* torque;         ///< torque on the partner, per entry [N m]
   int* incoming_start;  ///< count + 1
   int* incoming;        ///< entries, grouped by partner
