@@ -6,11 +6,10 @@
 #   exchange (tumbler_exchange: the coupler)        tumbler::coupling::exchange
 #   analysis (tumbler_analysis: sensors, signals)   tumbler::coupling::analysis
 #   case (tumbler_case: parameters, mill model)     tumbler::coupling::cases ("case" is a keyword)
-# The mill model builder in case/ needs only the charge and meshes libraries, so the charge
-# benchmark can use it in the lean build; everything else needs deal.II, HDF5 and VTK.
-if(NOT TUMBLER_LEAN)
-  find_package(fmt REQUIRED)  # here, so that every folder below sees its target
-endif()
+# The case (parameters and the mill model builder) needs only the charge, meshes and the
+# structure's material laws, so it builds in the lean build too; everything else needs deal.II,
+# HDF5 and VTK.
+find_package(fmt REQUIRED)  # here, so that every folder below sees its target
 add_subdirectory(case)
 if(NOT TUMBLER_LEAN)
   add_subdirectory(analysis)

@@ -8,9 +8,9 @@ add_compile_definitions(TUMBLER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_subdirectory(charge)
 add_subdirectory(structure)
+add_subdirectory(coupling)  # its case-file tests in the lean build too
 if(NOT TUMBLER_LEAN)
   add_subdirectory(meshes)
-  add_subdirectory(coupling)
   add_subdirectory(signal)
   add_subdirectory(cases)
   # The case-file reference page is the program's own listing.

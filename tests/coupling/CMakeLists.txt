@@ -1,3 +1,11 @@
+# The case file's grammar and patterns, and the printed reference read back as a case.
+add_executable(test_parameter_tree test_parameter_tree.cc)
+target_link_libraries(test_parameter_tree PRIVATE tumbler_case GTest::gtest_main)
+gtest_discover_tests(test_parameter_tree PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+if(TUMBLER_LEAN)
+  return()  # the rest runs the program, which needs deal.II, HDF5 and VTK
+endif()
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/output_tests.cmake)
 
 # Case files and the tumbler program: bad input is rejected with the parameter and line.

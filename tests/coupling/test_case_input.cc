@@ -62,7 +62,7 @@ TEST(CaseInput, OutOfRangeValueNamesTheRange) {
   const std::string e = error_of(f);
   EXPECT_NE(e.find("Filling"), std::string::npos) << e;
   EXPECT_NE(e.find("0.6"), std::string::npos) << e;  // the allowed upper bound
-  EXPECT_NE(e.find("Line <2>"), std::string::npos) << e;
+  EXPECT_NE(e.find(":2: Charge/Filling: 0.9 is outside"), std::string::npos) << e;
 }
 
 // Every path is checked before any work: an empty output folder, one that cannot be made, an

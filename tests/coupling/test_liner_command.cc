@@ -50,7 +50,7 @@ TEST(LinerCase, RubberOutsideItsRangeIsNamedWithRangeAndLine) {
   std::string e = error_of("subsection Rubber\n  set Poisson's ratio = 0.6\nend\n");
   EXPECT_NE(e.find("Poisson's ratio"), std::string::npos) << e;
   EXPECT_NE(e.find("0.4999"), std::string::npos) << e;
-  EXPECT_NE(e.find("Line <2>"), std::string::npos) << e;
+  EXPECT_NE(e.find(":2: Rubber/Poisson's ratio: 0.6 is outside"), std::string::npos) << e;
   e = error_of("# Blatz-Ko needs nu > 0\nsubsection Rubber\n  set Poisson's ratio = 0\nend\n");
   EXPECT_NE(e.find("Rubber/Poisson's ratio"), std::string::npos) << e;
   EXPECT_NE(e.find(":3:"), std::string::npos) << e;

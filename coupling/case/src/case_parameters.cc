@@ -1,22 +1,20 @@
 #include "tumbler/coupling/case/case_parameters.h"
 
-#include <deal.II/base/parameter_handler.h>
-
 #include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/case_value_text.h"
+#include "tumbler/coupling/case/parameter_tree.h"
 #include "tumbler/meshes/gmsh_io.h"
 
 namespace tumbler::coupling::cases {
 namespace {
 
-using dealii::ParameterHandler;
 using detail::str;
 
-void declare(ParameterHandler& prm) {
+void declare(ParameterTree& prm) {
   declare_mill(prm);
   declare_liner_profile(prm);
   declare_charge(prm);
@@ -71,7 +69,7 @@ void check_liner_structure(const MillCase& c, const LinerStructureCase& s) {
   }
 }
 
-Case parse(ParameterHandler& prm) {
+Case parse(ParameterTree& prm) {
   Case k;
   MillCase& c = k.mill;
   c = pilot_mill_case();
@@ -146,7 +144,7 @@ int find_parameter_line(const std::string& text, const std::string& parameter_pa
 }
 
 Case read_case(const std::string& path) {
-  ParameterHandler prm;
+  ParameterTree prm;
   declare(prm);
   std::string text, source;
   if (path.empty()) {
@@ -161,19 +159,7 @@ Case read_case(const std::string& path) {
     text = buffer.str();
     source = path;
   }
-  try {
-    std::istringstream in(text);
-    prm.parse_input(in, source, "", false);  // unknown entries are errors
-  } catch (const dealii::ExceptionBase& e) {
-    std::ostringstream msg;
-    e.print_info(msg);
-    std::string m = msg.str();
-    while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
-      m.pop_back();
-    while (!m.empty() && (m.front() == '\n' || m.front() == ' '))
-      m.erase(0, 1);
-    throw CaseInputError(source + ": " + m);
-  }
+  prm.parse(text, source);  // unknown entries and refused values are CaseInputErrors
   Case k;
   try {
     k = parse(prm);
@@ -188,11 +174,9 @@ Case read_case(const std::string& path) {
 }
 
 std::string describe_parameters() {
-  ParameterHandler prm;
+  ParameterTree prm;
   declare(prm);
-  std::ostringstream out;
-  prm.print_parameters(out, ParameterHandler::OutputStyle::PRM);
-  return out.str();
+  return prm.print();
 }
 
 }  // namespace tumbler::coupling::cases

@@ -1,17 +1,16 @@
 #include "tumbler/coupling/case/coupling_case.h"
 
-#include <deal.II/base/parameter_handler.h>
-
 #include "tumbler/coupling/case/case_value_text.h"
+#include "tumbler/coupling/case/parameter_tree.h"
 
 namespace tumbler::coupling::cases {
 
-using dealii::Patterns::Double;
-using dealii::Patterns::Integer;
-using dealii::Patterns::Selection;
 using detail::str;
+using patterns::Double;
+using patterns::Integer;
+using patterns::Selection;
 
-void declare_coupling(dealii::ParameterHandler& prm) {
+void declare_coupling(ParameterTree& prm) {
   const CouplingCase d;
   prm.enter_subsection("Coupling");
   prm.declare_entry(
@@ -54,7 +53,7 @@ void declare_coupling(dealii::ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-CouplingCase parse_coupling(dealii::ParameterHandler& prm) {
+CouplingCase parse_coupling(ParameterTree& prm) {
   CouplingCase c;
   prm.enter_subsection("Coupling");
   c.deformable = prm.get("Liner") == "deformable";

@@ -1,23 +1,21 @@
 #include "tumbler/coupling/case/liner_case.h"
 
-#include <deal.II/base/parameter_handler.h>
-
 #include <sstream>
 
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/case_value_text.h"
+#include "tumbler/coupling/case/parameter_tree.h"
 
 namespace tumbler::coupling::cases {
 namespace {
 
-using dealii::ParameterHandler;
-using dealii::Patterns::Bool;
-using dealii::Patterns::Double;
-using dealii::Patterns::Integer;
-using dealii::Patterns::List;
-using dealii::Patterns::Selection;
 using detail::str;
-using Anything = dealii::Patterns::Anything;
+using patterns::Anything;
+using patterns::Bool;
+using patterns::Double;
+using patterns::Integer;
+using patterns::List;
+using patterns::Selection;
 
 /// The comma-separated items of a list value, trimmed; empty items dropped.
 std::vector<std::string> split_list(const std::string& value) {
@@ -35,7 +33,7 @@ std::vector<std::string> split_list(const std::string& value) {
 // One declare and one parse per subsection: Rubber, Insert, Liner mesh, Structure, Liner load,
 // Sensors.
 
-void declare_rubber(ParameterHandler& prm) {
+void declare_rubber(ParameterTree& prm) {
   const structure::MaterialParameters rubber = structure::mat007_rubber(1.5e6);
   prm.enter_subsection("Rubber");
   prm.declare_entry("Model", "blatz-ko", Selection("blatz-ko|neo-hookean"),
@@ -55,7 +53,7 @@ void declare_rubber(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void declare_insert(ParameterHandler& prm) {
+void declare_insert(ParameterTree& prm) {
   const structure::MaterialParameters st = structure::steel();
   prm.enter_subsection("Insert");
   prm.declare_entry("Young's modulus", str(2 * st.shear_modulus * (1 + st.poisson_ratio)),
@@ -66,7 +64,7 @@ void declare_insert(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void declare_liner_mesh(ParameterHandler& prm) {
+void declare_liner_mesh(ParameterTree& prm) {
   const meshes::HexMeshControls c;
   prm.enter_subsection("Liner mesh");
   prm.declare_entry(
@@ -93,7 +91,7 @@ void declare_liner_mesh(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void declare_structure_options(ParameterHandler& prm) {
+void declare_structure_options(ParameterTree& prm) {
   const structure::StructureOptions o;
   prm.enter_subsection("Structure");
   prm.declare_entry(
@@ -125,7 +123,7 @@ void declare_structure_options(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void declare_shell(ParameterHandler& prm) {
+void declare_shell(ParameterTree& prm) {
   const structure::ShellOptions o;
   prm.enter_subsection("Shell");
   prm.declare_entry(
@@ -164,7 +162,7 @@ void declare_shell(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void parse_shell(ParameterHandler& prm,
+void parse_shell(ParameterTree& prm,
                  double slice_length,
                  double full_length,
                  LinerStructureCase& s) {
@@ -195,7 +193,7 @@ void parse_shell(ParameterHandler& prm,
   prm.leave_subsection();
 }
 
-void declare_liner_load(ParameterHandler& prm) {
+void declare_liner_load(ParameterTree& prm) {
   const LinerLoadCase l;
   prm.enter_subsection("Liner load");
   prm.declare_entry("Analysis", "static", Selection("static|dynamic"),
@@ -225,7 +223,7 @@ void declare_liner_load(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void declare_sensors(ParameterHandler& prm) {
+void declare_sensors(ParameterTree& prm) {
   prm.enter_subsection("Sensors");
   prm.declare_entry(
       "Lifters", "all", Anything(),
@@ -253,7 +251,7 @@ void declare_sensors(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-structure::MaterialParameters parse_rubber(ParameterHandler& prm) {
+structure::MaterialParameters parse_rubber(ParameterTree& prm) {
   prm.enter_subsection("Rubber");
   structure::MaterialParameters r;
   r.model = prm.get("Model") == "neo-hookean" ? structure::MaterialModel::neo_hookean
@@ -271,7 +269,7 @@ structure::MaterialParameters parse_rubber(ParameterHandler& prm) {
   return r;
 }
 
-structure::MaterialParameters parse_insert(ParameterHandler& prm) {
+structure::MaterialParameters parse_insert(ParameterTree& prm) {
   prm.enter_subsection("Insert");
   structure::MaterialParameters st = structure::steel();
   st.poisson_ratio = prm.get_double("Poisson's ratio");
@@ -281,7 +279,7 @@ structure::MaterialParameters parse_insert(ParameterHandler& prm) {
   return st;
 }
 
-void parse_liner_mesh(ParameterHandler& prm,
+void parse_liner_mesh(ParameterTree& prm,
                       double slice_length,
                       double full_length,
                       LinerStructureCase& s) {
@@ -306,7 +304,7 @@ void parse_liner_mesh(ParameterHandler& prm,
 
 /// Returns whether the Axial constraint is "automatic" (o.axial then plane strain, which a coupled
 /// run of a periodic charge makes periodic).
-bool parse_structure_options(ParameterHandler& prm, structure::StructureOptions& o) {
+bool parse_structure_options(ParameterTree& prm, structure::StructureOptions& o) {
   prm.enter_subsection("Structure");
   o.time_step_safety = prm.get_double("Time step safety");
   o.rayleigh_alpha = prm.get_double("Rayleigh alpha");
@@ -326,7 +324,7 @@ bool parse_structure_options(ParameterHandler& prm, structure::StructureOptions&
   return axial == "automatic";
 }
 
-void parse_liner_load(ParameterHandler& prm, LinerLoadCase& l) {
+void parse_liner_load(ParameterTree& prm, LinerLoadCase& l) {
   prm.enter_subsection("Liner load");
   l.analysis = prm.get("Analysis") == "dynamic" ? LinerLoadCase::Analysis::dynamic
                                                 : LinerLoadCase::Analysis::static_solve;
@@ -353,7 +351,7 @@ void parse_liner_load(ParameterHandler& prm, LinerLoadCase& l) {
                     "choose leading or trailing (top is for a pressure)");
 }
 
-void parse_sensors(ParameterHandler& prm, LinerStructureCase& s) {
+void parse_sensors(ParameterTree& prm, LinerStructureCase& s) {
   prm.enter_subsection("Sensors");
   s.sensor_lifters.clear();
   const std::vector<std::string> lifters = split_list(prm.get("Lifters"));
@@ -390,7 +388,7 @@ void parse_sensors(ParameterHandler& prm, LinerStructureCase& s) {
 
 }  // namespace
 
-void declare_liner_structure(ParameterHandler& prm) {
+void declare_liner_structure(ParameterTree& prm) {
   declare_rubber(prm);
   declare_insert(prm);
   declare_liner_mesh(prm);
@@ -400,7 +398,7 @@ void declare_liner_structure(ParameterHandler& prm) {
   declare_sensors(prm);
 }
 
-LinerStructureCase parse_liner_structure(ParameterHandler& prm,
+LinerStructureCase parse_liner_structure(ParameterTree& prm,
                                          double slice_length,
                                          double full_length) {
   LinerStructureCase s;

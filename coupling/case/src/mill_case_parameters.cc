@@ -1,5 +1,3 @@
-#include <deal.II/base/parameter_handler.h>
-
 #include <cctype>
 #include <filesystem>
 #include <sstream>
@@ -9,17 +7,17 @@
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/case_value_text.h"
 #include "tumbler/coupling/case/mill_case.h"
+#include "tumbler/coupling/case/parameter_tree.h"
 #include "tumbler/coupling/case/run_options.h"
 
 namespace tumbler::coupling::cases {
 namespace {
 
-using dealii::ParameterHandler;
-using dealii::Patterns::Double;
-using dealii::Patterns::Integer;
-using dealii::Patterns::Selection;
 using detail::str;
-using Anything = dealii::Patterns::Anything;
+using patterns::Anything;
+using patterns::Double;
+using patterns::Integer;
+using patterns::Selection;
 
 const char* pair_sections[] = {"Ball-ball", "Ball-rock", "Rock-rock", "Ball-liner", "Rock-liner"};
 
@@ -50,7 +48,7 @@ std::vector<ChargeSizeClass> parse_classes(const std::string& s) {
 
 }  // namespace
 
-void declare_mill(ParameterHandler& prm) {
+void declare_mill(ParameterTree& prm) {
   const MillCase d = pilot_mill_case();
   prm.enter_subsection("Mill");
   prm.declare_entry("Diameter", str(2 * d.profile.liner_radius), Double(0.05, 20),
@@ -72,7 +70,7 @@ void declare_mill(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void parse_mill(ParameterHandler& prm, MillCase& c) {
+void parse_mill(ParameterTree& prm, MillCase& c) {
   prm.enter_subsection("Mill");
   c.profile.liner_radius = prm.get_double("Diameter") / 2;
   c.slice_length = prm.get_double("Length");
@@ -85,7 +83,7 @@ void parse_mill(ParameterHandler& prm, MillCase& c) {
   prm.leave_subsection();
 }
 
-void declare_liner_profile(ParameterHandler& prm) {
+void declare_liner_profile(ParameterTree& prm) {
   const MillCase d = pilot_mill_case();
   prm.enter_subsection("Liner");
   const meshes::LinerProfile& p = d.profile;
@@ -115,7 +113,7 @@ void declare_liner_profile(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void parse_liner_profile(ParameterHandler& prm, MillCase& c) {
+void parse_liner_profile(ParameterTree& prm, MillCase& c) {
   prm.enter_subsection("Liner");
   meshes::LinerProfile& p = c.profile;
   p.plate_thickness = prm.get_double("Plate thickness");
@@ -136,7 +134,7 @@ void parse_liner_profile(ParameterHandler& prm, MillCase& c) {
   prm.leave_subsection();
 }
 
-void declare_charge(ParameterHandler& prm) {
+void declare_charge(ParameterTree& prm) {
   const MillCase d = pilot_mill_case();
   const RunOptions r;
   prm.enter_subsection("Charge");
@@ -190,7 +188,7 @@ void declare_charge(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void parse_charge(ParameterHandler& prm, MillCase& c, RunOptions& run) {
+void parse_charge(ParameterTree& prm, MillCase& c, RunOptions& run) {
   prm.enter_subsection("Charge");
   c.classes = parse_classes(prm.get("Size classes"));
   c.filling = prm.get_double("Filling");

@@ -1,6 +1,5 @@
 #include "tumbler/coupling/case/run_options.h"
 
-#include <deal.II/base/parameter_handler.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -9,6 +8,7 @@
 
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/case_value_text.h"
+#include "tumbler/coupling/case/parameter_tree.h"
 
 namespace tumbler::coupling::cases {
 
@@ -17,13 +17,12 @@ execution::Backend chosen_backend(const std::string& choice, bool device_availab
                                                                     : execution::Backend::cpu;
 }
 
-using dealii::ParameterHandler;
-using dealii::Patterns::Bool;
-using dealii::Patterns::Double;
-using dealii::Patterns::Integer;
-using Anything = dealii::Patterns::Anything;
+using patterns::Anything;
+using patterns::Bool;
+using patterns::Double;
+using patterns::Integer;
 
-void declare_output(ParameterHandler& prm) {
+void declare_output(ParameterTree& prm) {
   using detail::str;
   const RunOptions r;
   prm.enter_subsection("Output");
@@ -66,7 +65,7 @@ void check_output_directory(const std::string& dir) {
 
 }  // namespace
 
-void parse_output(ParameterHandler& prm, RunOptions& r) {
+void parse_output(ParameterTree& prm, RunOptions& r) {
   prm.enter_subsection("Output");
   r.output_directory = prm.get("Directory");
   r.sample_interval = prm.get_double("Sample interval");

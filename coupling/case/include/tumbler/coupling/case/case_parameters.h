@@ -1,10 +1,8 @@
 #pragma once
 /// @file case_parameters.h
-/// The case file: deal.II ParameterHandler subsections Mill, Liner, Charge (mill_case.h), Output
-/// (run_options.h), the
-/// deformable liner's Rubber, Insert, Liner mesh, Structure, Liner load, Sensors (liner_case.h),
-/// and the two-way run's Coupling and Wear (coupling_case.h).
-/// No deal.II type appears here; the handler lives in case_parameters.cc.
+/// The case file (its grammar: parameter_tree.h): subsections Mill, Liner, Charge (mill_case.h),
+/// Output (run_options.h), the deformable liner's Rubber, Insert, Liner mesh, Structure, Liner
+/// load, Sensors (liner_case.h), and the two-way run's Coupling and Wear (coupling_case.h).
 
 #include <stdexcept>
 #include <string>

@@ -5,11 +5,9 @@
 
 #include <string>
 
-namespace dealii {
-class ParameterHandler;
-}
-
 namespace tumbler::coupling::cases {
+
+class ParameterTree;
 
 struct WearOptions {
   /// Archard's specific wear rate k/H [m^3/(N m)]: worn volume per unit normal load and unit
@@ -33,8 +31,8 @@ struct CouplingCase {
   WearOptions wear;
 };
 
-void declare_coupling(dealii::ParameterHandler& prm);
+void declare_coupling(ParameterTree& prm);
 /// Reads Coupling and Wear; throws CaseError naming "Subsection/Entry" for a bad value.
-CouplingCase parse_coupling(dealii::ParameterHandler& prm);
+CouplingCase parse_coupling(ParameterTree& prm);
 
 }  // namespace tumbler::coupling::cases

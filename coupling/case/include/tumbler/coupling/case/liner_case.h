@@ -10,13 +10,11 @@
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/liner_hex_mesh.h"
 #include "tumbler/structure/hyperelastic_material.h"
-#include "tumbler/structure/liner_model.h"
-
-namespace dealii {
-class ParameterHandler;
-}
+#include "tumbler/structure/liner_types.h"
 
 namespace tumbler::coupling::cases {
+
+class ParameterTree;
 
 /// A load case for the liner on its own (no particles).
 struct LinerLoadCase {
@@ -77,10 +75,10 @@ struct LinerStructureCase {
   double shell_sample_rate = 5000.0;
 };
 
-void declare_liner_structure(dealii::ParameterHandler& prm);
+void declare_liner_structure(ParameterTree& prm);
 /// Reads the subsections; throws CaseError naming "Subsection/Entry" for a bad value. The mesh
 /// controls' z-range is the slice [0, Mill/Length] (or the full length).
-LinerStructureCase parse_liner_structure(dealii::ParameterHandler& prm,
+LinerStructureCase parse_liner_structure(ParameterTree& prm,
                                          double slice_length,
                                          double full_length);
 

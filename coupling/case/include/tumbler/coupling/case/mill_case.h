@@ -14,11 +14,9 @@
 #include "tumbler/meshes/profile_outline.h"
 #include "tumbler/meshes/surface_mesh.h"
 
-namespace dealii {
-class ParameterHandler;
-}
-
 namespace tumbler::coupling::cases {
+
+class ParameterTree;
 
 /// A particle material of the charge.
 struct ChargeMaterial {
@@ -89,12 +87,12 @@ struct RunOptions;
 
 /// The case file's Mill, Liner and Charge subsections, which fill a MillCase (Charge/Backend goes
 /// to RunOptions). Each parse throws CaseError naming "Subsection/Entry" for a bad value.
-void declare_mill(dealii::ParameterHandler& prm);
-void parse_mill(dealii::ParameterHandler& prm, MillCase& mill);
-void declare_liner_profile(dealii::ParameterHandler& prm);
-void parse_liner_profile(dealii::ParameterHandler& prm, MillCase& mill);
-void declare_charge(dealii::ParameterHandler& prm);
-void parse_charge(dealii::ParameterHandler& prm, MillCase& mill, RunOptions& run);
+void declare_mill(ParameterTree& prm);
+void parse_mill(ParameterTree& prm, MillCase& mill);
+void declare_liner_profile(ParameterTree& prm);
+void parse_liner_profile(ParameterTree& prm, MillCase& mill);
+void declare_charge(ParameterTree& prm);
+void parse_charge(ParameterTree& prm, MillCase& mill, RunOptions& run);
 
 /// Critical speed N_c = 42.3 / sqrt(D - d) rpm, D the internal diameter, d the ball size [m].
 double critical_speed_rpm(double diameter, double ball_diameter);

@@ -6,11 +6,9 @@
 
 #include "tumbler/execution/backend.h"
 
-namespace dealii {
-class ParameterHandler;
-}
-
 namespace tumbler::coupling::cases {
+
+class ParameterTree;
 
 /// What a run does besides the physics.
 struct RunOptions {
@@ -28,8 +26,8 @@ struct RunOptions {
 /// one exists.
 execution::Backend chosen_backend(const std::string& choice, bool device_available);
 
-void declare_output(dealii::ParameterHandler& prm);
+void declare_output(ParameterTree& prm);
 /// Reads Output (Charge/Backend is read with the Charge subsection, into the same struct).
-void parse_output(dealii::ParameterHandler& prm, RunOptions& run);
+void parse_output(ParameterTree& prm, RunOptions& run);
 
 }  // namespace tumbler::coupling::cases
