@@ -385,41 +385,45 @@ void ParameterTree::parse(const std::string& text, const std::string& source) {
 std::string ParameterTree::print() const {
   std::ostringstream out;
   out << "# Every parameter with its meaning, its allowed values and its default.\n";
-  // Each subsection's parameters, their names aligned, then its subsections.
+  // Each subsection's parameters, their names aligned, then its subsections; a blank line
+  // between any two of them.
   auto print_section = [&](auto& self, const Section& s, const std::string& indent) -> void {
     std::size_t width = 0;
     for (const auto& e : s.entries)
       width = std::max(width, e.name.size());
+    bool first = true;
+    auto separate = [&] {
+      if (!first)
+        out << "\n";
+      first = false;
+    };
     for (const auto& e : s.entries) {
-      if (!e.documentation.empty()) {
-        // The meaning, wrapped at about 80 columns.
-        std::istringstream words(e.documentation);
-        std::string line, word;
-        while (words >> word) {
-          if (!line.empty() && indent.size() + 2 + line.size() + 1 + word.size() > 80) {
-            out << indent << "# " << line << "\n";
-            line.clear();
-          }
-          line += (line.empty() ? "" : " ") + word;
-        }
-        if (!line.empty())
+      separate();
+      // The meaning, wrapped at about 80 columns.
+      std::istringstream words(e.documentation);
+      std::string line, word;
+      while (words >> word) {
+        if (!line.empty() && indent.size() + 2 + line.size() + 1 + word.size() > 80) {
           out << indent << "# " << line << "\n";
+          line.clear();
+        }
+        line += (line.empty() ? "" : " ") + word;
       }
+      if (!line.empty())
+        out << indent << "# " << line << "\n";
       out << indent << "# Allowed: " << e.pattern.description() << "\n";
-      out << indent << "set " << e.name << std::string(width - e.name.size(), ' ') << " = "
-          << e.default_value << "\n\n";
+      out << indent << "set " << e.name << std::string(width - e.name.size(), ' ') << " ="
+          << (e.default_value.empty() ? "" : " ") << e.default_value << "\n";
     }
     for (const auto& c : s.children) {
+      separate();
       out << indent << "subsection " << c->name << "\n";
       self(self, *c, indent + "  ");
-      out << indent << "end\n\n";
+      out << indent << "end\n";
     }
   };
   print_section(print_section, *root_, "");
-  std::string s = out.str();
-  while (s.size() > 1 && s[s.size() - 1] == '\n' && s[s.size() - 2] == '\n')
-    s.pop_back();
-  return s;
+  return out.str();
 }
 
 }  // namespace tumbler::coupling::cases
