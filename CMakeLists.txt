@@ -4,10 +4,12 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 # ---------------------------------------------------------------------------
 # Options
 # ---------------------------------------------------------------------------
-# TUMBLER_LEAN: build without deal.II and VTK: the charge, the explicit liner,
-#   the meshes and the mill case, their tests and benchmarks. Needs a C++17
-#   compiler, OpenMP, Eigen and (optionally) CUDA; this is the configuration
-#   for a CUDA host that has no deal.II, VTK or parallel HDF5.
+# TUMBLER_LEAN: build without deal.II, VTK and MPI: the charge, the explicit liner,
+#   the meshes, the case, the coupler, the result file and `tumbler run` (no
+#   frames, no `mesh` or `liner` command), their tests and benchmarks. Needs a
+#   C++17 compiler, OpenMP, Eigen, fmt, CLI11, the serial HDF5 and (optionally)
+#   CUDA; this is the configuration for a CUDA host that has no deal.II, VTK or
+#   parallel HDF5.
 # TUMBLER_CUDA: AUTO uses the CUDA toolkit when CMake finds nvcc, ON requires
 #   it, OFF builds the CPU backend only.
 # TUMBLER_PRECISION: floating-point type of the charge solver (double|single).
@@ -21,7 +23,7 @@ project(Tumbler VERSION 0.1.0 LANGUAGES CXX)
 #   contraction is off (-ffp-contract=off), so that a cell's force in SIMD lanes is its
 #   scalar force bit for bit, and (with GCC's SLP vectoriser off, below) a native and a
 #   portable build give the same rigid runs bit for bit (measured; docs/building.md).
-option(TUMBLER_LEAN "Build without deal.II and VTK: the charge and the explicit liner, their tests and benchmarks" OFF)
+option(TUMBLER_LEAN "Build without deal.II, VTK and MPI: the charge, the explicit liner, the coupler and tumbler run without frames" OFF)
 set(TUMBLER_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
 set_property(CACHE TUMBLER_CUDA PROPERTY STRINGS AUTO ON OFF)
 set(TUMBLER_PRECISION "double" CACHE STRING "Charge solver precision: double or single")
@@ -66,9 +68,7 @@ if(NOT TUMBLER_CUDA STREQUAL "OFF")
 endif()
 message(STATUS "Tumbler: CUDA backend ${TUMBLER_HAVE_CUDA}, precision ${TUMBLER_PRECISION}")
 
-if(NOT TUMBLER_LEAN)
-  enable_language(C)  # the MPI C bindings that parallel HDF5 needs
-endif()
+enable_language(C)  # HDF5's C library (and the MPI C bindings that parallel HDF5 needs)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 if(TUMBLER_SANITIZE)
@@ -104,10 +104,10 @@ message(STATUS "Tumbler: host code for ${CMAKE_SYSTEM_PROCESSOR}, native ${TUMBL
 # ---------------------------------------------------------------------------
 # Parts
 # ---------------------------------------------------------------------------
-# charge, meshes and the mill case need nothing but the compiler (and CUDA): they build
-# in the lean configuration too, as do the structure's material laws and the explicit liner
-# (which needs Eigen). The program, its output and the structure's deal.II model need deal.II,
-# HDF5 and VTK.
+# charge and meshes need nothing but the compiler (and CUDA); the structure's material laws and
+# explicit liner add Eigen; the case, coupler, result file and program add fmt, CLI11 and HDF5.
+# All of them build in the lean configuration. The structure's deal.II model, the frames (VTK)
+# and the `mesh` and `liner` commands need deal.II, VTK and MPI.
 add_subdirectory(charge)
 add_subdirectory(meshes)
 add_subdirectory(structure)

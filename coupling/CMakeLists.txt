@@ -6,15 +6,13 @@
 #   exchange (tumbler_exchange: the coupler)        tumbler::coupling::exchange
 #   analysis (tumbler_analysis: sensors, signals)   tumbler::coupling::analysis
 #   case (tumbler_case: parameters, mill model)     tumbler::coupling::cases ("case" is a keyword)
-# The case (parameters and the mill model builder) needs only the charge, meshes and the
-# structure's material laws, so it builds in the lean build too; everything else needs deal.II,
-# HDF5 and VTK.
+# Everything here builds in the lean configuration too (no deal.II, VTK or MPI: serial HDF5),
+# without the deal.II model's parts: the liner's mirror for frames and statics (exchange), the
+# frames (io) and the `mesh` and `liner` commands (app).
 find_package(fmt REQUIRED)  # here, so that every folder below sees its target
 add_subdirectory(case)
-if(NOT TUMBLER_LEAN)
-  add_subdirectory(analysis)
-  add_subdirectory(exchange)
-  add_subdirectory(io)
-  add_subdirectory(signal)
-  add_subdirectory(app)
-endif()
+add_subdirectory(analysis)
+add_subdirectory(exchange)
+add_subdirectory(io)
+add_subdirectory(signal)
+add_subdirectory(app)

@@ -478,9 +478,13 @@ class SolverCore final : public ChargeSolver {
     const NeighbourListView pl = particle_list_.view(), wl = wall_list_.view();
     const PairReactionView r = reaction_view();
     const CollisionSpectrumView sp = spectrum_;
-    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) { compute_pair_forces(i, p, g, s, pl, r, sp); });
-    Exec::for_each(
-        n_, [=] TUMBLER_LAMBDA(int i) { complete_particle_forces(i, p, w, s, pl, r, wl, sp); });
+    // The walls in the first pass on the CPU, in the second on the GPU (particle_step.h).
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+      compute_own_forces(i, p, g, w, s, pl, r, wl, sp, !Exec::on_device);
+    });
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+      complete_particle_forces(i, p, w, s, pl, r, wl, sp, Exec::on_device);
+    });
   }
 
   PairReactionView reaction_view() {

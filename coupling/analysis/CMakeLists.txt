@@ -12,5 +12,5 @@ add_library(tumbler_analysis STATIC
   src/signature_features.cc
   src/wear_totals.cc)
 target_include_directories(tumbler_analysis PUBLIC include)
-target_link_libraries(tumbler_analysis PUBLIC tumbler_case tumbler_structure tumbler_structure_explicit
+target_link_libraries(tumbler_analysis PUBLIC tumbler_case tumbler_structure_explicit
                       fmt::fmt)

@@ -5,8 +5,6 @@
 find_package(CLI11 QUIET)
 
 add_library(tumbler_app STATIC
-  src/liner_mesh_command.cc
-  src/liner_run.cc
   src/mill_run.cc
   src/plot_module.cc
   src/signal_commands.cc
@@ -14,6 +12,11 @@ add_library(tumbler_app STATIC
 target_include_directories(tumbler_app PUBLIC include)
 target_link_libraries(tumbler_app PUBLIC tumbler_signal tumbler_io tumbler_exchange tumbler_analysis tumbler_case)
 target_compile_definitions(tumbler_app PRIVATE TUMBLER_VERSION="${PROJECT_VERSION}")
+if(NOT TUMBLER_LEAN)
+  # The deal.II model's own commands (`tumbler mesh`, `tumbler liner`) and MPI.
+  target_sources(tumbler_app PRIVATE src/liner_mesh_command.cc src/liner_run.cc)
+  target_compile_definitions(tumbler_app PUBLIC TUMBLER_WITH_DEAL_II)
+endif()
 
 set(TUMBLER_SHARE_DIR ${PROJECT_BINARY_DIR}/share/tumbler)
 add_custom_target(tumbler_share

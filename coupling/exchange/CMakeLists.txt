@@ -1,5 +1,9 @@
-# The two-way charge-liner exchange: planning it and doing it.
+# The two-way charge-liner exchange: planning it and doing it (the explicit liner, no deal.II);
+# where deal.II is built, the deal.II model that mirrors the liner for its frames and statics.
 add_library(tumbler_exchange STATIC src/exchange_plan.cc src/liner_coupler.cc)
 target_include_directories(tumbler_exchange PUBLIC include)
-target_link_libraries(tumbler_exchange PUBLIC tumbler_case tumbler_structure tumbler_structure_explicit
-                      fmt::fmt)
+target_link_libraries(tumbler_exchange PUBLIC tumbler_case tumbler_structure_explicit fmt::fmt)
+if(NOT TUMBLER_LEAN)
+  target_sources(tumbler_exchange PRIVATE src/liner_output_model.cc)
+  target_link_libraries(tumbler_exchange PUBLIC tumbler_structure)
+endif()

@@ -2,7 +2,16 @@
 # header says what it checks) and <name>.output (the summary `tumbler run` prints, less paths,
 # version and wall times), compared with numdiff at the tolerances given here.
 # `cmake --build build --target update_case_outputs` rewrites every .output from the current build.
-find_program(TUMBLER_NUMDIFF numdiff REQUIRED)
+# The lean build (no deal.II: no `tumbler liner`) runs the `run` cases where numdiff is found.
+if(TUMBLER_LEAN)
+  find_program(TUMBLER_NUMDIFF numdiff)
+  if(NOT TUMBLER_NUMDIFF)
+    message(STATUS "Tumbler: no numdiff, the whole-case regressions are left out")
+    return()
+  endif()
+else()
+  find_program(TUMBLER_NUMDIFF numdiff REQUIRED)
+endif()
 
 set(_tumbler_cases)
 function(tumbler_case name subcommand label absolute relative)
@@ -18,7 +27,9 @@ endfunction()
 # The runs are the same bit for bit on any thread count; the tolerances allow the last printed
 # digit to move with another build of the maths library.
 tumbler_case(default_rigid_slice run case 0.11 1e-3)
-tumbler_case(liner_static_pressure liner case 0.11 1e-3)
+if(NOT TUMBLER_LEAN)
+  tumbler_case(liner_static_pressure liner case 0.11 1e-3)
+endif()
 
 set(_update_commands)
 foreach(entry IN LISTS _tumbler_cases)

@@ -18,6 +18,7 @@
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/coupling/case/liner_mesh.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
+#include "tumbler/coupling/exchange/liner_output_model.h"
 #include "tumbler/meshes/gmsh_io.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_model.h"
@@ -164,7 +165,8 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
   CoupledSystem sys = coupled_system(c);
   // The liner under its own weight alone (the deal.II model's static solve): the reaction it puts
   // on the shell without charge.
-  structure::LinerModel& statics = sys.coupler->output_model();
+  exchange::LinerOutputModel mirror(*sys.coupler);
+  structure::LinerModel& statics = mirror.model();
   statics.set_frame(structure::FrameState{});
   statics.set_surface_forces(
       std::vector<double>(3 * statics.contact_surface().vertex_count(), 0.0));
@@ -189,7 +191,7 @@ TEST(CoupledExchange, ChargeAtRestIsCarriedByTheBoltedFaceAndMatchesStatics) {
       mean_forces[i] += f[i] / window;
       dynamic_positions[i] += x[i] / window;
     }
-    sys.coupler->sync_output_model();
+    mirror.sync();
     const structure::Vector3 b = statics.bolted_face_reaction();
     for (int k = 0; k < 3; ++k)
       reaction[k] += b[k] / window;

@@ -9,6 +9,7 @@
 # REVOLUTIONS: measured at full speed (default 0.05; the figure is scaled to one revolution);
 # ADDED_MASS_LIMIT: Coupling/Added mass limit (default the parameter's default, 0.05; the
 # validation case's is 0.16).
+# PYTHON: an interpreter with h5py (default /usr/bin/python3).
 # The runs settle (0.3 s) and spin up (0.2 s) first; the figure per revolution is the wall time
 # at full speed over the revolutions turned there, and the charge/structure/exchange shares are
 # those of the whole run. A benchmark, never a timed test.
@@ -18,6 +19,7 @@ tumbler="${1:-$here/../../build/tumbler}"
 classes="${2:-0.020:0.5:steel, 0.030:0.5:steel}"
 revolutions="${3:-0.05}"
 added_mass_limit="${4:-0.05}"
+python="${PYTHON:-/usr/bin/python3}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 for run in rigid deformable shell; do
@@ -47,7 +49,7 @@ subsection Output
 end
 PRM
   "$tumbler" run "$work/$run.prm" --quiet > "$work/$run.log"
-  /usr/bin/python3 - "$work/$run/result.h5" "$run" "$revolutions" <<'PY'
+  "$python" - "$work/$run/result.h5" "$run" "$revolutions" <<'PY'
 import json, sys, h5py
 f = h5py.File(sys.argv[1], "r")
 perf = dict(f["/performance"].attrs)

@@ -1,8 +1,11 @@
 /// @file main.cc
 /// The `tumbler` program. Exit codes: 0 success; 1 the run failed; 2 bad case file, parameter
 /// or input file (nothing written); CLI11's own codes (105-110) for bad command-line syntax.
+/// The lean build (no deal.II) has no `mesh` and `liner` commands: they are the deal.II model's.
 
+#ifdef TUMBLER_WITH_DEAL_II
 #include <deal.II/base/mpi.h>
+#endif
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -10,14 +13,18 @@
 #include <string>
 #include <vector>
 
+#ifdef TUMBLER_WITH_DEAL_II
 #include "tumbler/coupling/app/liner_commands.h"
+#endif
 #include "tumbler/coupling/app/mill_run.h"
 #include "tumbler/coupling/app/signal_commands.h"
 #include "tumbler/coupling/case/case_parameters.h"
 
 int main(int argc, char** argv) {
+#ifdef TUMBLER_WITH_DEAL_II
   // MPI (and p4est) for the liner model; `mpirun -np N tumbler liner case.prm` splits the liner.
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+#endif
   CLI::App app{"Tumbler: mill charge (DEM) and liner simulator"};
   app.require_subcommand(1);
   std::string case_file;
@@ -31,6 +38,7 @@ int main(int argc, char** argv) {
                                    "Print every parameter with its default, range and meaning");
   auto* show_default =
       app.add_subcommand("print-default-case", "Print the embedded default case file");
+#ifdef TUMBLER_WITH_DEAL_II
   auto* mesh = app.add_subcommand("mesh",
                                   "Build the liner's hexahedral volume mesh; write it and its "
                                   "surface as VTU; print counts and quality");
@@ -40,6 +48,7 @@ int main(int argc, char** argv) {
       "Solve the rubber liner alone under the case's Liner load (static or dynamic, no particles)");
   liner->add_option("case", case_file, "Case file (.prm); without one, the embedded default");
   liner->add_flag("--quiet", quiet, "Print nothing");
+#endif
 
   namespace commands = tumbler::coupling::app;
   commands::SignalCommand signal;
@@ -121,12 +130,17 @@ int main(int argc, char** argv) {
       return 0;
     }
     const cases::Case c = cases::read_case(case_file);
-    if (*mesh)
+#ifdef TUMBLER_WITH_DEAL_II
+    if (*mesh) {
       commands::run_mesh_command(c, true);
-    else if (*liner)
+      return 0;
+    }
+    if (*liner) {
       commands::run_liner(c, !quiet);
-    else
-      commands::run_mill(c, !quiet);
+      return 0;
+    }
+#endif
+    commands::run_mill(c, !quiet);
     return 0;
   } catch (const cases::CaseInputError& e) {
     std::fprintf(stderr, "tumbler: bad case: %s\n", e.what());

@@ -1,8 +1,10 @@
 #include "tumbler/coupling/app/mill_run.h"
 
 #include <fmt/format.h>
-#include <mpi.h>
 #include <unistd.h>
+#ifdef TUMBLER_WITH_DEAL_II
+#include <mpi.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -32,7 +34,7 @@
 #include "tumbler/meshes/angle_convention.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/explicit/explicit_liner_measures.h"
-#include "tumbler/structure/liner_model.h"
+#include "tumbler/structure/liner_types.h"
 
 #ifndef TUMBLER_VERSION
 #define TUMBLER_VERSION "0"
@@ -60,9 +62,12 @@ cases::CaseInputError case_input_error(const cases::Case& c, const cases::CaseEr
                                ": " + e.parameter() + ": " + e.what());
 }
 
+/// The processes of the run: MPI's where deal.II's liner model brought it in, else one.
 int mpi_rank_count() {
   int size = 1;
+#ifdef TUMBLER_WITH_DEAL_II
   MPI_Comm_size(MPI_COMM_WORLD, &size);
+#endif
   return size;
 }
 
@@ -133,7 +138,7 @@ class MillRun {
   std::unique_ptr<io::ResultFile> result_;
   std::optional<io::SeriesStream> series_;
   Clock::time_point last_streamed_;
-  std::optional<io::RunFrames> frames_;
+  std::unique_ptr<io::RunFrames> frames_;  ///< null when the case asks for none
   std::optional<analysis::PowerRecord> power_;
   std::optional<analysis::ChargeFieldAverage> field_;
   std::optional<analysis::EnergyLedger> ledger_;
@@ -158,6 +163,10 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
         ": Coupling/Liner: a coupled run uses one MPI rank (the charge is not "
         "distributed); run it without mpirun");
   try {
+    if (c.run.frame_interval > 0 && !io::frames_available())
+      throw cases::CaseError("Output/Frame interval",
+                             "this build writes no ParaView frames (it has no VTK or deal.II); "
+                             "allowed: 0");
     build_model();
   } catch (const cases::CaseError& e) {
     throw case_input_error(c, e);
@@ -268,7 +277,8 @@ RunSummary MillRun::run() {
       *result_, c_, TUMBLER_VERSION,
       {cuda ? "cuda" : "cpu", cuda ? charge::cuda_device_name() : "cpu", charge::precision_name},
       m_.setup.time_step, m_.setup.position.size(), bool(liner_.coupler));
-  frames_.emplace(dir.string());
+  if (c_.run.frame_interval > 0)
+    frames_ = io::open_frames(dir.string());
   solver_ = charge::make_charge_solver(m_.setup, backend_);
   power_.emplace(c_.mill.full_length / c_.mill.slice_length);
   field_.emplace(c_.mill.profile.liner_radius, c_.mill.slice_length, c_.run.radial_bins,
@@ -458,7 +468,7 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
     if (schedule_->field_sample(sample_))
       field_->add(now);
   }
-  if (schedule_->frame_sample(sample_)) {
+  if (frames_ && schedule_->frame_sample(sample_)) {
     frames_->write_particles(solver_->time(), now);
     write_frame();
   }
@@ -467,8 +477,7 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
 void MillRun::write_frame() {
   if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
     wear_->add(solver_->take_wall_wear());
-    coupler->sync_output_model();
-    frames_->write_deformable_liner(solver_->time(), coupler->output_model(), liner_.wall, *wear_);
+    frames_->write_deformable_liner(solver_->time(), *coupler, liner_.wall, *wear_);
   } else {
     frames_->write_rigid_liner(solver_->time(), m_.walls, solver_->shell_angle());
   }
@@ -539,7 +548,8 @@ void MillRun::write_results(RunSummary& s, double seconds, bool stopped) {
     s.energy_relative_residual.push_back(r.relative_residual);
   s.revolution_power_W = power_->revolution_mean();
   s.resident_memory_bytes = resident_memory_;
-  frames_->write_collections();
+  if (frames_)
+    frames_->write_collections();
 }
 
 void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {

@@ -1,7 +1,5 @@
 #include "tumbler/coupling/exchange/liner_coupler.h"
 
-#include <mpi.h>
-
 #include <algorithm>
 #include <chrono>
 
@@ -9,7 +7,6 @@
 #include "tumbler/coupling/case/liner_mesh.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/explicit/explicit_liner_measures.h"
-#include "tumbler/structure/liner_model.h"
 
 namespace tumbler::coupling::exchange {
 namespace {
@@ -64,8 +61,6 @@ LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh
         "(Mill/Axial boundary = periodic): the charge's end walls hold the balls in");
   case_.structure.options.axial = options.axial;
   try {
-    model_ = std::make_unique<structure::LinerModel>(mesh_, c.structure.materials, options,
-                                                     MPI_COMM_WORLD);
     liner_ = std::make_unique<structure::ExplicitLiner>(mesh_, c.structure.materials, options,
                                                         liner_backend(c));
   } catch (const std::invalid_argument& e) {
@@ -99,16 +94,6 @@ ExchangePlan LinerCoupler::plan_exchange(const cases::MillModel& model) const {
   return exchange::plan_exchange(case_, model, *liner_);
 }
 
-void LinerCoupler::sync_output_model() {
-  model_->set_stress_maxima(measures_->cell_max_von_mises(), measures_->cell_max_abs_pressure());
-  if (liner_->state_revision() == synced_revision_)
-    return;
-  model_->set_state(liner_->displacements(), liner_->velocities());
-  model_->set_frame(liner_->frame());
-  model_->set_surface_forces(liner_->surface_forces());
-  synced_revision_ = liner_->state_revision();
-}
-
 void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {
   plan_ = plan;
   mm.setup.time_step = plan.charge_time_step;
@@ -118,10 +103,6 @@ void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {
   // step's closed form (LinerModel::scale_contact_surface_mass), so dt_s is asked for as it is.
   added_mass_ =
       plan.adds_mass() ? liner_->scale_contact_surface_mass(plan.structure_time_step, k, c) : 0.0;
-  // The deal.II model carries the same masses: its reactions and static solves see the body
-  // forces the steps do.
-  if (plan.adds_mass())
-    model_->scale_contact_surface_mass(plan.structure_time_step, k, c);
   stable_time_step_ = case_.structure.options.time_step_safety * liner_->critical_time_step(k, c);
   liner_->set_time_step(plan.structure_time_step, k, c);
   const std::size_t liner_vertices = wall_.vertex_count();

@@ -4,7 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "tumbler/coupling/exchange/liner_output_model.h"
 #include "tumbler/coupling/io/vtk_output.h"
 #include "tumbler/structure/liner_model.h"
 
@@ -20,9 +25,26 @@ std::vector<std::array<int, 3>> triangle_list(const meshes::SurfaceMesh& s) {
   return tris;
 }
 
-}  // namespace
+/// The frames as VTK XML files and .pvd collections, the deformable liner's volume from the
+/// deal.II model that mirrors the explicit liner.
+class VtkFrames final : public RunFrames {
+ public:
+  explicit VtkFrames(std::string directory) : directory_(std::move(directory)) {}
+  void write_particles(double time, const charge::ParticleSnapshot& particles) override;
+  void write_rigid_liner(double time, const meshes::SurfaceMesh& walls, double a) override;
+  void write_deformable_liner(double time,
+                              const exchange::LinerCoupler& coupler,
+                              const meshes::SurfaceMesh& wall,
+                              const analysis::WearTotals& wear) override;
+  void write_collections() const override;
 
-void RunFrames::write_particles(double time, const charge::ParticleSnapshot& p) {
+ private:
+  std::string directory_;
+  std::unique_ptr<exchange::LinerOutputModel> liner_model_;
+  std::vector<std::pair<double, std::string>> particle_frames_, liner_frames_, surface_frames_;
+};
+
+void VtkFrames::write_particles(double time, const charge::ParticleSnapshot& p) {
   ParticleFrame f;
   for (std::size_t k = 0; k < p.position.size(); ++k) {
     f.position.push_back({p.position[k].x, p.position[k].y, p.position[k].z});
@@ -36,7 +58,7 @@ void RunFrames::write_particles(double time, const charge::ParticleSnapshot& p) 
   particle_frames_.emplace_back(time, name);
 }
 
-void RunFrames::write_rigid_liner(double time, const meshes::SurfaceMesh& walls, double a) {
+void VtkFrames::write_rigid_liner(double time, const meshes::SurfaceMesh& walls, double a) {
   std::vector<std::array<double, 3>> verts;
   for (const auto& v : walls.vertices)
     verts.push_back(
@@ -48,10 +70,14 @@ void RunFrames::write_rigid_liner(double time, const meshes::SurfaceMesh& walls,
   liner_frames_.emplace_back(time, name);
 }
 
-void RunFrames::write_deformable_liner(double time,
-                                       const structure::LinerModel& model,
+void VtkFrames::write_deformable_liner(double time,
+                                       const exchange::LinerCoupler& coupler,
                                        const meshes::SurfaceMesh& wall,
                                        const analysis::WearTotals& wear) {
+  if (!liner_model_)
+    liner_model_ = std::make_unique<exchange::LinerOutputModel>(coupler);
+  liner_model_->sync();
+  const structure::LinerModel& model = liner_model_->model();
   const unsigned index = unsigned(liner_frames_.size());
   const fs::path frames = fs::path(directory_) / "liner_frames";
   fs::create_directories(frames);
@@ -94,13 +120,23 @@ void RunFrames::write_deformable_liner(double time,
   surface_frames_.emplace_back(time, surface);
 }
 
-void RunFrames::write_collections() const {
+void VtkFrames::write_collections() const {
   if (particle_frames_.empty())
     return;
   write_pvd((fs::path(directory_) / "particles.pvd").string(), particle_frames_);
   write_pvd((fs::path(directory_) / "liner.pvd").string(), liner_frames_);
   if (!surface_frames_.empty())
     write_pvd((fs::path(directory_) / "liner_surface.pvd").string(), surface_frames_);
+}
+
+}  // namespace
+
+bool frames_available() {
+  return true;
+}
+
+std::unique_ptr<RunFrames> open_frames(const std::string& directory) {
+  return std::make_unique<VtkFrames>(directory);
 }
 
 }  // namespace tumbler::coupling::io

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "tumbler/coupling/io/series_stream.h"
-#include "tumbler/structure/liner_model.h"
+#include "tumbler/structure/liner_types.h"
 
 namespace tumbler::coupling::io {
 namespace {

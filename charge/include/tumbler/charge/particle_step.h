@@ -584,28 +584,37 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
   }
 }
 
-// A step's forces come in two passes over the slots, the pairs first, then the walls and what
-// the pairs with lower slots stored: a pass needs the registers of its own work alone (on the
-// GPU the wall contacts' candidates would otherwise weigh on every pair's thread), and the sums
-// keep one order, gravity, own pairs, walls, lower pairs, whatever the backend.
+// A step's forces sum, whatever the backend, in one order: gravity, slot i's own pairs, its wall
+// contacts, then the reactions its pairs with lower slots stored for it, in entry order. The
+// reactions need every slot's pairs done, so a step takes two passes over the slots. The CPU
+// takes the walls in the first pass, where the particle's data are at hand (in the second the
+// steady pilot slice ran 6-11% slower on one thread); the GPU in the second, so that the pairs'
+// kernel needs the registers of the pairs alone (the wall contacts' candidates would otherwise
+// weigh on every pair's thread).
 
-/// First pass: gravity and slot i's own pairs (partners j > i), stored in force[i], torque[i].
-TUMBLER_HD_INLINE void compute_pair_forces(int i,
-                                           const ParticleView& p,
-                                           const CellGridView& g,
-                                           const StepParameters& s,
-                                           const NeighbourListView& particle_list,
-                                           const PairReactionView& reaction,
-                                           const CollisionSpectrumView& spectrum) {
+/// First pass: gravity and slot i's own pairs (partners j > i), and its wall contacts where
+/// `with_walls`; stored in force[i], torque[i].
+TUMBLER_HD_INLINE void compute_own_forces(int i,
+                                          const ParticleView& p,
+                                          const CellGridView& g,
+                                          const TriangleWallView& w,
+                                          const StepParameters& s,
+                                          const NeighbourListView& particle_list,
+                                          const PairReactionView& reaction,
+                                          const NeighbourListView& wall_list,
+                                          const CollisionSpectrumView& spectrum,
+                                          bool with_walls) {
   Vec3 force = p.mass[i] * s.gravity;
   Vec3 torque{0, 0, 0};
   particle_particle_forces(i, p, g, s, particle_list, reaction, spectrum, force, torque);
+  if (with_walls)
+    particle_wall_forces(i, p, w, s, wall_list, spectrum, force, torque);
   p.force[i] = force;
   p.torque[i] = torque;
 }
 
-/// Second pass, after every slot's first: adds slot i's wall contacts and the reactions of its
-/// pairs with lower slots to force[i], torque[i].
+/// Second pass, after every slot's first: adds slot i's wall contacts where `with_walls`, then the
+/// reactions of its pairs with lower slots, to force[i], torque[i].
 TUMBLER_HD_INLINE void complete_particle_forces(int i,
                                                 const ParticleView& p,
                                                 const TriangleWallView& w,
@@ -613,10 +622,14 @@ TUMBLER_HD_INLINE void complete_particle_forces(int i,
                                                 const NeighbourListView& particle_list,
                                                 const PairReactionView& reaction,
                                                 const NeighbourListView& wall_list,
-                                                const CollisionSpectrumView& spectrum) {
+                                                const CollisionSpectrumView& spectrum,
+                                                bool with_walls) {
+  if (!with_walls && reaction.incoming_start[i] == reaction.incoming_start[i + 1])
+    return;
   Vec3 force = p.force[i];
   Vec3 torque = p.torque[i];
-  particle_wall_forces(i, p, w, s, wall_list, spectrum, force, torque);
+  if (with_walls)
+    particle_wall_forces(i, p, w, s, wall_list, spectrum, force, torque);
   gather_pair_reactions(i, reaction, particle_list.active, force, torque);
   p.force[i] = force;
   p.torque[i] = torque;

@@ -15,10 +15,10 @@
 /// (exchange_plan.h); m = 1 always: holding a contact force over several structure steps let
 /// the surface nodes' contact mode grow until cells inverted.
 ///
-/// The liner's two models: the explicit liner (structure/explicit, no deal.II) takes the steps,
-/// and its measures (ExplicitLinerMeasures) serve the sensors and stresses; the deal.II model
-/// (LinerModel) writes the liner's frames and takes the explicit liner's state and stress maxima
-/// when it does (sync_output_model).
+/// The liner is the explicit one (structure/explicit, no deal.II): it takes the steps, and its
+/// measures (ExplicitLinerMeasures) serve the sensors and stresses. The deal.II model of the same
+/// liner, for its frames and static solves, mirrors it where deal.II is built
+/// (liner_output_model.h).
 ///
 /// Axial treatment: a periodic charge slice meets a plane-strain liner slice (u_z = 0 on both
 /// axial faces, a slice of a long liner loaded alike along the axis); a charge between end walls
@@ -36,7 +36,6 @@
 #include "tumbler/meshes/surface_mesh.h"
 
 namespace tumbler::structure {
-class LinerModel;
 class ExplicitLiner;
 class ExplicitLinerMeasures;
 }  // namespace tumbler::structure
@@ -88,6 +87,8 @@ class LinerCoupler {
   double added_mass() const { return added_mass_; }  ///< on the contact surface [kg]
   /// How the liner's axial faces are held (Structure/Axial constraint, automatic resolved).
   structure::AxialConstraint axial_constraint() const { return case_.structure.options.axial; }
+  /// The case the liner was built from, its axial constraint resolved.
+  const cases::Case& liner_case() const { return case_; }
   std::uint64_t dof_count() const;
   std::uint64_t cell_count() const;
 
@@ -106,21 +107,11 @@ class LinerCoupler {
   /// The explicit liner's measures: lifter sensors, probes, stresses, the step margin.
   structure::ExplicitLinerMeasures& measures() { return *measures_; }
   const structure::ExplicitLinerMeasures& measures() const { return *measures_; }
-  /// The deal.II model of the same liner, for output and static solves: its state is the explicit
-  /// liner's as of the last sync_output_model().
-  structure::LinerModel& output_model() { return *model_; }
-  const structure::LinerModel& output_model() const { return *model_; }
-  /// Gives output_model() the explicit liner's current displacement, velocity, frame and surface
-  /// forces (nothing when it has them already) and the measures' stress maxima. Call before
-  /// writing the liner's frame.
-  void sync_output_model();
 
  private:
   meshes::HexMesh mesh_;
-  std::unique_ptr<structure::LinerModel> model_;
   std::unique_ptr<structure::ExplicitLiner> liner_;
   std::unique_ptr<structure::ExplicitLinerMeasures> measures_;
-  std::uint64_t synced_revision_ = 0;  ///< the explicit liner's state revision at the last sync
   meshes::SurfaceMesh wall_;
   cases::Case case_;
   ExchangePlan plan_;

@@ -4,40 +4,46 @@
 /// .vtp, or the deformable liner's volume .pvtu and deformed contact surface .vtp with its wear
 /// so far), and the .pvd collections that tie them to the simulated time.
 
+#include <memory>
 #include <string>
-#include <utility>
-#include <vector>
 
 #include "tumbler/charge/charge_solver.h"
 #include "tumbler/coupling/analysis/wear_totals.h"
 #include "tumbler/meshes/surface_mesh.h"
 
-namespace tumbler::structure {
-class LinerModel;
+namespace tumbler::coupling::exchange {
+class LinerCoupler;
 }
 
 namespace tumbler::coupling::io {
 
+/// A run's frames, written as the run goes.
 class RunFrames {
  public:
-  explicit RunFrames(std::string directory) : directory_(std::move(directory)) {}
+  virtual ~RunFrames() = default;
 
   /// The particles at `time`.
-  void write_particles(double time, const charge::ParticleSnapshot& particles);
+  virtual void write_particles(double time, const charge::ParticleSnapshot& particles) = 0;
   /// The rigid liner's wall (shell frame) turned by the shell angle [rad].
-  void write_rigid_liner(double time, const meshes::SurfaceMesh& walls, double shell_angle);
-  /// The deformable liner: its volume and its deformed contact surface `wall` (reference
+  virtual void write_rigid_liner(double time,
+                                 const meshes::SurfaceMesh& walls,
+                                 double shell_angle) = 0;
+  /// The deformable liner of `coupler`: its volume (the deal.II model mirroring the explicit
+  /// liner, built at the first frame) and its deformed contact surface `wall` (reference
   /// configuration) with the displacement and the wear so far on each triangle.
-  void write_deformable_liner(double time,
-                              const structure::LinerModel& model,
-                              const meshes::SurfaceMesh& wall,
-                              const analysis::WearTotals& wear);
+  virtual void write_deformable_liner(double time,
+                                      const exchange::LinerCoupler& coupler,
+                                      const meshes::SurfaceMesh& wall,
+                                      const analysis::WearTotals& wear) = 0;
   /// The .pvd collections of the frames written (none when there were none).
-  void write_collections() const;
-
- private:
-  std::string directory_;
-  std::vector<std::pair<double, std::string>> particle_frames_, liner_frames_, surface_frames_;
+  virtual void write_collections() const = 0;
 };
+
+/// Whether this build writes ParaView frames: where VTK and deal.II are; the lean build writes
+/// none (a case that asks for them is refused before its run).
+bool frames_available();
+
+/// The frames of a run into `directory`; null where frames_available() is false.
+std::unique_ptr<RunFrames> open_frames(const std::string& directory);
 
 }  // namespace tumbler::coupling::io
