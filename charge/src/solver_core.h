@@ -259,6 +259,164 @@ class SolverCore final : public ChargeSolver {
     return s;
   }
 
+  ChargeState save_state() const override {
+    ChargeState st;
+    st.time = time_;
+    st.shell_angle = angle_;
+    st.shell_omega = omega_;
+    st.steps = stats_.steps;
+    st.list_builds = stats_.list_builds;
+    st.particle_list_entries = stats_.particle_list_entries;
+    st.wall_list_entries = stats_.wall_list_entries;
+    st.steps_since_torque = steps_since_torque_;
+    st.moved_half_skin = Exec::read(flag_.data());
+    st.walls_moved_half_skin = lists_stale_;
+    st.wall_bins_stale = wall_bins_stale_;
+    p_.position.download(st.position);
+    p_.velocity.download(st.velocity);
+    p_.spin.download(st.spin);
+    p_.force.download(st.force);
+    p_.torque.download(st.torque);
+    p_.position_at_build.download(st.position_at_build);
+    p_.shell_position_at_build.download(st.shell_position_at_build);
+    p_.radius.download(st.radius);
+    p_.mass.download(st.mass);
+    p_.inertia.download(st.inertia);
+    p_.wall_torque.download(st.wall_torque);
+    p_.material.download(st.material);
+    p_.id.download(st.id);
+    save_list(particle_list_, st.particle_list);
+    save_list(wall_list_, st.wall_list);
+    st.wall_vertex = host_vertex_;
+    vertex_velocity_.download(st.wall_vertex_velocity);
+    st.wall_vertex_at_build = host_vertex_at_build_;
+    st.wall_vertex_at_bins = host_vertex_at_bins_;
+    if (setup_.record_vertex_impulse) {
+      corner_impulse_.download(st.corner_impulse);
+      vertex_impulse_.download(st.vertex_impulse);
+    }
+    if (setup_.record_wall_wear)
+      wear_.download(st.wear);
+    spectrum_energy_.download(st.spectrum_energy);
+    spectrum_count_.download(st.spectrum_count);
+    useful_energy_.download(st.useful_energy);
+    useful_count_.download(st.useful_count);
+    return st;
+  }
+
+  static void save_list(const ListBuffers<Exec>& list, NeighbourListState& out) {
+    list.offset.download(out.offset);
+    list.partner.download(out.partner);
+    list.active.download(out.active);
+    list.history.download(out.history);
+  }
+
+  void restore_state(const ChargeState& st) override {
+    check_state_fits(st);
+    time_ = st.time;
+    set_angle(st.shell_angle);
+    set_shell_omega(st.shell_omega);
+    stats_.steps = st.steps;
+    stats_.list_builds = st.list_builds;
+    stats_.particle_list_entries = st.particle_list_entries;
+    stats_.wall_list_entries = st.wall_list_entries;
+    steps_since_torque_ = st.steps_since_torque;
+    Exec::write(flag_.data(), st.moved_half_skin);
+    lists_stale_ = st.walls_moved_half_skin;
+    p_.position.upload(st.position);
+    p_.velocity.upload(st.velocity);
+    p_.spin.upload(st.spin);
+    p_.force.upload(st.force);
+    p_.torque.upload(st.torque);
+    p_.position_at_build.upload(st.position_at_build);
+    p_.shell_position_at_build.upload(st.shell_position_at_build);
+    p_.radius.upload(st.radius);
+    p_.mass.upload(st.mass);
+    p_.inertia.upload(st.inertia);
+    p_.wall_torque.upload(st.wall_torque);
+    p_.material.upload(st.material);
+    p_.id.upload(st.id);
+    // The bins as they were built (from the walls then), then the walls as they are now.
+    host_vertex_ = st.wall_vertex_at_bins;
+    build_wall_bins();
+    host_vertex_ = st.wall_vertex;
+    vertex_.upload(st.wall_vertex);
+    vertex_velocity_.upload(st.wall_vertex_velocity);
+    walls_.vertex = vertex_.data();
+    walls_.vertex_velocity = vertex_velocity_.data();
+    host_vertex_at_build_ = st.wall_vertex_at_build;
+    wall_bins_stale_ = st.wall_bins_stale;
+    restore_list(particle_list_, st.particle_list);
+    restore_list(wall_list_, st.wall_list);
+    // What the lists imply (the partners' index, the corners' vertices), then the sums so far.
+    index_pair_partners(int(st.particle_list_entries));
+    if (setup_.record_vertex_impulse) {
+      map_corners_to_vertices(int(st.wall_list_entries));
+      corner_impulse_.upload(st.corner_impulse);
+      vertex_impulse_.upload(st.vertex_impulse);
+      walls_.corner_impulse = corner_impulse_.data();
+    }
+    if (setup_.record_wall_wear) {
+      wear_.upload(st.wear);
+      walls_.wear = wear_.data();
+    }
+    spectrum_energy_.upload(st.spectrum_energy);
+    spectrum_count_.upload(st.spectrum_count);
+    useful_energy_.upload(st.useful_energy);
+    useful_count_.upload(st.useful_count);
+    setup_spectrum_view();
+  }
+
+  static void restore_list(ListBuffers<Exec>& list, const NeighbourListState& in) {
+    list.offset.upload(in.offset);
+    list.partner.upload(in.partner);
+    list.active.upload(in.active);
+    list.history.upload(in.history);
+  }
+
+  /// Throws std::invalid_argument naming the first part of `st` that does not fit this solver.
+  void check_state_fits(const ChargeState& st) const {
+    auto need = [](bool ok, const std::string& what) {
+      if (!ok)
+        throw std::invalid_argument("charge state: " + what + " does not fit this solver's setup");
+    };
+    const std::size_t n = std::size_t(n_);
+    for (const auto* v : {&st.position, &st.velocity, &st.spin, &st.force, &st.torque,
+                          &st.position_at_build, &st.shell_position_at_build})
+      need(v->size() == n, "a particle array's length (" + std::to_string(v->size()) + " for " +
+                               std::to_string(n) + " particles)");
+    for (const auto* v : {&st.radius, &st.mass, &st.inertia, &st.wall_torque})
+      need(v->size() == n, "a particle array's length");
+    need(st.material.size() == n && st.id.size() == n, "the materials or ids");
+    const std::size_t nv = std::size_t(wall_vertex_count_);
+    for (const auto* v : {&st.wall_vertex, &st.wall_vertex_velocity, &st.wall_vertex_at_build,
+                          &st.wall_vertex_at_bins})
+      need(v->size() == nv, "the wall vertex count");
+    auto list_fits = [&](const NeighbourListState& l, std::int64_t entries, const char* name) {
+      const std::size_t e = std::size_t(std::max<std::int64_t>(entries, 1));
+      need(l.offset.size() == n + 1 && l.partner.size() >= e && l.active.size() >= e &&
+               l.history.size() >= e && std::int64_t(l.offset.back()) == entries,
+           std::string("the ") + name + " list");
+    };
+    list_fits(st.particle_list, st.particle_list_entries, "particle");
+    list_fits(st.wall_list, st.wall_list_entries, "wall");
+    need(st.corner_impulse.size() ==
+                 (setup_.record_vertex_impulse
+                      ? std::size_t(std::max<std::int64_t>(3 * st.wall_list_entries, 1))
+                      : 0) &&
+             st.vertex_impulse.size() == (setup_.record_vertex_impulse ? nv : 0),
+         "the vertex impulses (recorded or not)");
+    need(st.wear.size() == (setup_.record_wall_wear
+                                ? std::size_t(wall_wear_quantity_count) * wall_triangle_count_
+                                : 0),
+         "the wear (recorded or not)");
+    need(st.spectrum_energy.size() == spectrum_energy_.size() &&
+             st.spectrum_count.size() == spectrum_count_.size() &&
+             st.useful_energy.size() == useful_energy_.size() &&
+             st.useful_count.size() == useful_count_.size(),
+         "the collision spectra's bins");
+  }
+
   // ---------------------------------------------------------------- setup
   static void validate(const ChargeSetup& s) {
     const std::size_t n = s.position.size();
@@ -452,6 +610,12 @@ class SolverCore final : public ChargeSolver {
         std::vector<unsigned long long>(std::size_t(types) * 2 * s.spectrum_bins, 0));
     useful_energy_.upload(std::vector<double>(types, 0.0));
     useful_count_.upload(std::vector<unsigned long long>(types, 0));
+    setup_spectrum_view();
+  }
+
+  /// The spectra's view of their buffers.
+  void setup_spectrum_view() {
+    const ChargeSetup& s = setup_;
     spectrum_ = CollisionSpectrumView{spectrum_energy_.data(),
                                       spectrum_count_.data(),
                                       useful_energy_.data(),

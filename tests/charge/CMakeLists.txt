@@ -10,6 +10,7 @@ add_executable(test_charge
   test_one_sided_wall.cc
   test_steady_state.cc
   test_periodic_grid.cc
+  test_checkpoint.cc
 )
 target_link_libraries(test_charge PRIVATE tumbler_charge GTest::gtest_main)
 target_include_directories(test_charge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,7 +12,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "charge_test_support.h"
@@ -20,55 +19,6 @@
 
 namespace tumbler::charge::test {
 namespace {
-
-ChargeSetup drum_case() {
-  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5, 1e8, 1e5, 0.05,
-                                     RollingResistanceModel::constant_torque);
-  const double R = 0.15, L = 0.06;
-  s.time_step = 2e-5;
-  s.skin = 0.001;
-  s.periodic_z = true;
-  s.domain_min = Vec3{real(-R), real(-R), 0};
-  s.domain_max = Vec3{real(R), real(R), real(L)};
-  // A 48-sided drum extruded over the periodic length.
-  const int sides = 48;
-  for (int k = 0; k < sides; ++k) {
-    const double a = 2 * M_PI * k / sides;
-    for (double z : {0.0, L})
-      s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
-  }
-  for (int k = 0; k < sides; ++k) {
-    const int a0 = 2 * k, a1 = 2 * k + 1, b0 = 2 * ((k + 1) % sides), b1 = b0 + 1;
-    for (int v : {a0, b0, b1, a0, b1, a1})
-      s.wall_triangle.push_back(v);
-    s.wall_triangle_material.push_back(1);
-    s.wall_triangle_material.push_back(1);
-  }
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(0, 1);
-  int placed = 0;
-  for (int k = 0; placed < 2000 && k < 100000; ++k) {
-    const double x = -0.12 + 0.24 * u(rng), y = -0.12 + 0.24 * u(rng), z = L * u(rng);
-    if (x * x + y * y > 0.12 * 0.12)
-      continue;
-    bool clash = false;
-    for (int j = 0; j < placed && !clash; ++j) {
-      Vec3 d = s.position[j] - Vec3{real(x), real(y), real(z)};
-      if (d.z > L / 2)
-        d.z -= L;
-      if (d.z < -L / 2)
-        d.z += L;
-      clash = norm(d) < 0.0085;
-    }
-    if (clash)
-      continue;
-    add_particle(s, Vec3{real(x), real(y), real(z)},
-                 Vec3{real(u(rng) - 0.5), real(u(rng) - 0.5), real(u(rng) - 0.5)},
-                 real(0.0025 + 0.0015 * u(rng)));
-    ++placed;
-  }
-  return s;
-}
 
 TEST(BackendParityGpu, CpuAndCudaTrajectoriesAgree) {
   if (!cuda_device_available())

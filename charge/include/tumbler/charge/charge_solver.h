@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tumbler/charge/charge_state.h"
 #include "tumbler/charge/contact_model.h"
 #include "tumbler/charge/step_view.h"
 #include "tumbler/charge/vec3.h"
@@ -105,7 +106,7 @@ struct CollisionSpectrum {
 /// each triangle with what was dissipated on it. The per-impact quantities are credited once,
 /// when a collision begins: an accepted contact whose history was not active after the
 /// hand-over, so a glide across an edge is not a new impact. With m the particle's mass,
-/// v = |v_rel| and v_n clamped at 0 (as ContactHistory::impact_speed), alpha is the impact
+/// v = |v_rel| and v_n clamped at 0, alpha is the impact
 /// angle to the surface plane, sin alpha = v_n / v, and w(alpha) = (alpha/alpha0)
 /// exp(1 - alpha/alpha0) a ductile-erosion weight: 1 at alpha0 (wear_peak_impact_angle_deg),
 /// 0 at grazing incidence, 0.186 at normal incidence for alpha0 = 22 deg.
@@ -217,6 +218,13 @@ class ChargeSolver {
   /// two rates are compared only at the same packing.
   virtual ContactCounts contact_counts() const = 0;
   virtual Backend backend() const = 0;
+
+  /// The whole state between two steps (charge_state.h), copied to the host.
+  virtual ChargeState save_state() const = 0;
+  /// Continues from a saved state. The solver must have been built from the same setup (the
+  /// same particles, walls and recordings); a state that does not fit it throws
+  /// std::invalid_argument naming what differs.
+  virtual void restore_state(const ChargeState& state) = 0;
 };
 
 /// Builds a solver on the chosen backend; throws std::invalid_argument on a bad setup and
