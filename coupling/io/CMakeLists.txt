@@ -17,7 +17,7 @@ add_library(tumbler_io STATIC
 target_include_directories(tumbler_io PUBLIC include)
 target_link_libraries(tumbler_io PUBLIC tumbler_analysis tumbler_exchange fmt::fmt)
 if(TUMBLER_LEAN)
-  find_package(HDF5 REQUIRED COMPONENTS C)
+  find_package(HDF5 REQUIRED COMPONENTS C)  # found already (coupling/CMakeLists.txt)
   target_sources(tumbler_io PRIVATE src/frames_unavailable.cc)
   target_link_libraries(tumbler_io PUBLIC HDF5::HDF5)
 else()

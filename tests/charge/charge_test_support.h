@@ -86,18 +86,12 @@ inline double sphere_mass(double r, double rho = 7800) {
   return 4.0 / 3.0 * M_PI * r * r * r * rho;
 }
 
-/// 2000 mixed-size balls (2.5-4 mm) heaped at random in a 48-sided drum of radius 0.15 m,
-/// periodic over 0.06 m, with friction and rolling resistance: a short, chaotic granular flow.
-inline ChargeSetup drum_case() {
-  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5, 1e8, 1e5, 0.05,
-                                     RollingResistanceModel::constant_torque);
-  const double R = 0.15, L = 0.06;
-  s.time_step = 2e-5;
-  s.skin = 0.001;
+/// A 48-sided drum of radius R (wall material 1) extruded over the periodic length L, and the
+/// periodic domain around it.
+inline void add_drum_walls(ChargeSetup& s, double R, double L) {
   s.periodic_z = true;
   s.domain_min = Vec3{real(-R), real(-R), 0};
   s.domain_max = Vec3{real(R), real(R), real(L)};
-  // A 48-sided drum extruded over the periodic length.
   const int sides = 48;
   for (int k = 0; k < sides; ++k) {
     const double a = 2 * M_PI * k / sides;
@@ -111,6 +105,17 @@ inline ChargeSetup drum_case() {
     s.wall_triangle_material.push_back(1);
     s.wall_triangle_material.push_back(1);
   }
+}
+
+/// 2000 mixed-size balls (2.5-4 mm) heaped at random in a 48-sided drum of radius 0.15 m,
+/// periodic over 0.06 m, with friction and rolling resistance: a short, chaotic granular flow.
+inline ChargeSetup drum_case() {
+  ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5, 1e8, 1e5, 0.05,
+                                     RollingResistanceModel::constant_torque);
+  const double R = 0.15, L = 0.06;
+  s.time_step = 2e-5;
+  s.skin = 0.001;
+  add_drum_walls(s, R, L);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   int placed = 0;

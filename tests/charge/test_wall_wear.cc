@@ -239,29 +239,14 @@ TEST(WallWear, TakeZeroesTheAccumulators) {
 }
 
 /// About 200 balls thrown about a turning 48-sided drum, with friction and rolling resistance.
-ChargeSetup drum_case() {
+ChargeSetup wear_drum_case() {
   ChargeSetup s = two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.5, 1e8, 1e5, 0.05,
                                      RollingResistanceModel::constant_torque);
   const double R = 0.15, L = 0.06;
   s.time_step = 2e-5;
   s.skin = 0.001;
   s.record_wall_wear = true;
-  s.periodic_z = true;
-  s.domain_min = Vec3{real(-R), real(-R), 0};
-  s.domain_max = Vec3{real(R), real(R), real(L)};
-  const int sides = 48;
-  for (int k = 0; k < sides; ++k) {
-    const double a = 2 * M_PI * k / sides;
-    for (double z : {0.0, L})
-      s.wall_vertex.push_back(Vec3{real(R * std::cos(a)), real(R * std::sin(a)), real(z)});
-  }
-  for (int k = 0; k < sides; ++k) {
-    const int a0 = 2 * k, a1 = 2 * k + 1, b0 = 2 * ((k + 1) % sides), b1 = b0 + 1;
-    for (int v : {a0, b0, b1, a0, b1, a1})
-      s.wall_triangle.push_back(v);
-    s.wall_triangle_material.push_back(1);
-    s.wall_triangle_material.push_back(1);
-  }
+  add_drum_walls(s, R, L);
   // In a ring near the shell, with speeds of about 1 m/s, so most reach it in 2000 steps.
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
@@ -290,7 +275,7 @@ ChargeSetup drum_case() {
 TEST(WallWearGpu, CpuAndCudaTotalsAgree) {
   if (!cuda_device_available())
     GTEST_SKIP() << "no CUDA device: the parity test runs on a CUDA host";
-  const ChargeSetup s = drum_case();
+  const ChargeSetup s = wear_drum_case();
   auto cpu = make_charge_solver(s, Backend::cpu);
   auto gpu = make_charge_solver(s, Backend::cuda);
   for (auto* solver : {cpu.get(), gpu.get()}) {
