@@ -107,6 +107,21 @@ inline void add_drum_walls(ChargeSetup& s, double R, double L) {
   }
 }
 
+/// Whether a ball placed at x would overlap one already in `s`: centres closer than 8.5 mm (two of
+/// the drums' largest balls), z taken periodic over L.
+inline bool clashes_in_drum(const ChargeSetup& s, Vec3 x, double L) {
+  for (const Vec3& p : s.position) {
+    Vec3 d = p - x;
+    if (d.z > L / 2)
+      d.z -= L;
+    if (d.z < -L / 2)
+      d.z += L;
+    if (norm(d) < 0.0085)
+      return true;
+  }
+  return false;
+}
+
 /// 2000 mixed-size balls (2.5-4 mm) heaped at random in a 48-sided drum of radius 0.15 m,
 /// periodic over 0.06 m, with friction and rolling resistance: a short, chaotic granular flow.
 inline ChargeSetup drum_case() {
@@ -123,16 +138,7 @@ inline ChargeSetup drum_case() {
     const double x = -0.12 + 0.24 * u(rng), y = -0.12 + 0.24 * u(rng), z = L * u(rng);
     if (x * x + y * y > 0.12 * 0.12)
       continue;
-    bool clash = false;
-    for (int j = 0; j < placed && !clash; ++j) {
-      Vec3 d = s.position[j] - Vec3{real(x), real(y), real(z)};
-      if (d.z > L / 2)
-        d.z -= L;
-      if (d.z < -L / 2)
-        d.z += L;
-      clash = norm(d) < 0.0085;
-    }
-    if (clash)
+    if (clashes_in_drum(s, Vec3{real(x), real(y), real(z)}, L))
       continue;
     add_particle(s, Vec3{real(x), real(y), real(z)},
                  Vec3{real(u(rng) - 0.5), real(u(rng) - 0.5), real(u(rng) - 0.5)},

@@ -254,16 +254,7 @@ ChargeSetup wear_drum_case() {
   for (int k = 0; placed < 200 && k < 100000; ++k) {
     const double r = 0.11 + 0.03 * u(rng), a = 2 * M_PI * u(rng), z = L * u(rng);
     const Vec3 x{real(r * std::cos(a)), real(r * std::sin(a)), real(z)};
-    bool clash = false;
-    for (int j = 0; j < placed && !clash; ++j) {
-      Vec3 d = s.position[j] - x;
-      if (d.z > L / 2)
-        d.z -= L;
-      if (d.z < -L / 2)
-        d.z += L;
-      clash = norm(d) < 0.0085;
-    }
-    if (clash)
+    if (clashes_in_drum(s, x, L))
       continue;
     add_particle(s, x, Vec3{real(2 * u(rng) - 1), real(2 * u(rng) - 1), real(2 * u(rng) - 1)},
                  real(0.0025 + 0.0015 * u(rng)));

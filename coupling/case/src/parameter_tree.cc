@@ -22,6 +22,11 @@ std::string trim(const std::string& s) {
   return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
 }
 
+/// A line up to its `#`, blanks around it removed.
+std::string without_comment(const std::string& line) {
+  return trim(line.substr(0, line.find('#')));
+}
+
 std::vector<std::string> split(const std::string& s, const std::string& separator) {
   std::vector<std::string> out;
   std::size_t at = 0;
@@ -319,11 +324,7 @@ void ParameterTree::parse(const std::string& text, const std::string& source) {
   for (std::string raw; std::getline(in, raw);) {
     ++line_no;
     const int first_line = line_no;
-    std::string line = raw;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos)
-      line.erase(hash);
-    line = trim(line);
+    std::string line = without_comment(raw);
     // A trailing backslash carries the statement on to the next line.
     while (!line.empty() && line.back() == '\\') {
       line.pop_back();
@@ -331,10 +332,7 @@ void ParameterTree::parse(const std::string& text, const std::string& source) {
       if (!std::getline(in, next))
         break;
       ++line_no;
-      const auto h = next.find('#');
-      if (h != std::string::npos)
-        next.erase(h);
-      line += " " + trim(next);
+      line += " " + without_comment(next);
     }
     if (line.empty())
       continue;
