@@ -10,6 +10,8 @@ add_library(tumbler_charge STATIC
   src/contact_calibration.cc
   src/cpu/cpu_backend.cc
   src/lattice_fill.cc
+  src/sph_fluid.cc
+  src/cpu/cpu_sph_backend.cc
 )
 target_include_directories(tumbler_charge PUBLIC include PRIVATE src)
 target_link_libraries(tumbler_charge PUBLIC tumbler_execution)
@@ -18,7 +20,7 @@ if(TUMBLER_PRECISION STREQUAL "single")
 endif()
 
 if(TUMBLER_HAVE_CUDA)
-  target_sources(tumbler_charge PRIVATE src/cuda/cuda_backend.cu)
+  target_sources(tumbler_charge PRIVATE src/cuda/cuda_backend.cu src/cuda/cuda_sph_backend.cu)
   target_compile_definitions(tumbler_charge PUBLIC TUMBLER_HAVE_CUDA)
   target_link_libraries(tumbler_charge PUBLIC CUDA::cudart)
   target_compile_options(tumbler_charge PRIVATE

@@ -11,6 +11,8 @@ add_executable(test_charge
   test_steady_state.cc
   test_periodic_grid.cc
   test_checkpoint.cc
+  test_sph_laws.cc
+  test_sph_flows.cc
 )
 target_link_libraries(test_charge PRIVATE tumbler_charge GTest::gtest_main)
 target_include_directories(test_charge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -77,6 +78,16 @@ struct CpuExecution {
   template <class F>
   static double sum_of(int n, F f) {
     return sums_of<1>(n, [&](int i) { return Sums<1>{{f(i)}}; }).v[0];
+  }
+
+  /// The largest of f(0) .. f(n-1) (-inf for none).
+  template <class F>
+  static double max_of(int n, F f) {
+    double m = -std::numeric_limits<double>::infinity();
+#pragma omp parallel for reduction(max : m) schedule(static)
+    for (int i = 0; i < n; ++i)
+      m = std::max(m, double(f(i)));
+    return m;
   }
 
   /// Rows of items whose lengths are known only once they are found (neighbour lists), in one

@@ -10,6 +10,7 @@
 #include <thrust/sort.h>
 #include <thrust/transform_reduce.h>
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -133,6 +134,14 @@ struct CudaExecution {
                                     thrust::plus<Sums<K>>());
   }
 
+  /// The largest of f(0) .. f(n-1) (-inf for none).
+  template <class F>
+  static double max_of(int n, F f) {
+    return thrust::transform_reduce(thrust::device, thrust::counting_iterator<int>(0),
+                                    thrust::counting_iterator<int>(n < 0 ? 0 : n), f,
+                                    -std::numeric_limits<double>::infinity(),
+                                    thrust::maximum<double>());
+  }
   static int exclusive_scan(const int* counts, int* offsets, int n) {
     thrust::exclusive_scan(thrust::device, counts, counts + n, offsets);
     int last_offset = 0, last_count = 0;

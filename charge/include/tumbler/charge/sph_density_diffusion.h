@@ -1,0 +1,42 @@
+#pragma once
+/// @file sph_density_diffusion.h
+/// Density diffusion of delta-SPH in Fourtakas' form: the diffusion acts on the density's
+/// departure from the hydrostatic profile, so a column at rest keeps its hydrostatic density
+/// instead of being diffused flat (Fourtakas et al. 2019, Computers & Fluids 190).
+
+#include <cmath>
+
+#include "tumbler/charge/sph_equation_of_state.h"
+
+namespace tumbler::charge {
+
+/// Pair (i, j)'s share of delta h c0 * lap(rho - rho_hydrostatic) at i, by Brookshaw's Laplacian:
+///   2 delta h c0 (m_j / rho_j) [(rho_i - rho_j) - (rho_i^H - rho_j^H)] F_ij r_ij^2 / (r_ij^2 + eta^2)
+/// with F_ij from WendlandKernel::gradient_factor (grad_i W = F_ij r_ij) and eta = 0.1 h.
+/// The hydrostatic density difference is Tait's law at the pair's mean pressure plus and minus
+/// half the hydrostatic pressure difference rho0 g . r_ij: the term then vanishes exactly on
+/// any hydrostatic column and is antisymmetric in i and j. (Fourtakas' own form takes the
+/// difference from zero pressure, which leaves a drift of order g H / c0^2 deep in a column;
+/// the printed form in the DEM-SPH ball-mill study also omits the volume m_j / rho_j.)
+TUMBLER_HD_INLINE real fourtakas_density_diffusion(real delta_h_c0,
+                                                   const TaitEquationOfState& eos,
+                                                   real mass_j,
+                                                   real rho_i,
+                                                   real rho_j,
+                                                   real p_i,
+                                                   real p_j,
+                                                   Vec3 r_ij,
+                                                   real r2,
+                                                   real gradient_factor,
+                                                   real eta2,
+                                                   Vec3 gravity) {
+  const real half_difference =
+      real(0.5) * eos.rest_density * dot(gravity, r_ij);  // (p_i^H - p_j^H)/2
+  const real mean = real(0.5) * (p_i + p_j);
+  const real hydrostatic_density =
+      eos.density(mean + half_difference) - eos.density(mean - half_difference);
+  return 2 * delta_h_c0 * (mass_j / rho_j) * ((rho_i - rho_j) - hydrostatic_density) *
+         gradient_factor * r2 / (r2 + eta2);
+}
+
+}  // namespace tumbler::charge

@@ -1,0 +1,326 @@
+#pragma once
+/// @file sph_step.h
+/// The SPH step's per-particle functions on plain views, written once for every execution
+/// policy (sph_core.h launches them): the cell search, the wall particles' state (Adami's
+/// extrapolation), the shear rate, the density rate, the acceleration, and the wall particles'
+/// placement on their triangles. The laws are in sph_kernel.h, sph_equation_of_state.h,
+/// sph_density_diffusion.h and sph_viscosity.h.
+
+#include <cmath>
+
+#include "tumbler/charge/sph_density_diffusion.h"
+#include "tumbler/charge/sph_equation_of_state.h"
+#include "tumbler/charge/sph_kernel.h"
+#include "tumbler/charge/sph_viscosity.h"
+#include "tumbler/charge/vec3.h"
+
+namespace tumbler::charge {
+
+/// Fluid particles occupy slots [0, fluid_count), wall particles [fluid_count, count).
+struct SphParticleView {
+  Vec3* position;
+  Vec3* velocity;          ///< fluid: the state; wall: the wall's own velocity there
+  Vec3* viscous_velocity;  ///< wall: the no-slip velocity the fluid's viscosity sees; fluid: unused
+  Vec3* acceleration;      ///< fluid: dv/dt at the last evaluation
+  real* density;           ///< fluid: the state; wall: extrapolated
+  real* pressure;
+  real* viscosity;  ///< dynamic viscosity of each fluid particle [Pa s]
+  int fluid_count;
+  int count;
+};
+
+/// A cell grid of cell size >= 2h along each axis, any axis periodic (a periodic axis then has
+/// at least three cells, so the 27 neighbour cells are distinct).
+struct SphGridView {
+  Vec3 origin;
+  real cell_size[3];
+  int cells[3];
+  int periodic[3];
+  real period[3];
+  const int* cell_start;  ///< first sorted slot of each cell
+  const int* cell_end;    ///< one past its last; start == end: empty
+  const int* sorted;      ///< particle slots in cell order
+};
+
+struct SphParameters {
+  WendlandKernel kernel;
+  TaitEquationOfState eos;
+  real mass;               ///< of every particle, rho0 dp^3 [kg]
+  real eta2;               ///< (0.1 h)^2, keeps the pair terms finite at small r
+  real delta_h_c0;         ///< density diffusion: delta h c0
+  real alpha_c0_h;         ///< artificial viscosity: alpha c0 h
+  Vec3 gravity;            ///< [m/s^2]
+  Vec3 body_acceleration;  ///< a further uniform acceleration (drives a periodic channel)
+  HerschelBulkleyViscosity rheology;
+  int newtonian;  ///< 1: every particle has viscosity rheology.consistency
+};
+
+TUMBLER_HD_INLINE int sph_wrap_cell(int c, int cells) {
+  return c < 0 ? c + cells : (c >= cells ? c - cells : c);
+}
+
+TUMBLER_HD_INLINE int sph_cell_coordinate(const SphGridView& g, real x, int axis) {
+  const real origin = axis == 0 ? g.origin.x : (axis == 1 ? g.origin.y : g.origin.z);
+  int c = int(std::floor((x - origin) / g.cell_size[axis]));
+  if (g.periodic[axis]) {
+    c %= g.cells[axis];
+    return c < 0 ? c + g.cells[axis] : c;
+  }
+  return c < 0 ? 0 : (c >= g.cells[axis] ? g.cells[axis] - 1 : c);
+}
+
+TUMBLER_HD_INLINE int sph_cell_index(const SphGridView& g, Vec3 x) {
+  return (sph_cell_coordinate(g, x.z, 2) * g.cells[1] + sph_cell_coordinate(g, x.y, 1)) *
+             g.cells[0] +
+         sph_cell_coordinate(g, x.x, 0);
+}
+
+TUMBLER_HD_INLINE real sph_periodic_delta(real d, int periodic, real period) {
+  if (!periodic)
+    return d;
+  if (d > real(0.5) * period)
+    return d - period;
+  if (d < real(-0.5) * period)
+    return d + period;
+  return d;
+}
+
+/// x_i - x_j by the shortest periodic image.
+TUMBLER_HD_INLINE Vec3 sph_separation(const SphGridView& g, Vec3 xi, Vec3 xj) {
+  Vec3 r = xi - xj;
+  r.x = sph_periodic_delta(r.x, g.periodic[0], g.period[0]);
+  r.y = sph_periodic_delta(r.y, g.periodic[1], g.period[1]);
+  r.z = sph_periodic_delta(r.z, g.periodic[2], g.period[2]);
+  return r;
+}
+
+/// Calls visit(j) for every particle j != i in the 27 cells around x_i whose slot lies in
+/// [first, last), in cell order (the same order on every backend and thread count); the visitor
+/// tests the distance.
+template <class Visit>
+TUMBLER_HD_INLINE void sph_for_each_neighbour(
+    const SphGridView& g, int i, Vec3 xi, int first, int last, Visit&& visit) {
+  const int cx = sph_cell_coordinate(g, xi.x, 0), cy = sph_cell_coordinate(g, xi.y, 1),
+            cz = sph_cell_coordinate(g, xi.z, 2);
+  for (int dz = -1; dz <= 1; ++dz) {
+    int z = cz + dz;
+    if (g.periodic[2])
+      z = sph_wrap_cell(z, g.cells[2]);
+    else if (z < 0 || z >= g.cells[2])
+      continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      int y = cy + dy;
+      if (g.periodic[1])
+        y = sph_wrap_cell(y, g.cells[1]);
+      else if (y < 0 || y >= g.cells[1])
+        continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        int x = cx + dx;
+        if (g.periodic[0])
+          x = sph_wrap_cell(x, g.cells[0]);
+        else if (x < 0 || x >= g.cells[0])
+          continue;
+        const int c = (z * g.cells[1] + y) * g.cells[0] + x;
+        for (int k = g.cell_start[c]; k < g.cell_end[c]; ++k) {
+          const int j = g.sorted[k];
+          if (j == i || j < first || j >= last)
+            continue;
+          visit(j);
+        }
+      }
+    }
+  }
+}
+
+/// A wall particle's state from the fluid around it (Adami, Hu and Adams 2012, J. Comput. Phys.
+/// 231): the pressure that balances the fluid's, extrapolated along the wall's acceleration
+/// relative to the body force,
+///   p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf,
+/// the density from the equation of state, and the no-slip velocity 2 v_w - (Shepard average of
+/// the fluid's velocity) for the viscous term. With no fluid near: rest density, zero pressure.
+TUMBLER_HD_INLINE void sph_wall_state(int w,
+                                      const SphParticleView& p,
+                                      const SphGridView& g,
+                                      const SphParameters& s) {
+  const Vec3 xw = p.position[w];
+  real sum_w = 0, sum_pw = 0;
+  Vec3 sum_rho_r{0, 0, 0}, sum_v{0, 0, 0};
+  sph_for_each_neighbour(g, w, xw, 0, p.fluid_count, [&](int f) {
+    const Vec3 r = sph_separation(g, xw, p.position[f]);
+    const real r2 = norm2(r);
+    if (r2 >= s.kernel.support2)
+      return;
+    const real wf = s.kernel.value(r2);
+    sum_w += wf;
+    sum_pw += p.pressure[f] * wf;
+    sum_rho_r += (p.density[f] * wf) * r;
+    sum_v += wf * p.velocity[f];
+  });
+  if (sum_w <= 0) {
+    p.pressure[w] = 0;
+    p.density[w] = s.eos.rest_density;
+    p.viscous_velocity[w] = p.velocity[w];
+    return;
+  }
+  const Vec3 body = s.gravity + s.body_acceleration;
+  const real pw = (sum_pw + dot(body, sum_rho_r)) / sum_w;
+  p.pressure[w] = pw;
+  p.density[w] = s.eos.density(pw);
+  p.viscous_velocity[w] = real(2) * p.velocity[w] - (1 / sum_w) * sum_v;
+}
+
+/// A fluid particle's shear rate sqrt(2 D:D) from the SPH velocity gradient
+/// grad v_i = sum_j V_j (v_j - v_i) (x) grad_i W_ij (walls at their no-slip velocity), and from it
+/// its apparent viscosity by the slurry's rheology.
+TUMBLER_HD_INLINE void sph_fluid_viscosity(int i,
+                                           const SphParticleView& p,
+                                           const SphGridView& g,
+                                           const SphParameters& s) {
+  const Vec3 xi = p.position[i], vi = p.velocity[i];
+  real grad[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  sph_for_each_neighbour(g, i, xi, 0, p.count, [&](int j) {
+    const Vec3 r = sph_separation(g, xi, p.position[j]);
+    const real r2 = norm2(r);
+    if (r2 >= s.kernel.support2)
+      return;
+    const Vec3 vj = j < p.fluid_count ? p.velocity[j] : p.viscous_velocity[j];
+    const Vec3 dv = vj - vi;
+    const Vec3 gw = s.kernel.gradient_factor(r2) * r;
+    const real vol = s.mass / p.density[j];
+    const real a[3] = {dv.x, dv.y, dv.z}, b[3] = {gw.x, gw.y, gw.z};
+    for (int m = 0; m < 3; ++m)
+      for (int n = 0; n < 3; ++n)
+        grad[m][n] += vol * a[m] * b[n];
+  });
+  real dd = 0;
+  for (int m = 0; m < 3; ++m)
+    for (int n = 0; n < 3; ++n) {
+      const real d = real(0.5) * (grad[m][n] + grad[n][m]);
+      dd += d * d;
+    }
+  p.viscosity[i] = s.rheology.at(std::sqrt(2 * dd));
+}
+
+/// Acceleration of fluid particle i from particle j (fluid or wall) at separation r_ij: pressure
+/// (-m_j (p_i + p_j) / (rho_i rho_j) grad_i W), artificial and laminar viscosity. The same
+/// function gives a wall particle the force it feels, with the opposite sign (sph_wall_force).
+TUMBLER_HD_INLINE Vec3 sph_pair_acceleration(
+    const SphParticleView& p, const SphParameters& s, int i, int j, Vec3 r, real r2) {
+  const real f = s.kernel.gradient_factor(r2);
+  const real rho_i = p.density[i], rho_j = p.density[j];
+  const bool wall = j >= p.fluid_count;
+  const real mu_j = wall ? p.viscosity[i] : p.viscosity[j];
+  Vec3 a = (-s.mass * (p.pressure[i] + p.pressure[j]) / (rho_i * rho_j) * f) * r;
+  const Vec3 v_ij = p.velocity[i] - p.velocity[j];
+  if (s.alpha_c0_h > 0)
+    a += monaghan_artificial_viscosity(s.alpha_c0_h, s.mass, rho_i, rho_j, v_ij, r, r2, f, s.eta2);
+  const Vec3 viscous_v_ij = wall ? p.velocity[i] - p.viscous_velocity[j] : v_ij;
+  a += morris_laminar_viscosity(p.viscosity[i], mu_j, s.mass, rho_i, rho_j, viscous_v_ij, r2, f,
+                                s.eta2);
+  return a;
+}
+
+/// A fluid particle's density rate: continuity over all neighbours (walls at their own
+/// velocity) with density diffusion between fluid particles,
+///   drho_i/dt = sum_j m_j v_ij . grad_i W_ij + diffusion.
+TUMBLER_HD_INLINE real sph_density_rate(int i,
+                                        const SphParticleView& p,
+                                        const SphGridView& g,
+                                        const SphParameters& s) {
+  const Vec3 xi = p.position[i], vi = p.velocity[i];
+  const real rho_i = p.density[i], p_i = p.pressure[i];
+  real drho = 0;
+  sph_for_each_neighbour(g, i, xi, 0, p.count, [&](int j) {
+    const Vec3 r = sph_separation(g, xi, p.position[j]);
+    const real r2 = norm2(r);
+    if (r2 >= s.kernel.support2)
+      return;
+    const real f = s.kernel.gradient_factor(r2);
+    drho += s.mass * f * dot(vi - p.velocity[j], r);
+    if (j < p.fluid_count && s.delta_h_c0 > 0)
+      drho += fourtakas_density_diffusion(s.delta_h_c0, s.eos, s.mass, rho_i, p.density[j], p_i,
+                                          p.pressure[j], r, r2, f, s.eta2, s.gravity);
+  });
+  return drho;
+}
+
+/// A fluid particle's acceleration: sph_pair_acceleration over all neighbours, plus gravity and
+/// the body force.
+TUMBLER_HD_INLINE Vec3 sph_fluid_acceleration(int i,
+                                              const SphParticleView& p,
+                                              const SphGridView& g,
+                                              const SphParameters& s) {
+  const Vec3 xi = p.position[i];
+  Vec3 a = s.gravity + s.body_acceleration;
+  sph_for_each_neighbour(g, i, xi, 0, p.count, [&](int j) {
+    const Vec3 r = sph_separation(g, xi, p.position[j]);
+    const real r2 = norm2(r);
+    if (r2 >= s.kernel.support2)
+      return;
+    a += sph_pair_acceleration(p, s, i, j, r, r2);
+  });
+  return a;
+}
+
+/// The force the fluid puts on wall particle w: minus the sum of what w does to each fluid
+/// particle near it (the pair law is antisymmetric, so momentum crosses the wall exactly).
+TUMBLER_HD_INLINE Vec3 sph_wall_force(int w,
+                                      const SphParticleView& p,
+                                      const SphGridView& g,
+                                      const SphParameters& s) {
+  const Vec3 xw = p.position[w];
+  Vec3 force{0, 0, 0};
+  sph_for_each_neighbour(g, w, xw, 0, p.fluid_count, [&](int f) {
+    const Vec3 r = sph_separation(g, p.position[f], xw);
+    const real r2 = norm2(r);
+    if (r2 >= s.kernel.support2)
+      return;
+    force -= s.mass * sph_pair_acceleration(p, s, f, w, r, r2);
+  });
+  return force;
+}
+
+/// Where a wall particle sits on the wall: its triangle, the barycentric weights of the point of
+/// the triangle nearest it, and its offset from that point in the triangle's frame (along the
+/// first edge, in plane across it, along the normal; negative normal offsets lie behind the
+/// wall). A deforming or moving wall carries it along.
+struct SphWallBinding {
+  int triangle;
+  real w0, w1, w2;
+  Vec3 offset;
+};
+
+struct SphWallView {
+  const Vec3* vertex;           ///< current positions
+  const Vec3* vertex_velocity;  ///< current velocities
+  const int* triangle;          ///< 3 vertex indices per triangle
+  const SphWallBinding* binding;
+};
+
+/// A triangle's frame: unit first edge t1, in-plane t2 = n x t1, unit normal n = e1 x e2.
+TUMBLER_HD_INLINE void sph_triangle_frame(Vec3 a, Vec3 b, Vec3 c, Vec3& t1, Vec3& t2, Vec3& n) {
+  n = cross(b - a, c - a);
+  n = (1 / norm(n)) * n;
+  t1 = b - a;
+  t1 = (1 / norm(t1)) * t1;
+  t2 = cross(n, t1);
+}
+
+/// Places wall particle w (slot fluid_count + w) on its triangle, with the wall's velocity there.
+TUMBLER_HD_INLINE void sph_place_wall_particle(int w,
+                                               const SphParticleView& p,
+                                               const SphWallView& v) {
+  const SphWallBinding b = v.binding[w];
+  const int ia = v.triangle[3 * b.triangle], ib = v.triangle[3 * b.triangle + 1],
+            ic = v.triangle[3 * b.triangle + 2];
+  const Vec3 a = v.vertex[ia], bb = v.vertex[ib], c = v.vertex[ic];
+  Vec3 t1, t2, n;
+  sph_triangle_frame(a, bb, c, t1, t2, n);
+  const int slot = p.fluid_count + w;
+  p.position[slot] =
+      b.w0 * a + b.w1 * bb + b.w2 * c + b.offset.x * t1 + b.offset.y * t2 + b.offset.z * n;
+  p.velocity[slot] =
+      b.w0 * v.vertex_velocity[ia] + b.w1 * v.vertex_velocity[ib] + b.w2 * v.vertex_velocity[ic];
+}
+
+}  // namespace tumbler::charge

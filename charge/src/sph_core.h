@@ -1,0 +1,340 @@
+#pragma once
+/// @file sph_core.h
+/// The SPH time loop, written once over an execution policy `Exec` (cpu_execution.h,
+/// cuda_execution.cuh), as the DEM's solver_core.h is. All physics is in sph_step.h.
+///
+/// A step is velocity Verlet with the density as a second position:
+///   v += dt/2 a, x += dt v                             (kick, drift)
+///   particles binned by cell; rho += dt drho/dt(x, v)  (the density's drift, with the
+///                                                       half-step velocity)
+///   p = EOS(rho), wall particles' state, viscosity, a  (the new acceleration)
+///   v += dt/2 a                                        (kick)
+/// Updating the density from the half-step velocity keeps the exchange between velocity and
+/// density (the sound waves) symplectic: kicking both with rates of the same instant lets a
+/// still column's acoustic modes grow exponentially.
+/// Each particle sums its own pairs in cell order, so a run is the same bit for bit on any
+/// thread count; the GPU reproduces it to round-off (test_sph_flows' parity test).
+///
+/// nvcc's extended-lambda rules shape this file: lambdas capture local copies of views only.
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tumbler/charge/sph_fluid.h"
+#include "tumbler/charge/sph_step.h"
+#include "tumbler/execution/host_device.h"
+#include "tumbler/execution/sums.h"
+
+namespace tumbler::charge::detail {
+
+/// Checks the setup and fills the parameters of the step (sph_fluid.cc).
+SphParameters sph_parameters(const SphFluidSetup& setup, const SphTimeStep& step);
+
+template <class Exec>
+class SphCore final : public SphFluid {
+ public:
+  template <class T>
+  using Buffer = typename Exec::template Buffer<T>;
+
+  SphCore(const SphFluidSetup& setup, const SphTimeStep& step, std::vector<SphWallBinding> walls)
+      : setup_(setup), step_(step), params_(sph_parameters(setup, step)) {
+    fluid_ = int(setup.position.size());
+    walls_ = int(walls.size());
+    n_ = fluid_ + walls_;
+    for (auto* b : {&position_, &velocity_, &viscous_velocity_, &acceleration_})
+      b->resize(std::size_t(std::max(n_, 1)));
+    for (auto* b : {&density_, &density_rate_, &pressure_, &viscosity_})
+      b->resize(std::size_t(std::max(n_, 1)));
+    keys_.resize(std::size_t(std::max(n_, 1)));
+    sorted_.resize(std::size_t(std::max(n_, 1)));
+    wall_force_.upload(std::vector<Vec3>(std::size_t(std::max(walls_, 1)), Vec3{0, 0, 0}));
+    wall_impulse_.upload(std::vector<Vec3>(std::size_t(std::max(walls_, 1)), Vec3{0, 0, 0}));
+
+    std::vector<Vec3> x(n_, Vec3{0, 0, 0}), v(n_, Vec3{0, 0, 0});
+    std::vector<real> rho(n_, real(setup.rest_density)), mu(n_, real(setup.viscosity));
+    std::copy(setup.position.begin(), setup.position.end(), x.begin());
+    if (!setup.velocity.empty())
+      std::copy(setup.velocity.begin(), setup.velocity.end(), v.begin());
+    if (!setup.density.empty())
+      std::copy(setup.density.begin(), setup.density.end(), rho.begin());
+    position_.upload(x);
+    velocity_.upload(v);
+    viscous_velocity_.upload(v);
+    acceleration_.upload(std::vector<Vec3>(n_, Vec3{0, 0, 0}));
+    density_.upload(rho);
+    density_rate_.upload(std::vector<real>(n_, real(0)));
+    pressure_.upload(std::vector<real>(n_, real(0)));
+    viscosity_.upload(mu);
+
+    triangle_.upload(setup.wall_triangle);
+    vertex_.upload(setup.wall_vertex);
+    vertex_velocity_.upload(std::vector<Vec3>(setup.wall_vertex.size(), Vec3{0, 0, 0}));
+    binding_host_ = std::move(walls);
+    binding_.upload(binding_host_);
+    setup_grid();
+    place_walls();
+    bin();
+    compute_acceleration();
+  }
+
+  // ------------------------------------------------------------------ SphFluid
+  void advance(int steps) override {
+    for (int s = 0; s < steps; ++s) {
+      book_wall_impulse();
+      kick(true);
+      bin();
+      drift_density();
+      compute_acceleration();
+      kick(false);
+      book_wall_impulse();
+      time_ += step_.chosen;
+      ++steps_;
+    }
+  }
+  void set_wall_vertices(const std::vector<Vec3>& x, const std::vector<Vec3>& v) override {
+    if (x.size() != setup_.wall_vertex.size() || v.size() != setup_.wall_vertex.size())
+      throw std::invalid_argument("SphFluid::set_wall_vertices: " + std::to_string(x.size()) +
+                                  " positions and " + std::to_string(v.size()) +
+                                  " velocities for " + std::to_string(setup_.wall_vertex.size()) +
+                                  " wall vertices");
+    vertex_.upload(x);
+    vertex_velocity_.upload(v);
+    place_walls();
+  }
+  double time() const override { return time_; }
+  const SphTimeStep& time_step() const override { return step_; }
+  long long steps() const override { return steps_; }
+  execution::Backend backend() const override {
+    return Exec::on_device ? execution::Backend::cuda : execution::Backend::cpu;
+  }
+  int fluid_count() const override { return fluid_; }
+  int wall_particle_count() const override { return walls_; }
+
+  SphSnapshot snapshot() const override {
+    std::vector<Vec3> x, v;
+    std::vector<real> rho, p, mu;
+    position_.download(x);
+    velocity_.download(v);
+    density_.download(rho);
+    pressure_.download(p);
+    viscosity_.download(mu);
+    SphSnapshot s;
+    s.position.assign(x.begin(), x.begin() + fluid_);
+    s.velocity.assign(v.begin(), v.begin() + fluid_);
+    s.density.assign(rho.begin(), rho.begin() + fluid_);
+    s.pressure.assign(p.begin(), p.begin() + fluid_);
+    s.viscosity.assign(mu.begin(), mu.begin() + fluid_);
+    s.wall_position.assign(x.begin() + fluid_, x.begin() + n_);
+    s.wall_pressure.assign(p.begin() + fluid_, p.begin() + n_);
+    return s;
+  }
+
+  SphWallLoad wall_load() const override {
+    std::vector<Vec3> f, x;
+    wall_force_.download(f);
+    position_.download(x);
+    SphWallLoad load = on_vertices(f);
+    for (int w = 0; w < walls_; ++w) {
+      const Vec3 r = x[std::size_t(fluid_ + w)], fw = f[std::size_t(w)];
+      load.torque_z += double(r.x * fw.y - r.y * fw.x);
+    }
+    return load;
+  }
+
+  SphWallLoad take_wall_impulse() override {
+    std::vector<Vec3> j;
+    wall_impulse_.download(j);
+    wall_impulse_.upload(std::vector<Vec3>(std::size_t(std::max(walls_, 1)), Vec3{0, 0, 0}));
+    return on_vertices(j);
+  }
+
+  /// Wall particles' vectors summed onto the wall's vertices by the barycentric weights, and in
+  /// total, in wall-particle order on the host: the same sums on every backend.
+  SphWallLoad on_vertices(const std::vector<Vec3>& f) const {
+    SphWallLoad load;
+    load.vertex_force.assign(setup_.wall_vertex.size(), Vec3{0, 0, 0});
+    for (int w = 0; w < walls_; ++w) {
+      const SphWallBinding& b = binding_host_[std::size_t(w)];
+      const int* t = &setup_.wall_triangle[std::size_t(3 * b.triangle)];
+      const Vec3 fw = f[std::size_t(w)];
+      load.vertex_force[std::size_t(t[0])] += b.w0 * fw;
+      load.vertex_force[std::size_t(t[1])] += b.w1 * fw;
+      load.vertex_force[std::size_t(t[2])] += b.w2 * fw;
+      load.total_force += fw;
+    }
+    return load;
+  }
+
+  /// Half a step's impulse of the fluid on each wall particle at the last rates: a step books
+  /// dt/2 (F^n + F^(n+1)), the wall's share of the kick-drift-kick momentum update.
+  void book_wall_impulse() {
+    const Vec3* force = wall_force_.data();
+    Vec3* impulse = wall_impulse_.data();
+    const real half = real(0.5 * step_.chosen);
+    Exec::for_each(walls_, [=] TUMBLER_LAMBDA(int w) { impulse[w] += half * force[w]; });
+  }
+
+  double max_speed() const override {
+    const Vec3* v = velocity_.data();
+    return fluid_ == 0
+               ? 0.0
+               : Exec::max_of(fluid_, [=] TUMBLER_LAMBDA(int i) { return double(norm(v[i])); });
+  }
+
+  Vec3 momentum() const override {
+    const Vec3* v = velocity_.data();
+    const real m = params_.mass;
+    const execution::Sums<3> s = Exec::template sums_of<3>(fluid_, [=] TUMBLER_LAMBDA(int i) {
+      return execution::Sums<3>{{double(m * v[i].x), double(m * v[i].y), double(m * v[i].z)}};
+    });
+    return Vec3{real(s.v[0]), real(s.v[1]), real(s.v[2])};
+  }
+
+  // ------------------------------------------------------------------ the step
+  SphParticleView view() const {
+    auto* self = const_cast<SphCore*>(this);
+    return SphParticleView{self->position_.data(),
+                           self->velocity_.data(),
+                           self->viscous_velocity_.data(),
+                           self->acceleration_.data(),
+                           self->density_.data(),
+                           self->pressure_.data(),
+                           self->viscosity_.data(),
+                           fluid_,
+                           n_};
+  }
+
+  /// Half a kick of the velocities, then (drift true) the positions' drift.
+  void kick(bool drift) {
+    const SphParticleView p = view();
+    const real half = real(0.5 * step_.chosen), dt = real(step_.chosen);
+    const SphGridView g = grid_;
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
+      p.velocity[i] += half * p.acceleration[i];
+      if (!drift)
+        return;
+      Vec3 x = p.position[i] + dt * p.velocity[i];
+      real* c[3] = {&x.x, &x.y, &x.z};
+      const real lo[3] = {g.origin.x, g.origin.y, g.origin.z};
+      for (int a = 0; a < 3; ++a)
+        if (g.periodic[a]) {
+          if (*c[a] < lo[a])
+            *c[a] += g.period[a];
+          else if (*c[a] >= lo[a] + g.period[a])
+            *c[a] -= g.period[a];
+        }
+      p.position[i] = x;
+    });
+  }
+
+  /// rho += dt drho/dt at the new positions with the half-step velocities (rates into a
+  /// scratch array first: every particle reads its neighbours' old densities).
+  void drift_density() {
+    const SphParticleView p = view();
+    const SphGridView g = grid_;
+    const SphParameters s = params_;
+    const real dt = real(step_.chosen);
+    real* rate = density_rate_.data();
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { rate[i] = sph_density_rate(i, p, g, s); });
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { p.density[i] += dt * rate[i]; });
+  }
+
+  void place_walls() {
+    const SphParticleView p = view();
+    const SphWallView w{vertex_.data(), vertex_velocity_.data(), triangle_.data(), binding_.data()};
+    Exec::for_each(walls_, [=] TUMBLER_LAMBDA(int k) { sph_place_wall_particle(k, p, w); });
+  }
+
+  /// Sorts the particles' slots by cell and marks each cell's range.
+  void bin() {
+    const SphParticleView p = view();
+    const SphGridView g = grid_;
+    int* keys = keys_.data();
+    int* sorted = sorted_.data();
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
+      keys[i] = sph_cell_index(g, p.position[i]);
+      sorted[i] = i;
+    });
+    Exec::sort_by_key(keys, sorted, n_, cell_count_);
+    int* start = cell_start_.data();
+    int* end = cell_end_.data();
+    Exec::for_each(cell_count_, [=] TUMBLER_LAMBDA(int c) {
+      start[c] = 0;
+      end[c] = 0;
+    });
+    const int n = n_;
+    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int k) {
+      const int c = keys[k];
+      if (k == 0 || keys[k - 1] != c)
+        start[c] = k;
+      if (k == n - 1 || keys[k + 1] != c)
+        end[c] = k + 1;
+    });
+  }
+
+  /// Pressures, the wall particles' state, the viscosities, the fluid's accelerations and the
+  /// fluid's force on each wall particle, at the present positions and densities.
+  void compute_acceleration() {
+    const SphParticleView p = view();
+    const SphGridView g = grid_;
+    const SphParameters s = params_;
+    const int fluid = fluid_;
+    Exec::for_each(fluid_,
+                   [=] TUMBLER_LAMBDA(int i) { p.pressure[i] = s.eos.pressure(p.density[i]); });
+    Exec::for_each(walls_, [=] TUMBLER_LAMBDA(int w) { sph_wall_state(fluid + w, p, g, s); });
+    if (!s.newtonian)
+      Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { sph_fluid_viscosity(i, p, g, s); });
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
+      p.acceleration[i] = sph_fluid_acceleration(i, p, g, s);
+    });
+    Vec3* force = wall_force_.data();
+    Exec::for_each(walls_,
+                   [=] TUMBLER_LAMBDA(int w) { force[w] = sph_wall_force(fluid + w, p, g, s); });
+  }
+
+  void setup_grid() {
+    SphGridView& g = grid_;
+    const double reach = 2 * params_.kernel.h;
+    const double lo[3] = {setup_.domain_min.x, setup_.domain_min.y, setup_.domain_min.z};
+    const double hi[3] = {setup_.domain_max.x, setup_.domain_max.y, setup_.domain_max.z};
+    long long total = 1;
+    for (int a = 0; a < 3; ++a) {
+      const double length = hi[a] - lo[a];
+      g.periodic[a] = setup_.periodic[a] ? 1 : 0;
+      g.cells[a] = std::max(1, int(std::floor(length / reach)));
+      g.cell_size[a] = real(length / g.cells[a]);
+      g.period[a] = real(length);
+      total *= g.cells[a];
+    }
+    g.origin = setup_.domain_min;
+    if (total > 400000000LL)
+      throw std::invalid_argument("SphFluidSetup: the domain holds " + std::to_string(total) +
+                                  " cells of 2h (allowed: at most 4e8); shrink domain_min/max");
+    cell_count_ = int(total);
+    cell_start_.resize(std::size_t(cell_count_));
+    cell_end_.resize(std::size_t(cell_count_));
+    g.cell_start = cell_start_.data();
+    g.cell_end = cell_end_.data();
+    g.sorted = sorted_.data();
+  }
+
+ private:
+  SphFluidSetup setup_;
+  SphTimeStep step_;
+  SphParameters params_;
+  int fluid_ = 0, walls_ = 0, n_ = 0, cell_count_ = 0;
+  double time_ = 0;
+  long long steps_ = 0;
+  SphGridView grid_{};
+  Buffer<Vec3> position_, velocity_, viscous_velocity_, acceleration_, wall_force_, wall_impulse_;
+  Buffer<real> density_, density_rate_, pressure_, viscosity_;
+  Buffer<int> keys_, sorted_, cell_start_, cell_end_, triangle_;
+  Buffer<Vec3> vertex_, vertex_velocity_;
+  Buffer<SphWallBinding> binding_;
+  std::vector<SphWallBinding> binding_host_;
+};
+
+}  // namespace tumbler::charge::detail
