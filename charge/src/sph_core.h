@@ -276,20 +276,48 @@ class SphCore final : public SphFluid {
   }
 
   /// Pressures, the wall particles' state, the viscosities, the fluid's accelerations and the
-  /// fluid's force on each wall particle, at the present positions and densities.
+  /// fluid's force on each wall particle, at the present positions and densities (a member each,
+  /// so that a profile names each kernel).
   void compute_acceleration() {
+    update_pressures();
+    update_wall_state();
+    if (!params_.newtonian)
+      update_viscosities();
+    update_accelerations();
+    update_wall_forces();
+  }
+  void update_pressures() {
+    const SphParticleView p = view();
+    const TaitEquationOfState eos = params_.eos;
+    Exec::for_each(fluid_,
+                   [=] TUMBLER_LAMBDA(int i) { p.pressure[i] = eos.pressure(p.density[i]); });
+  }
+  void update_wall_state() {
     const SphParticleView p = view();
     const SphGridView g = grid_;
     const SphParameters s = params_;
     const int fluid = fluid_;
-    Exec::for_each(fluid_,
-                   [=] TUMBLER_LAMBDA(int i) { p.pressure[i] = s.eos.pressure(p.density[i]); });
     Exec::for_each(walls_, [=] TUMBLER_LAMBDA(int w) { sph_wall_state(fluid + w, p, g, s); });
-    if (!s.newtonian)
-      Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { sph_fluid_viscosity(i, p, g, s); });
+  }
+  void update_viscosities() {
+    const SphParticleView p = view();
+    const SphGridView g = grid_;
+    const SphParameters s = params_;
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { sph_fluid_viscosity(i, p, g, s); });
+  }
+  void update_accelerations() {
+    const SphParticleView p = view();
+    const SphGridView g = grid_;
+    const SphParameters s = params_;
     Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
       p.acceleration[i] = sph_fluid_acceleration(i, p, g, s);
     });
+  }
+  void update_wall_forces() {
+    const SphParticleView p = view();
+    const SphGridView g = grid_;
+    const SphParameters s = params_;
+    const int fluid = fluid_;
     Vec3* force = wall_force_.data();
     Exec::for_each(walls_,
                    [=] TUMBLER_LAMBDA(int w) { force[w] = sph_wall_force(fluid + w, p, g, s); });

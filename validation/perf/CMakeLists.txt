@@ -25,3 +25,8 @@ if(NOT TUMBLER_LEAN)
                         OpenMP::OpenMP_CXX)
   target_compile_definitions(liner_benchmark PRIVATE TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")
 endif()
+
+# The slurry's SPH step (the charge library's fluid), CPU or CUDA.
+add_executable(sph_benchmark sph_benchmark.cc)
+target_link_libraries(sph_benchmark PRIVATE tumbler_charge OpenMP::OpenMP_CXX)
+target_compile_definitions(sph_benchmark PRIVATE TUMBLER_BUILD_LABEL="${TUMBLER_BUILD_LABEL}")

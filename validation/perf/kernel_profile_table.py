@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The table of an Nsight Compute capture of charge or liner steps: each part of the step's share of the
+"""The table of an Nsight Compute capture of charge, liner or SPH steps: each part of the step's share of the
 GPU time, its launches, achieved DRAM bandwidth and occupancy.
     kernel_profile_table.py NCU_RAW.csv
 The CSV is `ncu --csv --print-units base --page raw --metrics ...` (gpu_charge_batch.sh). The
@@ -24,6 +24,14 @@ PARTS = [
     # nodes' central-difference update and their powers.
     ("liner: cell forces and gather", r"ExplicitLinerCore.*internal_force"),
     ("liner: node update and powers", r"ExplicitLinerCore.*advance"),
+    # The slurry's SPH step (SphCore): each pass a member of its own.
+    ("sph: density rate (continuity, diffusion)", r"SphCore.*drift_density"),
+    ("sph: accelerations", r"SphCore.*update_accelerations"),
+    ("sph: wall particles' state", r"SphCore.*update_wall_state"),
+    ("sph: fluid's force on the wall particles", r"SphCore.*update_wall_forces"),
+    ("sph: pressures, viscosities", r"SphCore.*update_(pressures|viscosities)"),
+    ("sph: binning (cell keys, ranges)", r"SphCore.*bin"),
+    ("sph: kicks, wall impulses", r"SphCore.*(kick|book_wall_impulse)"),
     # Kernels of CUB/thrust without a solver lambda: the rebuild's sorts and scans.
     ("list build: sort and scan (CUB)", r"[Rr]adix|[Ss]can|[Ss]ort|cub::|thrust::"),
 ]
