@@ -49,6 +49,13 @@ class SphCore final : public SphFluid {
     for (auto* b : {&density_, &density_rate_, &pressure_, &viscosity_})
       b->resize(std::size_t(std::max(n_, 1)));
     keys_.resize(std::size_t(std::max(n_, 1)));
+    scratch_vec3_.resize(std::size_t(std::max(n_, 1)));
+    scratch_real_.resize(std::size_t(std::max(n_, 1)));
+    scratch_int_.resize(std::size_t(std::max(n_, 1)));
+    std::vector<int> identity(std::size_t(std::max(n_, 1)));
+    for (std::size_t k = 0; k < identity.size(); ++k)
+      identity[k] = int(k);
+    id_.upload(identity);
     sorted_.resize(std::size_t(std::max(n_, 1)));
     wall_force_.upload(std::vector<Vec3>(std::size_t(std::max(walls_, 1)), Vec3{0, 0, 0}));
     wall_impulse_.upload(std::vector<Vec3>(std::size_t(std::max(walls_, 1)), Vec3{0, 0, 0}));
@@ -121,12 +128,22 @@ class SphCore final : public SphFluid {
     density_.download(rho);
     pressure_.download(p);
     viscosity_.download(mu);
+    std::vector<int> id;
+    id_.download(id);
     SphSnapshot s;
-    s.position.assign(x.begin(), x.begin() + fluid_);
-    s.velocity.assign(v.begin(), v.begin() + fluid_);
-    s.density.assign(rho.begin(), rho.begin() + fluid_);
-    s.pressure.assign(p.begin(), p.begin() + fluid_);
-    s.viscosity.assign(mu.begin(), mu.begin() + fluid_);
+    s.position.resize(std::size_t(fluid_));
+    s.velocity.resize(std::size_t(fluid_));
+    s.density.resize(std::size_t(fluid_));
+    s.pressure.resize(std::size_t(fluid_));
+    s.viscosity.resize(std::size_t(fluid_));
+    for (int k = 0; k < fluid_; ++k) {  // back to the setup's order
+      const std::size_t i = std::size_t(id[std::size_t(k)]);
+      s.position[i] = x[std::size_t(k)];
+      s.velocity[i] = v[std::size_t(k)];
+      s.density[i] = rho[std::size_t(k)];
+      s.pressure[i] = p[std::size_t(k)];
+      s.viscosity[i] = mu[std::size_t(k)];
+    }
     s.wall_position.assign(x.begin() + fluid_, x.begin() + n_);
     s.wall_pressure.assign(p.begin() + fluid_, p.begin() + n_);
     return s;
@@ -249,7 +266,39 @@ class SphCore final : public SphFluid {
   }
 
   /// Sorts the particles' slots by cell and marks each cell's range.
+  /// Every `reorder_interval` steps the fluid particles' slots are sorted by cell, so that
+  /// neighbours sit near one another in memory (the neighbour passes read them through the
+  /// cells); `id` keeps each slot's particle. A stable sort: the same order on every backend.
+  static constexpr int reorder_interval = 10;
+  void reorder_fluid() {
+    const SphParticleView p = view();
+    const SphGridView g = grid_;
+    int* keys = keys_.data();
+    int* order = sorted_.data();
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
+      keys[i] = sph_cell_index(g, p.position[i]);
+      order[i] = i;
+    });
+    Exec::sort_by_key(keys, order, fluid_, cell_count_);
+    gather(position_, scratch_vec3_, order);
+    gather(velocity_, scratch_vec3_, order);
+    gather(acceleration_, scratch_vec3_, order);
+    gather(density_, scratch_real_, order);
+    gather(viscosity_, scratch_real_, order);
+    gather(id_, scratch_int_, order);
+  }
+  /// The fluid part of `b` permuted by `order` (new slot k takes old slot order[k]).
+  template <class T>
+  void gather(Buffer<T>& b, Buffer<T>& scratch, const int* order) {
+    T* from = b.data();
+    T* to = scratch.data();
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int k) { to[k] = from[order[k]]; });
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int k) { from[k] = to[k]; });
+  }
+
   void bin() {
+    if (steps_ % reorder_interval == 0)
+      reorder_fluid();
     const SphParticleView p = view();
     const SphGridView g = grid_;
     int* keys = keys_.data();
@@ -359,7 +408,9 @@ class SphCore final : public SphFluid {
   SphGridView grid_{};
   Buffer<Vec3> position_, velocity_, viscous_velocity_, acceleration_, wall_force_, wall_impulse_;
   Buffer<real> density_, density_rate_, pressure_, viscosity_;
-  Buffer<int> keys_, sorted_, cell_start_, cell_end_, triangle_;
+  Buffer<int> keys_, sorted_, cell_start_, cell_end_, triangle_, id_, scratch_int_;
+  Buffer<Vec3> scratch_vec3_;
+  Buffer<real> scratch_real_;
   Buffer<Vec3> vertex_, vertex_velocity_;
   Buffer<SphWallBinding> binding_;
   std::vector<SphWallBinding> binding_host_;
