@@ -92,6 +92,7 @@ class SolverCore final : public ChargeSolver {
     step_.dt = real(setup.time_step);
     step_.skin = real(setup.skin);
     step_.contact_tolerance = real(setup.contact_tolerance);
+    step_.external_force = nullptr;
     set_angle(0.0);
     step_.shell_omega = 0;
     flag_.upload(std::vector<int>{0});
@@ -216,6 +217,17 @@ class SolverCore final : public ChargeSolver {
     return out.*wall_wear_field(q).member;
   }
 
+  void set_external_forces(const std::vector<Vec3>& by_id) override {
+    if (by_id.empty()) {
+      step_.external_force = nullptr;
+      return;
+    }
+    if (static_cast<int>(by_id.size()) != n_)
+      throw std::invalid_argument("set_external_forces: " + std::to_string(by_id.size()) +
+                                  " forces for " + std::to_string(n_) + " particles");
+    external_force_.upload(by_id);
+    step_.external_force = external_force_.data();
+  }
   void set_wall_vertices(const std::vector<Vec3>& position,
                          const std::vector<Vec3>& velocity) override {
     if (static_cast<int>(position.size()) != wall_vertex_count_ ||
@@ -893,7 +905,8 @@ class SolverCore final : public ChargeSolver {
   ParticleBuffers<Exec> p_, scratch_;
   ListBuffers<Exec> particle_list_, old_particle_list_, wall_list_, old_wall_list_;
   Buffer<int> keys_, slots_, counts_, cell_start_, cell_end_;
-  Buffer<FoundEntry> found_;  ///< the entries of the list being built, before their histories
+  Buffer<Vec3> external_force_;  ///< by persistent id
+  Buffer<FoundEntry> found_;     ///< the entries of the list being built, before their histories
   /// Per particle-list entry, what the pair gives its partner, and the entries grouped by
   /// partner (PairReactionView).
   Buffer<Vec3> pair_force_, pair_torque_;

@@ -48,6 +48,8 @@ class SphCore final : public SphFluid {
       b->resize(std::size_t(std::max(n_, 1)));
     for (auto* b : {&density_, &density_rate_, &pressure_, &viscosity_})
       b->resize(std::size_t(std::max(n_, 1)));
+    voidage_.upload(std::vector<real>(std::size_t(std::max(n_, 1)), real(1)));
+    coupling_acceleration_.upload(std::vector<Vec3>(std::size_t(std::max(n_, 1)), Vec3{0, 0, 0}));
     keys_.resize(std::size_t(std::max(n_, 1)));
     scratch_vec3_.resize(std::size_t(std::max(n_, 1)));
     scratch_real_.resize(std::size_t(std::max(n_, 1)));
@@ -194,6 +196,147 @@ class SphCore final : public SphFluid {
     Exec::for_each(walls_, [=] TUMBLER_LAMBDA(int w) { impulse[w] += half * force[w]; });
   }
 
+  void set_solid_phase(const std::vector<Vec3>& position,
+                       const std::vector<Vec3>& velocity,
+                       const std::vector<real>& radius) override {
+    if (velocity.size() != position.size() || radius.size() != position.size())
+      throw std::invalid_argument("SphFluid::set_solid_phase: " + std::to_string(position.size()) +
+                                  " positions, " + std::to_string(velocity.size()) +
+                                  " velocities and " + std::to_string(radius.size()) +
+                                  " radii (allowed: one of each per ball)");
+    if (position.empty())
+      return;
+    const bool first = balls_ == 0;
+    if (first || int(position.size()) != balls_)
+      setup_ball_grid(position, radius);
+    ball_position_.upload(position);
+    ball_velocity_.upload(velocity);
+    ball_radius_.upload(radius);
+    couple_balls(first);
+  }
+
+  std::vector<Vec3> solid_phase_forces() const override {
+    std::vector<Vec3> f;
+    if (balls_ == 0)
+      return f;
+    ball_force_.download(f);
+    f.resize(std::size_t(balls_));
+    return f;
+  }
+
+  /// The balls' cell grid (cells of at least both supports) and the coupling's parameters, from
+  /// the first set of balls.
+  void setup_ball_grid(const std::vector<Vec3>& position, const std::vector<real>& radius) {
+    balls_ = int(position.size());
+    double largest = 0;
+    for (real r : radius)
+      largest = std::max(largest, 2.0 * double(r));
+    const double h = params_.kernel.h;
+    const double hc =
+        setup_.porosity_length > 0 ? setup_.porosity_length : std::max(h, 2 * largest);
+    if (hc < largest)
+      throw std::invalid_argument("SphFluidSetup.porosity_length = " + std::to_string(hc) +
+                                  " m (allowed: at least the largest ball's diameter, " +
+                                  std::to_string(largest) + " m)");
+    coupling_.solid_kernel = WendlandKernel::with_smoothing_length(hc);
+    coupling_.min_voidage = real(setup_.min_voidage);
+    coupling_.drag_law = setup_.drag_law;
+    coupling_.viscosity = real(setup_.viscosity);
+    SphGridView& g = ball_grid_;
+    g = grid_;
+    const double reach = 2 * std::max(h, hc);
+    const double lo[3] = {setup_.domain_min.x, setup_.domain_min.y, setup_.domain_min.z};
+    const double hi[3] = {setup_.domain_max.x, setup_.domain_max.y, setup_.domain_max.z};
+    long long total = 1;
+    for (int a = 0; a < 3; ++a) {
+      const double length = hi[a] - lo[a];
+      g.cells[a] = std::max(1, int(std::floor(length / reach)));
+      if (g.periodic[a] && g.cells[a] < 3)
+        throw std::invalid_argument(
+            "SphFluidSetup.porosity_length: the periodic length " + std::to_string(length) +
+            " m holds fewer than three of the coupling's supports of " + std::to_string(reach) +
+            " m (allowed: a support up to a third of the period)");
+      g.cell_size[a] = real(length / g.cells[a]);
+      total *= g.cells[a];
+    }
+    ball_cell_count_ = int(total);
+    // A ball samples the fluid over the coarse kernel's support on the fluid's grid.
+    ball_fluid_reach_ = 1;
+    for (int a = 0; a < 3; ++a) {
+      ball_fluid_reach_ =
+          std::max(ball_fluid_reach_, int(std::ceil(2 * hc / double(grid_.cell_size[a]))));
+    }
+    for (int a = 0; a < 3; ++a)
+      if (grid_.periodic[a] && grid_.cells[a] < 2 * ball_fluid_reach_ + 1)
+        throw std::invalid_argument(
+            "SphFluidSetup.porosity_length = " + std::to_string(hc) +
+            " m: its support spans more than a third of a periodic axis (allowed: less)");
+    ball_keys_.resize(std::size_t(balls_));
+    ball_sorted_.resize(std::size_t(balls_));
+    ball_cell_start_.resize(std::size_t(ball_cell_count_));
+    ball_cell_end_.resize(std::size_t(ball_cell_count_));
+    ball_force_.upload(std::vector<Vec3>(std::size_t(balls_), Vec3{0, 0, 0}));
+    ball_weight_.resize(std::size_t(balls_));
+    g.cell_start = ball_cell_start_.data();
+    g.cell_end = ball_cell_end_.data();
+    g.sorted = ball_sorted_.data();
+  }
+
+  /// The voidage at every fluid particle, the fluid's force on every ball and its reaction on the
+  /// fluid, from the balls just set and the fluid's present state.
+  /// `first`: the balls' first set, which turns each fluid particle's density, until then the
+  /// fluid's own rho_f, into the superficial eps rho_f, keeping rho_f.
+  void couple_balls(bool first) {
+    const SphGridView bg = ball_grid_;
+    const Vec3* xb = ball_position_.data();
+    int* keys = ball_keys_.data();
+    int* sorted = ball_sorted_.data();
+    Exec::for_each(balls_, [=] TUMBLER_LAMBDA(int k) {
+      keys[k] = sph_cell_index(bg, xb[k]);
+      sorted[k] = k;
+    });
+    Exec::sort_by_key(keys, sorted, balls_, ball_cell_count_);
+    mark_cells(keys, balls_, ball_cell_start_.data(), ball_cell_end_.data(), ball_cell_count_);
+    update_voidage();
+    if (first) {
+      const SphParticleView p = view();
+      Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { p.density[i] *= p.voidage[i]; });
+      update_pressures();
+    }
+    update_ball_forces();
+    update_coupling_reaction();
+  }
+  void update_voidage() {
+    const SphParticleView p = view();
+    const SphBallView b = ball_view();
+    const SphGridView bg = ball_grid_;
+    const SphCouplingParameters c = coupling_;
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { sph_fluid_voidage(i, p, b, bg, c); });
+  }
+  void update_ball_forces() {
+    const SphParticleView p = view();
+    const SphBallView b = ball_view();
+    const SphGridView g = grid_;
+    const SphParameters s = params_;
+    const SphCouplingParameters c = coupling_;
+    const int reach = ball_fluid_reach_;
+    Exec::for_each(balls_, [=] TUMBLER_LAMBDA(int k) { sph_ball_force(k, p, g, s, b, c, reach); });
+  }
+  void update_coupling_reaction() {
+    const SphParticleView p = view();
+    const SphBallView b = ball_view();
+    const SphGridView bg = ball_grid_;
+    const SphParameters s = params_;
+    const SphCouplingParameters c = coupling_;
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
+      p.coupling_acceleration[i] = sph_coupling_reaction(i, p, s, b, bg, c);
+    });
+  }
+  SphBallView ball_view() {
+    return SphBallView{ball_position_.data(), ball_velocity_.data(), ball_radius_.data(),
+                       ball_force_.data(),    ball_weight_.data(),   balls_};
+  }
+
   double max_speed() const override {
     const Vec3* v = velocity_.data();
     return fluid_ == 0
@@ -220,6 +363,8 @@ class SphCore final : public SphFluid {
                            self->density_.data(),
                            self->pressure_.data(),
                            self->viscosity_.data(),
+                           self->voidage_.data(),
+                           self->coupling_acceleration_.data(),
                            fluid_,
                            n_};
   }
@@ -230,7 +375,7 @@ class SphCore final : public SphFluid {
     const real half = real(0.5 * step_.chosen), dt = real(step_.chosen);
     const SphGridView g = grid_;
     Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
-      p.velocity[i] += half * p.acceleration[i];
+      p.velocity[i] += half * (p.acceleration[i] + p.coupling_acceleration[i]);
       if (!drift)
         return;
       Vec3 x = p.position[i] + dt * p.velocity[i];
@@ -285,6 +430,8 @@ class SphCore final : public SphFluid {
     gather(acceleration_, scratch_vec3_, order);
     gather(density_, scratch_real_, order);
     gather(viscosity_, scratch_real_, order);
+    gather(voidage_, scratch_real_, order);
+    gather(coupling_acceleration_, scratch_vec3_, order);
     gather(id_, scratch_int_, order);
   }
   /// The fluid part of `b` permuted by `order` (new slot k takes old slot order[k]).
@@ -308,14 +455,16 @@ class SphCore final : public SphFluid {
       sorted[i] = i;
     });
     Exec::sort_by_key(keys, sorted, n_, cell_count_);
-    int* start = cell_start_.data();
-    int* end = cell_end_.data();
-    Exec::for_each(cell_count_, [=] TUMBLER_LAMBDA(int c) {
+    mark_cells(keys, n_, cell_start_.data(), cell_end_.data(), cell_count_);
+  }
+
+  /// Each cell's range of the sorted keys (empty cells: start = end = 0).
+  static void mark_cells(const int* keys, int n, int* start, int* end, int cells) {
+    Exec::for_each(cells, [=] TUMBLER_LAMBDA(int c) {
       start[c] = 0;
       end[c] = 0;
     });
-    const int n = n_;
-    Exec::for_each(n_, [=] TUMBLER_LAMBDA(int k) {
+    Exec::for_each(n, [=] TUMBLER_LAMBDA(int k) {
       const int c = keys[k];
       if (k == 0 || keys[k - 1] != c)
         start[c] = k;
@@ -338,8 +487,9 @@ class SphCore final : public SphFluid {
   void update_pressures() {
     const SphParticleView p = view();
     const TaitEquationOfState eos = params_.eos;
-    Exec::for_each(fluid_,
-                   [=] TUMBLER_LAMBDA(int i) { p.pressure[i] = eos.pressure(p.density[i]); });
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
+      p.pressure[i] = eos.pressure(p.density[i] / p.voidage[i]);
+    });
   }
   void update_wall_state() {
     const SphParticleView p = view();
@@ -411,6 +561,16 @@ class SphCore final : public SphFluid {
   Buffer<int> keys_, sorted_, cell_start_, cell_end_, triangle_, id_, scratch_int_;
   Buffer<Vec3> scratch_vec3_;
   Buffer<real> scratch_real_;
+  Buffer<real> voidage_;
+  Buffer<Vec3> coupling_acceleration_;
+  // The balls of the charge (set_solid_phase), in the setup's order, and their own cell grid.
+  int balls_ = 0, ball_cell_count_ = 0;
+  int ball_fluid_reach_ = 1;  ///< the fluid grid's cells that the coarse kernel's support spans
+  SphGridView ball_grid_{};
+  SphCouplingParameters coupling_{};
+  Buffer<Vec3> ball_position_, ball_velocity_, ball_force_;
+  Buffer<real> ball_radius_, ball_weight_;
+  Buffer<int> ball_keys_, ball_sorted_, ball_cell_start_, ball_cell_end_;
   Buffer<Vec3> vertex_, vertex_velocity_;
   Buffer<SphWallBinding> binding_;
   std::vector<SphWallBinding> binding_host_;

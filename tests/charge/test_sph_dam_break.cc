@@ -30,7 +30,7 @@ TEST(SphDamBreak, SurgeFrontFollowsMartinAndMoyce) {
   s.domain_max = Vec3{real(length + 4 * dp), real(2.5 * a), real(depth)};
   s.periodic[2] = true;
   const real l = real(length), d = real(depth), top = real(2.5 * a);
-  test::add_sph_quad(s, Vec3{0, 0, 0}, Vec3{0, 0, d}, Vec3{l, 0, d}, Vec3{l, 0, 0});  // floor
+  test::add_sph_quad(s, Vec3{0, 0, 0}, Vec3{0, 0, d}, Vec3{l, 0, d}, Vec3{l, 0, 0});      // floor
   test::add_sph_quad(s, Vec3{0, 0, 0}, Vec3{0, top, 0}, Vec3{0, top, d}, Vec3{0, 0, d});  // x = 0
   test::add_sph_quad(s, Vec3{l, 0, 0}, Vec3{l, 0, d}, Vec3{l, top, d}, Vec3{l, top, 0});  // x = 5a
   s.position = sph_fill_box(Vec3{0, 0, 0}, Vec3{real(a), real(2 * a), d}, dp);
@@ -52,8 +52,8 @@ TEST(SphDamBreak, SurgeFrontFollowsMartinAndMoyce) {
   // The front's speed once released (T = 1.19 to 2.32), which the release's lag leaves alone,
   // within 10% of the measured one.
   const std::size_t first = 2, last = std::size(measured_T) - 1;
-  const double measured_speed = (measured_Z[last] - measured_Z[first]) /
-                                (measured_T[last] - measured_T[first]);
+  const double measured_speed =
+      (measured_Z[last] - measured_Z[first]) / (measured_T[last] - measured_T[first]);
   const double speed = (z[last] - z[first]) / (measured_T[last] - measured_T[first]);
   EXPECT_NEAR(speed, measured_speed, 0.1 * measured_speed);
 }

@@ -95,7 +95,8 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   fluid->advance(steps);
   const double speed = fluid->max_speed();  // (waits for the device)
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (profile_steps > 0) {
     charge::set_cuda_profiler_capture(true);
     fluid->advance(profile_steps);

@@ -212,6 +212,10 @@ class ChargeSolver {
   virtual void set_wall_vertices(const std::vector<Vec3>& position,
                                  const std::vector<Vec3>& velocity) = 0;
 
+  /// A force on every particle, by persistent id (the setup's order), held until set again:
+  /// the slurry's drag and pressure-gradient forces, constant over a fluid step. Empty: none.
+  virtual void set_external_forces(const std::vector<Vec3>& by_id) = 0;
+
   virtual CollisionSpectrum spectrum() const = 0;
   virtual ChargeStatistics statistics() const = 0;
   /// Counts the contacts (one pass over both lists): a measure of the charge's state, so that

@@ -584,7 +584,8 @@ TUMBLER_HD_INLINE void particle_wall_forces(int i,
   }
 }
 
-// A step's forces sum, whatever the backend, in one order: gravity, slot i's own pairs, its wall
+// A step's forces sum, whatever the backend, in one order: gravity and the external force (the
+// slurry's), slot i's own pairs, its wall
 // contacts, then the reactions its pairs with lower slots stored for it, in entry order. The
 // reactions need every slot's pairs done, so a step takes two passes over the slots. The CPU
 // takes the walls in the first pass, where the particle's data are at hand (in the second the
@@ -605,6 +606,8 @@ TUMBLER_HD_INLINE void compute_own_forces(int i,
                                           const CollisionSpectrumView& spectrum,
                                           bool with_walls) {
   Vec3 force = p.mass[i] * s.gravity;
+  if (s.external_force)
+    force += s.external_force[p.id[i]];
   Vec3 torque{0, 0, 0};
   particle_particle_forces(i, p, g, s, particle_list, reaction, spectrum, force, torque);
   if (with_walls)

@@ -37,6 +37,13 @@ struct SphFluidSetup {
   double regularisation = 100;  ///< Papanastasiou's m [s]
   double max_viscosity = 1e3;   ///< cap of the apparent viscosity [Pa s]
 
+  // The balls of the charge (set_solid_phase): locally averaged, two-way.
+  FluidDragLaw drag_law = FluidDragLaw::di_felice;
+  /// h_c [m], the smoothing length of the balls' solid fraction (support 2 h_c); 0: the larger of
+  /// h and two diameters of the largest ball. At least the largest ball's diameter.
+  double porosity_length = 0;
+  double min_voidage = 0.3;  ///< the voidage's floor
+
   double artificial_viscosity = 0;  ///< Monaghan's alpha (0: the laminar term alone)
   double density_diffusion = 0.1;   ///< delta of the Fourtakas diffusion (0: none)
   double cfl = 0.2;                 ///< Courant number of the time step
@@ -108,6 +115,18 @@ class SphFluid {
   /// total_force; torque_z unset), for a coupled wall: a step of dt books dt/2 of the force at
   /// each end, so the fluid's momentum change is gravity's minus this, exactly.
   virtual SphWallLoad take_wall_impulse() = 0;
+  /// The balls of the charge now (by the charge's persistent id: positions, velocities, radii):
+  /// sets the fluid's voidage around them, the fluid's force on each (drag and the pressure
+  /// gradient's, from the fluid's present state) and the opposite of it on the fluid, held over
+  /// the fluid's steps until the balls are set again. The first set turns each particle's
+  /// density (the fluid's own, rho_f) into the superficial eps rho_f that the fluid carries from
+  /// then on; a fluid that fills the voids between the balls then lies at the spacing of its
+  /// superficial density, dp eps^(-1/3) for particles of mass rho0 dp^3.
+  virtual void set_solid_phase(const std::vector<Vec3>& position,
+                               const std::vector<Vec3>& velocity,
+                               const std::vector<real>& radius) = 0;
+  /// The fluid's force on each ball at the last set_solid_phase [N] (empty before it).
+  virtual std::vector<Vec3> solid_phase_forces() const = 0;
   /// The largest fluid speed now [m/s] (its ratio to c0 is the Mach number, <= 0.1 by design).
   virtual double max_speed() const = 0;
   /// Total momentum of the fluid [kg m/s].

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "tumbler/charge/fluid_particle_drag.h"
 #include "tumbler/charge/sph_density_diffusion.h"
 #include "tumbler/charge/sph_equation_of_state.h"
 #include "tumbler/charge/sph_kernel.h"
@@ -22,9 +23,11 @@ struct SphParticleView {
   Vec3* velocity;          ///< fluid: the state; wall: the wall's own velocity there
   Vec3* viscous_velocity;  ///< wall: the no-slip velocity the fluid's viscosity sees; fluid: unused
   Vec3* acceleration;      ///< fluid: dv/dt at the last evaluation
-  real* density;           ///< fluid: the state; wall: extrapolated
+  real* density;           ///< fluid: the superficial density eps rho_f (rho_f without balls)
   real* pressure;
   real* viscosity;  ///< dynamic viscosity of each fluid particle [Pa s]
+  real* voidage;    ///< the fluid's volume fraction at each fluid particle (1 without balls)
+  Vec3* coupling_acceleration;  ///< the balls' drag and buoyancy reaction on each fluid particle
   int fluid_count;
   int count;
 };
@@ -56,7 +59,7 @@ struct SphParameters {
 };
 
 TUMBLER_HD_INLINE int sph_wrap_cell(int c, int cells) {
-  return c < 0 ? c + cells : (c >= cells ? c - cells : c);
+  return c < 0 ? c + cells : (c >= cells ? c - cells : c);  // |c| < 2 cells: reach <= cells
 }
 
 TUMBLER_HD_INLINE int sph_cell_coordinate(const SphGridView& g, real x, int axis) {
@@ -94,27 +97,28 @@ TUMBLER_HD_INLINE Vec3 sph_separation(const SphGridView& g, Vec3 xi, Vec3 xj) {
   return r;
 }
 
-/// Calls visit(j) for every particle j != i in the 27 cells around x_i whose slot lies in
-/// [first, last), in cell order (the same order on every backend and thread count); the visitor
-/// tests the distance.
+/// Calls visit(j) for every particle j != i in the cells within `reach` cells of x_i along each
+/// axis (27 cells for reach 1) whose slot lies in [first, last), in cell order (the same order on
+/// every backend and thread count); the visitor tests the distance. A periodic axis has at least
+/// 2 reach + 1 cells, so no cell is visited twice.
 template <class Visit>
 TUMBLER_HD_INLINE void sph_for_each_neighbour(
-    const SphGridView& g, int i, Vec3 xi, int first, int last, Visit&& visit) {
+    const SphGridView& g, int i, Vec3 xi, int first, int last, Visit&& visit, int reach = 1) {
   const int cx = sph_cell_coordinate(g, xi.x, 0), cy = sph_cell_coordinate(g, xi.y, 1),
             cz = sph_cell_coordinate(g, xi.z, 2);
-  for (int dz = -1; dz <= 1; ++dz) {
+  for (int dz = -reach; dz <= reach; ++dz) {
     int z = cz + dz;
     if (g.periodic[2])
       z = sph_wrap_cell(z, g.cells[2]);
     else if (z < 0 || z >= g.cells[2])
       continue;
-    for (int dy = -1; dy <= 1; ++dy) {
+    for (int dy = -reach; dy <= reach; ++dy) {
       int y = cy + dy;
       if (g.periodic[1])
         y = sph_wrap_cell(y, g.cells[1]);
       else if (y < 0 || y >= g.cells[1])
         continue;
-      for (int dx = -1; dx <= 1; ++dx) {
+      for (int dx = -reach; dx <= reach; ++dx) {
         int x = cx + dx;
         if (g.periodic[0])
           x = sph_wrap_cell(x, g.cells[0]);
@@ -153,7 +157,7 @@ TUMBLER_HD_INLINE void sph_wall_state(int w,
     const real wf = s.kernel.value(r2);
     sum_w += wf;
     sum_pw += p.pressure[f] * wf;
-    sum_rho_r += (p.density[f] * wf) * r;
+    sum_rho_r += (p.density[f] / p.voidage[f] * wf) * r;
     sum_v += wf * p.velocity[f];
   });
   if (sum_w <= 0) {
@@ -222,13 +226,16 @@ TUMBLER_HD_INLINE Vec3 sph_pair_acceleration(
 
 /// A fluid particle's density rate: continuity over all neighbours (walls at their own
 /// velocity) with density diffusion between fluid particles,
-///   drho_i/dt = sum_j m_j v_ij . grad_i W_ij + diffusion.
+///   drho_i/dt = sum_j m_j v_ij . grad_i W_ij + diffusion,
+/// for the superficial density rho = eps rho_f: the sum is the rate of the mixture-volume density
+/// sum_j m_j W_ij; the diffusion acts on the fluid's own density rho_f = rho / eps (with the
+/// mixture volume m_j / rho_j), scaled by eps_i.
 TUMBLER_HD_INLINE real sph_density_rate(int i,
                                         const SphParticleView& p,
                                         const SphGridView& g,
                                         const SphParameters& s) {
   const Vec3 xi = p.position[i], vi = p.velocity[i];
-  const real rho_i = p.density[i], p_i = p.pressure[i];
+  const real eps_i = p.voidage[i], rho_i = p.density[i] / eps_i, p_i = p.pressure[i];
   real drho = 0;
   sph_for_each_neighbour(g, i, xi, 0, p.count, [&](int j) {
     const Vec3 r = sph_separation(g, xi, p.position[j]);
@@ -238,8 +245,9 @@ TUMBLER_HD_INLINE real sph_density_rate(int i,
     const real f = s.kernel.gradient_factor(r2);
     drho += s.mass * f * dot(vi - p.velocity[j], r);
     if (j < p.fluid_count && s.delta_h_c0 > 0)
-      drho += fourtakas_density_diffusion(s.delta_h_c0, s.eos, s.mass, rho_i, p.density[j], p_i,
-                                          p.pressure[j], r, r2, f, s.eta2, s.gravity);
+      drho += eps_i * fourtakas_density_diffusion(s.delta_h_c0, s.eos, s.mass / p.voidage[j], rho_i,
+                                                  p.density[j] / p.voidage[j], p_i, p.pressure[j],
+                                                  r, r2, f, s.eta2, s.gravity);
   });
   return drho;
 }
@@ -321,6 +329,127 @@ TUMBLER_HD_INLINE void sph_place_wall_particle(int w,
       b.w0 * a + b.w1 * bb + b.w2 * c + b.offset.x * t1 + b.offset.y * t2 + b.offset.z * n;
   p.velocity[slot] =
       b.w0 * v.vertex_velocity[ia] + b.w1 * v.vertex_velocity[ib] + b.w2 * v.vertex_velocity[ic];
+}
+
+// ---------------------------------------------------------------- the balls of the charge
+// The slurry's two-way, locally averaged coupling with the balls (Robinson, Ramaioli and Luding
+// 2014): the fluid sees the balls through its voidage eps, the solid fraction of the balls'
+// volumes smoothed by a kernel of length h_c; each ball feels the drag of the fluid's velocity
+// interpolated at it and the fluid's pressure gradient there (-V_b grad p, the buoyancy), and
+// the fluid particles around it feel the opposite of that force, shared by their kernel weights.
+
+/// The balls as the fluid sees them, in the setup's (persistent) order.
+struct SphBallView {
+  const Vec3* position;
+  const Vec3* velocity;
+  const real* radius;
+  Vec3* force;   ///< the fluid's force on each ball [N]
+  real* weight;  ///< sum_i V_i W(x_b - x_i) over the fluid particles near it (0: none)
+  int count;
+};
+
+struct SphCouplingParameters {
+  WendlandKernel solid_kernel;  ///< smooths the balls' volumes into the voidage
+  real min_voidage;             ///< the voidage's floor (a packed bed's)
+  FluidDragLaw drag_law;
+  real viscosity;  ///< the drag laws' mu [Pa s]
+};
+
+/// The voidage at fluid particle i: 1 - sum_b V_b W_c(x_i - x_b), floored.
+TUMBLER_HD_INLINE void sph_fluid_voidage(int i,
+                                         const SphParticleView& p,
+                                         const SphBallView& b,
+                                         const SphGridView& ball_grid,
+                                         const SphCouplingParameters& c) {
+  const Vec3 xi = p.position[i];
+  real solid = 0;
+  sph_for_each_neighbour(ball_grid, -1, xi, 0, b.count, [&](int k) {
+    const real r2 = norm2(sph_separation(ball_grid, xi, b.position[k]));
+    if (r2 >= c.solid_kernel.support2)
+      return;
+    const real r = b.radius[k];
+    solid += real(4.1887902047863905) * r * r * r * c.solid_kernel.value(r2);
+  });
+  const real eps = 1 - solid;
+  p.voidage[i] = eps > c.min_voidage ? eps : c.min_voidage;
+}
+
+/// The fluid's force on ball k: drag at the fluid's velocity and voidage interpolated at the
+/// ball over the coarse kernel (scaled by the ball's immersed share, the Shepard sum capped at 1)
+/// and -V_b grad p, the pressure gradient over the same kernel in the difference form
+/// sum_i V_i (p_i - p_b) grad W. The coarse kernel, wider than the balls' spacing, keeps the
+/// fluid's own reaction around the ball from slowing the velocity it samples (the unresolved
+/// coupling's self-induced slip). `reach`: the fluid grid's cells that the kernel's support spans.
+TUMBLER_HD_INLINE void sph_ball_force(int k,
+                                      const SphParticleView& p,
+                                      const SphGridView& g,
+                                      const SphParameters& s,
+                                      const SphBallView& b,
+                                      const SphCouplingParameters& c,
+                                      int reach) {
+  const Vec3 xb = b.position[k];
+  const WendlandKernel& w = c.solid_kernel;
+  real weight = 0, eps = 0, pressure = 0;
+  Vec3 u{0, 0, 0};
+  sph_for_each_neighbour(
+      g, -1, xb, 0, p.fluid_count,
+      [&](int i) {
+        const real r2 = norm2(sph_separation(g, xb, p.position[i]));
+        if (r2 >= w.support2)
+          return;
+        const real vw = s.mass / p.density[i] * w.value(r2);
+        weight += vw;
+        eps += vw * p.voidage[i];
+        pressure += vw * p.pressure[i];
+        u += vw * p.velocity[i];
+      },
+      reach);
+  b.weight[k] = weight;
+  if (weight <= 0) {
+    b.force[k] = Vec3{0, 0, 0};
+    return;
+  }
+  const real inv = 1 / weight;
+  const real pb = pressure * inv;
+  Vec3 grad_p{0, 0, 0};
+  sph_for_each_neighbour(
+      g, -1, xb, 0, p.fluid_count,
+      [&](int i) {
+        const Vec3 r = sph_separation(g, xb, p.position[i]);
+        const real r2 = norm2(r);
+        if (r2 >= w.support2)
+          return;
+        grad_p += (s.mass / p.density[i] * (p.pressure[i] - pb) * w.gradient_factor(r2)) * r;
+      },
+      reach);
+  const real radius = b.radius[k];
+  const real volume = real(4.1887902047863905) * radius * radius * radius;
+  const FluidParticleSlip slip{inv * u - b.velocity[k], eps * inv, s.eos.rest_density, c.viscosity,
+                               2 * radius};
+  const real immersed = weight < 1 ? weight : real(1);
+  b.force[k] = immersed * fluid_particle_drag(c.drag_law, slip) - volume * grad_p;
+}
+
+/// Fluid particle i's share of the opposite of the balls' forces near it, per unit of its mass,
+/// over the coarse kernel:
+///   -sum_b F_b V_i W_c(x_i - x_b) / (W_b m_i), W_b = sum_i' V_i' W_c(x_b - x_i'),
+/// so the fluid takes exactly the opposite of what the balls take.
+TUMBLER_HD_INLINE Vec3 sph_coupling_reaction(int i,
+                                             const SphParticleView& p,
+                                             const SphParameters& s,
+                                             const SphBallView& b,
+                                             const SphGridView& ball_grid,
+                                             const SphCouplingParameters& c) {
+  const Vec3 xi = p.position[i];
+  Vec3 a{0, 0, 0};
+  const real volume = s.mass / p.density[i];
+  sph_for_each_neighbour(ball_grid, -1, xi, 0, b.count, [&](int k) {
+    const real r2 = norm2(sph_separation(ball_grid, xi, b.position[k]));
+    if (r2 >= c.solid_kernel.support2 || b.weight[k] <= 0)
+      return;
+    a -= (volume * c.solid_kernel.value(r2) / (b.weight[k] * s.mass)) * b.force[k];
+  });
+  return a;
 }
 
 }  // namespace tumbler::charge

@@ -140,6 +140,8 @@ struct StepParameters {
   real shell_cos, shell_sin;  ///< rotation of the shell frame into the inertial frame
   real shell_omega;           ///< about +z [rad/s]
   real contact_tolerance;     ///< coincidence tolerance of the smooth-wall rule [m]
+  const Vec3*
+      external_force;  ///< per persistent id, held over the steps (the slurry's); null: none
 };
 
 /// Upper-triangle index of an unordered material pair (i, j) among n materials.
