@@ -251,26 +251,22 @@ class SphCore final : public SphFluid {
     for (int a = 0; a < 3; ++a) {
       const double length = hi[a] - lo[a];
       g.cells[a] = std::max(1, int(std::floor(length / reach)));
-      if (g.periodic[a] && g.cells[a] < 3)
-        throw std::invalid_argument(
-            "SphFluidSetup.porosity_length: the periodic length " + std::to_string(length) +
-            " m holds fewer than three of the coupling's supports of " + std::to_string(reach) +
-            " m (allowed: a support up to a third of the period)");
       g.cell_size[a] = real(length / g.cells[a]);
       total *= g.cells[a];
     }
     ball_cell_count_ = int(total);
-    // A ball samples the fluid over the coarse kernel's support on the fluid's grid.
+    // A ball samples the fluid over the coarse kernel's support on the fluid's grid; along a
+    // periodic axis the support stays under half the period (one image of each pair).
     ball_fluid_reach_ = 1;
     for (int a = 0; a < 3; ++a) {
       ball_fluid_reach_ =
           std::max(ball_fluid_reach_, int(std::ceil(2 * hc / double(grid_.cell_size[a]))));
-    }
-    for (int a = 0; a < 3; ++a)
-      if (grid_.periodic[a] && grid_.cells[a] < 2 * ball_fluid_reach_ + 1)
+      if (grid_.periodic[a] && 4 * hc > double(grid_.period[a]) * (1 + 1e-12))
         throw std::invalid_argument(
-            "SphFluidSetup.porosity_length = " + std::to_string(hc) +
-            " m: its support spans more than a third of a periodic axis (allowed: less)");
+            "SphFluidSetup.porosity_length = " + std::to_string(hc) + " m: its support 2 h_c " +
+            "spans more than half of a periodic axis of " + std::to_string(grid_.period[a]) +
+            " m (allowed: up to a quarter of the period)");
+    }
     ball_keys_.resize(std::size_t(balls_));
     ball_sorted_.resize(std::size_t(balls_));
     ball_cell_start_.resize(std::size_t(ball_cell_count_));
@@ -401,7 +397,14 @@ class SphCore final : public SphFluid {
     const real dt = real(step_.chosen);
     real* rate = density_rate_.data();
     Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { rate[i] = sph_density_rate(i, p, g, s); });
-    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { p.density[i] += dt * rate[i]; });
+    // A density floor of a hundredth of the rest superficial density: an isolated particle of a
+    // splash, expanding with nothing to restore it (it carries no tension), stays positive.
+    const real floor = real(0.01) * params_.eos.rest_density;
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
+      const real rho = p.density[i] + dt * rate[i];
+      const real least = floor * p.voidage[i];
+      p.density[i] = rho > least ? rho : least;
+    });
   }
 
   void place_walls() {
@@ -488,7 +491,10 @@ class SphCore final : public SphFluid {
     const SphParticleView p = view();
     const TaitEquationOfState eos = params_.eos;
     Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) {
-      p.pressure[i] = eos.pressure(p.density[i] / p.voidage[i]);
+      // The pulp carries no tension: a particle thinned below its rest density (a splash, fluid
+      // leaving the bed) has zero pressure, instead of pulling its neighbours together.
+      const real pressure = eos.pressure(p.density[i] / p.voidage[i]);
+      p.pressure[i] = pressure > 0 ? pressure : real(0);
     });
   }
   void update_wall_state() {

@@ -9,7 +9,8 @@ add_library(tumbler_case STATIC
   src/mill_case.cc
   src/mill_case_parameters.cc
   src/parameter_tree.cc
-  src/run_options.cc)
+  src/run_options.cc
+  src/slurry_case.cc)
 target_include_directories(tumbler_case PUBLIC include)
 target_link_libraries(tumbler_case PUBLIC tumbler_charge tumbler_meshes tumbler_structure_material
                       PRIVATE fmt::fmt)

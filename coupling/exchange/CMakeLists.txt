@@ -1,6 +1,7 @@
-# The two-way charge-liner exchange: planning it and doing it (the explicit liner, no deal.II);
+# The two-way charge-liner exchange: planning it and doing it (the explicit liner, no deal.II), and
+# the pulp's exchange with the charge (the SPH fluid);
 # where deal.II is built, the deal.II model that mirrors the liner for its frames and statics.
-add_library(tumbler_exchange STATIC src/exchange_plan.cc src/liner_coupler.cc)
+add_library(tumbler_exchange STATIC src/exchange_plan.cc src/liner_coupler.cc src/slurry_coupler.cc)
 target_include_directories(tumbler_exchange PUBLIC include)
 target_link_libraries(tumbler_exchange PUBLIC tumbler_case tumbler_structure_explicit fmt::fmt)
 if(NOT TUMBLER_LEAN)

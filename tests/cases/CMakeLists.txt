@@ -27,6 +27,7 @@ endfunction()
 # The runs are the same bit for bit on any thread count; the tolerances allow the last printed
 # digit to move with another build of the maths library.
 tumbler_case(default_rigid_slice run case 0.11 1e-3)
+tumbler_case(wet_small_mill run case 0.11 1e-3)
 if(NOT TUMBLER_LEAN)
   tumbler_case(liner_static_pressure liner case 0.11 1e-3)
 endif()

@@ -16,12 +16,14 @@ namespace {
 TEST(FluidParticleDrag, DiFeliceIsTheSingleSphereLawForALoneBall) {
   // eps = 1: F = 1/2 C_d rho (pi d^2 / 4) U^2 with Dallavalle's C_d = (0.63 + 4.8 / sqrt(Re))^2.
   const double rho = 1200, mu = 0.01, d = 0.02, u = 0.3;
-  const Vec3 f = di_felice_drag(FluidParticleSlip{Vec3{0, real(u), 0}, 1, real(rho), real(mu), real(d)});
+  const Vec3 f =
+      di_felice_drag(FluidParticleSlip{Vec3{0, real(u), 0}, 1, real(rho), real(mu), real(d)});
   const double re = rho * d * u / mu, cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
   EXPECT_NEAR(f.y, 0.5 * cd * rho * 3.14159265358979 * d * d / 4 * u * u, 1e-9 * std::abs(f.y));
   EXPECT_EQ(f.x, 0);
   // In a bed the same slip drags harder: eps^(2 - chi) with chi about 3.7.
-  const Vec3 bed = di_felice_drag(FluidParticleSlip{Vec3{0, real(u), 0}, real(0.5), real(rho), real(mu), real(d)});
+  const Vec3 bed = di_felice_drag(
+      FluidParticleSlip{Vec3{0, real(u), 0}, real(0.5), real(rho), real(mu), real(d)});
   EXPECT_GT(bed.y, f.y);
 }
 
@@ -116,7 +118,8 @@ TEST(SphBallCoupling, FlowThroughAFixedBedFollowsErgun) {
   for (int i = 0; i < 8; ++i)
     for (int j = 0; j < 8; ++j)
       for (int k = 0; k < 8; ++k) {
-        x.push_back(Vec3{real((i + 0.5) * pitch), real((j + 0.5) * pitch), real((k + 0.5) * pitch)});
+        x.push_back(
+            Vec3{real((i + 0.5) * pitch), real((j + 0.5) * pitch), real((k + 0.5) * pitch)});
         v.push_back(Vec3{0, 0, 0});
         r.push_back(real(d / 2));
       }
@@ -145,7 +148,7 @@ TEST(SphBallCoupling, ABallSettlesAtTheDragLawsTerminalSpeed) {
   const double d = 0.004, rho_b = 7800, rho = 1000, mu = 0.2, g = 9.81;
   SphFluidSetup s = periodic_box(0.005, 20);
   s.viscosity = mu;
-  s.max_flow_speed = 0.25;  // above the terminal 0.19 m/s
+  s.max_flow_speed = 0.25;    // above the terminal 0.19 m/s
   s.porosity_length = 4 * d;  // the ball's own volume smoothed to a voidage of 0.997 at it
   const double volume = 3.14159265358979 * d * d * d / 6, weight = (rho_b - rho) * volume * g;
   const double fluid_mass = double(s.position.size()) * rho * std::pow(s.particle_spacing, 3);
@@ -166,7 +169,8 @@ TEST(SphBallCoupling, ABallSettlesAtTheDragLawsTerminalSpeed) {
   double lo = 0, hi = 2;
   for (int k = 0; k < 60; ++k) {
     const double u = 0.5 * (lo + hi);
-    const double f = di_felice_drag(FluidParticleSlip{Vec3{0, real(u), 0}, 1, real(rho), real(mu), real(d)}).y;
+    const double f =
+        di_felice_drag(FluidParticleSlip{Vec3{0, real(u), 0}, 1, real(rho), real(mu), real(d)}).y;
     (f > weight ? hi : lo) = u;
   }
   const double terminal = 0.5 * (lo + hi);

@@ -158,8 +158,25 @@ TEST(SphGpu, TheCudaBackendFollowsTheCpuBackend) {
   s.max_flow_speed = 0.2;
   const auto cpu = make_sph_fluid(s, execution::Backend::cpu);
   const auto gpu = make_sph_fluid(s, execution::Backend::cuda);
-  cpu->advance(200);
-  gpu->advance(200);
+  cpu->advance(100);
+  gpu->advance(100);
+  // Then 100 steps with 30 balls in the column, set every step: the coupling's passes too.
+  std::uniform_real_distribution<double> at(0.02, 0.08), height(0.02, 0.15);
+  std::vector<Vec3> xb(30), vb(30);
+  std::vector<real> rb(30, real(0.004));
+  for (int k = 0; k < 30; ++k) {
+    xb[k] = Vec3{real(at(rng)), real(height(rng)), real(at(rng))};
+    vb[k] = Vec3{0, real(-0.1), 0};
+  }
+  for (int k = 0; k < 100; ++k) {
+    cpu->set_solid_phase(xb, vb, rb);
+    gpu->set_solid_phase(xb, vb, rb);
+    const std::vector<Vec3> fc = cpu->solid_phase_forces(), fg = gpu->solid_phase_forces();
+    for (int b = 0; b < 30; ++b)
+      ASSERT_LT(norm(fc[b] - fg[b]), 1e-8 * (norm(fc[b]) + 1e-12)) << "ball " << b << " step " << k;
+    cpu->advance(1);
+    gpu->advance(1);
+  }
   const SphSnapshot a = cpu->snapshot(), b = gpu->snapshot();
   ASSERT_EQ(a.position.size(), b.position.size());
   double dx = 0, drho = 0;
@@ -167,8 +184,8 @@ TEST(SphGpu, TheCudaBackendFollowsTheCpuBackend) {
     dx = std::max(dx, double(norm(a.position[i] - b.position[i])));
     drho = std::max(drho, std::abs(double(a.density[i] - b.density[i])));
   }
-  EXPECT_LT(dx, 1e-9 * s.particle_spacing);
-  EXPECT_LT(drho, 1e-9 * s.rest_density);
+  EXPECT_LT(dx, 1e-8 * s.particle_spacing);
+  EXPECT_LT(drho, 1e-8 * s.rest_density);
   EXPECT_NEAR(cpu->wall_load().total_force.y, gpu->wall_load().total_force.y,
               1e-8 * std::abs(cpu->wall_load().total_force.y));
 }

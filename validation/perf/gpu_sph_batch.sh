@@ -3,10 +3,12 @@
 # (the SPH's CPU-GPU parity among them) and compute-sanitizer's memcheck of the SPH's GPU test,
 # sph_benchmark on the device at 1e5, 1e6 and 4e6 fluid particles and on the host's cores at
 # 1e5, then Nsight Compute over 5 steps at 1e6: each pass's share of the GPU time.
-#   validation/perf/gpu_sph_batch.sh OUT
+#   validation/perf/gpu_sph_batch.sh OUT [quick]
+# quick: the build, the GPU test and the benchmark alone (no sanitizer, no profile).
 # JSON lines go to OUT/sph_benchmark.jsonl, the profile's table to OUT/sph_profile_1e6.txt.
 set -uo pipefail
 out="${1:?OUT}"
+quick="${2:-}"
 mkdir -p "$out"
 b=build-gpu
 bench="$b/validation/perf/sph_benchmark"
@@ -15,11 +17,13 @@ bench="$b/validation/perf/sph_benchmark"
   cmake -S . -B "$b" -DTUMBLER_LEAN=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 &&
     cmake --build "$b" -j "$(nproc)" --target test_charge sph_benchmark
 } > "$out/build.log" 2>&1 || { tail -50 "$out/build.log"; exit 1; }
-OMP_NUM_THREADS=4 "$b/tests/charge/test_charge" --gtest_filter='Sph*' > "$out/tests.log" 2>&1
+filter='Sph*'
+[ "$quick" = quick ] && filter='SphGpu*'
+OMP_NUM_THREADS=4 "$b/tests/charge/test_charge" --gtest_filter="$filter" > "$out/tests.log" 2>&1
 echo "SPH tests rc $?"; grep -E "OK|FAILED|PASSED|SKIPPED" "$out/tests.log" | tail -20
-timeout 150 compute-sanitizer --tool memcheck --error-exitcode 3 \
+[ "$quick" = quick ] || timeout 150 compute-sanitizer --tool memcheck --error-exitcode 3 \
   "$b/tests/charge/test_charge" --gtest_filter='SphGpu*' > "$out/sanitizer_memcheck.log" 2>&1
-echo "compute-sanitizer memcheck rc $? ($(grep -E 'ERROR SUMMARY' "$out/sanitizer_memcheck.log"))"
+[ "$quick" = quick ] || echo "compute-sanitizer memcheck rc $? ($(grep -E 'ERROR SUMMARY' "$out/sanitizer_memcheck.log"))"
 {
   "$bench" --backend cuda --particles 100000 --steps 400
   "$bench" --backend cuda --particles 1000000 --steps 200
@@ -28,6 +32,7 @@ echo "compute-sanitizer memcheck rc $? ($(grep -E 'ERROR SUMMARY' "$out/sanitize
 } >> "$out/sph_benchmark.jsonl" 2>> "$out/benchmark.log"
 echo "benchmark rc $?"
 cut -c1-520 "$out/sph_benchmark.jsonl"
+[ "$quick" = quick ] && exit 0
 metrics=gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum
 metrics+=,dram__throughput.avg.pct_of_peak_sustained_elapsed,sm__throughput.avg.pct_of_peak_sustained_elapsed
 metrics+=,sm__warps_active.avg.pct_of_peak_sustained_active,launch__registers_per_thread,launch__grid_size

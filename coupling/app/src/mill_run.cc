@@ -26,6 +26,7 @@
 #include "tumbler/coupling/app/run_schedule.h"
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/liner_mesh.h"
+#include "tumbler/coupling/exchange/slurry_coupler.h"
 #include "tumbler/coupling/io/result_file.h"
 #include "tumbler/coupling/io/run_frames.h"
 #include "tumbler/coupling/io/run_results.h"
@@ -114,6 +115,7 @@ class MillRun {
   void advance(long long steps, const RunSchedule::ShellSpeed& speed);
   void start_full_speed();
   void take_power_sample(long long power_steps, double omega, bool full_speed);
+  void fill_slurry();
   void write_frame();
   analysis::EnergyLedger::State energy_state() const;
   // write
@@ -134,6 +136,7 @@ class MillRun {
   std::unique_ptr<analysis::LinerSensors> sensors_;
   std::unique_ptr<analysis::ShellSensors> shell_sensors_;  ///< with Shell/Model = ring
   std::unique_ptr<analysis::WearTotals> wear_;
+  std::unique_ptr<exchange::SlurryCoupler> slurry_;  ///< with Slurry/Model = sph
   std::optional<RunSchedule> schedule_;
   std::unique_ptr<io::ResultFile> result_;
   std::optional<io::SeriesStream> series_;
@@ -172,6 +175,13 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
     throw case_input_error(c, e);
   }
   backend_ = cases::chosen_backend(c.run.backend, charge::cuda_device_available());
+  if (c.slurry.enabled) {
+    try {
+      slurry_ = std::make_unique<exchange::SlurryCoupler>(c, m_, backend_);
+    } catch (const cases::CaseError& e) {
+      throw case_input_error(c, e);
+    }
+  }
   schedule_.emplace(c, m_.setup.time_step, m_.omega,
                     liner_.coupler ? liner_.coupler->plan().charge_steps_per_exchange : 1,
                     bool(liner_.coupler));
@@ -225,6 +235,13 @@ void MillRun::print_setup() const {
       m_.stable_time_step, m_.rayleigh_time_step, dt / m_.rayleigh_time_step);
   std::printf("  backend %s%s, precision %s\n", cuda ? "cuda " : "cpu",
               cuda ? charge::cuda_device_name().c_str() : "", charge::precision_name);
+  if (slurry_)
+    std::printf(
+        "  slurry: SPH pulp of %.0f kg/m^3, K = %.3g Pa s^n, n = %.2f, tau_y = %.3g Pa, filled "
+        "into "
+        "the settled bed's voids (x %.2f) when the shell starts to turn\n",
+        c_.slurry.pulp_density, c_.slurry.viscosity, c_.slurry.flow_index, c_.slurry.yield_stress,
+        c_.slurry.void_filling);
   const exchange::LinerCoupler* coupler = liner_.coupler.get();
   if (!coupler) {
     std::printf("  rigid liner: the liner mesh's contact surface, undeformed\n");
@@ -363,6 +380,8 @@ void MillRun::loop() {
             next_sensor = sch.sensor_sample_steps(), next_shell = sch.shell_sample_steps();
   const bool shell = coupled && shell_sensors_ && next_shell > 0;
   while (step < total) {
+    if (slurry_ && !slurry_->filled() && solver_->time() >= c_.mill.settling_time * (1 - 1e-9))
+      fill_slurry();
     const RunSchedule::ShellSpeed speed = sch.shell_speed(solver_->time());
     const long long target =
         std::min({next_power, coupled ? next_sensor : total, shell ? next_shell : total, total});
@@ -418,6 +437,10 @@ void MillRun::stream_series(bool final) {
 void MillRun::advance(long long steps, const RunSchedule::ShellSpeed& speed) {
   solver_->set_shell_omega(speed.omega);
   exchange::LinerCoupler* coupler = liner_.coupler.get();
+  if (slurry_ && slurry_->filled()) {
+    slurry_->advance(*solver_, steps, speed.omega);
+    return;
+  }
   if (!coupler) {
     solver_->advance(int(steps));
     return;
@@ -446,8 +469,12 @@ void MillRun::start_full_speed() {
 void MillRun::take_power_sample(long long power_steps, double omega, bool full_speed) {
   const double dt = m_.setup.time_step;
   const double T = solver_->take_mean_wall_torque();
-  const double P = power_->add(solver_->time(), solver_->shell_angle() / (2 * kPi), T, omega);
-  drive_work_ += P * power_steps * dt;
+  // The pulp's torque on the walls joins the charge's in the drive's power; the energy ledger
+  // covers the charge alone (with the pulp, its residual holds the pulp's work on the balls).
+  const double T_slurry = slurry_ ? slurry_->take_mean_torque(solver_->time(), omega) : 0.0;
+  const double P =
+      power_->add(solver_->time(), solver_->shell_angle() / (2 * kPi), T + T_slurry, omega);
+  drive_work_ += (P + T_slurry * omega) * power_steps * dt;
   const charge::ParticleSnapshot now = solver_->snapshot();
   if (const long long lost = analysis::first_particle_outside(now, containment_); lost >= 0)
     throw std::runtime_error(
@@ -481,6 +508,18 @@ void MillRun::write_frame() {
   } else {
     frames_->write_rigid_liner(solver_->time(), m_.walls, solver_->shell_angle());
   }
+}
+
+/// The pulp filled into the settled charge, when the shell starts to turn.
+void MillRun::fill_slurry() {
+  try {
+    slurry_->fill(*solver_);
+  } catch (const cases::CaseError& e) {
+    throw case_input_error(c_, e);
+  }
+  if (progress_)
+    std::fprintf(stderr, "\n");
+  std::printf("  %s\n", slurry_->description().c_str());
 }
 
 analysis::EnergyLedger::State MillRun::energy_state() const {
@@ -542,6 +581,8 @@ void MillRun::write_results(RunSummary& s, double seconds, bool stopped) {
   result.set_attribute("/performance", "steady_wall_seconds",
                        steady_ ? seconds_since(steady_wall_start_) : 0.0);
   io::write_energy_ledger(result, *ledger_);
+  if (slurry_)
+    io::write_slurry(result, *slurry_);
   if (liner_.coupler)
     write_coupled_results(s, steady_ ? solver_->time() - schedule_->ramp_end() : 0.0);
   for (const analysis::EnergyLedger::Revolution& r : ledger_->revolutions())
@@ -637,6 +678,21 @@ void MillRun::print_summary(const RunSummary& s, double seconds) const {
         "  toe %.1f deg, shoulder %.1f deg (sensor convention: 0 at 9 o'clock, growing with "
         "rotation)\n",
         s.toe_deg, s.shoulder_deg);
+  if (slurry_ && slurry_->filled() && !slurry_->record().power.empty()) {
+    const auto& p = slurry_->record().power;
+    const std::size_t from = p.size() / 2;  // the second half of the samples after the fill
+    double mean = 0;
+    for (std::size_t k = from; k < p.size(); ++k)
+      mean += p[k];
+    mean /= double(p.size() - from);
+    double fastest = 0;
+    for (double v : slurry_->record().max_speed)
+      fastest = std::max(fastest, v);
+    std::printf(
+        "  slurry: %.3f kW of the slice's power (the second half of its samples); its largest "
+        "speed %.2f m/s, Mach %.2f\n",
+        mean / 1e3, fastest, fastest / slurry_->fluid()->time_step().sound_speed);
+  }
   std::printf("  %.3g particle-steps/s over %.1f s wall time\n", s.particle_steps_per_second,
               seconds);
   std::printf("  wrote %s\n", s.result_file.c_str());

@@ -21,6 +21,7 @@ void declare(ParameterTree& prm) {
   declare_output(prm);
   declare_liner_structure(prm);
   declare_coupling(prm);
+  declare_slurry(prm);
 }
 
 /// Checks of the liner's structure parameters that need the profile.
@@ -69,6 +70,24 @@ void check_liner_structure(const MillCase& c, const LinerStructureCase& s) {
   }
 }
 
+/// Checks of the slurry that need the mill and the run.
+void check_slurry(const Case& k) {
+  const SlurryCase& s = k.slurry;
+  if (!s.enabled)
+    return;
+  if (k.coupling.deformable)
+    throw CaseError("Slurry/Model",
+                    "sph runs with the rigid liner (Coupling/Liner = rigid): the slurry's loads "
+                    "on the rubber are not exchanged yet; allowed: none with a deformable liner");
+  const double reach = 2 * s.smoothing_ratio * s.particle_spacing;
+  if (k.mill.periodic && k.mill.slice_length < 3 * reach)
+    throw CaseError(
+        "Slurry/Particle spacing",
+        str(s.particle_spacing) + " m: a periodic slice of " + str(k.mill.slice_length) +
+            " m holds fewer than three kernel supports 2h = " + str(reach) + " m; allowed: up to " +
+            str(k.mill.slice_length / (6 * s.smoothing_ratio)) + " m");
+}
+
 Case parse(ParameterTree& prm) {
   Case k;
   MillCase& c = k.mill;
@@ -80,6 +99,8 @@ Case parse(ParameterTree& prm) {
   k.structure = parse_liner_structure(prm, c.slice_length, c.full_length);
   check_liner_structure(c, k.structure);
   k.coupling = parse_coupling(prm);
+  k.slurry = parse_slurry(prm);
+  check_slurry(k);
   return k;
 }
 

@@ -9,27 +9,6 @@
 #include "tumbler/coupling/case/case_error.h"
 
 namespace tumbler::coupling::cases {
-namespace {
-
-using charge::real;
-using charge::Vec3;
-
-std::string fmt_double(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-/// Shoelace area of a closed polygon.
-double polygon_area(const std::vector<std::array<double, 2>>& p) {
-  double a = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const auto& u = p[i];
-    const auto& v = p[(i + 1) % p.size()];
-    a += u[0] * v[1] - v[0] * u[1];
-  }
-  return 0.5 * a;
-}
 
 bool inside_polygon(const std::vector<std::array<double, 2>>& p, double x, double y) {
   bool in = false;
@@ -53,6 +32,28 @@ double distance_to_polygon(const std::vector<std::array<double, 2>>& p, double x
     best = std::min(best, dx * dx + dy * dy);
   }
   return std::sqrt(best);
+}
+
+namespace {
+
+using charge::real;
+using charge::Vec3;
+
+std::string fmt_double(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Shoelace area of a closed polygon.
+double polygon_area(const std::vector<std::array<double, 2>>& p) {
+  double a = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& u = p[i];
+    const auto& v = p[(i + 1) % p.size()];
+    a += u[0] * v[1] - v[0] * u[1];
+  }
+  return 0.5 * a;
 }
 
 void check_case(const MillCase& c) {

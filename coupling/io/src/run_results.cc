@@ -286,6 +286,27 @@ void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, b
                : std::string("end walls, liner of the same length"));
 }
 
+void write_slurry(ResultFile& result, const exchange::SlurryCoupler& slurry) {
+  const charge::SphFluid* fluid = slurry.fluid();
+  if (!fluid)
+    return;
+  const charge::SphTimeStep& t = fluid->time_step();
+  result.set_attribute("/slurry", "particles", double(fluid->fluid_count()));
+  result.set_attribute("/slurry", "wall_particles", double(fluid->wall_particle_count()));
+  result.set_attribute("/slurry", "volume_m3", slurry.volume());
+  result.set_attribute("/slurry", "time_step_s", t.chosen);
+  result.set_attribute("/slurry", "charge_steps_per_fluid_step",
+                       double(slurry.charge_steps_per_fluid_step()));
+  result.set_attribute("/slurry", "sound_speed_m_per_s", t.sound_speed);
+  result.set_attribute("/slurry", "porosity_length_m", slurry.porosity_length());
+  result.set_attribute("/performance", "slurry_seconds", slurry.wall_seconds());
+  const exchange::SlurryRecord& r = slurry.record();
+  result.write_vector("/slurry/time", r.time, "s");
+  result.write_vector("/slurry/torque", r.torque, "N m");
+  result.write_vector("/slurry/power", r.power, "W");
+  result.write_vector("/slurry/max_speed", r.max_speed, "m/s");
+}
+
 void write_sensors(ResultFile& result,
                    const analysis::LinerSensors& sensors,
                    double scale,

@@ -16,11 +16,11 @@ enum class FluidDragLaw : int {
 
 /// The slip of a ball in the fluid and the fluid's properties there.
 struct FluidParticleSlip {
-  Vec3 slip;          ///< u - v: the interstitial fluid velocity less the ball's [m/s]
-  real voidage;       ///< the fluid's volume fraction epsilon around the ball
-  real density;       ///< rho_f [kg/m^3]
-  real viscosity;     ///< mu [Pa s]
-  real diameter;      ///< d [m]
+  Vec3 slip;       ///< u - v: the interstitial fluid velocity less the ball's [m/s]
+  real voidage;    ///< the fluid's volume fraction epsilon around the ball
+  real density;    ///< rho_f [kg/m^3]
+  real viscosity;  ///< mu [Pa s]
+  real diameter;   ///< d [m]
 };
 
 /// Di Felice's drag on one sphere,
@@ -57,7 +57,8 @@ TUMBLER_HD_INLINE Vec3 ergun_wen_yu_drag(const FluidParticleSlip& s) {
   } else {
     const real re = eps * s.density * s.diameter * speed / s.viscosity;
     const real cd = re < 1000 ? 24 / re * (1 + real(0.15) * std::pow(re, real(0.687))) : real(0.44);
-    beta_over_solid = real(0.75) * cd * eps * s.density * speed * std::pow(eps, real(-2.65)) / s.diameter;
+    beta_over_solid =
+        real(0.75) * cd * eps * s.density * speed * std::pow(eps, real(-2.65)) / s.diameter;
   }
   const real volume = real(0.5235987755982988) * s.diameter * s.diameter * s.diameter;
   return (beta_over_solid * volume) * s.slip;

@@ -58,10 +58,6 @@ struct SphParameters {
   int newtonian;  ///< 1: every particle has viscosity rheology.consistency
 };
 
-TUMBLER_HD_INLINE int sph_wrap_cell(int c, int cells) {
-  return c < 0 ? c + cells : (c >= cells ? c - cells : c);  // |c| < 2 cells: reach <= cells
-}
-
 TUMBLER_HD_INLINE int sph_cell_coordinate(const SphGridView& g, real x, int axis) {
   const real origin = axis == 0 ? g.origin.x : (axis == 1 ? g.origin.y : g.origin.z);
   int c = int(std::floor((x - origin) / g.cell_size[axis]));
@@ -97,35 +93,54 @@ TUMBLER_HD_INLINE Vec3 sph_separation(const SphGridView& g, Vec3 xi, Vec3 xj) {
   return r;
 }
 
+/// The cells to visit along one axis around cell c: c - reach .. c + reach, clipped to the grid,
+/// or every cell once along a periodic axis of fewer than 2 reach + 1 cells (so no cell is
+/// visited twice; the shortest image then picks the pair's one separation, which needs the
+/// support under half the period).
+struct SphCellRange {
+  int first, last;  ///< offsets from c, or cell indices when `all`
+  bool all;
+};
+TUMBLER_HD_INLINE SphCellRange sph_cell_range(int cells, int periodic, int reach) {
+  if (periodic && 2 * reach + 1 > cells)
+    return SphCellRange{0, cells - 1, true};
+  return SphCellRange{-reach, reach, false};
+}
+/// The cell index of step k of a range around c along an axis, or -1 outside a bounded grid.
+TUMBLER_HD_INLINE int sph_range_cell(const SphCellRange& r, int c, int k, int cells, int periodic) {
+  if (r.all)
+    return k;
+  int x = c + k;
+  if (periodic)
+    return x < 0 ? x + cells : (x >= cells ? x - cells : x);
+  return x < 0 || x >= cells ? -1 : x;
+}
+
 /// Calls visit(j) for every particle j != i in the cells within `reach` cells of x_i along each
 /// axis (27 cells for reach 1) whose slot lies in [first, last), in cell order (the same order on
-/// every backend and thread count); the visitor tests the distance. A periodic axis has at least
-/// 2 reach + 1 cells, so no cell is visited twice.
+/// every backend and thread count); the visitor tests the distance.
 template <class Visit>
 TUMBLER_HD_INLINE void sph_for_each_neighbour(
     const SphGridView& g, int i, Vec3 xi, int first, int last, Visit&& visit, int reach = 1) {
-  const int cx = sph_cell_coordinate(g, xi.x, 0), cy = sph_cell_coordinate(g, xi.y, 1),
-            cz = sph_cell_coordinate(g, xi.z, 2);
-  for (int dz = -reach; dz <= reach; ++dz) {
-    int z = cz + dz;
-    if (g.periodic[2])
-      z = sph_wrap_cell(z, g.cells[2]);
-    else if (z < 0 || z >= g.cells[2])
+  const int c[3] = {sph_cell_coordinate(g, xi.x, 0), sph_cell_coordinate(g, xi.y, 1),
+                    sph_cell_coordinate(g, xi.z, 2)};
+  const SphCellRange rx = sph_cell_range(g.cells[0], g.periodic[0], reach),
+                     ry = sph_cell_range(g.cells[1], g.periodic[1], reach),
+                     rz = sph_cell_range(g.cells[2], g.periodic[2], reach);
+  for (int kz = rz.first; kz <= rz.last; ++kz) {
+    const int z = sph_range_cell(rz, c[2], kz, g.cells[2], g.periodic[2]);
+    if (z < 0)
       continue;
-    for (int dy = -reach; dy <= reach; ++dy) {
-      int y = cy + dy;
-      if (g.periodic[1])
-        y = sph_wrap_cell(y, g.cells[1]);
-      else if (y < 0 || y >= g.cells[1])
+    for (int ky = ry.first; ky <= ry.last; ++ky) {
+      const int y = sph_range_cell(ry, c[1], ky, g.cells[1], g.periodic[1]);
+      if (y < 0)
         continue;
-      for (int dx = -reach; dx <= reach; ++dx) {
-        int x = cx + dx;
-        if (g.periodic[0])
-          x = sph_wrap_cell(x, g.cells[0]);
-        else if (x < 0 || x >= g.cells[0])
+      for (int kx = rx.first; kx <= rx.last; ++kx) {
+        const int x = sph_range_cell(rx, c[0], kx, g.cells[0], g.periodic[0]);
+        if (x < 0)
           continue;
-        const int c = (z * g.cells[1] + y) * g.cells[0] + x;
-        for (int k = g.cell_start[c]; k < g.cell_end[c]; ++k) {
+        const int cell = (z * g.cells[1] + y) * g.cells[0] + x;
+        for (int k = g.cell_start[cell]; k < g.cell_end[cell]; ++k) {
           const int j = g.sorted[k];
           if (j == i || j < first || j >= last)
             continue;
@@ -375,9 +390,9 @@ TUMBLER_HD_INLINE void sph_fluid_voidage(int i,
 }
 
 /// The fluid's force on ball k: drag at the fluid's velocity and voidage interpolated at the
-/// ball over the coarse kernel (scaled by the ball's immersed share, the Shepard sum capped at 1)
-/// and -V_b grad p, the pressure gradient over the same kernel in the difference form
-/// sum_i V_i (p_i - p_b) grad W. The coarse kernel, wider than the balls' spacing, keeps the
+/// ball over the coarse kernel and -V_b grad p, the pressure gradient over the same kernel in
+/// the difference form sum_i V_i (p_i - p_b) grad W, both scaled by the ball's immersed share
+/// (the Shepard sum capped at 1). The coarse kernel, wider than the balls' spacing, keeps the
 /// fluid's own reaction around the ball from slowing the velocity it samples (the unresolved
 /// coupling's self-induced slip). `reach`: the fluid grid's cells that the kernel's support spans.
 TUMBLER_HD_INLINE void sph_ball_force(int k,
@@ -426,8 +441,11 @@ TUMBLER_HD_INLINE void sph_ball_force(int k,
   const real volume = real(4.1887902047863905) * radius * radius * radius;
   const FluidParticleSlip slip{inv * u - b.velocity[k], eps * inv, s.eos.rest_density, c.viscosity,
                                2 * radius};
+  // Both forces scale with the ball's immersed share, so that a ball at the pulp's edge (few fluid
+  // particles around it, a small Shepard sum) neither feels a full buoyancy nor hands the few
+  // particles near it a force far beyond their share.
   const real immersed = weight < 1 ? weight : real(1);
-  b.force[k] = immersed * fluid_particle_drag(c.drag_law, slip) - volume * grad_p;
+  b.force[k] = immersed * (fluid_particle_drag(c.drag_law, slip) - volume * grad_p);
 }
 
 /// Fluid particle i's share of the opposite of the balls' forces near it, per unit of its mass,

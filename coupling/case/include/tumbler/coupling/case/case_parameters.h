@@ -11,6 +11,7 @@
 #include "tumbler/coupling/case/liner_case.h"
 #include "tumbler/coupling/case/mill_case.h"
 #include "tumbler/coupling/case/run_options.h"
+#include "tumbler/coupling/case/slurry_case.h"
 
 namespace tumbler::coupling::cases {
 
@@ -20,6 +21,7 @@ struct Case {
   LinerStructureCase
       structure;          ///< the deformable liner: Rubber, Insert, Liner mesh, Structure, ...
   CouplingCase coupling;  ///< Coupling, Wear
+  SlurryCase slurry;      ///< Slurry
   std::string text;       ///< the case file as read (or the embedded default)
   std::string source;     ///< file name, or "embedded default"
 };

@@ -4,6 +4,7 @@
 /// from the liner profile, the charge filled to J, materials and pair tables, the time
 /// step. Needs neither deal.II nor HDF5, so the charge benchmark builds it on a CUDA host without them.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,11 @@ struct MillCase {
   double largest_skin = 0.004;
   unsigned seed = 1;
 };
+
+/// Whether (x, y) lies inside a closed polygon (the profile's outline, shell frame), and its
+/// distance to the polygon's edges [m].
+bool inside_polygon(const std::vector<std::array<double, 2>>& p, double x, double y);
+double distance_to_polygon(const std::vector<std::array<double, 2>>& p, double x, double y);
 
 /// What build_mill_model makes of a case.
 struct MillModel {

@@ -16,6 +16,7 @@
 #include "tumbler/coupling/analysis/wear_totals.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
+#include "tumbler/coupling/exchange/slurry_coupler.h"
 #include "tumbler/coupling/io/result_file.h"
 
 namespace tumbler::coupling::io {
@@ -70,6 +71,10 @@ void write_charge_field(ResultFile& result,
 void write_energy_ledger(ResultFile& result, const analysis::EnergyLedger& ledger);
 /// /coupling and the exchange's wall times in /performance.
 void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, bool periodic);
+/// The pulp (Slurry/Model = sph): /slurry with its setup as attributes and, at each power sample
+/// after the fill, the mean torque of the pulp on the walls and the slice's power it takes.
+void write_slurry(ResultFile& result, const exchange::SlurryCoupler& slurry);
+
 /// What a sensor record's header needs from the run: the mill's internal diameter, its speed
 /// at full speed and when full speed began.
 struct SensorSetting {

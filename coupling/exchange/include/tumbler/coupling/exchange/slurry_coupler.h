@@ -1,0 +1,74 @@
+#pragma once
+/// @file slurry_coupler.h
+/// The pulp in the mill (Slurry/Model = sph): an SPH fluid filled into the settled charge's voids,
+/// walled by the liner's surface turning with the shell, two-way with the balls.
+///
+/// Each fluid step of n charge steps (n dt_c at most the fluid's stable step):
+///  1. the walls go to the fluid at the shell's angle at the middle of the step, with the shell's
+///     velocity;
+///  2. the balls go to the fluid (their positions and velocities now), which returns its force on
+///     each (drag and the pressure gradient's); the charge holds those forces over its n steps;
+///  3. the fluid advances one step, and its torque on the walls is booked;
+///  4. the charge advances its n steps.
+/// The fluid takes exactly the opposite of the balls' forces over the step (docs/physics_slurry.md).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tumbler/charge/charge_solver.h"
+#include "tumbler/charge/sph_fluid.h"
+#include "tumbler/coupling/case/case_parameters.h"
+#include "tumbler/coupling/case/mill_case.h"
+
+namespace tumbler::coupling::exchange {
+
+/// The slurry's record over a run: at each power sample, the mean torque of the pulp on the
+/// walls since the last one [N m], the slice's power it takes [W] and the pulp's largest speed
+/// [m/s] (over the sound speed, the Mach number that weak compressibility keeps near 0.1).
+struct SlurryRecord {
+  std::vector<double> time, torque, power, max_speed;
+};
+
+class SlurryCoupler {
+ public:
+  /// Checks the slurry's parameters against the mill (CaseError naming Slurry/...); builds nothing
+  /// until fill().
+  SlurryCoupler(const cases::Case& c, const cases::MillModel& m, charge::Backend backend);
+  ~SlurryCoupler();
+
+  bool filled() const { return bool(fluid_); }
+  /// Fills the pulp into the charge's voids from the lowest point up (each lattice point of the
+  /// mill taken with the probability of the balls' voidage there) until its volume is Slurry/Void
+  /// filling times the voids of the charge's bed at rest, then starts the fluid.
+  void fill(const charge::ChargeSolver& charge);
+  /// `steps` charge steps with the pulp: whole fluid steps of n charge steps, the last one carried
+  /// over to the next call when `steps` ends inside it.
+  void advance(charge::ChargeSolver& charge, long long steps, double omega);
+  /// The mean torque of the pulp on the walls since the last take [N m] (0 before the fill), and
+  /// its record at `time` with the shell at `omega`.
+  double take_mean_torque(double time, double omega);
+
+  int charge_steps_per_fluid_step() const { return steps_per_fluid_step_; }
+  const charge::SphFluid* fluid() const { return fluid_.get(); }
+  const SlurryRecord& record() const { return record_; }
+  double porosity_length() const { return porosity_length_; }
+  double volume() const;  ///< the pulp's volume in the slice [m^3]
+  double wall_seconds() const { return wall_seconds_; }
+  /// One line of what was built, for the run's header (empty before the fill).
+  std::string description() const;
+
+ private:
+  void exchange(charge::ChargeSolver& charge, double omega);
+
+  const cases::Case& case_;
+  const cases::MillModel& model_;
+  charge::Backend backend_;
+  double porosity_length_ = 0, target_volume_ = 0;
+  std::unique_ptr<charge::SphFluid> fluid_;
+  int steps_per_fluid_step_ = 1, pending_ = 0;
+  double torque_time_ = 0, torque_sum_ = 0, wall_seconds_ = 0;
+  SlurryRecord record_;
+};
+
+}  // namespace tumbler::coupling::exchange

@@ -1,0 +1,254 @@
+#include "tumbler/coupling/exchange/slurry_coupler.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+
+#include "tumbler/charge/sph_kernel.h"
+#include "tumbler/coupling/case/case_error.h"
+
+namespace tumbler::coupling::exchange {
+namespace {
+
+using charge::real;
+using charge::Vec3;
+
+/// A uniform number in [0, 1) from an index (splitmix64): the fill's draws, the same on every run.
+double uniform_of(std::uint64_t k) {
+  std::uint64_t z = k + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return double(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+double largest_ball_diameter(const cases::MillCase& c) {
+  double d = 0;
+  for (const auto& k : c.classes)
+    d = std::max(d, k.diameter);
+  return d;
+}
+
+}  // namespace
+
+SlurryCoupler::SlurryCoupler(const cases::Case& c,
+                             const cases::MillModel& m,
+                             charge::Backend backend)
+    : case_(c), model_(m), backend_(backend) {
+  const cases::SlurryCase& s = c.slurry;
+  const double d = largest_ball_diameter(c.mill), L = c.mill.slice_length;
+  porosity_length_ = s.porosity_length > 0 ? s.porosity_length
+                                           : (c.mill.periodic ? std::min(2 * d, L / 4) : 2 * d);
+  if (porosity_length_ < d)
+    throw cases::CaseError(
+        "Slurry/Porosity length",
+        fmt::format(
+            "{:.4g} m is less than the largest ball's diameter, {:.4g} m: the pulp's "
+            "voidage would follow single balls. A periodic slice holds a porosity length "
+            "of at most a quarter of its length; allowed: at least {:.4g} m, with Mill/Length "
+            "at least {:.4g} m",
+            porosity_length_, d, d, 4 * d));
+  if (c.mill.periodic && 4 * porosity_length_ > L * (1 + 1e-12))
+    throw cases::CaseError("Slurry/Porosity length",
+                           fmt::format("{:.4g} m: its support spans more than half of the "
+                                       "{:.4g} m slice; allowed: up to {:.4g} m",
+                                       porosity_length_, L, L / 4));
+  target_volume_ = s.void_filling * c.mill.filling * m.mill_volume * c.mill.bed_porosity;
+  const double room = m.mill_volume * (1 - c.mill.filling * (1 - c.mill.bed_porosity));
+  if (target_volume_ > 0.9 * room)
+    throw cases::CaseError(
+        "Slurry/Void filling",
+        fmt::format("{:.3g}: the pulp's {:.4g} m^3 would fill more than 90% of the room beside "
+                    "the charge ({:.4g} m^3); allowed: up to {:.3g}",
+                    s.void_filling, target_volume_, room,
+                    0.9 * room / (c.mill.filling * m.mill_volume * c.mill.bed_porosity)));
+}
+
+SlurryCoupler::~SlurryCoupler() = default;
+
+double SlurryCoupler::volume() const {
+  if (!fluid_)
+    return 0;
+  return fluid_->fluid_count() * std::pow(case_.slurry.particle_spacing, 3);
+}
+
+void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
+  const cases::SlurryCase& s = case_.slurry;
+  const cases::MillCase& mill = case_.mill;
+  const double dp = s.particle_spacing, R = mill.profile.liner_radius, L = mill.slice_length;
+  const double theta = charge.shell_angle(), ct = std::cos(theta), st = std::sin(theta);
+  const charge::ParticleSnapshot balls = charge.snapshot();
+
+  // The balls binned in columns of the porosity kernel's support, for the voidage at each point.
+  const charge::WendlandKernel w = charge::WendlandKernel::with_smoothing_length(porosity_length_);
+  const double cell = 2 * porosity_length_;
+  const int nc = std::max(1, int(std::ceil(2 * R / cell)));
+  std::vector<std::vector<int>> column(std::size_t(nc) * nc);
+  auto column_of = [&](double x) { return std::clamp(int(std::floor((x + R) / cell)), 0, nc - 1); };
+  for (std::size_t b = 0; b < balls.position.size(); ++b)
+    column[std::size_t(column_of(balls.position[b].y)) * nc + column_of(balls.position[b].x)]
+        .push_back(int(b));
+  auto voidage_at = [&](const Vec3& x) {
+    double solid = 0;
+    const int cx = column_of(x.x), cy = column_of(x.y);
+    for (int j = std::max(0, cy - 1); j <= std::min(nc - 1, cy + 1); ++j)
+      for (int i = std::max(0, cx - 1); i <= std::min(nc - 1, cx + 1); ++i)
+        for (int b : column[std::size_t(j) * nc + i]) {
+          Vec3 r = x - balls.position[std::size_t(b)];
+          if (mill.periodic)
+            r.z -= real(L * std::round(double(r.z) / L));
+          const double rb = balls.radius[std::size_t(b)];
+          solid += 4.18879020478639 * rb * rb * rb * w.value(charge::norm2(r));
+        }
+    return 1 - solid;
+  };
+
+  // The mill's lattice points clear of the liner, lowest first.
+  struct Point {
+    Vec3 x;
+    std::uint64_t k;
+  };
+  std::vector<Point> points;
+  const int n = int(std::floor(2 * R / dp)), nz = std::max(1, int(std::floor(L / dp + 1e-9)));
+  std::uint64_t k = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      for (int l = 0; l < nz; ++l, ++k) {
+        const double x = -R + (i + 0.5) * dp, y = -R + (j + 0.5) * dp, z = (l + 0.5) * dp;
+        const double xs = ct * x + st * y, ys = -st * x + ct * y;  // the shell frame
+        if (!cases::inside_polygon(model_.outline.points, xs, ys) ||
+            cases::distance_to_polygon(model_.outline.points, xs, ys) < dp / 2)
+          continue;
+        if (!mill.periodic && (z < dp / 2 || z > L - dp / 2))
+          continue;
+        points.push_back({Vec3{real(x), real(y), real(z)}, k});
+      }
+  // (already lowest first: j runs up)
+  charge::SphFluidSetup f;
+  const double volume_each = dp * dp * dp;
+  for (const Point& p : points) {
+    if (double(f.position.size()) * volume_each >= target_volume_)
+      break;
+    if (uniform_of(p.k ^ (std::uint64_t(mill.seed) << 32)) < voidage_at(p.x))
+      f.position.push_back(p.x);
+  }
+  if (double(f.position.size()) * volume_each < target_volume_ * (1 - 1e-9))
+    throw cases::CaseError(
+        "Slurry/Void filling",
+        fmt::format("{:.3g}: the pulp's {:.4g} m^3 do not fit in the mill's slice beside the "
+                    "charge ({:.4g} m^3 placed); allowed: less",
+                    s.void_filling, target_volume_, double(f.position.size()) * volume_each));
+
+  f.particle_spacing = dp;
+  f.smoothing_ratio = s.smoothing_ratio;
+  f.rest_density = s.pulp_density;
+  f.viscosity = s.viscosity;
+  f.flow_index = s.flow_index;
+  f.yield_stress = s.yield_stress;
+  f.max_viscosity = std::max(1e3, 10 * s.viscosity);
+  f.artificial_viscosity = s.artificial_viscosity;
+  f.drag_law = s.drag_law == "ergun wen-yu" ? charge::FluidDragLaw::ergun_wen_yu
+                                            : charge::FluidDragLaw::di_felice;
+  f.porosity_length = porosity_length_;
+  const double shell_speed = model_.omega * R;
+  f.max_flow_speed = 2 * shell_speed;
+  f.sound_speed =
+      s.sound_speed > 0 ? s.sound_speed : 10 * std::max(2 * shell_speed, std::sqrt(9.81 * 2 * R));
+  f.gravity = model_.setup.gravity;
+  const double margin = 4 * dp;
+  f.domain_min = Vec3{real(-R - margin), real(-R - margin), real(mill.periodic ? 0 : -margin)};
+  f.domain_max = Vec3{real(R + margin), real(R + margin), real(mill.periodic ? L : L + margin)};
+  f.periodic[2] = mill.periodic;
+  f.wall_lattice_origin = Vec3{real(-R + dp / 2), real(-R + dp / 2), real(dp / 2)};
+  for (const auto& v : model_.walls.vertices)
+    f.wall_vertex.push_back(
+        Vec3{real(ct * v[0] - st * v[1]), real(st * v[0] + ct * v[1]), real(v[2])});
+  for (const auto& t : model_.walls.triangles)
+    for (int a = 0; a < 3; ++a)
+      f.wall_triangle.push_back(int(t[std::size_t(a)]));
+  // The fluid's step: a whole number of the charge's.
+  const double dt_c = model_.setup.time_step;
+  const charge::SphTimeStep limits = charge::sph_time_step(f);
+  steps_per_fluid_step_ = std::max(1, int(std::floor(limits.chosen / dt_c)));
+  f.time_step = steps_per_fluid_step_ * dt_c;
+  if (f.time_step > limits.chosen)
+    throw cases::CaseError(
+        "Slurry/Particle spacing",
+        fmt::format("{:.4g} m: the pulp's stable step {:.3e} s is below the charge's step {:.3e} "
+                    "s; allowed: a larger spacing or a smaller Slurry/Sound speed",
+                    dp, limits.chosen, dt_c));
+  try {
+    fluid_ = charge::make_sph_fluid(f, backend_);
+  } catch (const std::invalid_argument& e) {
+    throw cases::CaseError("Slurry/Model", e.what());
+  }
+  pending_ = 0;
+}
+
+void SlurryCoupler::exchange(charge::ChargeSolver& charge, double omega) {
+  const double dt_f = fluid_->time_step().chosen;
+  const double theta = charge.shell_angle() + 0.5 * omega * dt_f;
+  const double ct = std::cos(theta), st = std::sin(theta);
+  std::vector<Vec3> x, v;
+  x.reserve(model_.walls.vertices.size());
+  v.reserve(model_.walls.vertices.size());
+  for (const auto& p : model_.walls.vertices) {
+    const double xi = ct * p[0] - st * p[1], yi = st * p[0] + ct * p[1];
+    x.push_back(Vec3{real(xi), real(yi), real(p[2])});
+    v.push_back(Vec3{real(-omega * yi), real(omega * xi), 0});
+  }
+  fluid_->set_wall_vertices(x, v);
+  const charge::ParticleSnapshot balls = charge.snapshot();
+  fluid_->set_solid_phase(balls.position, balls.velocity_now, balls.radius);
+  charge.set_external_forces(fluid_->solid_phase_forces());
+  fluid_->advance(1);
+  torque_sum_ += fluid_->wall_load().torque_z * dt_f;
+  torque_time_ += dt_f;
+}
+
+void SlurryCoupler::advance(charge::ChargeSolver& charge, long long steps, double omega) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (steps > 0) {
+    if (pending_ == 0) {
+      const auto e0 = std::chrono::steady_clock::now();
+      exchange(charge, omega);
+      wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
+    }
+    const long long k = std::min<long long>(steps, steps_per_fluid_step_ - pending_);
+    charge.advance(int(k));
+    pending_ = int((pending_ + k) % steps_per_fluid_step_);
+    steps -= k;
+  }
+  (void)t0;
+}
+
+double SlurryCoupler::take_mean_torque(double time, double omega) {
+  const double t = torque_time_ > 0 ? torque_sum_ / torque_time_ : 0.0;
+  torque_sum_ = torque_time_ = 0;
+  if (fluid_) {
+    record_.time.push_back(time);
+    record_.torque.push_back(t);
+    record_.power.push_back(-t * omega);
+    record_.max_speed.push_back(fluid_->max_speed());
+  }
+  return t;
+}
+
+std::string SlurryCoupler::description() const {
+  if (!fluid_)
+    return "";
+  const charge::SphTimeStep& t = fluid_->time_step();
+  return fmt::format(
+      "slurry: {} SPH particles ({:.4g} m^3, {:.3g} of the bed's voids) and {} wall particles, "
+      "dp {:.3g} m, h {:.3g} m, c0 {:.3g} m/s, step {:.3e} s = {} charge steps (stable {:.3e} s: "
+      "acoustic {:.3e}, force {:.3e}, viscous {:.3e}), porosity length {:.3g} m",
+      fluid_->fluid_count(), volume(), case_.slurry.void_filling, fluid_->wall_particle_count(),
+      case_.slurry.particle_spacing, case_.slurry.smoothing_ratio * case_.slurry.particle_spacing,
+      t.sound_speed, t.chosen, steps_per_fluid_step_, std::min({t.acoustic, t.force, t.viscous}),
+      t.acoustic, t.force, t.viscous, porosity_length_);
+}
+
+}  // namespace tumbler::coupling::exchange
