@@ -23,6 +23,18 @@ SphFluidSetup hydrostatic_column() {
   return s;
 }
 
+/// The column with random velocities of 0.05 m/s rms in each direction.
+SphFluidSetup stirred_column(unsigned seed) {
+  SphFluidSetup s = hydrostatic_column();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  s.velocity.resize(s.position.size());
+  for (Vec3& v : s.velocity)
+    v = Vec3{real(noise(rng)), real(noise(rng)), real(noise(rng))};
+  s.max_flow_speed = 0.2;
+  return s;
+}
+
 TEST(SphHydrostatics, ColumnHoldsRhoGHOnItsFloorWithoutLeaking) {
   const SphFluidSetup s = hydrostatic_column();
   const auto fluid = make_sph_fluid(s, execution::Backend::cpu);
@@ -122,13 +134,7 @@ TEST(SphLaminarFlow, PoiseuilleProfileUnderABodyForce) {
 TEST(SphMomentum, FluidMomentumChangesByGravityAndTheWallForcesAlone) {
   // Column with random velocities: over each step, the momentum changes by the trapezoidal
   // sum of (weight - the fluid's force on the walls), the same pair laws on both sides.
-  SphFluidSetup s = hydrostatic_column();
-  std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 0.05);
-  s.velocity.resize(s.position.size());
-  for (Vec3& v : s.velocity)
-    v = Vec3{real(noise(rng)), real(noise(rng)), real(noise(rng))};
-  s.max_flow_speed = 0.2;
+  const SphFluidSetup s = stirred_column(7);
   const auto fluid = make_sph_fluid(s, execution::Backend::cpu);
   const double dt = fluid->time_step().chosen;
   const double mass = s.rest_density * std::pow(s.particle_spacing, 3) * double(s.position.size());
@@ -149,13 +155,8 @@ TEST(SphMomentum, FluidMomentumChangesByGravityAndTheWallForcesAlone) {
 TEST(SphGpu, TheCudaBackendFollowsTheCpuBackend) {
   if (!cuda_device_available())
     GTEST_SKIP() << "no CUDA device";
-  SphFluidSetup s = hydrostatic_column();
-  std::mt19937 rng(3);
-  std::normal_distribution<double> noise(0.0, 0.05);
-  s.velocity.resize(s.position.size());
-  for (Vec3& v : s.velocity)
-    v = Vec3{real(noise(rng)), real(noise(rng)), real(noise(rng))};
-  s.max_flow_speed = 0.2;
+  const SphFluidSetup s = stirred_column(3);
+  std::mt19937 rng(5);
   const auto cpu = make_sph_fluid(s, execution::Backend::cpu);
   const auto gpu = make_sph_fluid(s, execution::Backend::cuda);
   cpu->advance(100);

@@ -115,6 +115,10 @@ const AcceptedByDesign kAcceptedByDesign[] = {
     {"Rubber/Blatz-Ko f", {"1e-300"}, "f in [0, 1]: the foam form"},
     {"Rubber/Poisson's ratio", {"1e-300"}, "no lateral contraction"},
     {"Sensors/Section depth", {"1e-300"}, "the section at the plate surface"},
+    {"Slurry/",
+     {"1e-300"},
+     "unused with the default Slurry/Model = none (with sph a negligible yield stress or "
+     "artificial viscosity; a porosity length or sound speed that small is refused)"},
     {"Structure/Rayleigh", {"1e-300"}, "negligible damping"},
     {"Shell/Damping ratio", {"1e-300"}, "negligible damping"},
     {"Shell/Poisson's ratio", {"1e-300"}, "no lateral contraction"},

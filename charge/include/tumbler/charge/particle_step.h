@@ -54,17 +54,6 @@ TUMBLER_HD_INLINE int clamp_int(int v, int lo, int hi) {
   return v < lo ? lo : (v > hi ? hi : v);
 }
 
-/// Shortest periodic image of a z difference.
-TUMBLER_HD_INLINE real periodic_delta(real d, int periodic, real period) {
-  if (!periodic)
-    return d;
-  if (d > real(0.5) * period)
-    return d - period;
-  if (d < real(-0.5) * period)
-    return d + period;
-  return d;
-}
-
 /// Cell coordinates of a point in the particle grid (clamped to the grid; z wrapped if periodic).
 TUMBLER_HD_INLINE void cell_coordinates(const CellGridView& g, Vec3 p, int& cx, int& cy, int& cz) {
   cx = clamp_int(static_cast<int>(std::floor((p.x - g.origin.x) / g.cell_size)), 0, g.cells_x - 1);

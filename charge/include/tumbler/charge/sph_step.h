@@ -74,22 +74,12 @@ TUMBLER_HD_INLINE int sph_cell_index(const SphGridView& g, Vec3 x) {
          sph_cell_coordinate(g, x.x, 0);
 }
 
-TUMBLER_HD_INLINE real sph_periodic_delta(real d, int periodic, real period) {
-  if (!periodic)
-    return d;
-  if (d > real(0.5) * period)
-    return d - period;
-  if (d < real(-0.5) * period)
-    return d + period;
-  return d;
-}
-
 /// x_i - x_j by the shortest periodic image.
 TUMBLER_HD_INLINE Vec3 sph_separation(const SphGridView& g, Vec3 xi, Vec3 xj) {
   Vec3 r = xi - xj;
-  r.x = sph_periodic_delta(r.x, g.periodic[0], g.period[0]);
-  r.y = sph_periodic_delta(r.y, g.periodic[1], g.period[1]);
-  r.z = sph_periodic_delta(r.z, g.periodic[2], g.period[2]);
+  r.x = periodic_delta(r.x, g.periodic[0], g.period[0]);
+  r.y = periodic_delta(r.y, g.periodic[1], g.period[1]);
+  r.z = periodic_delta(r.z, g.periodic[2], g.period[2]);
   return r;
 }
 

@@ -55,6 +55,17 @@ TUMBLER_HD_INLINE real norm(Vec3 a) {
   return std::sqrt(dot(a, a));
 }
 
+/// Shortest periodic image of a difference along an axis of period `period` (periodic 0: d).
+TUMBLER_HD_INLINE real periodic_delta(real d, int periodic, real period) {
+  if (!periodic)
+    return d;
+  if (d > real(0.5) * period)
+    return d - period;
+  if (d < real(-0.5) * period)
+    return d + period;
+  return d;
+}
+
 /// Rotation of a vector about the z axis by an angle whose cosine and sine are given.
 TUMBLER_HD_INLINE Vec3 rotate_z(Vec3 a, real c, real s) {
   return {c * a.x - s * a.y, s * a.x + c * a.y, a.z};
