@@ -280,6 +280,26 @@ TEST(VtkOutput, ParticlesRoundTrip) {
   }
 }
 
+// Further named scalars (the slurry's pressure and density) read back under their names, and one
+// of the wrong length is refused.
+TEST(VtkOutput, ParticlesWithNamedScalars) {
+  TestWorkDir dir;
+  const std::string path = dir.file("slurry_00000.vtp");
+  ParticleFrame frame;
+  frame.position = {{0.0, 0.0, 0.0}, {0.01, 0.0, 0.0}};
+  frame.scalars = {{"pressure", {120.5, 0.0}}, {"density", {1799.0, 1801.0}}};
+  tumbler::coupling::io::write_particles_vtp(path, frame);
+  auto poly = read_vtp(path);
+  vtkDataArray* pressure = poly->GetPointData()->GetArray("pressure");
+  vtkDataArray* density = poly->GetPointData()->GetArray("density");
+  ASSERT_TRUE(pressure && density);
+  EXPECT_EQ(pressure->GetTuple1(0), 120.5);
+  EXPECT_EQ(density->GetTuple1(1), 1801.0);
+  frame.scalars = {{"pressure", {1.0}}};
+  EXPECT_THROW(tumbler::coupling::io::write_particles_vtp(dir.file("bad.vtp"), frame),
+               std::exception);
+}
+
 // Optional particle arrays may be left empty: only positions are written.
 TEST(VtkOutput, ParticlesPositionsOnly) {
   TestWorkDir dir;

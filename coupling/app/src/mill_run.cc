@@ -497,6 +497,9 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
   }
   if (frames_ && schedule_->frame_sample(sample_)) {
     frames_->write_particles(solver_->time(), now);
+    if (slurry_ && slurry_->filled())
+      frames_->write_slurry(solver_->time(), slurry_->fluid()->snapshot(),
+                            c_.slurry.particle_spacing);
     write_frame();
   }
 }

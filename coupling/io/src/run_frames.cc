@@ -31,6 +31,7 @@ class VtkFrames final : public RunFrames {
  public:
   explicit VtkFrames(std::string directory) : directory_(std::move(directory)) {}
   void write_particles(double time, const charge::ParticleSnapshot& particles) override;
+  void write_slurry(double time, const charge::SphSnapshot& slurry, double spacing) override;
   void write_rigid_liner(double time, const meshes::SurfaceMesh& walls, double a) override;
   void write_deformable_liner(double time,
                               const exchange::LinerCoupler& coupler,
@@ -41,7 +42,8 @@ class VtkFrames final : public RunFrames {
  private:
   std::string directory_;
   std::unique_ptr<exchange::LinerOutputModel> liner_model_;
-  std::vector<std::pair<double, std::string>> particle_frames_, liner_frames_, surface_frames_;
+  std::vector<std::pair<double, std::string>> particle_frames_, liner_frames_, surface_frames_,
+      slurry_frames_;
 };
 
 void VtkFrames::write_particles(double time, const charge::ParticleSnapshot& p) {
@@ -56,6 +58,22 @@ void VtkFrames::write_particles(double time, const charge::ParticleSnapshot& p) 
   const std::string name = fmt::format("particles_{:05d}.vtp", particle_frames_.size());
   write_particles_vtp((fs::path(directory_) / name).string(), f);
   particle_frames_.emplace_back(time, name);
+}
+
+void VtkFrames::write_slurry(double time, const charge::SphSnapshot& p, double spacing) {
+  ParticleFrame f;
+  std::vector<double> pressure, density;
+  for (std::size_t k = 0; k < p.position.size(); ++k) {
+    f.position.push_back({p.position[k].x, p.position[k].y, p.position[k].z});
+    f.velocity.push_back({p.velocity[k].x, p.velocity[k].y, p.velocity[k].z});
+    f.radius.push_back(0.5 * spacing);
+    pressure.push_back(p.pressure[k]);
+    density.push_back(p.density[k]);
+  }
+  f.scalars = {{"pressure", pressure}, {"density", density}};
+  const std::string name = fmt::format("slurry_{:05d}.vtp", slurry_frames_.size());
+  write_particles_vtp((fs::path(directory_) / name).string(), f);
+  slurry_frames_.emplace_back(time, name);
 }
 
 void VtkFrames::write_rigid_liner(double time, const meshes::SurfaceMesh& walls, double a) {
@@ -127,6 +145,8 @@ void VtkFrames::write_collections() const {
   write_pvd((fs::path(directory_) / "liner.pvd").string(), liner_frames_);
   if (!surface_frames_.empty())
     write_pvd((fs::path(directory_) / "liner_surface.pvd").string(), surface_frames_);
+  if (!slurry_frames_.empty())
+    write_pvd((fs::path(directory_) / "slurry.pvd").string(), slurry_frames_);
 }
 
 }  // namespace

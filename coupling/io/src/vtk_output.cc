@@ -233,6 +233,10 @@ void write_particles_vtp(const std::string& path, const ParticleFrame& frame) {
     pd->AddArray(make_ints("material", frame.material));
   if (!frame.id.empty())
     pd->AddArray(make_ints("id", frame.id));
+  for (const auto& [name, values] : frame.scalars) {
+    check_size(path, name.c_str(), values, n);
+    pd->AddArray(make_scalars(name.c_str(), values));
+  }
 
   write_polydata(path, poly);
 }

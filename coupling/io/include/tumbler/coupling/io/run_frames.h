@@ -1,6 +1,6 @@
 #pragma once
 /// @file run_frames.h
-/// A run's ParaView frames: the particles (.vtp), the liner (the rigid wall's turned surface as
+/// A run's ParaView frames: the particles (.vtp), the slurry's particles (.vtp), the liner (the rigid wall's turned surface as
 /// .vtp, or the deformable liner's volume .pvtu and deformed contact surface .vtp with its wear
 /// so far), and the .pvd collections that tie them to the simulated time.
 
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tumbler/charge/charge_solver.h"
+#include "tumbler/charge/sph_fluid.h"
 #include "tumbler/coupling/analysis/wear_totals.h"
 #include "tumbler/meshes/surface_mesh.h"
 
@@ -24,6 +25,9 @@ class RunFrames {
 
   /// The particles at `time`.
   virtual void write_particles(double time, const charge::ParticleSnapshot& particles) = 0;
+  /// The slurry's SPH particles at `time`: velocity, pressure and density (the superficial eps
+  /// rho_f), with a radius of half the particle spacing [m] for ParaView's point scale.
+  virtual void write_slurry(double time, const charge::SphSnapshot& slurry, double spacing) = 0;
   /// The rigid liner's wall (shell frame) turned by the shell angle [rad].
   virtual void write_rigid_liner(double time,
                                  const meshes::SurfaceMesh& walls,

@@ -24,12 +24,15 @@ struct ParticleFrame {
   std::vector<double> radius;                   // [m]
   std::vector<int> material;
   std::vector<int> id;
+  /// Further point scalars by name (the slurry's pressure and density).
+  std::vector<std::pair<std::string, std::vector<double>>> scalars;
 };
 
 /// Points (each also a vertex cell, so every ParaView representation shows
 /// them) with point data "velocity" (3 components), "radius", "diameter"
 /// (= 2 radius, for the Point Gaussian representation's scale array),
-/// "material" and "id" (int32), each where present in `frame`.
+/// "material" and "id" (int32), and the further scalars by their names, each where present in
+/// `frame`.
 void write_particles_vtp(const std::string& path, const ParticleFrame& frame);
 
 /// Triangle surface (triangles as polys, 0-based vertex indices) with one
