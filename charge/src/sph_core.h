@@ -44,10 +44,6 @@ class SphCore final : public SphFluid {
     fluid_ = int(setup.position.size());
     walls_ = int(walls.size());
     n_ = fluid_ + walls_;
-    for (auto* b : {&position_, &velocity_, &viscous_velocity_, &acceleration_})
-      b->resize(std::size_t(std::max(n_, 1)));
-    for (auto* b : {&density_, &density_rate_, &pressure_, &viscosity_})
-      b->resize(std::size_t(std::max(n_, 1)));
     voidage_.upload(std::vector<real>(std::size_t(std::max(n_, 1)), real(1)));
     coupling_acceleration_.upload(std::vector<Vec3>(std::size_t(std::max(n_, 1)), Vec3{0, 0, 0}));
     keys_.resize(std::size_t(std::max(n_, 1)));

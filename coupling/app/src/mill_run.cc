@@ -474,7 +474,7 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
   const double T_slurry = slurry_ ? slurry_->take_mean_torque(solver_->time(), omega) : 0.0;
   const double P =
       power_->add(solver_->time(), solver_->shell_angle() / (2 * kPi), T + T_slurry, omega);
-  drive_work_ += (P + T_slurry * omega) * power_steps * dt;
+  drive_work_ += -T * omega * power_steps * dt;  // the charge's share of the drive's power
   const charge::ParticleSnapshot now = solver_->snapshot();
   if (const long long lost = analysis::first_particle_outside(now, containment_); lost >= 0)
     throw std::runtime_error(

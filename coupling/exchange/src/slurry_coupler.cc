@@ -210,7 +210,6 @@ void SlurryCoupler::exchange(charge::ChargeSolver& charge, double omega) {
 }
 
 void SlurryCoupler::advance(charge::ChargeSolver& charge, long long steps, double omega) {
-  const auto t0 = std::chrono::steady_clock::now();
   while (steps > 0) {
     if (pending_ == 0) {
       const auto e0 = std::chrono::steady_clock::now();
@@ -222,7 +221,6 @@ void SlurryCoupler::advance(charge::ChargeSolver& charge, long long steps, doubl
     pending_ = int((pending_ + k) % steps_per_fluid_step_);
     steps -= k;
   }
-  (void)t0;
 }
 
 double SlurryCoupler::take_mean_torque(double time, double omega) {
