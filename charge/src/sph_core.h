@@ -240,6 +240,8 @@ class SphCore final : public SphFluid {
     coupling_.viscosity = real(setup_.viscosity);
     SphGridView& g = ball_grid_;
     g = grid_;
+    g.kinds = 1;
+    g.split = 0;
     const double reach = 2 * std::max(h, hc);
     const double lo[3] = {setup_.domain_min.x, setup_.domain_min.y, setup_.domain_min.z};
     const double hi[3] = {setup_.domain_max.x, setup_.domain_max.y, setup_.domain_max.z};
@@ -449,12 +451,13 @@ class SphCore final : public SphFluid {
     const SphGridView g = grid_;
     int* keys = keys_.data();
     int* sorted = sorted_.data();
+    const int fluid = fluid_;
     Exec::for_each(n_, [=] TUMBLER_LAMBDA(int i) {
-      keys[i] = sph_cell_index(g, p.position[i]);
+      keys[i] = 2 * sph_cell_index(g, p.position[i]) + (i < fluid ? 0 : 1);
       sorted[i] = i;
     });
-    Exec::sort_by_key(keys, sorted, n_, cell_count_);
-    mark_cells(keys, n_, cell_start_.data(), cell_end_.data(), cell_count_);
+    Exec::sort_by_key(keys, sorted, n_, 2 * cell_count_);
+    mark_cells(keys, n_, cell_start_.data(), cell_end_.data(), 2 * cell_count_);
   }
 
   /// Each cell's range of the sorted keys (empty cells: start = end = 0).
@@ -539,12 +542,14 @@ class SphCore final : public SphFluid {
       total *= g.cells[a];
     }
     g.origin = setup_.domain_min;
-    if (total > 400000000LL)
+    if (total > 200000000LL)
       throw std::invalid_argument("SphFluidSetup: the domain holds " + std::to_string(total) +
-                                  " cells of 2h (allowed: at most 4e8); shrink domain_min/max");
+                                  " cells of 2h (allowed: at most 2e8); shrink domain_min/max");
     cell_count_ = int(total);
-    cell_start_.resize(std::size_t(cell_count_));
-    cell_end_.resize(std::size_t(cell_count_));
+    g.kinds = 2;  // the fluid's run and the walls' in each cell (bin)
+    g.split = fluid_;
+    cell_start_.resize(2 * std::size_t(cell_count_));
+    cell_end_.resize(2 * std::size_t(cell_count_));
     g.cell_start = cell_start_.data();
     g.cell_end = cell_end_.data();
     g.sorted = sorted_.data();

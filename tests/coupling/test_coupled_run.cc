@@ -1,6 +1,6 @@
 // The two-way charge-liner coupling: momentum across the interface every exchange, a ball on a
-// deformable lifter, a charge at rest on the rubber (reaction = weight, dynamics = statics), very
-// stiff rubber recovering the rigid run, and the coupled run's bad input.
+// deformable lifter, a charge at rest on the rubber (reaction = weight, dynamics = statics), on
+// the steel ring, and with its voids filled by the pulp, and the coupled run's bad input.
 
 #include <gtest/gtest.h>
 
@@ -19,6 +19,7 @@
 #include "tumbler/coupling/case/liner_mesh.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
 #include "tumbler/coupling/exchange/liner_output_model.h"
+#include "tumbler/coupling/exchange/slurry_coupler.h"
 #include "tumbler/meshes/gmsh_io.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_model.h"
@@ -287,6 +288,75 @@ TEST(CoupledExchange, ChargeAtRestOnTheRingShellIsWeighedByItsSensors) {
                top = sensors.sensors()[3].bolt_load.back();
   EXPECT_LT(bottom, 0.0);
   EXPECT_LT(std::abs(top), std::abs(bottom));
+}
+
+TEST(CoupledExchange, PulpAndChargeAtRestOnTheRubberAreWeighedByTheRing) {
+  // The pulp on a deformable liner: a bed of 10 mm balls at rest, its voids filled with a pulp
+  // (Slurry/Model = sph) whose walls are the rubber's surface. The bolted face puts the weight
+  // of the liner, the balls and the pulp on the ring (the pulp's own through its pressure on
+  // the rubber, the balls' buoyancy back on the pulp), and every exchange the liner takes
+  // exactly what the charge and the pulp put on its surface.
+  const TestWorkDir dir;
+  std::string text = small_mill(dir.file("out"),
+                                "subsection Structure\n  set Rayleigh alpha = 300\nend\n"
+                                "subsection Shell\n  set Model = ring\n"
+                                "  set Damping ratio = 0.05\nend\n"
+                                "subsection Slurry\n  set Model = sph\n"
+                                "  set Particle spacing = 0.006\nend\n");
+  text.replace(text.find("0.016:1:steel"), 13, "0.010:1:steel");
+  const Case c = read_text(dir, "pulp_at_rest", text);
+  CoupledSystem sys = coupled_system(c);
+  const structure::ExplicitLiner& liner = sys.coupler->liner();
+  ASSERT_NE(liner.shell(), nullptr);
+  SlurryCoupler slurry(c, sys.model, charge::Backend::cpu, sys.coupler.get());
+  auto solver = charge::make_charge_solver(sys.model.setup, charge::Backend::cpu);
+  const int n = sys.coupler->plan().charge_steps_per_exchange;
+  const double dt = sys.model.setup.time_step;
+  for (int e = 0; e < int(0.2 / (n * dt)); ++e)
+    sys.coupler->exchange(*solver, 0.0, 0.0);
+  slurry.fill(*solver);
+  ASSERT_TRUE(slurry.filled());
+  EXPECT_EQ(slurry.charge_steps_per_fluid_step() % n, 0);
+
+  const long long settle = int(0.09 / (n * dt)), window = int(0.03 / (n * dt));
+  long long exchanges = 0;
+  double carried[2] = {0, 0}, pulp_load[3] = {0, 0, 0}, worst = 0;
+  slurry.advance(*solver, (settle + window) * n, 0.0, [&](long long steps) {
+    for (long long k = 0; k < steps / n; ++k, ++exchanges) {
+      sys.coupler->exchange(*solver, 0.0, 0.0);
+      const ExchangeImpulse imp = sys.coupler->last_exchange();
+      for (int a = 0; a < 3; ++a)
+        worst = std::max(worst, std::abs(imp.received_by_liner[std::size_t(a)] -
+                                         imp.given_by_charge[std::size_t(a)] -
+                                         imp.given_by_pulp[std::size_t(a)]));
+      if (exchanges < settle)
+        continue;
+      for (int a = 0; a < 3; ++a)
+        pulp_load[a] += imp.given_by_pulp[std::size_t(a)] / (window * n * dt);
+      const std::vector<double>& f = liner.shell_interface_forces();
+      for (std::size_t j = 0; j < f.size() / 2; ++j)
+        for (int a = 0; a < 2; ++a)
+          carried[a] += f[2 * j + std::size_t(a)] / double(window);
+    }
+  });
+  ASSERT_EQ(exchanges, settle + window);
+  double balls = 0;
+  for (double m : solver->snapshot().mass)
+    balls += m * 9.81;
+  const double pulp = slurry.volume() * c.slurry.pulp_density * 9.81;
+  const double weight = liner.mass() * 9.81 + balls + pulp;
+  std::printf(
+      "  liner, balls and pulp weigh %.3f N (pulp %.3f N), on the ring %.3f N, sideways %.3g N; "
+      "the pulp's load on the rubber %.3f N down (%.3g sideways, %.3g along the axis); the "
+      "exchanges' momentum mismatch %.3g N s at most\n",
+      weight, pulp, -carried[1], carried[0], -pulp_load[1], pulp_load[0], pulp_load[2], worst);
+  EXPECT_NEAR(-carried[1], weight, 0.01 * weight);
+  EXPECT_NEAR(carried[0], 0.0, 0.01 * weight);
+  // The pulp's load on the rubber: its weight and the balls' buoyancy (the balls' volume in
+  // the pulp times its density and g), held by its pressure on the liner.
+  EXPECT_GT(-pulp_load[1], 0.9 * pulp);
+  EXPECT_NEAR(pulp_load[0], 0.0, 0.05 * pulp);
+  EXPECT_LT(worst, 1e-12 * weight * window * n * dt);
 }
 
 std::string run_error(const Case& c) {

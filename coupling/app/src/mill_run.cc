@@ -177,7 +177,7 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
   backend_ = cases::chosen_backend(c.run.backend, charge::cuda_device_available());
   if (c.slurry.enabled) {
     try {
-      slurry_ = std::make_unique<exchange::SlurryCoupler>(c, m_, backend_);
+      slurry_ = std::make_unique<exchange::SlurryCoupler>(c, m_, backend_, liner_.coupler.get());
     } catch (const cases::CaseError& e) {
       throw case_input_error(c, e);
     }
@@ -433,23 +433,25 @@ void MillRun::stream_series(bool final) {
 }
 
 /// `steps` charge steps at the shell speed `speed`: whole exchanges with the deformable liner,
-/// each one's impulses on the lifters recorded for the sensors.
+/// each one's impulses on the lifters recorded for the sensors; with the pulp, through its steps.
 void MillRun::advance(long long steps, const RunSchedule::ShellSpeed& speed) {
   solver_->set_shell_omega(speed.omega);
   exchange::LinerCoupler* coupler = liner_.coupler.get();
-  if (slurry_ && slurry_->filled()) {
-    slurry_->advance(*solver_, steps, speed.omega);
-    return;
-  }
-  if (!coupler) {
-    solver_->advance(int(steps));
-    return;
-  }
-  const double dt_s = coupler->plan().structure_time_step;
-  for (long long k = 0; k < steps / schedule_->quantum(); ++k) {
-    coupler->exchange(*solver_, speed.omega, speed.omega_dot);
-    sensors_->record_impulse(coupler->last_vertex_impulse(), dt_s);
-  }
+  auto step_charge = [&](long long n) {
+    if (!coupler) {
+      solver_->advance(int(n));
+      return;
+    }
+    const double dt_s = coupler->plan().structure_time_step;
+    for (long long k = 0; k < n / schedule_->quantum(); ++k) {
+      coupler->exchange(*solver_, speed.omega, speed.omega_dot);
+      sensors_->record_impulse(coupler->last_vertex_impulse(), dt_s);
+    }
+  };
+  if (slurry_ && slurry_->filled())
+    slurry_->advance(*solver_, steps, speed.omega, step_charge);
+  else
+    step_charge(steps);
 }
 
 void MillRun::start_full_speed() {

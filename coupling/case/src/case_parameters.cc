@@ -75,10 +75,6 @@ void check_slurry(const Case& k) {
   const SlurryCase& s = k.slurry;
   if (!s.enabled)
     return;
-  if (k.coupling.deformable)
-    throw CaseError("Slurry/Model",
-                    "sph runs with the rigid liner (Coupling/Liner = rigid): the slurry's loads "
-                    "on the rubber are not exchanged yet; allowed: none with a deformable liner");
   const double reach = 2 * s.smoothing_ratio * s.particle_spacing;
   if (k.mill.periodic && k.mill.slice_length < 3 * reach)
     throw CaseError(

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/liner_mesh.h"
@@ -110,21 +112,41 @@ void LinerCoupler::apply(const ExchangePlan& plan, cases::MillModel& mm) {
                          mm.setup.wall_vertex.end());
 }
 
-void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double omega_dot) {
-  auto t0 = Clock::now();
+void LinerCoupler::charge_wall_state(std::vector<charge::Vec3>& position,
+                                     std::vector<charge::Vec3>& velocity) const {
   const std::vector<double> x = liner_->surface_positions();
   const std::vector<double> v = liner_->surface_velocities();
   const std::size_t nv = wall_.vertex_count();
-  positions_.resize(nv + fixed_vertices_.size());
-  velocities_.assign(positions_.size(), charge::Vec3{0, 0, 0});
+  position.resize(nv + fixed_vertices_.size());
+  velocity.assign(position.size(), charge::Vec3{0, 0, 0});
   for (std::size_t i = 0; i < nv; ++i) {
-    positions_[i] = charge::Vec3{charge::real(x[3 * i]), charge::real(x[3 * i + 1]),
-                                 charge::real(x[3 * i + 2])};
-    velocities_[i] = charge::Vec3{charge::real(v[3 * i]), charge::real(v[3 * i + 1]),
-                                  charge::real(v[3 * i + 2])};
+    position[i] = charge::Vec3{charge::real(x[3 * i]), charge::real(x[3 * i + 1]),
+                               charge::real(x[3 * i + 2])};
+    velocity[i] = charge::Vec3{charge::real(v[3 * i]), charge::real(v[3 * i + 1]),
+                               charge::real(v[3 * i + 2])};
   }
-  std::copy(fixed_vertices_.begin(), fixed_vertices_.end(),
-            positions_.begin() + std::ptrdiff_t(nv));
+  std::copy(fixed_vertices_.begin(), fixed_vertices_.end(), position.begin() + std::ptrdiff_t(nv));
+}
+
+void LinerCoupler::set_pulp_impulse(const std::vector<charge::Vec3>& impulse, int exchanges) {
+  if (pulp_exchanges_left_ > 0)
+    throw std::logic_error("LinerCoupler::set_pulp_impulse: the pulp's last impulse still has " +
+                           std::to_string(pulp_exchanges_left_) + " exchange(s) to go");
+  if (exchanges < 1 || impulse.size() < wall_.vertex_count())
+    throw std::invalid_argument(
+        "LinerCoupler::set_pulp_impulse: needs one impulse per contact-surface vertex (" +
+        std::to_string(wall_.vertex_count()) + ", given " + std::to_string(impulse.size()) +
+        ") over at least one exchange");
+  pulp_impulse_.resize(wall_.vertex_count());
+  for (std::size_t i = 0; i < pulp_impulse_.size(); ++i)
+    pulp_impulse_[i] = impulse[i] * charge::real(1.0 / exchanges);
+  pulp_exchanges_left_ = exchanges;
+}
+
+void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double omega_dot) {
+  auto t0 = Clock::now();
+  const std::size_t nv = wall_.vertex_count();
+  charge_wall_state(positions_, velocities_);
   solver.set_wall_vertices(positions_, velocities_);
   const double angle0 = solver.shell_angle();
   timers_.exchange += seconds_since(t0);
@@ -135,22 +157,31 @@ void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double o
 
   t0 = Clock::now();
   impulse_ = solver.take_vertex_impulse();
+  last_ = ExchangeImpulse{};
+  for (std::size_t i = 0; i < nv; ++i) {
+    last_.given_by_charge[0] += impulse_[i].x;
+    last_.given_by_charge[1] += impulse_[i].y;
+    last_.given_by_charge[2] += impulse_[i].z;
+  }
+  if (pulp_exchanges_left_ > 0) {
+    for (std::size_t i = 0; i < nv; ++i) {
+      impulse_[i] += pulp_impulse_[i];
+      last_.given_by_pulp[0] += pulp_impulse_[i].x;
+      last_.given_by_pulp[1] += pulp_impulse_[i].y;
+      last_.given_by_pulp[2] += pulp_impulse_[i].z;
+    }
+    --pulp_exchanges_left_;
+  }
   const double duration = plan_.structure_time_step;
   forces_.resize(3 * nv);
   for (std::size_t i = 0; i < nv; ++i) {
     forces_[3 * i] = impulse_[i].x / duration;
     forces_[3 * i + 1] = impulse_[i].y / duration;
     forces_[3 * i + 2] = impulse_[i].z / duration;
+    for (int k = 0; k < 3; ++k)
+      last_.received_by_liner[k] += forces_[3 * i + k] * duration;
   }
   liner_->set_surface_forces(forces_);
-  last_ = ExchangeImpulse{};
-  for (std::size_t i = 0; i < nv; ++i) {
-    last_.given_by_charge[0] += impulse_[i].x;
-    last_.given_by_charge[1] += impulse_[i].y;
-    last_.given_by_charge[2] += impulse_[i].z;
-    for (int k = 0; k < 3; ++k)
-      last_.received_by_liner[k] += forces_[3 * i + k] * plan_.structure_time_step;
-  }
   timers_.exchange += seconds_since(t0);
 
   t0 = Clock::now();

@@ -9,6 +9,7 @@
 
 #include "tumbler/charge/sph_kernel.h"
 #include "tumbler/coupling/case/case_error.h"
+#include "tumbler/coupling/exchange/liner_coupler.h"
 
 namespace tumbler::coupling::exchange {
 namespace {
@@ -36,8 +37,9 @@ double largest_ball_diameter(const cases::MillCase& c) {
 
 SlurryCoupler::SlurryCoupler(const cases::Case& c,
                              const cases::MillModel& m,
-                             charge::Backend backend)
-    : case_(c), model_(m), backend_(backend) {
+                             charge::Backend backend,
+                             LinerCoupler* liner)
+    : case_(c), model_(m), backend_(backend), liner_(liner) {
   const cases::SlurryCase& s = c.slurry;
   const double d = largest_ball_diameter(c.mill), L = c.mill.slice_length;
   porosity_length_ = s.porosity_length > 0 ? s.porosity_length
@@ -163,23 +165,27 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
   f.domain_max = Vec3{real(R + margin), real(R + margin), real(mill.periodic ? L : L + margin)};
   f.periodic[2] = mill.periodic;
   f.wall_lattice_origin = Vec3{real(-R + dp / 2), real(-R + dp / 2), real(dp / 2)};
-  for (const auto& v : model_.walls.vertices)
-    f.wall_vertex.push_back(
-        Vec3{real(ct * v[0] - st * v[1]), real(st * v[0] + ct * v[1]), real(v[2])});
+  std::vector<Vec3> wall_velocity;
+  walls_at(theta, 0.0, f.wall_vertex, wall_velocity);
   for (const auto& t : model_.walls.triangles)
     for (int a = 0; a < 3; ++a)
       f.wall_triangle.push_back(int(t[std::size_t(a)]));
-  // The fluid's step: a whole number of the charge's.
+  // The fluid's step: a whole number of the charge's, and with a deformable liner of its
+  // exchanges (each of which takes an equal share of the fluid's impulse on the liner).
   const double dt_c = model_.setup.time_step;
+  const int quantum = liner_ ? liner_->plan().charge_steps_per_exchange : 1;
   const charge::SphTimeStep limits = charge::sph_time_step(f);
-  steps_per_fluid_step_ = std::max(1, int(std::floor(limits.chosen / dt_c)));
-  f.time_step = steps_per_fluid_step_ * dt_c;
-  if (f.time_step > limits.chosen)
+  const int quanta = int(std::floor(limits.chosen / (quantum * dt_c)));
+  if (quanta < 1)
     throw cases::CaseError(
         "Slurry/Particle spacing",
-        fmt::format("{:.4g} m: the pulp's stable step {:.3e} s is below the charge's step {:.3e} "
-                    "s; allowed: a larger spacing or a smaller Slurry/Sound speed",
-                    dp, limits.chosen, dt_c));
+        fmt::format("{:.4g} m: the pulp's stable step {:.3e} s is below the {} {:.3e} s; "
+                    "allowed: a larger spacing or a smaller Slurry/Sound speed",
+                    dp, limits.chosen,
+                    liner_ ? "liner's exchange step (Coupling)" : "charge's step", quantum * dt_c));
+  steps_per_fluid_step_ = quanta * quantum;
+  exchanges_per_fluid_step_ = liner_ ? quanta : 0;
+  f.time_step = steps_per_fluid_step_ * dt_c;
   try {
     fluid_ = charge::make_sph_fluid(f, backend_);
   } catch (const std::invalid_argument& e) {
@@ -188,28 +194,52 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
   pending_ = 0;
 }
 
+void SlurryCoupler::walls_at(double theta,
+                             double omega,
+                             std::vector<Vec3>& x,
+                             std::vector<Vec3>& v) const {
+  const double ct = std::cos(theta), st = std::sin(theta);
+  x.clear();
+  v.clear();
+  if (liner_) {  // the liner's surface as it is now, shell frame, and its velocity in that frame
+    liner_->charge_wall_state(x, v);
+  } else {
+    for (const auto& p : model_.walls.vertices)
+      x.push_back(Vec3{real(p[0]), real(p[1]), real(p[2])});
+    v.assign(x.size(), Vec3{0, 0, 0});
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {  // to the inertial frame
+    const double xs = x[i].x, ys = x[i].y, us = v[i].x, vs = v[i].y;
+    const double xi = ct * xs - st * ys, yi = st * xs + ct * ys;
+    x[i] = Vec3{real(xi), real(yi), x[i].z};
+    v[i] = Vec3{real(ct * us - st * vs - omega * yi), real(st * us + ct * vs + omega * xi), v[i].z};
+  }
+}
+
 void SlurryCoupler::exchange(charge::ChargeSolver& charge, double omega) {
   const double dt_f = fluid_->time_step().chosen;
   const double theta = charge.shell_angle() + 0.5 * omega * dt_f;
-  const double ct = std::cos(theta), st = std::sin(theta);
-  std::vector<Vec3> x, v;
-  x.reserve(model_.walls.vertices.size());
-  v.reserve(model_.walls.vertices.size());
-  for (const auto& p : model_.walls.vertices) {
-    const double xi = ct * p[0] - st * p[1], yi = st * p[0] + ct * p[1];
-    x.push_back(Vec3{real(xi), real(yi), real(p[2])});
-    v.push_back(Vec3{real(-omega * yi), real(omega * xi), 0});
-  }
-  fluid_->set_wall_vertices(x, v);
+  walls_at(theta, omega, wall_x_, wall_v_);
+  fluid_->set_wall_vertices(wall_x_, wall_v_);
   const charge::ParticleSnapshot balls = charge.snapshot();
   fluid_->set_solid_phase(balls.position, balls.velocity_now, balls.radius);
   charge.set_external_forces(fluid_->solid_phase_forces());
   fluid_->advance(1);
   torque_sum_ += fluid_->wall_load().torque_z * dt_f;
   torque_time_ += dt_f;
+  if (liner_) {  // the fluid's impulse over the step, to the shell frame of the step's middle
+    std::vector<Vec3> J = fluid_->take_wall_impulse().vertex_force;
+    const double ct = std::cos(theta), st = std::sin(theta);
+    for (Vec3& j : J)
+      j = Vec3{real(ct * j.x + st * j.y), real(-st * j.x + ct * j.y), j.z};
+    liner_->set_pulp_impulse(J, exchanges_per_fluid_step_);
+  }
 }
 
-void SlurryCoupler::advance(charge::ChargeSolver& charge, long long steps, double omega) {
+void SlurryCoupler::advance(charge::ChargeSolver& charge,
+                            long long steps,
+                            double omega,
+                            const std::function<void(long long)>& step_charge) {
   while (steps > 0) {
     if (pending_ == 0) {
       const auto e0 = std::chrono::steady_clock::now();
@@ -217,7 +247,7 @@ void SlurryCoupler::advance(charge::ChargeSolver& charge, long long steps, doubl
       wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
     }
     const long long k = std::min<long long>(steps, steps_per_fluid_step_ - pending_);
-    charge.advance(int(k));
+    step_charge(k);
     pending_ = int((pending_ + k) % steps_per_fluid_step_);
     steps -= k;
   }

@@ -40,7 +40,11 @@ struct SphGridView {
   int cells[3];
   int periodic[3];
   real period[3];
-  const int* cell_start;  ///< first sorted slot of each cell
+  /// 1, or 2: each cell's particles in two runs, the slots below `split` (the fluid) first and
+  /// the rest (the walls) after, so that a pass over the fluid alone skips the walls.
+  int kinds;
+  int split;
+  const int* cell_start;  ///< first sorted slot of each run, at cell * kinds + kind
   const int* cell_end;    ///< one past its last; start == end: empty
   const int* sorted;      ///< particle slots in cell order
 };
@@ -107,8 +111,9 @@ TUMBLER_HD_INLINE int sph_range_cell(const SphCellRange& r, int c, int k, int ce
 }
 
 /// Calls visit(j) for every particle j != i in the cells within `reach` cells of x_i along each
-/// axis (27 cells for reach 1) whose slot lies in [first, last), in cell order (the same order on
-/// every backend and thread count); the visitor tests the distance.
+/// axis (27 cells for reach 1) whose slot lies in [first, last), in cell order and in each cell
+/// the fluid before the walls (the same order on every backend and thread count); the visitor
+/// tests the distance.
 template <class Visit>
 TUMBLER_HD_INLINE void sph_for_each_neighbour(
     const SphGridView& g, int i, Vec3 xi, int first, int last, Visit&& visit, int reach = 1) {
@@ -130,11 +135,16 @@ TUMBLER_HD_INLINE void sph_for_each_neighbour(
         if (x < 0)
           continue;
         const int cell = (z * g.cells[1] + y) * g.cells[0] + x;
-        for (int k = g.cell_start[cell]; k < g.cell_end[cell]; ++k) {
-          const int j = g.sorted[k];
-          if (j == i || j < first || j >= last)
-            continue;
-          visit(j);
+        for (int kind = 0; kind < g.kinds; ++kind) {
+          if (g.kinds == 2 && (kind == 0 ? first >= g.split : last <= g.split))
+            continue;  // a run wholly outside [first, last)
+          const int run = cell * g.kinds + kind;
+          for (int k = g.cell_start[run]; k < g.cell_end[run]; ++k) {
+            const int j = g.sorted[k];
+            if (j == i || j < first || j >= last)
+              continue;
+            visit(j);
+          }
         }
       }
     }
@@ -394,19 +404,26 @@ TUMBLER_HD_INLINE void sph_ball_force(int k,
                                       int reach) {
   const Vec3 xb = b.position[k];
   const WendlandKernel& w = c.solid_kernel;
+  // One pass: sum_i V_i (p_i - p_b) grad W = sum_i V_i p_i grad W - p_b sum_i V_i grad W, with
+  // p_b the Shepard mean known only at the pass's end.
   real weight = 0, eps = 0, pressure = 0;
-  Vec3 u{0, 0, 0};
+  Vec3 u{0, 0, 0}, grad_pv{0, 0, 0}, grad_v{0, 0, 0};
   sph_for_each_neighbour(
       g, -1, xb, 0, p.fluid_count,
       [&](int i) {
-        const real r2 = norm2(sph_separation(g, xb, p.position[i]));
+        const Vec3 r = sph_separation(g, xb, p.position[i]);
+        const real r2 = norm2(r);
         if (r2 >= w.support2)
           return;
-        const real vw = s.mass / p.density[i] * w.value(r2);
+        const real vol = s.mass / p.density[i];
+        const real vw = vol * w.value(r2);
         weight += vw;
         eps += vw * p.voidage[i];
         pressure += vw * p.pressure[i];
         u += vw * p.velocity[i];
+        const Vec3 gv = (vol * w.gradient_factor(r2)) * r;
+        grad_pv += p.pressure[i] * gv;
+        grad_v += gv;
       },
       reach);
   b.weight[k] = weight;
@@ -416,17 +433,7 @@ TUMBLER_HD_INLINE void sph_ball_force(int k,
   }
   const real inv = 1 / weight;
   const real pb = pressure * inv;
-  Vec3 grad_p{0, 0, 0};
-  sph_for_each_neighbour(
-      g, -1, xb, 0, p.fluid_count,
-      [&](int i) {
-        const Vec3 r = sph_separation(g, xb, p.position[i]);
-        const real r2 = norm2(r);
-        if (r2 >= w.support2)
-          return;
-        grad_p += (s.mass / p.density[i] * (p.pressure[i] - pb) * w.gradient_factor(r2)) * r;
-      },
-      reach);
+  const Vec3 grad_p = grad_pv - pb * grad_v;
   const real radius = b.radius[k];
   const real volume = real(4.1887902047863905) * radius * radius * radius;
   const FluidParticleSlip slip{inv * u - b.velocity[k], eps * inv, s.eos.rest_density, c.viscosity,

@@ -55,11 +55,11 @@ struct LinerEnergy {
   double body_force_work = 0;     ///< gravity and the turning frame's forces
 };
 
-/// The momentum of one exchange, shell frame [N s]: what the charge put on the surface (sum of
-/// the vertex impulses) and what the liner took (sum of nodal forces times the structure step).
-/// They agree to round-off.
+/// The momentum of one exchange, shell frame [N s]: what the charge and the pulp put on the
+/// surface (sums of the vertex impulses) and what the liner took (sum of nodal forces times the
+/// structure step). The liner takes their sum to round-off.
 struct ExchangeImpulse {
-  std::array<double, 3> given_by_charge{}, received_by_liner{};
+  std::array<double, 3> given_by_charge{}, given_by_pulp{}, received_by_liner{};
 };
 
 class LinerCoupler {
@@ -94,8 +94,18 @@ class LinerCoupler {
 
   /// One exchange (steps 1-3 above) at shell angular velocity omega and acceleration omega_dot.
   void exchange(charge::ChargeSolver& solver, double omega, double omega_dot);
-  /// The impulse the charge put on each contact-surface vertex in the last exchange [N s].
+  /// The load on each contact-surface vertex in the last exchange [N s]: the charge's impulse and
+  /// the pulp's share (set_pulp_impulse).
   const std::vector<charge::Vec3>& last_vertex_impulse() const { return impulse_; }
+  /// The charge's walls as the liner's surface is now, shell frame: the contact surface's vertices
+  /// (X + u, velocity relative to the shell) followed by the walls that stay where they are.
+  void charge_wall_state(std::vector<charge::Vec3>& position,
+                         std::vector<charge::Vec3>& velocity) const;
+  /// The pulp's impulse on each contact-surface vertex over the next `exchanges` exchanges (shell
+  /// frame) [N s], one fluid step of the slurry: each of those exchanges gives the liner an equal
+  /// share of it beside the charge's, so the liner takes all of it. Throws std::logic_error while
+  /// an earlier one is not used up (its rest would be lost).
+  void set_pulp_impulse(const std::vector<charge::Vec3>& impulse, int exchanges);
   ExchangeImpulse last_exchange() const { return last_; }
 
   LinerEnergy energy() const;
@@ -118,6 +128,8 @@ class LinerCoupler {
   double stable_time_step_ = 0, added_mass_ = 0;
   std::array<double, 3> gravity_{0.0, -9.81, 0.0};  ///< the charge's, inertial frame
   std::vector<charge::Vec3> positions_, velocities_, impulse_;
+  std::vector<charge::Vec3> pulp_impulse_;  ///< the share of each exchange still to come
+  int pulp_exchanges_left_ = 0;
   std::vector<double> forces_;
   std::vector<charge::Vec3>
       fixed_vertices_;  ///< end walls and STL walls after the liner's vertices

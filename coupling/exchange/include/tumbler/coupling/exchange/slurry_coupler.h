@@ -3,15 +3,19 @@
 /// The pulp in the mill (Slurry/Model = sph): an SPH fluid filled into the settled charge's voids,
 /// walled by the liner's surface turning with the shell, two-way with the balls.
 ///
-/// Each fluid step of n charge steps (n dt_c at most the fluid's stable step):
+/// Each fluid step of n charge steps (n dt_c at most the fluid's stable step; with a deformable
+/// liner n is a whole number of the liner's exchanges):
 ///  1. the walls go to the fluid at the shell's angle at the middle of the step, with the shell's
-///     velocity;
+///     velocity (a deformable liner's surface as it is now, with its own velocity besides);
 ///  2. the balls go to the fluid (their positions and velocities now), which returns its force on
 ///     each (drag and the pressure gradient's); the charge holds those forces over its n steps;
-///  3. the fluid advances one step, and its torque on the walls is booked;
-///  4. the charge advances its n steps.
-/// The fluid takes exactly the opposite of the balls' forces over the step (docs/physics_slurry.md).
+///  3. the fluid advances one step, and its torque on the walls is booked; a deformable liner
+///     takes the fluid's impulse on its surface over the step, shared among the step's exchanges;
+///  4. the charge advances its n steps (with a deformable liner, through its exchanges).
+/// The fluid takes exactly the opposite of the balls' forces over the step, and the liner exactly
+/// the fluid's impulse on it (docs/physics_slurry.md).
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +27,8 @@
 
 namespace tumbler::coupling::exchange {
 
+class LinerCoupler;
+
 /// The slurry's record over a run: at each power sample, the mean torque of the pulp on the
 /// walls since the last one [N m], the slice's power it takes [W] and the pulp's largest speed
 /// [m/s] (over the sound speed, the Mach number that weak compressibility keeps near 0.1).
@@ -33,8 +39,12 @@ struct SlurryRecord {
 class SlurryCoupler {
  public:
   /// Checks the slurry's parameters against the mill (CaseError naming Slurry/...); builds nothing
-  /// until fill().
-  SlurryCoupler(const cases::Case& c, const cases::MillModel& m, charge::Backend backend);
+  /// until fill(). With `liner` (a deformable liner, which must outlive this), the pulp's walls are
+  /// the liner's surface as it deforms and the liner takes the pulp's load.
+  SlurryCoupler(const cases::Case& c,
+                const cases::MillModel& m,
+                charge::Backend backend,
+                LinerCoupler* liner = nullptr);
   ~SlurryCoupler();
 
   bool filled() const { return bool(fluid_); }
@@ -43,8 +53,12 @@ class SlurryCoupler {
   /// filling times the voids of the charge's bed at rest, then starts the fluid.
   void fill(const charge::ChargeSolver& charge);
   /// `steps` charge steps with the pulp: whole fluid steps of n charge steps, the last one carried
-  /// over to the next call when `steps` ends inside it.
-  void advance(charge::ChargeSolver& charge, long long steps, double omega);
+  /// over to the next call when `steps` ends inside it. `step_charge(k)` takes the charge k steps
+  /// (k a whole number of the liner's exchanges with a deformable liner).
+  void advance(charge::ChargeSolver& charge,
+               long long steps,
+               double omega,
+               const std::function<void(long long)>& step_charge);
   /// The mean torque of the pulp on the walls since the last take [N m] (0 before the fill), and
   /// its record at `time` with the shell at `omega`.
   double take_mean_torque(double time, double omega);
@@ -60,13 +74,21 @@ class SlurryCoupler {
 
  private:
   void exchange(charge::ChargeSolver& charge, double omega);
+  /// The walls at shell angle theta, inertial frame, with the shell turning at omega.
+  void walls_at(double theta,
+                double omega,
+                std::vector<charge::Vec3>& x,
+                std::vector<charge::Vec3>& v) const;
 
   const cases::Case& case_;
   const cases::MillModel& model_;
   charge::Backend backend_;
+  LinerCoupler* liner_;
   double porosity_length_ = 0, target_volume_ = 0;
   std::unique_ptr<charge::SphFluid> fluid_;
   int steps_per_fluid_step_ = 1, pending_ = 0;
+  int exchanges_per_fluid_step_ = 0;  ///< with a deformable liner
+  std::vector<charge::Vec3> wall_x_, wall_v_;
   double torque_time_ = 0, torque_sum_ = 0, wall_seconds_ = 0;
   SlurryRecord record_;
 };
