@@ -1,5 +1,6 @@
 # What a run measures: lifter sensors and their angle-binned signals, signature features, wear
-# maps and totals, power, the energy ledger, the charge-field average, the containment check.
+# maps and totals, power, the energy ledger, the charge's and the pulp's field averages and where
+# the pulp is, the containment check.
 add_library(tumbler_analysis STATIC
   src/angle_binned_signal.cc
   src/charge_containment.cc
@@ -10,6 +11,7 @@ add_library(tumbler_analysis STATIC
   src/power_record.cc
   src/shell_sensors.cc
   src/signature_features.cc
+  src/slurry_distribution.cc
   src/wear_totals.cc)
 target_include_directories(tumbler_analysis PUBLIC include)
 target_link_libraries(tumbler_analysis PUBLIC tumbler_case tumbler_structure_explicit

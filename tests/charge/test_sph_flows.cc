@@ -1,10 +1,14 @@
 // The SPH fluid against closed forms of whole flows: a hydrostatic column on a wall of triangles,
-// Couette and Poiseuille flow between walls, momentum across the walls, and CPU-GPU parity.
+// Couette, Poiseuille and Bingham Poiseuille flow between walls, momentum across the walls, and
+// CPU-GPU parity.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <utility>
 
 #include "sph_test_support.h"
 #include "tumbler/charge/charge_solver.h"
@@ -129,6 +133,86 @@ TEST(SphLaminarFlow, PoiseuilleProfileUnderABodyForce) {
     EXPECT_NEAR(ux[std::size_t(k)], drive / (2 * nu) * yk * (height - yk), 0.02 * u_max)
         << "layer " << k;
   }
+}
+
+/// The steady velocity of plane Poiseuille flow of a fluid of apparent viscosity mu(gamma_dot)
+/// between walls at y = 0 and y = H under a pressure gradient G: at distance eta from the
+/// nearer wall the shear stress is G (H/2 - eta) = mu(gamma_dot) gamma_dot, and u is the
+/// integral of gamma_dot from the wall (trapezoids of H/4000).
+template <class Viscosity>
+double channel_velocity(double y, double H, double G, Viscosity mu) {
+  const double eta = std::min(y, H - y);
+  auto rate = [&](double tau) {  // gamma_dot mu(gamma_dot) = tau by bisection
+    double lo = 0, hi = 1e6;
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (mid * mu(mid) < tau ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const int n = 2000;
+  const double d = eta / n;
+  double u = 0, before = rate(G * H / 2);
+  for (int k = 1; k <= n; ++k) {
+    const double now = rate(G * (H / 2 - k * d));
+    u += 0.5 * (before + now) * d;
+    before = now;
+  }
+  return u;
+}
+
+TEST(SphLaminarFlow, BinghamPoiseuilleHoldsItsPlugAndShearedLayers) {
+  // A Bingham pulp (K = 1 Pa s, tau_y = 4 Pa, Papanastasiou's m = 2.5 s) driven by G = 800 Pa/m
+  // between walls H = 20 mm apart: the ideal Bingham plug |y - H/2| < tau_y / G = H/4 moves as
+  // a block at G H^2 / (32 K) = 0.01 m/s, the layers beside it are sheared. Started on the
+  // regularised law's exact profile (what the model solves; its plug is a very viscous fluid,
+  // mu = K + tau_y m, and moves 20% faster than the ideal one at this m), the SPH flow keeps its
+  // plug within 0.2% and its sheared layers within 3% of the plug's speed (measured: 2.9% slow
+  // beside the walls, where the walls' ghost velocities carry the viscous stress) for 0.04 s,
+  // three of the sheared layers' viscous times. From rest it approaches the profile over about
+  // 0.2 s, too long for the suite (10% short at 0.08 s).
+  const double height = 0.02, K = 1.0, tau_y = 4.0, m = 2.5, rho = 1000, G = 800;
+  const HerschelBulkleyViscosity law{real(K), 1, real(tau_y), real(m), real(K + tau_y * m)};
+  auto regularised = [&](double y) {
+    return channel_velocity(y, height, G, [&](double g) { return double(law.at(real(g))); });
+  };
+  SphFluidSetup s = channel(0.02);
+  s.viscosity = K;
+  s.yield_stress = tau_y;
+  s.regularisation = m;
+  s.max_viscosity = K + tau_y * m;  // the regularised law's own limit at rest
+  s.body_acceleration = Vec3{real(G / rho), 0, 0};
+  s.velocity.resize(s.position.size());
+  for (std::size_t i = 0; i < s.position.size(); ++i)
+    s.velocity[i] = Vec3{real(regularised(s.position[i].y)), 0, 0};
+  const auto fluid = make_sph_fluid(s, execution::Backend::cpu);
+  const double plug = G * height * height / (32 * K);
+  auto profile = [&] {
+    const SphSnapshot snap = fluid->snapshot();
+    return std::pair{
+        layer_means(snap, 0.001, 20, [&](std::size_t i) { return double(snap.velocity[i].x); }),
+        layer_means(snap, 0.001, 20, [&](std::size_t i) { return double(snap.position[i].y); })};
+  };
+  const int half = int(std::ceil(0.02 / fluid->time_step().chosen));
+  fluid->advance(half);
+  const auto [u_half, y_half] = profile();
+  fluid->advance(half);
+  const auto [ux, y] = profile();
+  double worst = 0, drift = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double expected = regularised(y[std::size_t(k)]);
+    worst = std::max(worst, std::abs(ux[std::size_t(k)] - expected));
+    drift = std::max(drift, std::abs(ux[std::size_t(k)] - u_half[std::size_t(k)]));
+    EXPECT_NEAR(ux[std::size_t(k)], expected, 0.03 * plug) << "layer " << k;
+  }
+  std::printf(
+      "  plug %.5f m/s against the regularised law's %.5f (ideal Bingham %.5f); largest "
+      "departure %.2f%% of the ideal plug's speed, drift over the last 0.02 s %.2f%%\n",
+      ux[10], regularised(y[10]), plug, 100 * worst / plug, 100 * drift / plug);
+  EXPECT_LT(drift, 0.01 * plug);
+  EXPECT_NEAR(ux[10], regularised(y[10]), 0.005 * plug);
+  // The plug moves as a block: its middle layers within 2% of one another.
+  EXPECT_NEAR(ux[8], ux[11], 0.02 * plug);
 }
 
 TEST(SphMomentum, FluidMomentumChangesByGravityAndTheWallForcesAlone) {

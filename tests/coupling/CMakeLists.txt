@@ -26,6 +26,11 @@ gtest_discover_tests(test_liner_command TEST_FILTER "LinerCase.*" PROPERTIES LAB
 gtest_discover_tests(test_liner_command TEST_FILTER "LinerCommand.*" PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
 
 # Lifter signals binned by angle and the signature's features (toe, shoulder, peaks, S1-S7).
+# The averaged fields on the polar grid and where the pulp is.
+add_executable(test_field_average test_field_average.cc)
+target_link_libraries(test_field_average PRIVATE tumbler_analysis GTest::gtest_main)
+gtest_discover_tests(test_field_average PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 add_executable(test_signature test_signature.cc)
 target_link_libraries(test_signature PRIVATE tumbler_analysis GTest::gtest_main)
 gtest_discover_tests(test_signature PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -22,27 +22,41 @@ ChargeFieldAverage::ChargeFieldAverage(double outer_radius,
     a_edges_.push_back(360.0 * j / na_);
 }
 
+void ChargeFieldAverage::add_point(double x, double y, charge::Vec3 u, double volume) {
+  const double r = std::hypot(x, y);
+  if (r >= outer_)
+    return;
+  // Sensor angle: math angle - 180 deg, in [0, 360).
+  double a = std::atan2(y, x) * 180.0 / M_PI - 180.0;
+  a = std::fmod(a + 720.0, 360.0);
+  const int i = std::min(nr_ - 1, int(r / outer_ * nr_));
+  const int j = std::min(na_ - 1, int(a / 360.0 * na_));
+  const double ux = x / std::max(r, 1e-12), uy = y / std::max(r, 1e-12);
+  const std::size_t at = std::size_t(i) * na_ + j;
+  volume_[at] += volume;
+  vr_[at] += volume * (u.x * ux + u.y * uy);
+  vt_[at] += volume * (-u.x * uy + u.y * ux);
+}
+
 void ChargeFieldAverage::add(const charge::ParticleSnapshot& p) {
   for (std::size_t k = 0; k < p.position.size(); ++k) {
-    const double x = p.position[k].x, y = p.position[k].y;
-    const double r = std::hypot(x, y);
-    if (r >= outer_)
-      continue;
-    // Sensor angle: math angle - 180 deg, in [0, 360).
-    double a = std::atan2(y, x) * 180.0 / M_PI - 180.0;
-    a = std::fmod(a + 720.0, 360.0);
-    const int i = std::min(nr_ - 1, int(r / outer_ * nr_));
-    const int j = std::min(na_ - 1, int(a / 360.0 * na_));
     const double rad = p.radius[k];
-    const double v = 4.0 / 3.0 * M_PI * rad * rad * rad;
-    const double ux = x / std::max(r, 1e-12), uy = y / std::max(r, 1e-12);
-    const charge::Vec3 u = p.velocity_now[k];
-    const std::size_t at = std::size_t(i) * na_ + j;
-    volume_[at] += v;
-    vr_[at] += v * (u.x * ux + u.y * uy);
-    vt_[at] += v * (-u.x * uy + u.y * ux);
+    add_point(p.position[k].x, p.position[k].y, p.velocity_now[k],
+              4.0 / 3.0 * M_PI * rad * rad * rad);
   }
   ++samples_;
+}
+
+void ChargeFieldAverage::add(const std::vector<charge::Vec3>& position,
+                             const std::vector<charge::Vec3>& velocity,
+                             double volume_each) {
+  for (std::size_t k = 0; k < position.size(); ++k)
+    add_point(position[k].x, position[k].y, velocity[k], volume_each);
+  ++samples_;
+}
+
+double ChargeFieldAverage::cell_area(int ring) const {
+  return M_PI * (r_edges_[ring + 1] * r_edges_[ring + 1] - r_edges_[ring] * r_edges_[ring]) / na_;
 }
 
 std::vector<double> ChargeFieldAverage::solid_fraction() const {
@@ -50,8 +64,7 @@ std::vector<double> ChargeFieldAverage::solid_fraction() const {
   if (samples_ == 0)
     return f;
   for (int i = 0; i < nr_; ++i) {
-    const double area =
-        M_PI * (r_edges_[i + 1] * r_edges_[i + 1] - r_edges_[i] * r_edges_[i]) / na_;
+    const double area = cell_area(i);
     for (int j = 0; j < na_; ++j)
       f[std::size_t(i) * na_ + j] = volume_[std::size_t(i) * na_ + j] / (area * length_ * samples_);
   }

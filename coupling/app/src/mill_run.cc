@@ -144,6 +144,7 @@ class MillRun {
   std::unique_ptr<io::RunFrames> frames_;  ///< null when the case asks for none
   std::optional<analysis::PowerRecord> power_;
   std::optional<analysis::ChargeFieldAverage> field_;
+  std::optional<analysis::ChargeFieldAverage> slurry_field_;  ///< the pulp's, with a slurry
   std::optional<analysis::EnergyLedger> ledger_;
   analysis::ChargeContainment containment_;
   double drive_work_ = 0;  ///< slice [J]
@@ -300,6 +301,9 @@ RunSummary MillRun::run() {
   power_.emplace(c_.mill.full_length / c_.mill.slice_length);
   field_.emplace(c_.mill.profile.liner_radius, c_.mill.slice_length, c_.run.radial_bins,
                  c_.run.angular_bins);
+  if (slurry_)
+    slurry_field_.emplace(c_.mill.profile.liner_radius, c_.mill.slice_length, c_.run.radial_bins,
+                          c_.run.angular_bins);
   ledger_.emplace(m_.setup.gravity);
   // Every sample checks that no particle has gone through the liner (charge_containment.h).
   double wall_radius = 0, largest_radius = 0;
@@ -494,8 +498,13 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
       ledger_->close_revolution(energy_state());
       resident_memory_.push_back(resident_memory_bytes());
     }
-    if (schedule_->field_sample(sample_))
+    if (schedule_->field_sample(sample_)) {
       field_->add(now);
+      if (slurry_ && slurry_->filled()) {
+        const charge::SphSnapshot pulp = slurry_->fluid()->snapshot();
+        slurry_field_->add(pulp.position, pulp.velocity, slurry_->particle_volume());
+      }
+    }
   }
   if (frames_ && schedule_->frame_sample(sample_)) {
     frames_->write_particles(solver_->time(), now);
@@ -581,6 +590,18 @@ void MillRun::write_results(RunSummary& s, double seconds, bool stopped) {
   s.shoulder_deg = ts.shoulder_deg;
   s.toe_found = ts.found && field_->samples() > 0;
   io::write_charge_field(result, *field_, ts);
+  if (slurry_) {
+    const analysis::ChargeFieldAverage::ToeShoulder pulp_ts =
+        slurry_field_->toe_and_shoulder(tip - 3 * d_mean, tip);
+    s.slurry_toe_found = pulp_ts.found && slurry_field_->samples() > 0;
+    s.slurry_toe_deg = pulp_ts.toe_deg;
+    s.slurry_shoulder_deg = pulp_ts.shoulder_deg;
+    s.slurry_distribution =
+        analysis::slurry_distribution(*field_, *slurry_field_, 1 - c_.mill.bed_porosity);
+    for (double v : slurry_->record().max_speed)
+      s.slurry_mach = std::max(s.slurry_mach, v / slurry_->fluid()->time_step().sound_speed);
+    io::write_slurry_field(result, *slurry_field_, pulp_ts, s.slurry_distribution);
+  }
   result.set_attribute("/performance", "particle_steps_per_s", s.particle_steps_per_second);
   result.set_attribute("/performance", "wall_seconds", seconds);
   result.set_attribute("/performance", "steady_wall_seconds",
@@ -690,13 +711,26 @@ void MillRun::print_summary(const RunSummary& s, double seconds) const {
     for (std::size_t k = from; k < p.size(); ++k)
       mean += p[k];
     mean /= double(p.size() - from);
-    double fastest = 0;
-    for (double v : slurry_->record().max_speed)
-      fastest = std::max(fastest, v);
+    const double c0 = slurry_->fluid()->time_step().sound_speed;
     std::printf(
         "  slurry: %.3f kW of the slice's power (the second half of its samples); its largest "
         "speed %.2f m/s, Mach %.2f\n",
-        mean / 1e3, fastest, fastest / slurry_->fluid()->time_step().sound_speed);
+        mean / 1e3, s.slurry_mach * c0, s.slurry_mach);
+    if (s.slurry_mach > 0.1)
+      std::printf(
+          "  slurry: Mach %.2f is above 0.1: the pulp's density moved by up to about %.0f%% "
+          "(M^2), beyond weak compressibility's 1%%; Slurry/Sound speed %.0f m/s or more keeps "
+          "it within\n",
+          s.slurry_mach, 100 * s.slurry_mach * s.slurry_mach, 10 * s.slurry_mach * c0);
+    if (s.slurry_toe_found)
+      std::printf("  slurry: toe %.1f deg, shoulder %.1f deg (in the charge's band)\n",
+                  s.slurry_toe_deg, s.slurry_shoulder_deg);
+    const analysis::SlurryDistribution& d = s.slurry_distribution;
+    if (d.found)
+      std::printf(
+          "  slurry: %.0f%% of the pulp in the charge's bed (its voids %.0f%% full), %.0f%% in "
+          "its dilute part, %.0f%% beyond it (the pool)\n",
+          100 * d.bed_share, 100 * d.bed_saturation, 100 * d.dilute_share, 100 * d.pool_share);
   }
   std::printf("  %.3g particle-steps/s over %.1f s wall time\n", s.particle_steps_per_second,
               seconds);

@@ -41,8 +41,10 @@ void declare_slurry(ParameterTree& prm) {
                     "pulp's voidage (support 2 h_c); 0: two diameters of the largest ball, or the "
                     "largest a periodic slice allows (a quarter of its length) if less.");
   prm.declare_entry("Sound speed", str(d.sound_speed), Double(0, 1e4),
-                    "[m/s] c0 of Tait's law; 0: ten times the larger of twice the shell's speed "
-                    "and sqrt(g D). A smaller one than that is refused.");
+                    "[m/s] c0 of Tait's law; 0: ten times the larger of the charge's impact speed "
+                    "(the largest speed of the pulp thrown with the balls: the shell's speed and a "
+                    "free fall over D, or Charge/Impact speed) and sqrt(g D). A smaller one than "
+                    "that is refused.");
   prm.declare_entry("Artificial viscosity", str(d.artificial_viscosity), Double(0, 1),
                     "Monaghan's alpha, for the splashing of the pulp.");
   prm.leave_subsection();

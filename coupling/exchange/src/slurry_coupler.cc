@@ -71,10 +71,12 @@ SlurryCoupler::SlurryCoupler(const cases::Case& c,
 
 SlurryCoupler::~SlurryCoupler() = default;
 
+double SlurryCoupler::particle_volume() const {
+  return std::pow(case_.slurry.particle_spacing, 3);
+}
+
 double SlurryCoupler::volume() const {
-  if (!fluid_)
-    return 0;
-  return fluid_->fluid_count() * std::pow(case_.slurry.particle_spacing, 3);
+  return fluid_ ? fluid_->fluid_count() * particle_volume() : 0.0;
 }
 
 void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
@@ -155,10 +157,11 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
   f.drag_law = s.drag_law == "ergun wen-yu" ? charge::FluidDragLaw::ergun_wen_yu
                                             : charge::FluidDragLaw::di_felice;
   f.porosity_length = porosity_length_;
-  const double shell_speed = model_.omega * R;
-  f.max_flow_speed = 2 * shell_speed;
-  f.sound_speed =
-      s.sound_speed > 0 ? s.sound_speed : 10 * std::max(2 * shell_speed, std::sqrt(9.81 * 2 * R));
+  // The pulp is thrown as the balls are: its largest speed is the charge's impact speed (the
+  // shell's speed and a free fall over the diameter, or Charge/Impact speed).
+  f.max_flow_speed = model_.impact_speed;
+  f.sound_speed = s.sound_speed > 0 ? s.sound_speed
+                                    : 10 * std::max(model_.impact_speed, std::sqrt(9.81 * 2 * R));
   f.gravity = model_.setup.gravity;
   const double margin = 4 * dp;
   f.domain_min = Vec3{real(-R - margin), real(-R - margin), real(mill.periodic ? 0 : -margin)};

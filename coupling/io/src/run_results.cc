@@ -307,6 +307,29 @@ void write_slurry(ResultFile& result, const exchange::SlurryCoupler& slurry) {
   result.write_vector("/slurry/max_speed", r.max_speed, "m/s");
 }
 
+void write_slurry_field(ResultFile& result,
+                        const analysis::ChargeFieldAverage& field,
+                        const analysis::ChargeFieldAverage::ToeShoulder& ts,
+                        const analysis::SlurryDistribution& d) {
+  const std::size_t nr = field.radius_edges().size() - 1, na = field.angle_edges_deg().size() - 1;
+  const std::string g = "/slurry/field";
+  result.write_vector(g + "/radius_edges", field.radius_edges(), "m");
+  result.write_vector(g + "/angle_edges_deg", field.angle_edges_deg(), "deg");
+  result.write_matrix(g + "/volume_fraction", nr, na, field.solid_fraction(), "1");
+  result.write_matrix(g + "/velocity_radial", nr, na, field.radial_velocity(), "m/s");
+  result.write_matrix(g + "/velocity_tangential", nr, na, field.tangential_velocity(), "m/s");
+  result.set_attribute(g, "samples", double(field.samples()));
+  result.set_attribute(g, "toe_angle_deg", ts.found ? ts.toe_deg : 0.0);
+  result.set_attribute(g, "shoulder_angle_deg", ts.found ? ts.shoulder_deg : 0.0);
+  result.set_attribute(g, "bed_share", d.bed_share);
+  result.set_attribute(g, "dilute_share", d.dilute_share);
+  result.set_attribute(g, "pool_share", d.pool_share);
+  result.set_attribute(g, "bed_saturation", d.bed_saturation);
+  result.set_attribute(
+      g, "angle_convention",
+      std::string("sensor: 0 deg at 9 o'clock, growing with the counterclockwise rotation"));
+}
+
 void write_sensors(ResultFile& result,
                    const analysis::LinerSensors& sensors,
                    double scale,

@@ -1,7 +1,8 @@
 #pragma once
 /// @file charge_field_average.h
-/// Time- and axially-averaged solid fraction and velocity of the charge on a polar grid
-/// (inertial frame), and the toe and shoulder angles read off it.
+/// Time- and axially-averaged volume fraction and velocity of a phase on a polar grid (inertial
+/// frame): of the charge (the balls' solid fraction), or of the pulp (its SPH particles' volumes);
+/// the toe and shoulder angles read off it.
 ///
 /// Angles are in the sensor convention (meshes/angle_convention.h): 0 at the
 /// 9 o'clock position, growing with the mill's (counterclockwise) rotation, so 6 o'clock
@@ -21,12 +22,18 @@ class ChargeFieldAverage {
 
   /// Adds one sample: each particle's volume goes to the cell of its centre.
   void add(const charge::ParticleSnapshot& p);
+  /// Adds one sample of points of one volume each [m^3] (the pulp's particles).
+  void add(const std::vector<charge::Vec3>& position,
+           const std::vector<charge::Vec3>& velocity,
+           double volume_each);
 
   int samples() const { return samples_; }
   const std::vector<double>& radius_edges() const { return r_edges_; }
   const std::vector<double>& angle_edges_deg() const { return a_edges_; }
-  /// [radial][angular], row major.
+  /// [radial][angular], row major: the phase's volume over the cell's.
   std::vector<double> solid_fraction() const;
+  /// The area of ring i's cells [m^2] (one sector).
+  double cell_area(int ring) const;
   std::vector<double> radial_velocity() const;
   std::vector<double> tangential_velocity() const;
 
@@ -41,6 +48,8 @@ class ChargeFieldAverage {
   ToeShoulder toe_and_shoulder(double r_inner, double r_outer) const;
 
  private:
+  void add_point(double x, double y, charge::Vec3 u, double volume);
+
   double outer_, length_;
   int nr_, na_, samples_ = 0;
   std::vector<double> r_edges_, a_edges_, volume_, vr_, vt_;

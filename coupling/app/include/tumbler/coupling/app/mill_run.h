@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tumbler/coupling/analysis/lifter_sensors.h"
+#include "tumbler/coupling/analysis/slurry_distribution.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
 #include "tumbler/coupling/signal/signal_compare.h"
@@ -21,6 +22,12 @@ struct RunSummary {
   bool toe_found = false;
   long long particles = 0;
   double particle_steps_per_second = 0;
+  // With a slurry (Slurry/Model = sph): the pulp's toe and shoulder (in the charge's band), where
+  // it is, and its Mach number (largest speed over the sound speed).
+  double slurry_toe_deg = 0, slurry_shoulder_deg = 0;
+  bool slurry_toe_found = false;
+  analysis::SlurryDistribution slurry_distribution;
+  double slurry_mach = 0;
   // A deformable liner's run:
   bool coupled = false;
   int charge_steps_per_exchange = 0;

@@ -22,8 +22,9 @@ struct SlurryCase {
   double smoothing_ratio = 1.5;    ///< h / dp
   std::string drag_law = "di felice";  ///< or "ergun wen-yu"
   double porosity_length = 0;  ///< h_c [m]; 0: the largest the slice allows, at most 2 d_max
-  double sound_speed =
-      0;  ///< c0 [m/s]; 0: ten times the larger of twice the shell speed and sqrt(g D)
+  /// c0 [m/s]; 0: ten times the larger of the charge's impact speed (the shell's speed and a
+  /// free fall over D) and sqrt(g D)
+  double sound_speed = 0;
   double artificial_viscosity = 0.02;  ///< Monaghan's alpha
 };
 

@@ -68,6 +68,8 @@ class SlurryCoupler {
   const SlurryRecord& record() const { return record_; }
   double porosity_length() const { return porosity_length_; }
   double volume() const;  ///< the pulp's volume in the slice [m^3]
+  /// The volume of pulp each SPH particle carries at rest density, dp^3 [m^3].
+  double particle_volume() const;
   double wall_seconds() const { return wall_seconds_; }
   /// One line of what was built, for the run's header (empty before the fill).
   std::string description() const;

@@ -13,6 +13,7 @@
 #include "tumbler/coupling/analysis/lifter_sensors.h"
 #include "tumbler/coupling/analysis/power_record.h"
 #include "tumbler/coupling/analysis/shell_sensors.h"
+#include "tumbler/coupling/analysis/slurry_distribution.h"
 #include "tumbler/coupling/analysis/wear_totals.h"
 #include "tumbler/coupling/case/case_parameters.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
@@ -74,6 +75,12 @@ void write_exchange(ResultFile& result, const exchange::LinerCoupler& coupler, b
 /// The pulp (Slurry/Model = sph): /slurry with its setup as attributes and, at each power sample
 /// after the fill, the mean torque of the pulp on the walls and the slice's power it takes.
 void write_slurry(ResultFile& result, const exchange::SlurryCoupler& slurry);
+/// /slurry/field: the pulp's averaged volume fraction and velocities on the charge's polar grid,
+/// its toe and shoulder, and where it is (slurry_distribution.h).
+void write_slurry_field(ResultFile& result,
+                        const analysis::ChargeFieldAverage& field,
+                        const analysis::ChargeFieldAverage::ToeShoulder& toe_shoulder,
+                        const analysis::SlurryDistribution& distribution);
 
 /// What a sensor record's header needs from the run: the mill's internal diameter, its speed
 /// at full speed and when full speed began.
