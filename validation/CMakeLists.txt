@@ -17,4 +17,9 @@ if(NOT TUMBLER_LEAN AND TUMBLER_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pilot_mill_coupled/run.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_BINARY_DIR}/validation/pilot_mill_coupled)
   set_tests_properties(validation.pilot_mill_coupled PROPERTIES LABELS validation TIMEOUT 43200)
+  # The same small mill dry and wet (the SPH pulp).
+  add_test(NAME validation.slurry_small_mill
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurry_small_mill/run.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_BINARY_DIR}/validation/slurry_small_mill)
+  set_tests_properties(validation.slurry_small_mill PROPERTIES LABELS validation TIMEOUT 14400)
 endif()
