@@ -26,4 +26,8 @@ if(TUMBLER_HAVE_CUDA)
   target_compile_options(tumbler_charge PRIVATE
     $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --expt-relaxed-constexpr -Xcompiler=-fopenmp>)
   set_target_properties(tumbler_charge PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
+  # The SPH's neighbour passes are latency-bound at 92-107 registers a thread (23-29% of warps
+  # active on an H200); capped at 64 they run 35-38% faster (validation/perf/RESULTS.md).
+  set_source_files_properties(src/cuda/cuda_sph_backend.cu PROPERTIES COMPILE_OPTIONS
+                              -maxrregcount=64)
 endif()

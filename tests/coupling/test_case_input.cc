@@ -128,6 +128,44 @@ TEST(CaseInput, StepAboveTheStableOneGivesTheStableValue) {
   EXPECT_NE(e.find("stable step"), std::string::npos) << e;
 }
 
+/// The small wet mill of tests/cases/wet_small_mill.prm with further Slurry entries, its output
+/// under `out`.
+std::string wet_mill(const std::string& out, const std::string& slurry) {
+  return "subsection Mill\n  set Diameter = 0.6\n  set Length = 0.06\n"
+         "  set Fraction of critical speed = 0.75\nend\n"
+         "subsection Liner\n  set Plate thickness = 0.02\n  set Lifter count = 6\n"
+         "  set Lifter height = 0.04\n  set Lifter base width = 0.04\n"
+         "  set Lifter top width = 0.02\nend\n"
+         "subsection Charge\n  set Size classes = 0.010:1:steel\n  set Filling = 0.2\nend\n"
+         "subsection Slurry\n  set Model = sph\n  set Particle spacing = 0.006\n" +
+         slurry + "end\nsubsection Output\n  set Directory = " + out + "\nend\n";
+}
+
+TEST(CaseInput, BadSlurryIsRejectedBeforeTheChargeSettles) {
+  const std::string out = tumbler::test::test_file("wet_out");
+  struct Bad {
+    std::string entries, parameter, why;
+  };
+  const Bad bad[] = {
+      {"  set Sound speed = 5\n", "Slurry/Sound speed", "at least 47.29"},
+      {"  set Particle spacing = 0.001\n", "Slurry/Particle spacing", "stable step"},
+      {"  set Void filling = 5\n", "Slurry/Void filling", "more than 90%"},
+      {"  set Porosity length = 0.005\n", "Slurry/Porosity length", "largest ball's diameter"},
+  };
+  for (const Bad& b : bad) {
+    std::string body = wet_mill(out, b.entries);
+    const std::string six_mm = "  set Particle spacing = 0.006\n", fill = "Filling = 0.2";
+    if (b.parameter == "Slurry/Particle spacing")  // the entry replaces the 6 mm one
+      body.replace(body.find(six_mm), six_mm.size(), "");
+    if (b.parameter == "Slurry/Void filling")  // 5 times a 45% bed's voids: beyond the room
+      body.replace(body.find(fill), fill.size(), "Filling = 0.45");
+    const std::string e = error_of(write_case("bad_slurry.prm", body));
+    EXPECT_NE(e.find(b.parameter), std::string::npos) << e;
+    EXPECT_NE(e.find(b.why), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(out)) << b.parameter << ": output written before the error";
+  }
+}
+
 TEST(CaseInput, ProgramExitsWithTwoOnABadCase) {
   const std::string f = write_case("bad_exit.prm", "subsection Mill\n  set Nonsense = 1\nend\n");
   const int status =

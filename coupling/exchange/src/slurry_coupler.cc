@@ -67,6 +67,16 @@ SlurryCoupler::SlurryCoupler(const cases::Case& c,
                     "the charge ({:.4g} m^3); allowed: up to {:.3g}",
                     s.void_filling, target_volume_, room,
                     0.9 * room / (c.mill.filling * m.mill_volume * c.mill.bed_porosity)));
+  // The sound speed and the fluid's step, checked before the charge settles.
+  const double least_c0 = 10 * m.impact_speed;
+  if (s.sound_speed > 0 && s.sound_speed < least_c0 * (1 - 1e-12))
+    throw cases::CaseError(
+        "Slurry/Sound speed",
+        fmt::format("{:.4g} m/s is below ten times the pulp's largest speed, the charge's impact "
+                    "speed {:.4g} m/s (its density would move by more than 1%); allowed: at "
+                    "least {:.4g} m/s, or 0 for that",
+                    s.sound_speed, m.impact_speed, least_c0));
+  fluid_step_quanta(charge::sph_time_step(fluid_parameters()));
 }
 
 SlurryCoupler::~SlurryCoupler() = default;
@@ -77,6 +87,52 @@ double SlurryCoupler::particle_volume() const {
 
 double SlurryCoupler::volume() const {
   return fluid_ ? fluid_->fluid_count() * particle_volume() : 0.0;
+}
+
+charge::SphFluidSetup SlurryCoupler::fluid_parameters() const {
+  const cases::SlurryCase& s = case_.slurry;
+  const cases::MillCase& mill = case_.mill;
+  const double dp = s.particle_spacing, R = mill.profile.liner_radius, L = mill.slice_length;
+  charge::SphFluidSetup f;
+  f.particle_spacing = dp;
+  f.smoothing_ratio = s.smoothing_ratio;
+  f.rest_density = s.pulp_density;
+  f.viscosity = s.viscosity;
+  f.flow_index = s.flow_index;
+  f.yield_stress = s.yield_stress;
+  f.max_viscosity = std::max(1e3, 10 * s.viscosity);
+  f.artificial_viscosity = s.artificial_viscosity;
+  f.drag_law = s.drag_law == "ergun wen-yu" ? charge::FluidDragLaw::ergun_wen_yu
+                                            : charge::FluidDragLaw::di_felice;
+  f.porosity_length = porosity_length_;
+  // The pulp is thrown as the balls are: its largest speed is the charge's impact speed (the
+  // shell's speed and a free fall over the diameter, or Charge/Impact speed).
+  f.max_flow_speed = model_.impact_speed;
+  f.sound_speed = s.sound_speed > 0 ? s.sound_speed
+                                    : 10 * std::max(model_.impact_speed, std::sqrt(9.81 * 2 * R));
+  f.gravity = model_.setup.gravity;
+  const double margin = 4 * dp;
+  f.domain_min = Vec3{real(-R - margin), real(-R - margin), real(mill.periodic ? 0 : -margin)};
+  f.domain_max = Vec3{real(R + margin), real(R + margin), real(mill.periodic ? L : L + margin)};
+  f.periodic[2] = mill.periodic;
+  f.wall_lattice_origin = Vec3{real(-R + dp / 2), real(-R + dp / 2), real(dp / 2)};
+  return f;
+}
+
+int SlurryCoupler::fluid_step_quanta(const charge::SphTimeStep& limits) const {
+  // The fluid's step: a whole number of the charge's, and with a deformable liner of its
+  // exchanges (each of which takes an equal share of the fluid's impulse on the liner).
+  const double dt_c = model_.setup.time_step;
+  const int quantum = liner_ ? liner_->plan().charge_steps_per_exchange : 1;
+  const int quanta = int(std::floor(limits.chosen / (quantum * dt_c)));
+  if (quanta < 1)
+    throw cases::CaseError(
+        "Slurry/Particle spacing",
+        fmt::format("{:.4g} m: the pulp's stable step {:.3e} s is below the {} {:.3e} s; "
+                    "allowed: a larger spacing or a smaller Slurry/Sound speed",
+                    case_.slurry.particle_spacing, limits.chosen,
+                    liner_ ? "liner's exchange step (Coupling)" : "charge's step", quantum * dt_c));
+  return quanta;
 }
 
 void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
@@ -131,7 +187,7 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
         points.push_back({Vec3{real(x), real(y), real(z)}, k});
       }
   // (already lowest first: j runs up)
-  charge::SphFluidSetup f;
+  charge::SphFluidSetup f = fluid_parameters();
   const double volume_each = dp * dp * dp;
   for (const Point& p : points) {
     if (double(f.position.size()) * volume_each >= target_volume_)
@@ -146,49 +202,16 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
                     "charge ({:.4g} m^3 placed); allowed: less",
                     s.void_filling, target_volume_, double(f.position.size()) * volume_each));
 
-  f.particle_spacing = dp;
-  f.smoothing_ratio = s.smoothing_ratio;
-  f.rest_density = s.pulp_density;
-  f.viscosity = s.viscosity;
-  f.flow_index = s.flow_index;
-  f.yield_stress = s.yield_stress;
-  f.max_viscosity = std::max(1e3, 10 * s.viscosity);
-  f.artificial_viscosity = s.artificial_viscosity;
-  f.drag_law = s.drag_law == "ergun wen-yu" ? charge::FluidDragLaw::ergun_wen_yu
-                                            : charge::FluidDragLaw::di_felice;
-  f.porosity_length = porosity_length_;
-  // The pulp is thrown as the balls are: its largest speed is the charge's impact speed (the
-  // shell's speed and a free fall over the diameter, or Charge/Impact speed).
-  f.max_flow_speed = model_.impact_speed;
-  f.sound_speed = s.sound_speed > 0 ? s.sound_speed
-                                    : 10 * std::max(model_.impact_speed, std::sqrt(9.81 * 2 * R));
-  f.gravity = model_.setup.gravity;
-  const double margin = 4 * dp;
-  f.domain_min = Vec3{real(-R - margin), real(-R - margin), real(mill.periodic ? 0 : -margin)};
-  f.domain_max = Vec3{real(R + margin), real(R + margin), real(mill.periodic ? L : L + margin)};
-  f.periodic[2] = mill.periodic;
-  f.wall_lattice_origin = Vec3{real(-R + dp / 2), real(-R + dp / 2), real(dp / 2)};
   std::vector<Vec3> wall_velocity;
   walls_at(theta, 0.0, f.wall_vertex, wall_velocity);
   for (const auto& t : model_.walls.triangles)
     for (int a = 0; a < 3; ++a)
       f.wall_triangle.push_back(int(t[std::size_t(a)]));
-  // The fluid's step: a whole number of the charge's, and with a deformable liner of its
-  // exchanges (each of which takes an equal share of the fluid's impulse on the liner).
-  const double dt_c = model_.setup.time_step;
+  const int quanta = fluid_step_quanta(charge::sph_time_step(f));
   const int quantum = liner_ ? liner_->plan().charge_steps_per_exchange : 1;
-  const charge::SphTimeStep limits = charge::sph_time_step(f);
-  const int quanta = int(std::floor(limits.chosen / (quantum * dt_c)));
-  if (quanta < 1)
-    throw cases::CaseError(
-        "Slurry/Particle spacing",
-        fmt::format("{:.4g} m: the pulp's stable step {:.3e} s is below the {} {:.3e} s; "
-                    "allowed: a larger spacing or a smaller Slurry/Sound speed",
-                    dp, limits.chosen,
-                    liner_ ? "liner's exchange step (Coupling)" : "charge's step", quantum * dt_c));
   steps_per_fluid_step_ = quanta * quantum;
   exchanges_per_fluid_step_ = liner_ ? quanta : 0;
-  f.time_step = steps_per_fluid_step_ * dt_c;
+  f.time_step = steps_per_fluid_step_ * model_.setup.time_step;
   try {
     fluid_ = charge::make_sph_fluid(f, backend_);
   } catch (const std::invalid_argument& e) {

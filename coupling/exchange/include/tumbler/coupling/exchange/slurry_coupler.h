@@ -38,8 +38,9 @@ struct SlurryRecord {
 
 class SlurryCoupler {
  public:
-  /// Checks the slurry's parameters against the mill (CaseError naming Slurry/...); builds nothing
-  /// until fill(). With `liner` (a deformable liner, which must outlive this), the pulp's walls are
+  /// Checks the slurry's parameters against the mill (CaseError naming Slurry/...: the porosity
+  /// length, the pulp's volume, the sound speed, the fluid's step against the charge's or the
+  /// liner's exchange); builds nothing until fill(). With `liner` (a deformable liner, which must outlive this), the pulp's walls are
   /// the liner's surface as it deforms and the liner takes the pulp's load.
   SlurryCoupler(const cases::Case& c,
                 const cases::MillModel& m,
@@ -76,6 +77,12 @@ class SlurryCoupler {
 
  private:
   void exchange(charge::ChargeSolver& charge, double omega);
+  /// The fluid's setup without its particles and walls: the pulp's parameters, the sound speed,
+  /// the domain.
+  charge::SphFluidSetup fluid_parameters() const;
+  /// The fluid's step in whole charge steps (or exchanges): its stable step over one of them,
+  /// rounded down; less than one is a CaseError naming Slurry/Particle spacing.
+  int fluid_step_quanta(const charge::SphTimeStep& limits) const;
   /// The walls at shell angle theta, inertial frame, with the shell turning at omega.
   void walls_at(double theta,
                 double omega,
