@@ -482,6 +482,13 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
       power_->add(solver_->time(), solver_->shell_angle() / (2 * kPi), T + T_slurry, omega);
   drive_work_ += -T * omega * power_steps * dt;  // the charge's share of the drive's power
   const charge::ParticleSnapshot now = solver_->snapshot();
+  // The pulp's particles copied back once for the field and the frame of this sample.
+  std::optional<charge::SphSnapshot> pulp;
+  auto pulp_now = [&]() -> const charge::SphSnapshot& {
+    if (!pulp)
+      pulp = slurry_->fluid()->snapshot();
+    return *pulp;
+  };
   if (const long long lost = analysis::first_particle_outside(now, containment_); lost >= 0)
     throw std::runtime_error(
         analysis::lost_particle_message(now, lost, containment_, solver_->time()));
@@ -500,17 +507,14 @@ void MillRun::take_power_sample(long long power_steps, double omega, bool full_s
     }
     if (schedule_->field_sample(sample_)) {
       field_->add(now);
-      if (slurry_ && slurry_->filled()) {
-        const charge::SphSnapshot pulp = slurry_->fluid()->snapshot();
-        slurry_field_->add(pulp.position, pulp.velocity, slurry_->particle_volume());
-      }
+      if (slurry_ && slurry_->filled())
+        slurry_field_->add(pulp_now().position, pulp_now().velocity, slurry_->particle_volume());
     }
   }
   if (frames_ && schedule_->frame_sample(sample_)) {
     frames_->write_particles(solver_->time(), now);
     if (slurry_ && slurry_->filled())
-      frames_->write_slurry(solver_->time(), slurry_->fluid()->snapshot(),
-                            c_.slurry.particle_spacing);
+      frames_->write_slurry(solver_->time(), pulp_now(), c_.slurry.particle_spacing);
     write_frame();
   }
 }
