@@ -233,28 +233,57 @@ class SolverCore final : public ChargeSolver {
     if (static_cast<int>(position.size()) != wall_vertex_count_ ||
         static_cast<int>(velocity.size()) != wall_vertex_count_)
       throw std::invalid_argument("set_wall_vertices: vertex count differs from the walls'");
-    host_vertex_ = position;
     vertex_.upload(position);
     vertex_velocity_.upload(velocity);
-    // The wall lists hold every triangle within reach of a particle plus the skin. They stay
-    // valid while particles and walls have each moved less than half the skin since they were
-    // built; a deforming liner moves a fraction of a millimetre per exchange, so most exchanges
-    // keep the lists. The bins (host-built, they only serve list builds) pad every triangle by
-    // half the skin, so they too last until the wall has moved that far.
-    if (largest_wall_shift_from(host_vertex_at_bins_) > bin_margin_)
-      wall_bins_stale_ = true;
-    if (largest_wall_shift_from(host_vertex_at_build_) > 0.5 * setup_.skin)
-      lists_stale_ = true;
+    wall_vertices_written();
   }
 
-  /// Largest distance a wall vertex has moved since `then` [m].
-  double largest_wall_shift_from(const std::vector<Vec3>& then) const {
-    double largest2 = 0;
-    for (std::size_t i = 0; i < host_vertex_.size(); ++i) {
-      const Vec3 d = host_vertex_[i] - then[i];
-      largest2 = std::max(largest2, double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
-    }
-    return std::sqrt(largest2);
+  WallVertexArrays wall_vertex_arrays() override {
+    return {vertex_.data(), vertex_velocity_.data(),
+            setup_.record_vertex_impulse ? vertex_impulse_.data() : nullptr, wall_vertex_count_};
+  }
+
+  // The wall lists hold every triangle within reach of a particle plus the skin. They stay valid
+  // while particles and walls have each moved less than half the skin since they were built; a
+  // deforming liner moves a fraction of a millimetre per exchange, so most exchanges keep the
+  // lists. The bins (built on the host, they only serve list builds) pad every triangle by
+  // bin_margin_, so they too last until the wall has moved that far.
+  void wall_vertices_written() override {
+    // One pass, one number back: the count of vertices beyond the bins' margin plus (n + 1) times
+    // the count beyond half the skin, both exact in a double. (sqrt is monotonic and correctly
+    // rounded, so a vertex-wise test is the test of the largest shift.)
+    const Vec3* x = vertex_.data();
+    const Vec3* at_bins = vertex_at_bins_.data();
+    const Vec3* at_build = vertex_at_build_.data();
+    const double bins_margin = bin_margin_, lists_margin = 0.5 * setup_.skin;
+    const double n = wall_vertex_count_;
+    const double counts = Exec::sum_of(wall_vertex_count_, [=] TUMBLER_LAMBDA(int i) {
+      return (shift(x[i], at_bins[i]) > bins_margin ? 1.0 : 0.0) +
+             (shift(x[i], at_build[i]) > lists_margin ? n + 1.0 : 0.0);
+    });
+    if (counts >= n + 1.0)
+      lists_stale_ = true;
+    if (std::fmod(counts, n + 1.0) > 0.0)
+      wall_bins_stale_ = true;
+  }
+
+  /// How far a wall vertex moved from `then` to `now` [m].
+  static TUMBLER_HD_INLINE double shift(const Vec3& now, const Vec3& then) {
+    const Vec3 d = now - then;
+    return std::sqrt(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
+  }
+
+  void flush_vertex_impulse() override {
+    if (setup_.record_vertex_impulse)
+      flush_corner_impulses();
+  }
+
+  /// The wall vertices now, copied into `to` in the backend's memory.
+  void copy_wall_vertices_to(Buffer<Vec3>& to) {
+    to.resize(std::size_t(wall_vertex_count_));
+    const Vec3* from = vertex_.data();
+    Vec3* into = to.data();
+    Exec::for_each(wall_vertex_count_, [=] TUMBLER_LAMBDA(int i) { into[i] = from[i]; });
   }
 
   CollisionSpectrum spectrum() const override {
@@ -299,10 +328,10 @@ class SolverCore final : public ChargeSolver {
     p_.id.download(st.id);
     save_list(particle_list_, st.particle_list);
     save_list(wall_list_, st.wall_list);
-    st.wall_vertex = host_vertex_;
+    vertex_.download(st.wall_vertex);
     vertex_velocity_.download(st.wall_vertex_velocity);
-    st.wall_vertex_at_build = host_vertex_at_build_;
-    st.wall_vertex_at_bins = host_vertex_at_bins_;
+    vertex_at_build_.download(st.wall_vertex_at_build);
+    vertex_at_bins_.download(st.wall_vertex_at_bins);
     if (setup_.record_vertex_impulse) {
       corner_impulse_.download(st.corner_impulse);
       vertex_impulse_.download(st.vertex_impulse);
@@ -349,14 +378,13 @@ class SolverCore final : public ChargeSolver {
     p_.material.upload(st.material);
     p_.id.upload(st.id);
     // The bins as they were built (from the walls then), then the walls as they are now.
-    host_vertex_ = st.wall_vertex_at_bins;
+    vertex_.upload(st.wall_vertex_at_bins);
     build_wall_bins();
-    host_vertex_ = st.wall_vertex;
     vertex_.upload(st.wall_vertex);
     vertex_velocity_.upload(st.wall_vertex_velocity);
     walls_.vertex = vertex_.data();
     walls_.vertex_velocity = vertex_velocity_.data();
-    host_vertex_at_build_ = st.wall_vertex_at_build;
+    vertex_at_build_.upload(st.wall_vertex_at_build);
     wall_bins_stale_ = st.wall_bins_stale;
     restore_list(particle_list_, st.particle_list);
     restore_list(wall_list_, st.wall_list);
@@ -500,10 +528,9 @@ class SolverCore final : public ChargeSolver {
   void upload_walls(const ChargeSetup& s) {
     wall_vertex_count_ = static_cast<int>(s.wall_vertex.size());
     wall_triangle_count_ = static_cast<int>(s.wall_triangle_material.size());
-    host_vertex_ = s.wall_vertex;
-    host_vertex_at_build_ = s.wall_vertex;
     host_triangle_ = s.wall_triangle;
     vertex_.upload(s.wall_vertex);
+    vertex_at_build_.upload(s.wall_vertex);
     vertex_velocity_.upload(std::vector<Vec3>(s.wall_vertex.size(), Vec3{0, 0, 0}));
     triangle_.upload(s.wall_triangle);
     triangle_material_.upload(s.wall_triangle_material);
@@ -518,10 +545,13 @@ class SolverCore final : public ChargeSolver {
     build_wall_bins();
   }
 
-  /// Uniform bins over the triangles' bounding box (shell frame); a triangle is listed in
-  /// every bin its bounding box overlaps.
+  /// Uniform bins over the triangles' bounding box (shell frame) as the walls are now; a triangle
+  /// is listed in every bin its bounding box overlaps.
   void build_wall_bins() {
     TriangleWallView& w = walls_;
+    std::vector<Vec3> x;
+    vertex_.download(x);
+    copy_wall_vertices_to(vertex_at_bins_);
     w.triangle_count = wall_triangle_count_;
     w.vertex_count = wall_vertex_count_;
     if (wall_triangle_count_ == 0) {
@@ -530,14 +560,13 @@ class SolverCore final : public ChargeSolver {
       w.bin_size = 1;
       w.bin_origin = Vec3{0, 0, 0};
     } else {
-      Vec3 lo = host_vertex_[0], hi = host_vertex_[0];
-      for (const Vec3& v : host_vertex_) {
+      Vec3 lo = x[0], hi = x[0];
+      for (const Vec3& v : x) {
         lo = Vec3{std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
         hi = Vec3{std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
       }
       const double size = std::max(2.0 * max_radius_ + setup_.skin, 1e-6);
       bin_margin_ = 0.5 * setup_.skin;
-      host_vertex_at_bins_ = host_vertex_;
       const real margin = real(bin_margin_);
       auto bins = [&](real a, real b) { return std::max(1, int(std::ceil((b - a) / size)) + 1); };
       w.bin_origin = lo;
@@ -550,9 +579,9 @@ class SolverCore final : public ChargeSolver {
         throw std::invalid_argument("walls: too many triangle bins");
       std::vector<std::vector<int>> members(total);
       for (int t = 0; t < wall_triangle_count_; ++t) {
-        Vec3 a = host_vertex_[host_triangle_[3 * t]], b = a;
+        Vec3 a = x[host_triangle_[3 * t]], b = a;
         for (int k = 1; k < 3; ++k) {
-          const Vec3 v = host_vertex_[host_triangle_[3 * t + k]];
+          const Vec3 v = x[host_triangle_[3 * t + k]];
           a = Vec3{std::min(a.x, v.x), std::min(a.y, v.y), std::min(a.z, v.z)};
           b = Vec3{std::max(b.x, v.x), std::max(b.y, v.y), std::max(b.z, v.z)};
         }
@@ -736,7 +765,7 @@ class SolverCore final : public ChargeSolver {
       build_wall_bins();
       wall_bins_stale_ = false;
     }
-    host_vertex_at_build_ = host_vertex_;
+    copy_wall_vertices_to(vertex_at_build_);
     int* keys = keys_.data();
     int* slots = slots_.data();
     {
@@ -917,10 +946,9 @@ class SolverCore final : public ChargeSolver {
   CellGridView grid_{};
   // walls
   int wall_vertex_count_ = 0, wall_triangle_count_ = 0;
-  std::vector<Vec3> host_vertex_;
-  std::vector<Vec3> host_vertex_at_build_;  ///< wall vertices when the lists were last built
-  std::vector<Vec3> host_vertex_at_bins_;   ///< wall vertices when the bins were last built
-  double bin_margin_ = 0;                   ///< padding of every triangle in the bins [m]
+  Buffer<Vec3> vertex_at_build_;  ///< wall vertices when the lists were last built
+  Buffer<Vec3> vertex_at_bins_;   ///< wall vertices when the bins were last built
+  double bin_margin_ = 0;         ///< padding of every triangle in the bins [m]
   bool wall_bins_stale_ = false;  ///< the walls moved more than bin_margin_ since the bins
   std::vector<int> host_triangle_;
   Buffer<Vec3> vertex_, vertex_velocity_, vertex_impulse_;

@@ -2,6 +2,13 @@
 add_executable(test_parameter_tree test_parameter_tree.cc)
 target_link_libraries(test_parameter_tree PRIVATE tumbler_case GTest::gtest_main)
 gtest_discover_tests(test_parameter_tree PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# The exchange's per-vertex work, and on a CUDA host the exchange in device memory (label gpu).
+add_executable(test_surface_link test_surface_link.cc)
+target_link_libraries(test_surface_link PRIVATE tumbler_exchange GTest::gtest_main)
+gtest_discover_tests(test_surface_link TEST_FILTER "-*Gpu*" PROPERTIES LABELS unit
+                     DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_surface_link TEST_FILTER "*Gpu*" TEST_SUFFIX .gpu
+                     PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 if(TUMBLER_LEAN)
   return()  # the rest runs the program, which needs deal.II, HDF5 and VTK
 endif()

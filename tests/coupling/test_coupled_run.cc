@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 
+#include "coupled_system.h"
 #include "small_mill_case.h"
 #include "tumbler/coupling/analysis/shell_sensors.h"
 #include "tumbler/coupling/app/liner_commands.h"
@@ -35,22 +36,6 @@ using namespace test;
 
 namespace fs = std::filesystem;
 using charge::Vec3;
-
-/// The charge system of a case against the coupler's surface (what run_mill builds).
-struct CoupledSystem {
-  std::unique_ptr<LinerCoupler> coupler;
-  MillModel model;
-};
-
-CoupledSystem coupled_system(const Case& c) {
-  CoupledSystem s;
-  s.coupler = std::make_unique<LinerCoupler>(c);
-  const meshes::SurfaceMesh wall = s.coupler->charge_wall();
-  s.model = build_mill_model(c.mill, &wall);
-  s.model.setup.record_vertex_impulse = true;
-  s.coupler->apply(s.coupler->plan_exchange(s.model), s.model);
-  return s;
-}
 
 /// One ball of radius r just above the top of the bottom lifter (lifter 0), falling at speed v.
 void one_ball_above_bottom_lifter(charge::ChargeSetup& s, double R_top, double r, double v) {

@@ -112,13 +112,11 @@ LinerSensors::LinerSensors(const cases::Case& c,
   }
 }
 
-void LinerSensors::record_impulse(const std::vector<charge::Vec3>& impulse, double duration) {
+void LinerSensors::record_impulse(const std::vector<double>& impulse, double duration) {
   for (LifterRecord& r : lifters_) {
-    for (std::uint32_t v : r.vertices) {
-      r.impulse[0] += impulse[v].x;
-      r.impulse[1] += impulse[v].y;
-      r.impulse[2] += impulse[v].z;
-    }
+    for (std::uint32_t v : r.vertices)
+      for (std::size_t d = 0; d < 3; ++d)
+        r.impulse[d] += impulse[3 * std::size_t(v) + d];
     r.impulse_time += duration;
   }
 }

@@ -395,6 +395,9 @@ void MillRun::loop() {
     if (full_speed && !steady_)
       start_full_speed();
     if (coupled && step == next_sensor) {
+      double covered = 0;
+      const std::vector<double> impulse = liner_.coupler->take_sensor_impulse(&covered);
+      sensors_->record_impulse(impulse, covered);
       sensors_->sample(solver_->time(), solver_->shell_angle());
       next_sensor += sch.sensor_sample_steps();
     }
@@ -436,8 +439,9 @@ void MillRun::stream_series(bool final) {
   last_streamed_ = Clock::now();
 }
 
-/// `steps` charge steps at the shell speed `speed`: whole exchanges with the deformable liner,
-/// each one's impulses on the lifters recorded for the sensors; with the pulp, through its steps.
+/// `steps` charge steps at the shell speed `speed`: whole exchanges with the deformable liner
+/// (the coupler sums their impulses on the surface for the sensors); with the pulp, through its
+/// steps.
 void MillRun::advance(long long steps, const RunSchedule::ShellSpeed& speed) {
   solver_->set_shell_omega(speed.omega);
   exchange::LinerCoupler* coupler = liner_.coupler.get();
@@ -446,11 +450,8 @@ void MillRun::advance(long long steps, const RunSchedule::ShellSpeed& speed) {
       solver_->advance(int(n));
       return;
     }
-    const double dt_s = coupler->plan().structure_time_step;
-    for (long long k = 0; k < n / schedule_->quantum(); ++k) {
+    for (long long k = 0; k < n / schedule_->quantum(); ++k)
       coupler->exchange(*solver_, speed.omega, speed.omega_dot);
-      sensors_->record_impulse(coupler->last_vertex_impulse(), dt_s);
-    }
   };
   if (slurry_ && slurry_->filled())
     slurry_->advance(*solver_, steps, speed.omega, step_charge);

@@ -7,6 +7,7 @@
 
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/liner_mesh.h"
+#include "tumbler/coupling/exchange/surface_link.h"
 #include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/explicit/explicit_liner_measures.h"
 
@@ -80,6 +81,7 @@ LinerCoupler::LinerCoupler(const cases::Case& c) : mesh_(cases::build_liner_mesh
   }
   measures_ = std::make_unique<structure::ExplicitLinerMeasures>(*liner_);
   wall_ = surface_of(liner_->contact_surface());
+  link_ = make_surface_link(liner_->backend(), int(wall_.vertex_count()));
   cases::check_surface_matches_charge_wall(wall_, c);
 }
 
@@ -140,14 +142,24 @@ void LinerCoupler::set_pulp_impulse(const std::vector<charge::Vec3>& impulse, in
   pulp_impulse_.resize(wall_.vertex_count());
   for (std::size_t i = 0; i < pulp_impulse_.size(); ++i)
     pulp_impulse_[i] = impulse[i] * charge::real(1.0 / exchanges);
+  link_->set_pulp_share(pulp_impulse_);
   pulp_exchanges_left_ = exchanges;
 }
 
 void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double omega_dot) {
   auto t0 = Clock::now();
-  const std::size_t nv = wall_.vertex_count();
-  charge_wall_state(positions_, velocities_);
-  solver.set_wall_vertices(positions_, velocities_);
+  // The liner's surface to the charge's walls: in place where both live in the same memory,
+  // else through the host.
+  const bool in_place = solver.backend() == liner_->backend();
+  const structure::ExplicitLiner::SurfaceArrays surface = liner_->surface_arrays();
+  if (in_place) {
+    const charge::ChargeSolver::WallVertexArrays walls = solver.wall_vertex_arrays();
+    link_->surface_to_walls(surface, walls.position, walls.velocity);
+    solver.wall_vertices_written();
+  } else {
+    charge_wall_state(positions_, velocities_);
+    solver.set_wall_vertices(positions_, velocities_);
+  }
   const double angle0 = solver.shell_angle();
   timers_.exchange += seconds_since(t0);
 
@@ -156,32 +168,20 @@ void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double o
   timers_.charge += seconds_since(t0);
 
   t0 = Clock::now();
-  impulse_ = solver.take_vertex_impulse();
-  last_ = ExchangeImpulse{};
-  for (std::size_t i = 0; i < nv; ++i) {
-    last_.given_by_charge[0] += impulse_[i].x;
-    last_.given_by_charge[1] += impulse_[i].y;
-    last_.given_by_charge[2] += impulse_[i].z;
-  }
-  if (pulp_exchanges_left_ > 0) {
-    for (std::size_t i = 0; i < nv; ++i) {
-      impulse_[i] += pulp_impulse_[i];
-      last_.given_by_pulp[0] += pulp_impulse_[i].x;
-      last_.given_by_pulp[1] += pulp_impulse_[i].y;
-      last_.given_by_pulp[2] += pulp_impulse_[i].z;
-    }
+  last_with_pulp_ = pulp_exchanges_left_ > 0;
+  if (last_with_pulp_)
     --pulp_exchanges_left_;
-  }
   const double duration = plan_.structure_time_step;
-  forces_.resize(3 * nv);
-  for (std::size_t i = 0; i < nv; ++i) {
-    forces_[3 * i] = impulse_[i].x / duration;
-    forces_[3 * i + 1] = impulse_[i].y / duration;
-    forces_[3 * i + 2] = impulse_[i].z / duration;
-    for (int k = 0; k < 3; ++k)
-      last_.received_by_liner[k] += forces_[3 * i + k] * duration;
+  if (in_place) {
+    solver.flush_vertex_impulse();
+    link_->impulses_to_surface(solver.wall_vertex_arrays().impulse, last_with_pulp_, duration,
+                               surface);
+  } else {
+    link_->host_impulses_to_surface(solver.take_vertex_impulse(), last_with_pulp_, duration,
+                                    surface);
   }
-  liner_->set_surface_forces(forces_);
+  liner_->surface_forces_written();
+  ++exchanges_since_take_;
   timers_.exchange += seconds_since(t0);
 
   t0 = Clock::now();
@@ -193,6 +193,33 @@ void LinerCoupler::exchange(charge::ChargeSolver& solver, double omega, double o
   liner_->set_frame(frame);
   liner_->step();
   timers_.structure += seconds_since(t0);
+}
+
+ExchangeImpulse LinerCoupler::last_exchange() const {
+  ExchangeImpulse out;
+  const std::vector<charge::Vec3> j = link_->last_charge_impulse();
+  for (const charge::Vec3& v : j) {
+    out.given_by_charge[0] += v.x;
+    out.given_by_charge[1] += v.y;
+    out.given_by_charge[2] += v.z;
+  }
+  if (last_with_pulp_)
+    for (const charge::Vec3& v : pulp_impulse_) {
+      out.given_by_pulp[0] += v.x;
+      out.given_by_pulp[1] += v.y;
+      out.given_by_pulp[2] += v.z;
+    }
+  const std::vector<double>& f = liner_->surface_forces();
+  const double duration = plan_.structure_time_step;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    out.received_by_liner[i % 3] += f[i] * duration;
+  return out;
+}
+
+std::vector<double> LinerCoupler::take_sensor_impulse(double* duration) {
+  *duration = double(exchanges_since_take_) * plan_.structure_time_step;
+  exchanges_since_take_ = 0;
+  return link_->take_sensor_impulse();
 }
 
 LinerEnergy LinerCoupler::energy() const {

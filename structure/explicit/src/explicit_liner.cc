@@ -40,7 +40,9 @@ struct ExplicitLiner::State {
   EnergyReport work;
   double last_power[4] = {0, 0, 0, 0};  ///< external, damping, body, internal [W]
   double added_mass = 0.0;
-  std::vector<double> surface_forces;
+  /// The host's copy of the surface forces; stale after surface_forces_written until read.
+  mutable std::vector<double> surface_forces;
+  mutable bool surface_forces_on_host = true;
   mutable double strain_at_reset = 0.0;
   mutable bool strain_reset_pending = false;
 
@@ -217,10 +219,23 @@ void ExplicitLiner::set_surface_forces(const std::vector<double>& forces) {
                                 " values (3 per surface vertex) expected, got " +
                                 std::to_string(forces.size()));
   s.surface_forces = forces;
+  s.surface_forces_on_host = true;
   core_->set_surface_forces(forces);
 }
 const std::vector<double>& ExplicitLiner::surface_forces() const {
-  return state_->surface_forces;
+  const State& s = *state_;
+  if (!s.surface_forces_on_host) {
+    core_->download_surface_forces(s.surface_forces);
+    s.surface_forces_on_host = true;
+  }
+  return s.surface_forces;
+}
+ExplicitLiner::SurfaceArrays ExplicitLiner::surface_arrays() {
+  return core_->surface_arrays();
+}
+void ExplicitLiner::surface_forces_written() {
+  state_->surface_forces_on_host = false;
+  core_->scatter_surface_forces();
 }
 
 namespace {

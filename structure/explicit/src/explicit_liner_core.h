@@ -304,6 +304,11 @@ class ExplicitLiner::Core {
   enum class Field { u, v, v_previous, f_int };
   virtual void set_masses(const std::vector<double>& mass) = 0;
   virtual void set_surface_forces(const std::vector<double>& forces) = 0;
+  /// The surface forces as they stand in the backend's memory, onto their nodes.
+  virtual void scatter_surface_forces() = 0;
+  virtual ExplicitLiner::SurfaceArrays surface_arrays() = 0;
+  /// The surface forces, 3 per surface vertex, copied to the host.
+  virtual void download_surface_forces(std::vector<double>& forces) const = 0;
   /// f_int(u) (+ beta K v) into f_int; returns -1 or the first cell (in mesh order) that inverts,
   /// and its Gauss point in *q.
   virtual long internal_force(double beta, int* q) = 0;
@@ -382,6 +387,9 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   /// The forces at their nodes (a dense array the node update reads without an index).
   void set_surface_forces(const std::vector<double>& forces) override {
     surface_force_.upload(forces);
+    scatter_surface_forces();
+  }
+  void scatter_surface_forces() override {
     const std::int32_t* node = surface_node_.data();
     const double* from = surface_force_.data();
     double* to = f_ext_.data();
@@ -389,6 +397,14 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
       for (int d = 0; d < 3; ++d)
         to[3 * node[i] + d] = from[3 * i + d];
     });
+  }
+
+  ExplicitLiner::SurfaceArrays surface_arrays() override {
+    return {X_.data(),     u_.data(), v_.data(), surface_node_.data(), surface_force_.data(),
+            surface_count_};
+  }
+  void download_surface_forces(std::vector<double>& forces) const override {
+    surface_force_.download(forces);
   }
 
   explicit_detail::CellView<V> cell_view() const {

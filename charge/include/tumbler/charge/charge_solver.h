@@ -212,6 +212,24 @@ class ChargeSolver {
   virtual void set_wall_vertices(const std::vector<Vec3>& position,
                                  const std::vector<Vec3>& velocity) = 0;
 
+  /// The wall vertices' arrays in the backend's own memory (device memory on CUDA), for an
+  /// exchange that moves the walls and takes their impulses without a host copy (the deformable
+  /// liner's, coupling/exchange/surface_link.h). impulse is null unless
+  /// ChargeSetup::record_vertex_impulse.
+  struct WallVertexArrays {
+    Vec3* position = nullptr;
+    Vec3* velocity = nullptr;
+    Vec3* impulse = nullptr;
+    int count = 0;
+  };
+  virtual WallVertexArrays wall_vertex_arrays() = 0;
+  /// After positions were written in wall_vertex_arrays(): the lists and the triangle bins learn
+  /// how far the walls moved, as set_wall_vertices tells them itself.
+  virtual void wall_vertices_written() = 0;
+  /// Brings every impulse since the last take onto wall_vertex_arrays().impulse; whoever takes
+  /// them from there zeroes them (take_vertex_impulse does both, through the host).
+  virtual void flush_vertex_impulse() = 0;
+
   /// A force on every particle, by persistent id (the setup's order), held until set again:
   /// the slurry's drag and pressure-gradient forces, constant over a fluid step. Empty: none.
   virtual void set_external_forces(const std::vector<Vec3>& by_id) = 0;

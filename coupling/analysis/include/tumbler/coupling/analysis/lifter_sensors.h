@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "tumbler/charge/vec3.h"
 #include "tumbler/coupling/analysis/angle_binned_signal.h"
 #include "tumbler/coupling/analysis/signature_features.h"
 #include "tumbler/coupling/case/case_parameters.h"
@@ -84,9 +83,10 @@ class LinerSensors {
                const meshes::HexMesh& mesh,
                structure::LinerMeasures& measures);
 
-  /// Adds one exchange's vertex impulses (contact-surface vertex i, shell frame [N s]) over
-  /// `duration` [s] to each lifter's contact force.
-  void record_impulse(const std::vector<charge::Vec3>& impulse, double duration);
+  /// Adds the vertex impulses of the exchanges since the last sample (contact-surface vertex i's
+  /// at 3 i .. 3 i + 2, shell frame [N s]) over the `duration` [s] they cover to each lifter's
+  /// contact force.
+  void record_impulse(const std::vector<double>& impulse, double duration);
   /// From now on the run is at full speed (shell angle `shell_angle` [rad]): signatures are
   /// binned and the stress maxima start afresh.
   void start_steady_state(double shell_angle);

@@ -42,6 +42,8 @@ class ExplicitLinerMeasures;
 
 namespace tumbler::coupling::exchange {
 
+class SurfaceLink;
+
 /// Wall time spent in each part of the coupled step [s].
 struct CouplingTimers {
   double charge = 0, structure = 0, exchange = 0;
@@ -93,10 +95,13 @@ class LinerCoupler {
   std::uint64_t cell_count() const;
 
   /// One exchange (steps 1-3 above) at shell angular velocity omega and acceleration omega_dot.
+  /// With the charge and the liner on one backend the surface and its loads stay in that backend's
+  /// memory (surface_link.h); otherwise they cross the host.
   void exchange(charge::ChargeSolver& solver, double omega, double omega_dot);
-  /// The load on each contact-surface vertex in the last exchange [N s]: the charge's impulse and
-  /// the pulp's share (set_pulp_impulse).
-  const std::vector<charge::Vec3>& last_vertex_impulse() const { return impulse_; }
+  /// The load on each contact-surface vertex since the last take, 3 per vertex [N s]: the charge's
+  /// impulses and the pulp's shares (set_pulp_impulse), summed over the exchanges, and in
+  /// *duration the time they cover [s]; zeroes the sum.
+  std::vector<double> take_sensor_impulse(double* duration);
   /// The charge's walls as the liner's surface is now, shell frame: the contact surface's vertices
   /// (X + u, velocity relative to the shell) followed by the walls that stay where they are.
   void charge_wall_state(std::vector<charge::Vec3>& position,
@@ -106,7 +111,8 @@ class LinerCoupler {
   /// share of it beside the charge's, so the liner takes all of it. Throws std::logic_error while
   /// an earlier one is not used up (its rest would be lost).
   void set_pulp_impulse(const std::vector<charge::Vec3>& impulse, int exchanges);
-  ExchangeImpulse last_exchange() const { return last_; }
+  /// The last exchange's momentum (copied from the backend's memory: for checks, not every step).
+  ExchangeImpulse last_exchange() const;
 
   LinerEnergy energy() const;
   CouplingTimers timers() const { return timers_; }
@@ -127,14 +133,15 @@ class LinerCoupler {
   ExchangePlan plan_;
   double stable_time_step_ = 0, added_mass_ = 0;
   std::array<double, 3> gravity_{0.0, -9.81, 0.0};  ///< the charge's, inertial frame
-  std::vector<charge::Vec3> positions_, velocities_, impulse_;
-  std::vector<charge::Vec3> pulp_impulse_;  ///< the share of each exchange still to come
+  std::unique_ptr<SurfaceLink> link_;
+  std::vector<charge::Vec3> positions_, velocities_;  ///< the walls through the host
+  std::vector<charge::Vec3> pulp_impulse_;            ///< the share of each exchange still to come
   int pulp_exchanges_left_ = 0;
-  std::vector<double> forces_;
+  bool last_with_pulp_ = false;         ///< the last exchange took a share of the pulp's impulse
+  long long exchanges_since_take_ = 0;  ///< exchanges in the sensors' sum
   std::vector<charge::Vec3>
       fixed_vertices_;  ///< end walls and STL walls after the liner's vertices
   CouplingTimers timers_;
-  ExchangeImpulse last_;
 };
 
 }  // namespace tumbler::coupling::exchange

@@ -79,6 +79,23 @@ class ExplicitLiner {
   void set_surface_forces(const std::vector<double>& forces);
   const std::vector<double>& surface_forces() const;
 
+  /// The contact surface's arrays in the backend's own memory (device memory on CUDA), for an
+  /// exchange that neither copies them through the host (coupling/exchange/surface_link.h).
+  /// Surface vertex i is mesh node node[i]; X, u and v hold 3 values per mesh node, force 3 per
+  /// surface vertex.
+  struct SurfaceArrays {
+    const double* reference_position = nullptr;  ///< X [m]
+    const double* displacement = nullptr;        ///< u^n [m]
+    const double* velocity = nullptr;            ///< v^{n-1/2} [m/s]
+    const std::int32_t* node = nullptr;
+    double* force = nullptr;  ///< the surface forces, written in place [N]
+    int count = 0;
+  };
+  SurfaceArrays surface_arrays();
+  /// After SurfaceArrays::force was written in place: the forces load the surface from the next
+  /// step on, as set_surface_forces's do.
+  void surface_forces_written();
+
   /// One central-difference step: u^{n+1}, v^{n+1/2}, t += dt. Throws InvertedElementError (the
   /// state stays at step n) when a cell inverts.
   void step();
