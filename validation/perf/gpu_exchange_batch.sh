@@ -52,7 +52,7 @@ for line in open(sys.argv[1]):
           " ".join("%s %.2f" % (k, r[k]) for k in ("charge_share", "structure_share", "exchange_share",
                                                     "shell_share") if k in r))
 PY
-    timeout 240 compute-sanitizer --tool memcheck --error-exitcode 3 \
+    timeout 100 compute-sanitizer --tool memcheck --error-exitcode 3 \
       build-gpu/tests/coupling/test_surface_link --gtest_filter='*Gpu*' \
       > "$out/exchange_memcheck.log" 2>&1
     echo "memcheck rc $? ($(grep -E 'ERROR SUMMARY|tests? (PASSED|FAILED)' "$out/exchange_memcheck.log" | tr '\n' ' '))"
