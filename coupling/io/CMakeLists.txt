@@ -9,12 +9,15 @@
 #     None of these implements a factory override; vtk_module_autoinit is called anyway so that
 #     adding a module with overrides keeps working.
 add_library(tumbler_io STATIC
+  src/checkpoint_file.cc
   src/hdf5_support.cc
   src/result_file.cc
   src/result_reader.cc
   src/run_results.cc
   src/series_stream.cc)
 target_include_directories(tumbler_io PUBLIC include)
+# A checkpoint names the version that wrote it.
+target_compile_definitions(tumbler_io PRIVATE TUMBLER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(tumbler_io PUBLIC tumbler_analysis tumbler_exchange fmt::fmt)
 if(TUMBLER_LEAN)
   find_package(HDF5 REQUIRED COMPONENTS C)  # found already (coupling/CMakeLists.txt)

@@ -21,6 +21,11 @@ target_link_libraries(test_case_input PRIVATE tumbler_app GTest::gtest_main)
 target_compile_definitions(test_case_input PRIVATE TUMBLER_EXECUTABLE="$<TARGET_FILE:tumbler>")
 gtest_discover_tests(test_case_input PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# A coupled run's state in a checkpoint file, resumed bit for bit; files that do not fit.
+add_executable(test_checkpoint_file test_checkpoint_file.cc)
+target_link_libraries(test_checkpoint_file PRIVATE tumbler_io GTest::gtest_main)
+gtest_discover_tests(test_checkpoint_file PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 # The containment check behind every power sample.
 add_executable(test_charge_containment test_charge_containment.cc)
 target_link_libraries(test_charge_containment PRIVATE tumbler_analysis GTest::gtest_main)

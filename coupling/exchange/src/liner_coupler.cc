@@ -216,6 +216,34 @@ ExchangeImpulse LinerCoupler::last_exchange() const {
   return out;
 }
 
+LinerCouplerState LinerCoupler::save_state() const {
+  LinerCouplerState s;
+  s.liner = liner_->save_state();
+  s.pulp_share = pulp_impulse_;
+  s.pulp_exchanges_left = pulp_exchanges_left_;
+  s.last_with_pulp = last_with_pulp_;
+  s.exchanges_since_take = exchanges_since_take_;
+  s.sensor_impulse = link_->sensor_impulse();
+  s.last_charge_impulse = link_->last_charge_impulse();
+  return s;
+}
+
+void LinerCoupler::restore_state(const LinerCouplerState& s) {
+  const std::size_t nv = wall_.vertex_count();
+  if (!s.pulp_share.empty() && s.pulp_share.size() != nv)
+    throw std::invalid_argument("LinerCoupler::restore_state: the pulp's share on " +
+                                std::to_string(s.pulp_share.size()) + " vertices for " +
+                                std::to_string(nv));
+  liner_->restore_state(s.liner);
+  link_->set_state(s.sensor_impulse, s.last_charge_impulse);
+  pulp_impulse_ = s.pulp_share;
+  if (!pulp_impulse_.empty())
+    link_->set_pulp_share(pulp_impulse_);
+  pulp_exchanges_left_ = s.pulp_exchanges_left;
+  last_with_pulp_ = s.last_with_pulp;
+  exchanges_since_take_ = s.exchanges_since_take;
+}
+
 std::vector<double> LinerCoupler::take_sensor_impulse(double* duration) {
   *duration = double(exchanges_since_take_) * plan_.structure_time_step;
   exchanges_since_take_ = 0;

@@ -112,6 +112,23 @@ class SurfaceLinkCore final : public SurfaceLink {
     return out;
   }
 
+  std::vector<double> sensor_impulse() const override {
+    std::vector<double> out;
+    sensor_.download(out);
+    return out;
+  }
+
+  void set_state(const std::vector<double>& sensor_impulse,
+                 const std::vector<charge::Vec3>& last_charge_impulse) override {
+    if (sensor_impulse.size() != 3 * std::size_t(count_) ||
+        last_charge_impulse.size() != std::size_t(count_))
+      throw std::invalid_argument("SurfaceLink: a state of " +
+                                  std::to_string(last_charge_impulse.size()) +
+                                  " vertices for a link of " + std::to_string(count_));
+    sensor_.upload(sensor_impulse);
+    last_charge_.upload(last_charge_impulse);
+  }
+
   std::vector<double> take_sensor_impulse() override {
     std::vector<double> out;
     sensor_.download(out);

@@ -45,7 +45,10 @@ constexpr hsize_t kSeriesChunk = 4096;
 
 }  // namespace
 
-ResultFile::ResultFile(const std::string& path) : path_(path), partial_(path + ".partial") {
+ResultFile::ResultFile(const std::string& path) : ResultFile(path, EarlierFile::remove) {}
+
+ResultFile::ResultFile(const std::string& path, EarlierFile earlier)
+    : path_(path), partial_(path + ".partial") {
   if (path.empty())
     throw std::runtime_error("ResultFile: empty file name");
   QuietErrors quiet;
@@ -65,7 +68,7 @@ ResultFile::ResultFile(const std::string& path) : path_(path), partial_(path + "
     std::remove(partial_.c_str());
     fail("use", path_, "it is a directory");
   }
-  if (std::remove(path_.c_str()) != 0 && errno != ENOENT) {
+  if (earlier == EarlierFile::remove && std::remove(path_.c_str()) != 0 && errno != ENOENT) {
     const std::string why = std::strerror(errno);
     H5Fclose(file_);
     file_ = -1;
@@ -206,6 +209,12 @@ void ResultFile::write_vector(const std::string& dataset,
   QuietErrors quiet;
   const unsigned long long dims[1] = {values.size()};
   write_array(dataset, 1, dims, H5T_STD_I64LE, H5T_NATIVE_LLONG, values.data(), units);
+}
+
+void ResultFile::write_bytes(const std::string& dataset, const void* data, std::size_t size) {
+  QuietErrors quiet;
+  const unsigned long long dims[1] = {size};
+  write_array(dataset, 1, dims, H5T_STD_U8LE, H5T_NATIVE_UCHAR, data, "");
 }
 
 void ResultFile::write_matrix(const std::string& dataset,

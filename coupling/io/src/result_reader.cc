@@ -97,6 +97,29 @@ std::vector<double> ResultReader::read_vector(const std::string& dataset_in) con
   return values;
 }
 
+std::vector<unsigned char> ResultReader::read_bytes(const std::string& dataset_in) const {
+  QuietErrors quiet;
+  const std::string dataset = normalize(dataset_in);
+  if (!detail::object_exists(file_, dataset))
+    fail("read dataset", dataset, "no such dataset");
+  Handle d(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.ok())
+    fail("read dataset", dataset, hdf5_error());
+  Handle type(H5Dget_type(d.get()), H5Tclose);
+  Handle space(H5Dget_space(d.get()), H5Sclose);
+  if (!type.ok() || !space.ok())
+    fail("read dataset", dataset, hdf5_error());
+  if (H5Tget_class(type.get()) != H5T_INTEGER || H5Tget_size(type.get()) != 1 ||
+      H5Sget_simple_extent_ndims(space.get()) != 1)
+    fail("read dataset", dataset, "it is not a 1-D byte dataset");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  std::vector<unsigned char> bytes(n);
+  if (n > 0 && H5Dread(d.get(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0)
+    fail("read dataset", dataset, hdf5_error());
+  return bytes;
+}
+
 namespace {
 
 /// Reads one variable-length string (an attribute) with `read`, freeing HDF5's copy.

@@ -3,6 +3,7 @@
 
 #include "tumbler/structure/explicit/explicit_liner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -438,6 +439,81 @@ EnergyReport ExplicitLiner::energies() const {
     e.damping_dissipation += s.shell_work.damping_dissipation - back * s.shell_last_power.damping;
   }
   return e;
+}
+
+ExplicitLinerState ExplicitLiner::save_state() const {
+  const State& s = *state_;
+  ExplicitLinerState out;
+  out.dt = s.dt;
+  out.dt_previous = s.dt_previous;
+  out.t = s.t;
+  out.steps = s.steps;
+  out.revision = s.revision;
+  out.steps_since_start = s.steps_since_start;
+  out.started = s.started;
+  out.frame = s.frame;
+  out.work = s.work;
+  std::copy(std::begin(s.last_power), std::end(s.last_power), out.last_power.begin());
+  out.added_mass = s.added_mass;
+  out.strain_at_reset = s.strain_at_reset;
+  out.strain_reset_pending = s.strain_reset_pending;
+  core_->download(Core::Field::u, out.u);
+  core_->download(Core::Field::v, out.v);
+  core_->download(Core::Field::v_previous, out.v_previous);
+  core_->download(Core::Field::f_int, out.f_int);
+  out.surface_forces = surface_forces();
+  if (s.shell) {
+    out.shell = s.shell->state();
+    out.shell_forces = s.shell_forces;
+    out.shell_work = s.shell_work;
+    out.shell_last_power = s.shell_last_power;
+  }
+  return out;
+}
+
+void ExplicitLiner::restore_state(const ExplicitLinerState& in) {
+  State& s = *state_;
+  auto refuse = [](const std::string& what) {
+    throw std::invalid_argument("ExplicitLiner::restore_state: " + what);
+  };
+  const std::size_t dofs = 3 * s.setup.node_count;
+  for (const std::vector<double>* field : {&in.u, &in.v, &in.v_previous, &in.f_int})
+    if (field->size() != dofs)
+      refuse("a state of " + std::to_string(field->size()) + " values per field for a liner of " +
+             std::to_string(dofs) + " DoFs (another mesh)");
+  if (in.surface_forces.size() != s.surface_forces.size())
+    refuse("another contact surface (" + std::to_string(in.surface_forces.size() / 3) +
+           " vertices for " + std::to_string(s.surface_forces.size() / 3) + ")");
+  if (in.dt != s.dt)
+    refuse("a state stepped at " + std::to_string(in.dt) + " s for a liner set to " +
+           std::to_string(s.dt) + " s");
+  if (in.added_mass != s.added_mass)
+    refuse("a state with " + std::to_string(in.added_mass) + " kg added to the surface for " +
+           std::to_string(s.added_mass) + " kg");
+  if (in.shell.empty() != !s.shell)
+    refuse(s.shell ? "a state without a shell for a liner with one"
+                   : "a state with a shell for a liner without one");
+  if (s.shell)
+    s.shell->set_state(in.shell);  // throws for another ring
+  s.dt_previous = in.dt_previous;
+  s.t = in.t;
+  s.steps = in.steps;
+  s.revision = std::max(s.revision, in.revision) + 1;  // newer than any reader's copy of u
+  s.steps_since_start = in.steps_since_start;
+  s.started = in.started;
+  set_frame(in.frame);
+  s.work = in.work;
+  std::copy(in.last_power.begin(), in.last_power.end(), std::begin(s.last_power));
+  s.strain_at_reset = in.strain_at_reset;
+  s.strain_reset_pending = in.strain_reset_pending;
+  core_->upload(Core::Field::u, in.u);
+  core_->upload(Core::Field::v, in.v);
+  core_->upload(Core::Field::v_previous, in.v_previous);
+  core_->upload(Core::Field::f_int, in.f_int);
+  set_surface_forces(in.surface_forces);
+  s.shell_forces = in.shell_forces;
+  s.shell_work = in.shell_work;
+  s.shell_last_power = in.shell_last_power;
 }
 
 void ExplicitLiner::reset_work_counters() {

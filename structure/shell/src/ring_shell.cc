@@ -426,3 +426,55 @@ RingEnergies RingShell::energies() const {
 }
 
 }  // namespace tumbler::structure
+
+namespace tumbler::structure {
+
+namespace {
+
+/// The per-block arrays a checkpoint holds, in one order for state() and set_state().
+template <class Block, class F>
+void for_each_block_array(Block& b, F f) {
+  for (auto* a :
+       {&b.eta, &b.eta_dot, &b.eta_previous, &b.eta_dot_previous, &b.force, &b.body_force})
+    f(*a);
+}
+
+}  // namespace
+
+std::vector<double> RingShell::state() const {
+  std::vector<double> out = {double(blocks_.size()),
+                             double(group_force_.size()),
+                             double(steps_),
+                             dt_previous_,
+                             omega_,
+                             gravity_[0],
+                             gravity_[1],
+                             gravity_[2]};
+  for (const Block& b : blocks_)
+    for_each_block_array(
+        b, [&](const std::array<double, 3>& a) { out.insert(out.end(), a.begin(), a.end()); });
+  out.insert(out.end(), group_force_.begin(), group_force_.end());
+  return out;
+}
+
+void RingShell::set_state(const std::vector<double>& values) {
+  const std::size_t expected = 8 + 18 * blocks_.size() + group_force_.size();
+  if (values.size() != expected || values[0] != double(blocks_.size()) ||
+      values[1] != double(group_force_.size()))
+    throw std::invalid_argument("RingShell::set_state: a state of " +
+                                std::to_string(values.size()) + " values for a ring of " +
+                                std::to_string(expected) + " (another ring's)");
+  steps_ = std::uint64_t(values[2]);
+  dt_previous_ = values[3];
+  omega_ = values[4];
+  gravity_ = {values[5], values[6], values[7]};
+  std::size_t k = 8;
+  for (Block& b : blocks_)
+    for_each_block_array(b, [&](std::array<double, 3>& a) {
+      for (double& x : a)
+        x = values[k++];
+    });
+  std::copy(values.begin() + std::ptrdiff_t(k), values.end(), group_force_.begin());
+}
+
+}  // namespace tumbler::structure

@@ -34,15 +34,27 @@
 #include "tumbler/coupling/exchange/exchange_plan.h"
 #include "tumbler/meshes/hex_mesh.h"
 #include "tumbler/meshes/surface_mesh.h"
+#include "tumbler/structure/explicit/explicit_liner.h"
 
 namespace tumbler::structure {
-class ExplicitLiner;
 class ExplicitLinerMeasures;
 }  // namespace tumbler::structure
 
 namespace tumbler::coupling::exchange {
 
 class SurfaceLink;
+
+/// The coupler's state between two exchanges: the liner's, the pulp's share still to come, and
+/// the sensors' running sum; what a checkpoint holds beside the charge's (charge_state.h).
+struct LinerCouplerState {
+  structure::ExplicitLinerState liner;
+  std::vector<charge::Vec3> pulp_share;  ///< per surface vertex, each exchange's [N s]
+  int pulp_exchanges_left = 0;
+  bool last_with_pulp = false;
+  long long exchanges_since_take = 0;
+  std::vector<double> sensor_impulse;             ///< 3 per surface vertex [N s]
+  std::vector<charge::Vec3> last_charge_impulse;  ///< per surface vertex [N s]
+};
 
 /// Wall time spent in each part of the coupled step [s].
 struct CouplingTimers {
@@ -115,6 +127,11 @@ class LinerCoupler {
   ExchangeImpulse last_exchange() const;
 
   LinerEnergy energy() const;
+
+  /// The whole state, copied to the host; restore_state continues from one (throws
+  /// std::invalid_argument naming what does not fit a coupler of this case and plan).
+  LinerCouplerState save_state() const;
+  void restore_state(const LinerCouplerState& state);
   CouplingTimers timers() const { return timers_; }
 
   /// The explicit liner that takes the steps: the state, surface forces, energies.

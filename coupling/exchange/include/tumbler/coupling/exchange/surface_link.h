@@ -48,6 +48,11 @@ class SurfaceLink {
   /// The charge's and the pulp's impulse on each surface vertex since the last take, 3 per vertex
   /// [N s], copied to the host; zeroes the sum.
   virtual std::vector<double> take_sensor_impulse() = 0;
+  /// The sensors' sum as it stands, and setting it and the last exchange's impulses (a
+  /// checkpoint's); set_state throws std::invalid_argument for arrays of another surface.
+  virtual std::vector<double> sensor_impulse() const = 0;
+  virtual void set_state(const std::vector<double>& sensor_impulse,
+                         const std::vector<charge::Vec3>& last_charge_impulse) = 0;
 };
 
 /// The link on `backend` for `vertex_count` surface vertices; throws std::invalid_argument for

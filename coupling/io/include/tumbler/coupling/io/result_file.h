@@ -28,6 +28,10 @@ class ResultFile {
   /// .partial file has been created, so it cannot be mistaken for this run's.
   /// Throws std::runtime_error if the file cannot be created.
   explicit ResultFile(const std::string& path);
+  /// As above, but with EarlierFile::keep a file at `path` stays until finalize() replaces it
+  /// (a checkpoint: the last complete one survives while the next is written).
+  enum class EarlierFile { remove, keep };
+  ResultFile(const std::string& path, EarlierFile earlier);
   /// If finalize() was not called: closes the file and leaves only the
   /// .partial file (never renames). Never throws.
   ~ResultFile();
@@ -51,6 +55,8 @@ class ResultFile {
   void write_vector(const std::string& dataset,
                     const std::vector<long long>& values,
                     const std::string& units = "");
+  /// 1-D uint8 dataset of `size` bytes (plain data of the program's own layout: checkpoints).
+  void write_bytes(const std::string& dataset, const void* data, std::size_t size);
   /// 2-D float64 dataset of shape (rows, cols) from row-major data;
   /// row_major.size() must be rows * cols.
   void write_matrix(const std::string& dataset,

@@ -30,6 +30,8 @@ class ResultReader {
 
   /// A 1-D numeric dataset as float64 (integers converted); throws for other shapes or types.
   std::vector<double> read_vector(const std::string& dataset) const;
+  /// A 1-D uint8 dataset's bytes (ResultFile::write_bytes); throws for other types.
+  std::vector<unsigned char> read_bytes(const std::string& dataset) const;
   /// The "units" attribute of a dataset; empty when it has none.
   std::string units(const std::string& dataset) const;
   /// A scalar numeric attribute of a group or dataset.

@@ -31,6 +31,28 @@ struct StepTerms;
 /// True when the library was built with CUDA and a device is present.
 bool explicit_liner_cuda_available();
 
+/// The explicit liner's whole state between two steps: what a checkpoint holds. Restored into a
+/// liner built from the same setup with the same time step and added mass, it continues as if it
+/// had never stopped (the same bit for bit on the CPU).
+struct ExplicitLinerState {
+  double dt = 0, dt_previous = 0, t = 0;
+  std::uint64_t steps = 0, revision = 0, steps_since_start = 0;
+  bool started = false;
+  FrameState frame;
+  EnergyReport work;
+  std::array<double, 4> last_power{};
+  double added_mass = 0;
+  double strain_at_reset = 0;
+  bool strain_reset_pending = false;
+  std::vector<double> u, v, v_previous, f_int;  ///< 3 per mesh vertex
+  std::vector<double> surface_forces;           ///< 3 per surface vertex
+  // The steel shell, when there is one.
+  std::vector<double> shell;  ///< RingShell::state()
+  std::vector<double> shell_forces;
+  EnergyReport shell_work;
+  RingPowers shell_last_power;
+};
+
 class ExplicitLiner {
  public:
   /// Throws std::invalid_argument for a CUDA backend in a build without CUDA or on a machine
@@ -133,6 +155,12 @@ class ExplicitLiner {
   /// motion back) [s].
   double shell_seconds() const;
   void reset_work_counters();
+
+  /// The whole state (ExplicitLinerState), copied to the host.
+  ExplicitLinerState save_state() const;
+  /// Continues from a saved state; throws std::invalid_argument naming what does not fit (another
+  /// mesh, another step, another added mass, a shell where there is none).
+  void restore_state(const ExplicitLinerState& state);
 
   /// The backend's arrays and loops (explicit_liner_core.h), and the host side's state.
   class Core;

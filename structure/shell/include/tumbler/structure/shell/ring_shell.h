@@ -106,6 +106,12 @@ class RingShell {
   std::array<double, 2> momentum() const;
   RingEnergies energies() const;
 
+  /// The ring's state between two steps (modal coordinates now and a step before, the loads set,
+  /// the step count), as numbers for a checkpoint; set_state takes what state() gave a ring of
+  /// the same options and interface, else throws std::invalid_argument.
+  std::vector<double> state() const;
+  void set_state(const std::vector<double>& values);
+
  private:
   /// One harmonic n and family (cos: w ~ cos, v, psi ~ sin; sin: w ~ sin, v, psi ~ -cos): its
   /// coordinates (W, V, Psi), their modes q = shape eta (mass-normalised) and the modes' state.

@@ -1,0 +1,36 @@
+#pragma once
+/// @file checkpoint_file.h
+/// A run's state between two exchanges in one HDF5 file: the case it was set up from, the charge's
+/// whole state (charge_state.h) and, for a deformable liner, the coupler's and the liner's
+/// (LinerCouplerState). Restored into a charge solver and a coupler built from the same case, it
+/// continues the run as if it had never stopped: the same bit for bit on the CPU.
+///
+/// The file is written as `path.partial` and renamed over `path` when complete, so an earlier
+/// checkpoint at `path` stays whole until the new one replaces it, and a write cut short leaves
+/// only the .partial file. Arrays of plain data (vectors, contact histories) are stored as the
+/// program lays them out: a checkpoint resumes in a build of the same version and precision on
+/// the same kind of processor, the full and the lean build alike.
+
+#include <optional>
+#include <string>
+
+#include "tumbler/charge/charge_state.h"
+#include "tumbler/coupling/exchange/liner_coupler.h"
+
+namespace tumbler::coupling::io {
+
+struct RunCheckpoint {
+  std::string case_source;  ///< where the case was read from
+  std::string case_text;    ///< the case file's text
+  charge::ChargeState charge;
+  std::optional<exchange::LinerCouplerState> coupler;  ///< with a deformable liner
+};
+
+/// Writes `c` to `path` (through path.partial). Throws std::runtime_error naming the file.
+void write_checkpoint(const std::string& path, const RunCheckpoint& c);
+
+/// Reads a checkpoint. Throws std::runtime_error naming the file and what is wrong: not a
+/// checkpoint, another format, version or precision, a missing or malformed part.
+RunCheckpoint read_checkpoint(const std::string& path);
+
+}  // namespace tumbler::coupling::io
