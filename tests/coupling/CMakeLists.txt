@@ -26,6 +26,12 @@ add_executable(test_checkpoint_file test_checkpoint_file.cc)
 target_link_libraries(test_checkpoint_file PRIVATE tumbler_io GTest::gtest_main)
 gtest_discover_tests(test_checkpoint_file PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# `tumbler resume`: a run killed after a checkpoint and resumed ends as the uninterrupted one.
+add_executable(test_resume test_resume.cc)
+target_link_libraries(test_resume PRIVATE tumbler_io GTest::gtest_main)
+target_compile_definitions(test_resume PRIVATE TUMBLER_EXECUTABLE="$<TARGET_FILE:tumbler>")
+gtest_discover_tests(test_resume PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
+
 # The containment check behind every power sample.
 add_executable(test_charge_containment test_charge_containment.cc)
 target_link_libraries(test_charge_containment PRIVATE tumbler_analysis GTest::gtest_main)

@@ -1,7 +1,6 @@
 // Bad case files are answered before any work starts, with the parameter, the allowed
 // values and the line, and leave no output behind (docs/case_files.md).
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -14,6 +13,7 @@
 #include <thread>
 
 #include "hdf5_readback.h"
+#include "spawn_quietly.h"
 #include "test_work_dir.h"
 #include "tumbler/coupling/app/mill_run.h"
 #include "tumbler/coupling/case/case_parameters.h"
@@ -182,15 +182,8 @@ TEST(CaseInput, KilledRunLeavesAReadablePartialFile) {
                                                      "\nsubsection Mill\n  set Revolutions = 20\n"
                                                      "end\nsubsection Output\n  set Directory = " +
                                                      out + "\n  set Plots = false\nend\n");
-  const pid_t pid = fork();
+  const pid_t pid = tumbler::test::spawn_quietly(TUMBLER_EXECUTABLE, {"run", f, "--quiet"});
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    execl(TUMBLER_EXECUTABLE, TUMBLER_EXECUTABLE, "run", f.c_str(), "--quiet", (char*)nullptr);
-    _exit(127);
-  }
   // Until a few streams of the series have gone out (one each 2 s of wall time).
   const std::string partial = out + "/result.h5.partial";
   for (int i = 0; i < 600 && !(fs::exists(partial) && fs::file_size(partial) > 40000); ++i)

@@ -94,10 +94,12 @@ TEST(RunCheckpoint, ACoupledRunResumedFromItsFileIsTheUninterruptedOneBitForBit)
     EXPECT_EQ(ea.damping_dissipation, eb.damping_dissipation);
     EXPECT_EQ(ea.body_force_work, eb.body_force_work);
     double da = 0, db = 0;
-    EXPECT_TRUE(same_bits(a.coupler->take_sensor_impulse(&da), b.coupler->take_sensor_impulse(&db)));
+    EXPECT_TRUE(
+        same_bits(a.coupler->take_sensor_impulse(&da), b.coupler->take_sensor_impulse(&db)));
     EXPECT_EQ(da, db);
-    if (ring)
+    if (ring) {
       EXPECT_TRUE(same_bits(la.shell()->state(), lb.shell()->state()));
+    }
     // The run did something worth resuming: balls on the rubber, the rubber deflected.
     double u_max = 0;
     for (double u : la.displacements())
@@ -144,10 +146,12 @@ TEST(RunCheckpoint, ACheckpointThatDoesNotFitIsRefusedNamingWhy) {
   // Another case: a finer liner mesh, and a steel ring where the checkpoint has none.
   const io::RunCheckpoint back = io::read_checkpoint(file);
   const cases::Case finer = read_text(
-      dir, "finer", small_mill(dir.file("out"), "subsection Liner mesh\n  set Axial element size = 0.02\nend\n"));
+      dir, "finer",
+      small_mill(dir.file("out"), "subsection Liner mesh\n  set Axial element size = 0.02\nend\n"));
   CoupledSystem other = coupled_system(finer);
   refused([&] { other.coupler->restore_state(*back.coupler); }, "another mesh");
-  CoupledSystem with_ring = coupled_system(read_text(dir, "ring", small_mill(dir.file("out"), ring_shell())));
+  CoupledSystem with_ring =
+      coupled_system(read_text(dir, "ring", small_mill(dir.file("out"), ring_shell())));
   refused([&] { with_ring.coupler->restore_state(*back.coupler); }, "without a shell");
 
   // A checkpoint being written leaves the last complete one whole until it replaces it.

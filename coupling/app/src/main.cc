@@ -34,6 +34,13 @@ int main(int argc, char** argv) {
                                  "pilot mill slice, short and coarse)");
   run->add_option("case", case_file, "Case file (.prm)");
   run->add_flag("--quiet", quiet, "No progress bar");
+  std::string checkpoint_file;
+  auto* resume = app.add_subcommand(
+      "resume",
+      "Continue a run from its checkpoint (Output/Checkpoint interval) to its end, writing its "
+      "result file whole");
+  resume->add_option("checkpoint", checkpoint_file, "The run's checkpoint.h5")->required();
+  resume->add_flag("--quiet", quiet, "No progress bar");
   auto* print = app.add_subcommand("print-parameters",
                                    "Print every parameter with its default, range and meaning");
   auto* show_default =
@@ -127,6 +134,10 @@ int main(int argc, char** argv) {
     }
     if (*show_default) {
       std::cout << cases::default_case_text();
+      return 0;
+    }
+    if (*resume) {
+      commands::resume_mill(checkpoint_file, !quiet);
       return 0;
     }
     const cases::Case c = cases::read_case(case_file);

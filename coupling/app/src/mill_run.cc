@@ -27,6 +27,7 @@
 #include "tumbler/coupling/case/case_error.h"
 #include "tumbler/coupling/case/liner_mesh.h"
 #include "tumbler/coupling/exchange/slurry_coupler.h"
+#include "tumbler/coupling/io/checkpoint_file.h"
 #include "tumbler/coupling/io/result_file.h"
 #include "tumbler/coupling/io/run_frames.h"
 #include "tumbler/coupling/io/run_results.h"
@@ -105,11 +106,23 @@ class MillRun {
  public:
   MillRun(const cases::Case& c, bool progress);
   RunSummary run();
+  /// Continues from the checkpoint at `path`, written by a run of the same case.
+  RunSummary resume(const std::string& path);
 
  private:
   // build
   void build_model();
   void print_setup() const;
+  void start_state();
+  void open_outputs();
+  // checkpoints
+  bool checkpoints() const {
+    return c_.run.checkpoint_interval > 0 || c_.run.checkpoint_wall_interval > 0;
+  }
+  std::string checkpoint_path() const;
+  void write_checkpoint();
+  template <class Archive>
+  void archive(Archive& a);
   // loop
   void loop();
   void advance(long long steps, const RunSchedule::ShellSpeed& speed);
@@ -158,6 +171,13 @@ class MillRun {
   /// interval, part of it before full speed began).
   bool ledger_start_pending_ = false;
   Clock::time_point wall_start_, steady_wall_start_;
+  /// Where the loop is: the charge steps taken, the next samples' and checkpoint's.
+  struct LoopPosition {
+    long long step = 0, next_power = 0, next_sensor = 0, next_shell = 0;
+    double next_checkpoint = 0;  ///< simulated time [s]
+  };
+  LoopPosition at_;
+  Clock::time_point last_checkpoint_;
 };
 
 MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progress) {
@@ -183,6 +203,15 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
       throw case_input_error(c, e);
     }
   }
+  if (checkpoints() && (slurry_ || c.run.frame_interval > 0))
+    throw case_input_error(
+        c, cases::CaseError(c.run.checkpoint_interval > 0 ? "Output/Checkpoint interval"
+                                                          : "Output/Checkpoint wall interval",
+                            std::string("a run ") +
+                                (slurry_ ? "with a slurry (Slurry/Model = sph)"
+                                         : "that writes ParaView frames (Output/Frame interval)") +
+                                " writes no checkpoints; allowed: 0, or 0 for " +
+                                (slurry_ ? "Slurry/Model = none" : "Output/Frame interval")));
   schedule_.emplace(c, m_.setup.time_step, m_.omega,
                     liner_.coupler ? liner_.coupler->plan().charge_steps_per_exchange : 1,
                     bool(liner_.coupler));
@@ -285,18 +314,97 @@ void MillRun::print_setup() const {
 }
 
 RunSummary MillRun::run() {
-  // Output only after every check passed.
-  const fs::path dir = c_.run.output_directory;
-  fs::create_directories(dir);
-  result_ = std::make_unique<io::ResultFile>((dir / "result.h5").string());
-  series_.emplace(*result_);
-  const bool cuda = backend_ == charge::Backend::cuda;
-  io::write_case(
-      *result_, c_, TUMBLER_VERSION,
-      {cuda ? "cuda" : "cpu", cuda ? charge::cuda_device_name() : "cpu", charge::precision_name},
-      m_.setup.time_step, m_.setup.position.size(), bool(liner_.coupler));
-  if (c_.run.frame_interval > 0)
-    frames_ = io::open_frames(dir.string());
+  open_outputs();
+  start_state();
+  const RunSchedule& sch = *schedule_;
+  at_ = {0, sch.power_sample_steps(), sch.sensor_sample_steps(), sch.shell_sample_steps(),
+         c_.run.checkpoint_interval};
+  try {
+    loop();
+  } catch (const structure::InvertedElementError& e) {
+    stop_on_inversion(e);
+  }
+  return write();
+}
+
+RunSummary MillRun::resume(const std::string& path) {
+  start_state();
+  const io::RunCheckpoint cp = io::read_checkpoint(path);
+  try {
+    solver_->restore_state(cp.charge);
+    if (liner_.coupler) {
+      if (!cp.coupler)
+        throw std::invalid_argument("it holds no deformable liner, the case has one");
+      liner_.coupler->restore_state(*cp.coupler);
+    } else if (cp.coupler) {
+      throw std::invalid_argument("it holds a deformable liner, the case has a rigid one");
+    }
+    io::read_run_state(path, [&](io::ArchiveIn& a) { archive(a); });
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": the checkpoint does not fit its case: " + e.what());
+  }
+  open_outputs();  // only now: a checkpoint that does not fit leaves the earlier results alone
+  std::printf("  resumed from %s at t = %.6g s\n", path.c_str(), solver_->time());
+  try {
+    loop();
+  } catch (const structure::InvertedElementError& e) {
+    stop_on_inversion(e);
+  }
+  return write();
+}
+
+std::string MillRun::checkpoint_path() const {
+  return (fs::path(c_.run.output_directory) / "checkpoint.h5").string();
+}
+
+/// The run's state where the loop stands (between two power samples' iterations).
+void MillRun::write_checkpoint() {
+  io::RunCheckpoint cp;
+  cp.case_source = c_.source;
+  cp.case_text = c_.text;
+  cp.charge = solver_->save_state();
+  if (liner_.coupler)
+    cp.coupler = liner_.coupler->save_state();
+  io::write_checkpoint(checkpoint_path(), cp, [&](io::ArchiveOut& a) { archive(a); });
+  last_checkpoint_ = Clock::now();
+}
+
+/// Every member of the run's own state and its samplers' (the charge's and the coupler's are in
+/// the checkpoint beside it).
+template <class Archive>
+void MillRun::archive(Archive& a) {
+  a.integer("step", at_.step);
+  a.integer("next_power", at_.next_power);
+  a.integer("next_sensor", at_.next_sensor);
+  a.integer("next_shell", at_.next_shell);
+  a.number("next_checkpoint", at_.next_checkpoint);
+  a.number("drive_work", drive_work_);
+  a.number("angle_at_ramp_end", angle_at_ramp_end_);
+  a.integer("revolution_index", revolution_index_);
+  a.integer("sample", sample_);
+  a.numbers("resident_memory", resident_memory_);
+  a.integer("steady", steady_);
+  a.integer("ledger_start_pending", ledger_start_pending_);
+  a.group("power", [&] { power_->archive(a); });
+  a.group("field", [&] { field_->archive(a); });
+  a.group("ledger", [&] { ledger_->archive(a); });
+  if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
+    a.group("sensors", [&] { sensors_->archive(a); });
+    a.group("wear", [&] { wear_->archive(a); });
+    if (shell_sensors_)
+      a.group("shell_sensors", [&] { shell_sensors_->archive(a); });
+    structure::ExplicitLinerMeasures& measures = coupler->measures();
+    std::vector<double> von_mises = measures.cell_max_von_mises(),
+                        pressure = measures.cell_max_abs_pressure();
+    a.numbers("cell_max_von_mises", von_mises);
+    a.numbers("cell_max_abs_pressure", pressure);
+    if constexpr (Archive::reading)
+      measures.set_stress_maxima(von_mises, pressure);
+  }
+}
+
+/// The charge solver and the samplers, as a run starts.
+void MillRun::start_state() {
   solver_ = charge::make_charge_solver(m_.setup, backend_);
   power_.emplace(c_.mill.full_length / c_.mill.slice_length);
   field_.emplace(c_.mill.profile.liner_radius, c_.mill.slice_length, c_.run.radial_bins,
@@ -313,12 +421,21 @@ RunSummary MillRun::run() {
     largest_radius = std::max(largest_radius, double(r));
   containment_ = analysis::charge_containment(wall_radius, largest_radius, c_.mill.periodic,
                                               c_.mill.slice_length);
-  try {
-    loop();
-  } catch (const structure::InvertedElementError& e) {
-    stop_on_inversion(e);
-  }
-  return write();
+}
+
+/// The result file and the frames: only after every check passed.
+void MillRun::open_outputs() {
+  const fs::path dir = c_.run.output_directory;
+  fs::create_directories(dir);
+  result_ = std::make_unique<io::ResultFile>((dir / "result.h5").string());
+  series_.emplace(*result_);
+  const bool cuda = backend_ == charge::Backend::cuda;
+  io::write_case(
+      *result_, c_, TUMBLER_VERSION,
+      {cuda ? "cuda" : "cpu", cuda ? charge::cuda_device_name() : "cpu", charge::precision_name},
+      m_.setup.time_step, m_.setup.position.size(), bool(liner_.coupler));
+  if (c_.run.frame_interval > 0)
+    frames_ = io::open_frames(dir.string());
 }
 
 /// The balls whose surface is within 40 mm of the reference centre of an inverted cell (about
@@ -379,9 +496,9 @@ void MillRun::loop() {
   const RunSchedule& sch = *schedule_;
   const long long total = sch.total_steps();
   const bool coupled = bool(liner_.coupler);
-  wall_start_ = steady_wall_start_ = last_streamed_ = Clock::now();
-  long long step = 0, next_power = sch.power_sample_steps(),
-            next_sensor = sch.sensor_sample_steps(), next_shell = sch.shell_sample_steps();
+  wall_start_ = steady_wall_start_ = last_streamed_ = last_checkpoint_ = Clock::now();
+  long long &step = at_.step, &next_power = at_.next_power, &next_sensor = at_.next_sensor,
+            &next_shell = at_.next_shell;
   const bool shell = coupled && shell_sensors_ && next_shell > 0;
   while (step < total) {
     if (slurry_ && !slurry_->filled() && solver_->time() >= c_.mill.settling_time * (1 - 1e-9))
@@ -421,7 +538,17 @@ void MillRun::loop() {
       draw_progress(frac, solver_->shell_angle() / (2 * kPi), solver_->time(), rate,
                     seconds / std::max(frac, 1e-9) * (1 - frac));
     }
+    const double every = c_.run.checkpoint_interval, every_wall = c_.run.checkpoint_wall_interval;
+    const bool due = (every > 0 && solver_->time() >= at_.next_checkpoint * (1 - 1e-12)) ||
+                     (every_wall > 0 && seconds_since(last_checkpoint_) >= every_wall);
+    if (due && step < total) {
+      while (every > 0 && at_.next_checkpoint <= solver_->time() * (1 + 1e-12))
+        at_.next_checkpoint += every;
+      write_checkpoint();
+    }
   }
+  if (checkpoints())
+    write_checkpoint();  // the run's end: a later run can start from it
   if (progress_)
     std::fprintf(stderr, "\n");
 }
@@ -746,6 +873,12 @@ void MillRun::print_summary(const RunSummary& s, double seconds) const {
 
 RunSummary run_mill(const cases::Case& c, bool progress) {
   return MillRun(c, progress).run();
+}
+
+RunSummary resume_mill(const std::string& checkpoint, bool progress) {
+  const io::RunCheckpoint cp = io::read_checkpoint(checkpoint);
+  const cases::Case c = cases::parse_case_text(cp.case_text, cp.case_source);
+  return MillRun(c, progress).resume(checkpoint);
 }
 
 }  // namespace tumbler::coupling::app

@@ -161,8 +161,6 @@ int find_parameter_line(const std::string& text, const std::string& parameter_pa
 }
 
 Case read_case(const std::string& path) {
-  ParameterTree prm;
-  declare(prm);
   std::string text, source;
   if (path.empty()) {
     text = default_case_text();
@@ -176,6 +174,12 @@ Case read_case(const std::string& path) {
     text = buffer.str();
     source = path;
   }
+  return parse_case_text(text, source);
+}
+
+Case parse_case_text(const std::string& text, const std::string& source) {
+  ParameterTree prm;
+  declare(prm);
   prm.parse(text, source);  // unknown entries and refused values are CaseInputErrors
   Case k;
   try {

@@ -33,6 +33,11 @@ void declare_output(ParameterTree& prm) {
                     "Polar-grid averaging [s].");
   prm.declare_entry("Frame interval", str(r.frame_interval), Double(0, 1e6),
                     "ParaView frames [s]; 0: none.");
+  prm.declare_entry("Checkpoint interval", str(r.checkpoint_interval), Double(0, 1e6),
+                    "The run's whole state to <Directory>/checkpoint.h5 every so much simulated "
+                    "time [s], and at the end; `tumbler resume` continues from it. 0: none.");
+  prm.declare_entry("Checkpoint wall interval", str(r.checkpoint_wall_interval), Double(0, 1e9),
+                    "As Checkpoint interval, every so much wall time [s]. 0: none.");
   prm.declare_entry("Radial bins", std::to_string(r.radial_bins), Integer(2, 1000), "");
   prm.declare_entry("Angular bins", std::to_string(r.angular_bins), Integer(8, 3600), "");
   prm.declare_entry("Useful impact energy", str(r.useful_impact_energy), Double(0, 1e6), "[J]");
@@ -71,6 +76,8 @@ void parse_output(ParameterTree& prm, RunOptions& r) {
   r.sample_interval = prm.get_double("Sample interval");
   r.field_interval = prm.get_double("Field interval");
   r.frame_interval = prm.get_double("Frame interval");
+  r.checkpoint_interval = prm.get_double("Checkpoint interval");
+  r.checkpoint_wall_interval = prm.get_double("Checkpoint wall interval");
   r.radial_bins = prm.get_integer("Radial bins");
   r.angular_bins = prm.get_integer("Angular bins");
   r.useful_impact_energy = prm.get_double("Useful impact energy");

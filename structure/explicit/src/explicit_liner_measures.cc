@@ -250,6 +250,16 @@ void ExplicitLinerMeasures::reset_stress_maxima() {
   cell_max_abs_pressure_.assign(setup_.cell_count, 0.0);
 }
 
+void ExplicitLinerMeasures::set_stress_maxima(const std::vector<double>& von_mises,
+                                              const std::vector<double>& abs_pressure) {
+  if (von_mises.size() != setup_.cell_count || abs_pressure.size() != setup_.cell_count)
+    throw std::invalid_argument("set_stress_maxima: " + std::to_string(von_mises.size()) + " and " +
+                                std::to_string(abs_pressure.size()) + " values for " +
+                                std::to_string(setup_.cell_count) + " cells");
+  cell_max_von_mises_ = von_mises;
+  cell_max_abs_pressure_ = abs_pressure;
+}
+
 StressSummary ExplicitLinerMeasures::stress_maxima() const {
   StressSummary s;
   double best = -1.0;

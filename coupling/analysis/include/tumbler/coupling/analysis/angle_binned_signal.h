@@ -19,6 +19,8 @@
 
 #include <cstddef>
 #include <map>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace tumbler::coupling::analysis {
@@ -63,6 +65,32 @@ class AngleBinnedSignal {
 
   /// Statistics over the revolutions r >= first_revolution (see AngleProfile).
   AngleProfile profile(int first_revolution) const;
+
+  /// Shows a checkpoint's archive every member of the state (state_archive.h), for writing and
+  /// reading alike.
+  /// The sums of every revolution seen: their indices, then their bins one revolution after
+  /// another.
+  template <class Archive>
+  void archive(Archive& a) {
+    std::vector<int> revolutions;
+    std::vector<BinSum> bins;
+    for (const auto& [k, sums] : sums_) {
+      revolutions.push_back(k);
+      bins.insert(bins.end(), sums.begin(), sums.end());
+    }
+    a.plain("revolutions", revolutions);
+    a.plain("bins", bins);
+    if constexpr (Archive::reading) {
+      if (bins.size() != revolutions.size() * bin_count_)
+        throw std::runtime_error("checkpoint: " + std::to_string(bins.size()) + " bins for " +
+                                 std::to_string(revolutions.size()) + " revolutions of " +
+                                 std::to_string(bin_count_));
+      sums_.clear();
+      for (std::size_t r = 0; r < revolutions.size(); ++r)
+        sums_[revolutions[r]].assign(bins.begin() + std::ptrdiff_t(r * bin_count_),
+                                     bins.begin() + std::ptrdiff_t((r + 1) * bin_count_));
+    }
+  }
 
  private:
   struct BinSum {

@@ -47,6 +47,16 @@ class ChargeFieldAverage {
   /// arc's start and the shoulder its end, both interpolated between sectors.
   ToeShoulder toe_and_shoulder(double r_inner, double r_outer) const;
 
+  /// Shows a checkpoint's archive every member of the state (state_archive.h), for writing and
+  /// reading alike.
+  template <class Archive>
+  void archive(Archive& a) {
+    a.integer("samples", samples_);
+    a.numbers("volume", volume_);
+    a.numbers("vr", vr_);
+    a.numbers("vt", vt_);
+  }
+
  private:
   void add_point(double x, double y, charge::Vec3 u, double volume);
 

@@ -43,6 +43,18 @@ class EnergyLedger {
   void close_revolution(const State& s);
   const std::vector<Revolution>& revolutions() const { return revolutions_; }
 
+  /// Shows a checkpoint's archive every member of the state (state_archive.h), for writing and
+  /// reading alike.
+  template <class Archive>
+  void archive(Archive& a) {
+    std::vector<State> last{last_};
+    a.plain("last", last);
+    if (last.size() == 1)
+      last_ = last[0];
+    a.integer("started", started_);
+    a.plain("revolutions", revolutions_);
+  }
+
  private:
   charge::Vec3 gravity_;
   State last_{};

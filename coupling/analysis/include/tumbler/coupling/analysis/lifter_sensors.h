@@ -10,6 +10,8 @@
 
 #include <array>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tumbler/coupling/analysis/angle_binned_signal.h"
@@ -124,6 +126,60 @@ class LinerSensors {
   /// first, or any there is).
   LifterSignature signature(const LifterRecord& record) const;
   SignatureSummary signature_summary() const;
+
+  /// Shows a checkpoint's archive every member of the state (state_archive.h), for writing and
+  /// reading alike.
+  template <class Archive>
+  void archive(Archive& a) {
+    for (LifterRecord& r : lifters_)
+      a.group("lifter_" + std::to_string(r.lifter), [&] {
+        a.plain("impulse", r.impulse);
+        a.number("impulse_time", r.impulse_time);
+        for (auto [name, v] : {std::pair{"time", &r.time},
+                               {"angle", &r.angle},
+                               {"revolution", &r.revolution},
+                               {"deflection", &r.deflection},
+                               {"force", &r.force},
+                               {"force_t", &r.force_t},
+                               {"force_r", &r.force_r},
+                               {"section_t", &r.section_t},
+                               {"section_r", &r.section_r},
+                               {"strain", &r.strain}})
+          a.numbers(name, *v);
+        for (auto [name, bins] : {std::pair{"deflection_bins", &r.deflection_bins},
+                                  {"force_bins", &r.force_bins},
+                                  {"section_bins", &r.section_bins},
+                                  {"strain_bins", &r.strain_bins}})
+          a.group(name, [&] { bins->archive(a); });
+      });
+    for (std::size_t k = 0; k < probes_.size(); ++k)
+      a.group("probe_" + std::to_string(k), [&] {
+        a.numbers("von_mises", probes_[k].von_mises);
+        a.numbers("pressure", probes_[k].pressure);
+        a.numbers("strain", probes_[k].strain);
+      });
+    for (auto [name, v] : {std::pair{"shell_angle_deg", &shell_angle_deg_},
+                           {"stress_time", &stress_time_},
+                           {"max_von_mises", &max_von_mises_},
+                           {"revolution_max_von_mises", &revolution_max_von_mises_},
+                           {"smallest_volume_ratio", &smallest_volume_ratio_}})
+      a.numbers(name, *v);
+    std::vector<structure::StressSummary> least{least_volume_ratio_};
+    a.plain("least_volume_ratio", least);
+    std::vector<structure::StepMargin> margin{step_margin_};
+    a.plain("step_margin", margin);
+    if constexpr (Archive::reading) {
+      if (least.size() != 1 || margin.size() != 1)
+        throw std::runtime_error("checkpoint: the sensors' least volume ratio or step margin");
+      least_volume_ratio_ = least[0];
+      step_margin_ = margin[0];
+    }
+    a.number("least_volume_ratio_time", least_volume_ratio_time_);
+    a.number("last_checked_volume_ratio", last_checked_volume_ratio_);
+    a.number("least_volume_ratio_step_ratio", least_volume_ratio_step_ratio_);
+    a.number("steady_angle", steady_angle_);
+    a.integer("revolution_of_max", revolution_of_max_);
+  }
 
  private:
   int first_steady_revolution(const LifterRecord& r) const;

@@ -37,6 +37,20 @@ class PowerRecord {
   const std::vector<double>& power_full_length() const { return power_full_; }
   const std::vector<double>& revolution_mean() const { return revolution_mean_; }
 
+  /// Shows a checkpoint's archive every member of the state (state_archive.h), for writing and
+  /// reading alike.
+  template <class Archive>
+  void archive(Archive& a) {
+    a.numbers("time", time_);
+    a.numbers("revolutions", revolutions_);
+    a.numbers("torque", torque_);
+    a.numbers("power", power_);
+    a.numbers("power_full", power_full_);
+    a.numbers("revolution_mean", revolution_mean_);
+    a.number("revolution_energy", revolution_energy_);
+    a.number("revolution_time", revolution_time_);
+  }
+
  private:
   double scale_;
   std::vector<double> time_, revolutions_, torque_, power_, power_full_, revolution_mean_;

@@ -16,6 +16,7 @@
 /// the ring's lowest modes are at some hundred Hz, above the lifter sensors' usual rate.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "tumbler/coupling/case/case_parameters.h"
@@ -49,6 +50,25 @@ class ShellSensors {
   void sample(double time, double shell_angle);
   const std::vector<ShellSensorRecord>& sensors() const { return sensors_; }
   double outer_radius() const { return outer_radius_; }
+
+  /// Shows a checkpoint's archive every member of the state (state_archive.h), for writing and
+  /// reading alike.
+  template <class Archive>
+  void archive(Archive& a) {
+    a.number("steady_angle", steady_angle_);
+    for (ShellSensorRecord& r : sensors_)
+      a.group("sensor_" + std::to_string(r.index), [&] {
+        for (auto [name, v] : {std::pair{"time", &r.time},
+                               {"angle_deg", &r.angle_deg},
+                               {"revolution", &r.revolution},
+                               {"shell_angle_deg", &r.shell_angle_deg},
+                               {"acceleration_radial", &r.acceleration_radial},
+                               {"acceleration_tangential", &r.acceleration_tangential},
+                               {"hoop_strain", &r.hoop_strain},
+                               {"bolt_load", &r.bolt_load}})
+          a.numbers(name, *v);
+      });
+  }
 
  private:
   const structure::ExplicitLiner& liner_;

@@ -33,6 +33,14 @@ class WearTotals {
   /// The contact-steps with a ball's centre behind a liner face, summed over the surface.
   double behind_face_contact_steps() const;
 
+  /// Shows a checkpoint's archive every member of the state (state_archive.h), for writing and
+  /// reading alike.
+  template <class Archive>
+  void archive(Archive& a) {
+    for (const charge::WallWearField& f : charge::wall_wear_fields)
+      a.numbers(f.name, totals_.*f.member);
+  }
+
  private:
   SurfaceTriangleMap triangles_;
   cases::WearOptions options_;

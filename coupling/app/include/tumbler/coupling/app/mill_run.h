@@ -50,4 +50,11 @@ struct RunSummary {
 /// file is written) and runs it. `progress`: draw a progress bar on stderr.
 RunSummary run_mill(const cases::Case& c, bool progress);
 
+/// Continues the run whose checkpoint (Output/Checkpoint interval) is at `checkpoint`: the case it
+/// holds is built again, the run's state restored, and the run goes on to its end, writing its
+/// result file whole (the records from the start). On the CPU the result is the uninterrupted
+/// run's bit for bit. Throws CaseInputError for its case, std::runtime_error naming the file for a
+/// checkpoint that cannot be read or does not fit the case.
+RunSummary resume_mill(const std::string& checkpoint, bool progress);
+
 }  // namespace tumbler::coupling::app

@@ -30,6 +30,8 @@ struct Case {
 /// checked against its pattern and range; a bad one throws CaseInputError with the
 /// file, line, parameter and the allowed values.
 Case read_case(const std::string& path);
+/// A case from its text, read from `source` (a checkpoint's copy of its case): as read_case.
+Case parse_case_text(const std::string& text, const std::string& source);
 
 /// Every parameter with its default, pattern and meaning, in case-file syntax.
 std::string describe_parameters();

@@ -17,6 +17,9 @@ struct RunOptions {
   double sample_interval = 0.01;  ///< torque/power sample [s]
   double field_interval = 0.01;   ///< polar-grid sample [s]
   double frame_interval = 0.1;    ///< ParaView frame [s]; 0: none
+  /// A checkpoint of the run's whole state every so much simulated time [s] or wall time [s],
+  /// and one at the end when either is set; 0: none.
+  double checkpoint_interval = 0, checkpoint_wall_interval = 0;
   int radial_bins = 24, angular_bins = 72;
   bool plots = true;
   double useful_impact_energy = 2.5e-5;  ///< [J]

@@ -11,11 +11,13 @@
 /// program lays them out: a checkpoint resumes in a build of the same version and precision on
 /// the same kind of processor, the full and the lean build alike.
 
+#include <functional>
 #include <optional>
 #include <string>
 
 #include "tumbler/charge/charge_state.h"
 #include "tumbler/coupling/exchange/liner_coupler.h"
+#include "tumbler/coupling/io/state_archive.h"
 
 namespace tumbler::coupling::io {
 
@@ -26,11 +28,16 @@ struct RunCheckpoint {
   std::optional<exchange::LinerCouplerState> coupler;  ///< with a deformable liner
 };
 
-/// Writes `c` to `path` (through path.partial). Throws std::runtime_error naming the file.
-void write_checkpoint(const std::string& path, const RunCheckpoint& c);
+/// Writes `c` to `path` (through path.partial), and what `run_state` shows its archive (the run's
+/// own state and its samplers', under /run). Throws std::runtime_error naming the file.
+void write_checkpoint(const std::string& path,
+                      const RunCheckpoint& c,
+                      const std::function<void(ArchiveOut&)>& run_state = {});
 
 /// Reads a checkpoint. Throws std::runtime_error naming the file and what is wrong: not a
 /// checkpoint, another format, version or precision, a missing or malformed part.
 RunCheckpoint read_checkpoint(const std::string& path);
+/// Reads back what write_checkpoint's `run_state` wrote, into the members `run_state` shows.
+void read_run_state(const std::string& path, const std::function<void(ArchiveIn&)>& run_state);
 
 }  // namespace tumbler::coupling::io

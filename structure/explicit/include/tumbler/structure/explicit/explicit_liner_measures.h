@@ -38,6 +38,9 @@ class ExplicitLinerMeasures final : public LinerMeasures {
   /// The tracked per-cell maxima since the last reset, in mesh cell order [Pa].
   const std::vector<double>& cell_max_von_mises() const { return cell_max_von_mises_; }
   const std::vector<double>& cell_max_abs_pressure() const { return cell_max_abs_pressure_; }
+  /// Sets both maxima (a checkpoint's), one value per cell; throws std::invalid_argument else.
+  void set_stress_maxima(const std::vector<double>& von_mises,
+                         const std::vector<double>& abs_pressure);
 
  private:
   struct Sensor {

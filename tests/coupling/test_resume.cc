@@ -1,0 +1,184 @@
+// `tumbler resume`: a coupled run killed (SIGKILL) after a checkpoint and resumed from it ends
+// with the uninterrupted run's result file; a checkpoint that cannot be resumed and a case that
+// cannot write checkpoints are clear errors before any work.
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "small_mill_case.h"
+#include "spawn_quietly.h"
+#include "tumbler/coupling/io/checkpoint_file.h"
+
+namespace tumbler::coupling {
+namespace {
+
+using namespace test;
+namespace fs = std::filesystem;
+
+/// The small mill turning at 70% of critical, the rubber deformable on the steel ring with its
+/// sensors, 2 revolutions (1.57 s each) after 0.12 s of settling and spin-up, a checkpoint every
+/// 0.9 s.
+std::string turning_small_mill(const std::string& out) {
+  std::string text = small_mill(
+      out, "subsection Shell\n  set Model = ring\n  set Sensor positions = 0, 90\nend\n");
+  auto set = [&](const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+  };
+  set("set Fraction of critical speed = 0", "set Fraction of critical speed = 0.7");
+  set("set Settling time = 0.2", "set Settling time = 0.08");
+  set("set Spin-up time = 0", "set Spin-up time = 0.04");
+  set("set Revolutions = 0", "set Revolutions = 2");
+  set("set Frame interval = 0", "set Frame interval = 0\n  set Checkpoint interval = 0.9");
+  return text;
+}
+
+int run_program(const std::string& arguments, const std::string& log) {
+  const int status = std::system(
+      (std::string(TUMBLER_EXECUTABLE) + " " + arguments + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string text_of(const std::string& file) {
+  std::ifstream f(file);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+/// Every numeric dataset of a file, as doubles, by path.
+std::map<std::string, std::vector<double>> numeric_datasets(const std::string& file) {
+  std::map<std::string, std::vector<double>> out;
+  const hid_t h = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(h, 0) << file;
+  auto visit = [](hid_t at, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+    if (info->type != H5O_TYPE_DATASET)
+      return 0;
+    const hid_t d = H5Dopen2(at, name, H5P_DEFAULT);
+    const hid_t type = H5Dget_type(d);
+    const H5T_class_t cls = H5Tget_class(type);
+    if (cls == H5T_FLOAT || cls == H5T_INTEGER) {
+      const hid_t space = H5Dget_space(d);
+      std::vector<double> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+      if (!v.empty())
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      H5Sclose(space);
+      (*static_cast<std::map<std::string, std::vector<double>>*>(data))[name] = v;
+    }
+    H5Tclose(type);
+    H5Dclose(d);
+    return 0;
+  };
+  H5Ovisit2(h, H5_INDEX_NAME, H5_ITER_NATIVE, visit, &out, H5O_INFO_BASIC);
+  H5Fclose(h);
+  return out;
+}
+
+TEST(Resume, ARunKilledAfterACheckpointAndResumedEndsAsTheUninterruptedOne) {
+  const TestWorkDir dir;
+  const std::string a = dir.file("uninterrupted"), b = dir.file("killed");
+  const std::string case_a = dir.file("a.prm"), case_b = dir.file("b.prm");
+  std::ofstream(case_a) << turning_small_mill(a);
+  std::ofstream(case_b) << turning_small_mill(b);
+  ASSERT_EQ(run_program("run " + case_a + " --quiet", dir.file("a.log")), 0)
+      << text_of(dir.file("a.log"));
+
+  // The same run, killed at its checkpoint after the first revolution at full speed (t = 1.8 s),
+  // with every record and sum under way.
+  const pid_t pid = tumbler::test::spawn_quietly(TUMBLER_EXECUTABLE, {"run", case_b, "--quiet"});
+  ASSERT_GE(pid, 0);
+  const std::string checkpoint = b + "/checkpoint.h5";
+  auto checkpoint_time = [&] {
+    try {
+      return fs::exists(checkpoint) ? io::read_checkpoint(checkpoint).charge.time : 0.0;
+    } catch (const std::exception&) {
+      return 0.0;
+    }
+  };
+  for (int i = 0; i < 6000 && checkpoint_time() < 1.7; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+  ASSERT_FALSE(fs::exists(b + "/result.h5"));
+  const double killed_at = io::read_checkpoint(checkpoint).charge.time;
+  ASSERT_GT(killed_at, 1.7);
+
+  ASSERT_EQ(run_program("resume " + checkpoint + " --quiet", dir.file("b.log")), 0)
+      << text_of(dir.file("b.log"));
+  EXPECT_NE(text_of(dir.file("b.log")).find("resumed from"), std::string::npos);
+  // The end's checkpoint replaced the one resumed from.
+  EXPECT_GT(io::read_checkpoint(checkpoint).charge.time, killed_at);
+
+  // A checkpoint whose state is not its case's (another liner mesh) is refused naming why, and
+  // the results already there stay as they are.
+  {
+    io::RunCheckpoint other = io::read_checkpoint(checkpoint);
+    const std::string from = "set Axial element size = 0.03", to = "set Axial element size = 0.02";
+    other.case_text.replace(other.case_text.find(from), from.size(), to);
+    io::write_checkpoint(dir.file("other.h5"), other);
+    const auto written = fs::last_write_time(b + "/result.h5");
+    EXPECT_NE(run_program("resume " + dir.file("other.h5"), dir.file("other.log")), 0);
+    const std::string log = text_of(dir.file("other.log"));
+    EXPECT_NE(log.find("does not fit its case"), std::string::npos) << log;
+    EXPECT_NE(log.find("wall vertex count"), std::string::npos) << log;  // the charge checks first
+    EXPECT_EQ(fs::last_write_time(b + "/result.h5"), written);
+    EXPECT_FALSE(fs::exists(b + "/result.h5.partial"));
+  }
+
+  const auto want = numeric_datasets(a + "/result.h5"), got = numeric_datasets(b + "/result.h5");
+  EXPECT_GT(want.size(), 100u);
+  for (const auto& [name, values] : want) {
+    if (name.rfind("performance", 0) == 0)
+      continue;  // wall times
+    const auto it = got.find(name);
+    ASSERT_NE(it, got.end()) << name << " is missing from the resumed run's result";
+    ASSERT_EQ(it->second.size(), values.size()) << name;
+    // The collision spectra and the wear add each contact's share with an atomic sum, whose order
+    // (and so its last bits) no run keeps; everything else is the same bit for bit.
+    const bool atomic = name.rfind("spectra", 0) == 0 || name.rfind("wear", 0) == 0;
+    double scale = 0;
+    for (double v : values)
+      scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (atomic) {
+        ASSERT_NEAR(it->second[i], values[i], 1e-12 * scale) << name << "[" << i << "]";
+      } else if (!(std::isnan(values[i]) && std::isnan(it->second[i]))) {
+        ASSERT_EQ(it->second[i], values[i]) << name << "[" << i << "]";
+      }
+    }
+  }
+}
+
+TEST(Resume, CheckpointsThatCannotBeWrittenOrResumedAreClearErrors) {
+  const TestWorkDir dir;
+  // No such file; a file that is no checkpoint.
+  EXPECT_NE(run_program("resume " + dir.file("none.h5"), dir.file("none.log")), 0);
+  EXPECT_NE(text_of(dir.file("none.log")).find("none.h5"), std::string::npos);
+  std::ofstream(dir.file("case.prm")) << "subsection Mill\nend\n";
+  EXPECT_NE(run_program("resume " + dir.file("case.prm"), dir.file("text.log")), 0);
+  EXPECT_NE(text_of(dir.file("text.log")).find("case.prm"), std::string::npos);
+  // Checkpoints with frames are refused before any work, naming the parameter.
+  std::string text = turning_small_mill(dir.file("out"));
+  text.replace(text.find("set Frame interval = 0"), 22, "set Frame interval = 0.1");
+  std::ofstream(dir.file("frames.prm")) << text;
+  EXPECT_EQ(run_program("run " + dir.file("frames.prm"), dir.file("frames.log")), 2);
+  EXPECT_NE(text_of(dir.file("frames.log")).find("Output/Checkpoint interval"), std::string::npos)
+      << text_of(dir.file("frames.log"));
+  EXPECT_FALSE(fs::exists(dir.file("out")));
+}
+
+}  // namespace
+}  // namespace tumbler::coupling
