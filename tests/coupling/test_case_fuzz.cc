@@ -111,6 +111,7 @@ const AcceptedByDesign kAcceptedByDesign[] = {
     {"Mill/Spin-up time", {"1e-300"}, "an instant start"},
     {"Mill/Revolutions", {"1e-300"}, "no revolution at full speed"},
     {"Output/Frame interval", {"1e-300"}, "frames at every sample"},
+    {"Output/Checkpoint", {"1e-300"}, "a checkpoint at every power sample"},
     {"Output/Useful impact energy", {"1e-300"}, "every impact counts"},
     {"Rubber/Blatz-Ko f", {"1e-300"}, "f in [0, 1]: the foam form"},
     {"Rubber/Poisson's ratio", {"1e-300"}, "no lateral contraction"},

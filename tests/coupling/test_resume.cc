@@ -1,6 +1,6 @@
 // `tumbler resume`: a coupled run killed (SIGKILL) after a checkpoint and resumed from it ends
-// with the uninterrupted run's result file; a checkpoint that cannot be resumed and a case that
-// cannot write checkpoints are clear errors before any work.
+// with the uninterrupted run's result file and frames; a checkpoint that cannot be resumed and a
+// case that cannot write checkpoints are clear errors before any work.
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -30,8 +30,8 @@ using namespace test;
 namespace fs = std::filesystem;
 
 /// The small mill turning at 70% of critical, the rubber deformable on the steel ring with its
-/// sensors, 2 revolutions (1.57 s each) after 0.12 s of settling and spin-up, a checkpoint every
-/// 0.9 s.
+/// sensors, 2 revolutions (1.57 s each) after 0.12 s of settling and spin-up, a frame every 0.5 s
+/// and a checkpoint every 0.9 s.
 std::string turning_small_mill(const std::string& out) {
   std::string text = small_mill(
       out, "subsection Shell\n  set Model = ring\n  set Sensor positions = 0, 90\nend\n");
@@ -42,7 +42,7 @@ std::string turning_small_mill(const std::string& out) {
   set("set Settling time = 0.2", "set Settling time = 0.08");
   set("set Spin-up time = 0", "set Spin-up time = 0.04");
   set("set Revolutions = 0", "set Revolutions = 2");
-  set("set Frame interval = 0", "set Frame interval = 0\n  set Checkpoint interval = 0.9");
+  set("set Frame interval = 0", "set Frame interval = 0.5\n  set Checkpoint interval = 0.9");
   return text;
 }
 
@@ -138,6 +138,17 @@ TEST(Resume, ARunKilledAfterACheckpointAndResumedEndsAsTheUninterruptedOne) {
     EXPECT_FALSE(fs::exists(b + "/result.h5.partial"));
   }
 
+  // The frames: numbered on, every one in the collections, the last the same bytes.
+  for (const char* collection : {"particles.pvd", "liner.pvd", "liner_surface.pvd"})
+    EXPECT_EQ(text_of(b + "/" + collection), text_of(a + "/" + collection)) << collection;
+  std::string last;
+  for (const auto& e : fs::directory_iterator(a))
+    if (e.path().extension() == ".vtp" && e.path().filename().string().rfind("particles_", 0) == 0)
+      last = std::max(last, e.path().filename().string());
+  ASSERT_FALSE(last.empty()) << "no particle frames";
+  EXPECT_GE(last, std::string("particles_00005.vtp"));  // frames before and after the kill
+  EXPECT_EQ(text_of(b + "/" + last), text_of(a + "/" + last)) << last;
+
   const auto want = numeric_datasets(a + "/result.h5"), got = numeric_datasets(b + "/result.h5");
   EXPECT_GT(want.size(), 100u);
   for (const auto& [name, values] : want) {
@@ -170,13 +181,13 @@ TEST(Resume, CheckpointsThatCannotBeWrittenOrResumedAreClearErrors) {
   std::ofstream(dir.file("case.prm")) << "subsection Mill\nend\n";
   EXPECT_NE(run_program("resume " + dir.file("case.prm"), dir.file("text.log")), 0);
   EXPECT_NE(text_of(dir.file("text.log")).find("case.prm"), std::string::npos);
-  // Checkpoints with frames are refused before any work, naming the parameter.
-  std::string text = turning_small_mill(dir.file("out"));
-  text.replace(text.find("set Frame interval = 0"), 22, "set Frame interval = 0.1");
-  std::ofstream(dir.file("frames.prm")) << text;
-  EXPECT_EQ(run_program("run " + dir.file("frames.prm"), dir.file("frames.log")), 2);
-  EXPECT_NE(text_of(dir.file("frames.log")).find("Output/Checkpoint interval"), std::string::npos)
-      << text_of(dir.file("frames.log"));
+  // Checkpoints with a slurry are refused before any work, naming the parameter.
+  std::ofstream(dir.file("slurry.prm"))
+      << turning_small_mill(dir.file("out")) +
+             "subsection Slurry\n  set Model = sph\n  set Particle spacing = 0.005\nend\n";
+  EXPECT_EQ(run_program("run " + dir.file("slurry.prm"), dir.file("slurry.log")), 2);
+  EXPECT_NE(text_of(dir.file("slurry.log")).find("Output/Checkpoint interval"), std::string::npos)
+      << text_of(dir.file("slurry.log"));
   EXPECT_FALSE(fs::exists(dir.file("out")));
 }
 

@@ -178,6 +178,7 @@ class MillRun {
   };
   LoopPosition at_;
   Clock::time_point last_checkpoint_;
+  std::optional<io::RunFrames::Written> frames_written_;  ///< a checkpoint's, until the frames open
 };
 
 MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progress) {
@@ -196,6 +197,12 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
     throw case_input_error(c, e);
   }
   backend_ = cases::chosen_backend(c.run.backend, charge::cuda_device_available());
+  if (checkpoints() && c.slurry.enabled)
+    throw case_input_error(
+        c, cases::CaseError(c.run.checkpoint_interval > 0 ? "Output/Checkpoint interval"
+                                                          : "Output/Checkpoint wall interval",
+                            "a run with a slurry (Slurry/Model = sph) writes no checkpoints; "
+                            "allowed: 0, or Slurry/Model = none"));
   if (c.slurry.enabled) {
     try {
       slurry_ = std::make_unique<exchange::SlurryCoupler>(c, m_, backend_, liner_.coupler.get());
@@ -203,15 +210,6 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
       throw case_input_error(c, e);
     }
   }
-  if (checkpoints() && (slurry_ || c.run.frame_interval > 0))
-    throw case_input_error(
-        c, cases::CaseError(c.run.checkpoint_interval > 0 ? "Output/Checkpoint interval"
-                                                          : "Output/Checkpoint wall interval",
-                            std::string("a run ") +
-                                (slurry_ ? "with a slurry (Slurry/Model = sph)"
-                                         : "that writes ParaView frames (Output/Frame interval)") +
-                                " writes no checkpoints; allowed: 0, or 0 for " +
-                                (slurry_ ? "Slurry/Model = none" : "Output/Frame interval")));
   schedule_.emplace(c, m_.setup.time_step, m_.omega,
                     liner_.coupler ? liner_.coupler->plan().charge_steps_per_exchange : 1,
                     bool(liner_.coupler));
@@ -344,6 +342,8 @@ RunSummary MillRun::resume(const std::string& path) {
     throw std::runtime_error(path + ": the checkpoint does not fit its case: " + e.what());
   }
   open_outputs();  // only now: a checkpoint that does not fit leaves the earlier results alone
+  if (frames_ && frames_written_)
+    frames_->set_written(*frames_written_);
   std::printf("  resumed from %s at t = %.6g s\n", path.c_str(), solver_->time());
   try {
     loop();
@@ -369,6 +369,31 @@ void MillRun::write_checkpoint() {
   last_checkpoint_ = Clock::now();
 }
 
+/// A collection's frames: their times, and their file names one per line.
+template <class Archive>
+void archive_frame_list(Archive& a, std::vector<std::pair<double, std::string>>& frames) {
+  std::vector<double> times;
+  std::vector<char> names;
+  for (const auto& [t, name] : frames) {
+    times.push_back(t);
+    names.insert(names.end(), name.begin(), name.end());
+    names.push_back('\n');
+  }
+  a.numbers("times", times);
+  a.plain("names", names);
+  if constexpr (Archive::reading) {
+    frames.clear();
+    std::size_t from = 0;
+    for (double t : times) {
+      const auto end = std::find(names.begin() + std::ptrdiff_t(from), names.end(), '\n');
+      if (end == names.end())
+        throw std::runtime_error("checkpoint: fewer frame names than frame times");
+      frames.emplace_back(t, std::string(names.begin() + std::ptrdiff_t(from), end));
+      from = std::size_t(end - names.begin()) + 1;
+    }
+  }
+}
+
 /// Every member of the run's own state and its samplers' (the charge's and the coupler's are in
 /// the checkpoint beside it).
 template <class Archive>
@@ -385,6 +410,19 @@ void MillRun::archive(Archive& a) {
   a.numbers("resident_memory", resident_memory_);
   a.integer("steady", steady_);
   a.integer("ledger_start_pending", ledger_start_pending_);
+  if (c_.run.frame_interval > 0)
+    a.group("frames", [&] {
+      io::RunFrames::Written w;
+      if constexpr (!Archive::reading)
+        w = frames_->written();
+      for (auto [name, list] : {std::pair{"particles", &w.particles},
+                                {"liner", &w.liner},
+                                {"surface", &w.surface},
+                                {"slurry", &w.slurry}})
+        a.group(name, [&] { archive_frame_list(a, *list); });
+      if constexpr (Archive::reading)
+        frames_written_ = w;
+    });
   a.group("power", [&] { power_->archive(a); });
   a.group("field", [&] { field_->archive(a); });
   a.group("ledger", [&] { ledger_->archive(a); });

@@ -38,6 +38,15 @@ class VtkFrames final : public RunFrames {
                               const meshes::SurfaceMesh& wall,
                               const analysis::WearTotals& wear) override;
   void write_collections() const override;
+  Written written() const override {
+    return {particle_frames_, liner_frames_, surface_frames_, slurry_frames_};
+  }
+  void set_written(const Written& w) override {
+    particle_frames_ = w.particles;
+    liner_frames_ = w.liner;
+    surface_frames_ = w.surface;
+    slurry_frames_ = w.slurry;
+  }
 
  private:
   std::string directory_;

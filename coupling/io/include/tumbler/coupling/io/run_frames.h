@@ -6,6 +6,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tumbler/charge/charge_solver.h"
 #include "tumbler/charge/sph_fluid.h"
@@ -41,6 +43,14 @@ class RunFrames {
                                       const analysis::WearTotals& wear) = 0;
   /// The .pvd collections of the frames written (none when there were none).
   virtual void write_collections() const = 0;
+
+  /// The frames written so far, each collection's (time, file) in order: what a checkpoint holds,
+  /// so that a resumed run numbers its frames on and its collections list them all.
+  struct Written {
+    std::vector<std::pair<double, std::string>> particles, liner, surface, slurry;
+  };
+  virtual Written written() const = 0;
+  virtual void set_written(const Written& frames) = 0;
 };
 
 /// Whether this build writes ParaView frames: where VTK and deal.II are; the lean build writes
