@@ -106,8 +106,8 @@ class MillRun {
  public:
   MillRun(const cases::Case& c, bool progress);
   RunSummary run();
-  /// Continues from the checkpoint at `path`, written by a run of the same case.
-  RunSummary resume(const std::string& path);
+  /// Continues from the checkpoint `cp` read from `path`, written by a run of the same case.
+  RunSummary resume(const io::RunCheckpoint& cp, const std::string& path);
 
  private:
   // build
@@ -325,9 +325,8 @@ RunSummary MillRun::run() {
   return write();
 }
 
-RunSummary MillRun::resume(const std::string& path) {
+RunSummary MillRun::resume(const io::RunCheckpoint& cp, const std::string& path) {
   start_state();
-  const io::RunCheckpoint cp = io::read_checkpoint(path);
   try {
     solver_->restore_state(cp.charge);
     if (liner_.coupler) {
@@ -916,7 +915,7 @@ RunSummary run_mill(const cases::Case& c, bool progress) {
 RunSummary resume_mill(const std::string& checkpoint, bool progress) {
   const io::RunCheckpoint cp = io::read_checkpoint(checkpoint);
   const cases::Case c = cases::parse_case_text(cp.case_text, cp.case_source);
-  return MillRun(c, progress).resume(checkpoint);
+  return MillRun(c, progress).resume(cp, checkpoint);
 }
 
 }  // namespace tumbler::coupling::app

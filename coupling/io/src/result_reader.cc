@@ -73,7 +73,25 @@ std::vector<std::string> ResultReader::children(const std::string& group_in) con
   return names;
 }
 
-std::vector<double> ResultReader::read_vector(const std::string& dataset_in) const {
+namespace {
+
+bool numeric(hid_t type) {
+  const H5T_class_t cls = H5Tget_class(type);
+  return cls == H5T_FLOAT || cls == H5T_INTEGER;
+}
+bool bytes(hid_t type) {
+  return H5Tget_class(type) == H5T_INTEGER && H5Tget_size(type) == 1;
+}
+
+}  // namespace
+
+/// The 1-D dataset `dataset_in` read as `mem_type` into T, once `accepts` took its file type
+/// (else the error says it is not `kind`).
+template <class T>
+std::vector<T> ResultReader::read_1d(const std::string& dataset_in,
+                                     std::int64_t mem_type,
+                                     bool (*accepts)(std::int64_t),
+                                     const char* kind) const {
   QuietErrors quiet;
   const std::string dataset = normalize(dataset_in);
   if (!detail::object_exists(file_, dataset))
@@ -85,39 +103,22 @@ std::vector<double> ResultReader::read_vector(const std::string& dataset_in) con
   Handle space(H5Dget_space(d.get()), H5Sclose);
   if (!type.ok() || !space.ok())
     fail("read dataset", dataset, hdf5_error());
-  const H5T_class_t cls = H5Tget_class(type.get());
-  if ((cls != H5T_FLOAT && cls != H5T_INTEGER) || H5Sget_simple_extent_ndims(space.get()) != 1)
-    fail("read dataset", dataset, "it is not a 1-D numeric dataset");
+  if (!accepts(type.get()) || H5Sget_simple_extent_ndims(space.get()) != 1)
+    fail("read dataset", dataset, std::string("it is not a 1-D ") + kind + " dataset");
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.get(), &n, nullptr);
-  std::vector<double> values(n);
-  if (n > 0 &&
-      H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+  std::vector<T> values(n);
+  if (n > 0 && H5Dread(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     fail("read dataset", dataset, hdf5_error());
   return values;
 }
 
-std::vector<unsigned char> ResultReader::read_bytes(const std::string& dataset_in) const {
-  QuietErrors quiet;
-  const std::string dataset = normalize(dataset_in);
-  if (!detail::object_exists(file_, dataset))
-    fail("read dataset", dataset, "no such dataset");
-  Handle d(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!d.ok())
-    fail("read dataset", dataset, hdf5_error());
-  Handle type(H5Dget_type(d.get()), H5Tclose);
-  Handle space(H5Dget_space(d.get()), H5Sclose);
-  if (!type.ok() || !space.ok())
-    fail("read dataset", dataset, hdf5_error());
-  if (H5Tget_class(type.get()) != H5T_INTEGER || H5Tget_size(type.get()) != 1 ||
-      H5Sget_simple_extent_ndims(space.get()) != 1)
-    fail("read dataset", dataset, "it is not a 1-D byte dataset");
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
-  std::vector<unsigned char> bytes(n);
-  if (n > 0 && H5Dread(d.get(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0)
-    fail("read dataset", dataset, hdf5_error());
-  return bytes;
+std::vector<double> ResultReader::read_vector(const std::string& dataset) const {
+  return read_1d<double>(dataset, H5T_NATIVE_DOUBLE, numeric, "numeric");
+}
+
+std::vector<unsigned char> ResultReader::read_bytes(const std::string& dataset) const {
+  return read_1d<unsigned char>(dataset, H5T_NATIVE_UCHAR, bytes, "byte");
 }
 
 namespace {

@@ -45,6 +45,11 @@ class ResultReader {
                          const std::string& object,
                          const std::string& detail) const;
   std::int64_t open_attribute(const std::string& object, const std::string& name) const;
+  template <class T>
+  std::vector<T> read_1d(const std::string& dataset,
+                         std::int64_t mem_type,
+                         bool (*accepts)(std::int64_t),
+                         const char* kind) const;
 
   std::string path_;
   std::int64_t file_ = -1;  // hid_t of the open file
