@@ -106,10 +106,16 @@ TEST(Resume, ARunKilledAfterACheckpointAndResumedEndsAsTheUninterruptedOne) {
       return 0.0;
     }
   };
-  for (int i = 0; i < 6000 && checkpoint_time() < 1.7; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  // Waits on the run's progress, not on the clock: a loaded machine only makes it later. The
+  // bound is far beyond any machine and only keeps a hung run from hanging the suite.
   int status = 0;
+  bool ended = false;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::hours(1);
+  while (!(ended = waitpid(pid, &status, WNOHANG) == pid) && checkpoint_time() < 1.7 &&
+         std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_FALSE(ended) << "the run ended before it was killed";
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
   ASSERT_FALSE(fs::exists(b + "/result.h5"));
