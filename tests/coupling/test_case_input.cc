@@ -184,9 +184,12 @@ TEST(CaseInput, KilledRunLeavesAReadablePartialFile) {
                                                      out + "\n  set Plots = false\nend\n");
   const pid_t pid = tumbler::test::spawn_quietly(TUMBLER_EXECUTABLE, {"run", f, "--quiet"});
   ASSERT_GE(pid, 0);
-  // Until a few streams of the series have gone out (one each 2 s of wall time).
+  // Until a few streams of the series have gone out (one each 2 s of wall time), however loaded
+  // the machine; the bound only keeps a hung run from hanging the suite.
   const std::string partial = out + "/result.h5.partial";
-  for (int i = 0; i < 600 && !(fs::exists(partial) && fs::file_size(partial) > 40000); ++i)
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::hours(1);
+  while (!(fs::exists(partial) && fs::file_size(partial) > 40000) &&
+         std::chrono::steady_clock::now() < give_up)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::this_thread::sleep_for(std::chrono::seconds(5));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
