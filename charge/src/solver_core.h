@@ -338,6 +338,8 @@ class SolverCore final : public ChargeSolver {
     }
     if (setup_.record_wall_wear)
       wear_.download(st.wear);
+    if (step_.external_force)
+      external_force_.download(st.external_force);
     spectrum_energy_.download(st.spectrum_energy);
     spectrum_count_.download(st.spectrum_count);
     useful_energy_.download(st.useful_energy);
@@ -400,6 +402,7 @@ class SolverCore final : public ChargeSolver {
       wear_.upload(st.wear);
       walls_.wear = wear_.data();
     }
+    set_external_forces(st.external_force);
     spectrum_energy_.upload(st.spectrum_energy);
     spectrum_count_.upload(st.spectrum_count);
     useful_energy_.upload(st.useful_energy);
@@ -455,6 +458,7 @@ class SolverCore final : public ChargeSolver {
              st.useful_energy.size() == useful_energy_.size() &&
              st.useful_count.size() == useful_count_.size(),
          "the collision spectra's bins");
+    need(st.external_force.empty() || st.external_force.size() == n, "the external forces");
   }
 
   // ---------------------------------------------------------------- setup

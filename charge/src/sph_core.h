@@ -347,6 +347,112 @@ class SphCore final : public SphFluid {
     return Vec3{real(s.v[0]), real(s.v[1]), real(s.v[2])};
   }
 
+  // ------------------------------------------------------------------ checkpoints
+  SphFluidState save_state() const override {
+    SphFluidState st;
+    st.time = time_;
+    st.steps = steps_;
+    st.step = step_;
+    st.fluid = fluid_;
+    st.wall_binding = binding_host_;
+    position_.download(st.position);
+    velocity_.download(st.velocity);
+    viscous_velocity_.download(st.viscous_velocity);
+    acceleration_.download(st.acceleration);
+    coupling_acceleration_.download(st.coupling_acceleration);
+    density_.download(st.density);
+    pressure_.download(st.pressure);
+    viscosity_.download(st.viscosity);
+    voidage_.download(st.voidage);
+    id_.download(st.id);
+    vertex_.download(st.wall_vertex);
+    vertex_velocity_.download(st.wall_vertex_velocity);
+    wall_force_.download(st.wall_force);
+    wall_impulse_.download(st.wall_impulse);
+    if (balls_ > 0) {
+      ball_position_.download(st.ball_position);
+      ball_velocity_.download(st.ball_velocity);
+      ball_force_.download(st.ball_force);
+      ball_radius_.download(st.ball_radius);
+      ball_weight_.download(st.ball_weight);
+    }
+    // Buffers of a fluid without walls hold one unused slot.
+    for (auto* v : {&st.position, &st.velocity, &st.viscous_velocity, &st.acceleration,
+                    &st.coupling_acceleration})
+      v->resize(std::size_t(n_));
+    for (auto* v : {&st.density, &st.pressure, &st.viscosity, &st.voidage})
+      v->resize(std::size_t(n_));
+    st.id.resize(std::size_t(fluid_));
+    st.wall_force.resize(std::size_t(walls_));
+    st.wall_impulse.resize(std::size_t(walls_));
+    return st;
+  }
+
+  void restore_state(const SphFluidState& st) override {
+    auto need = [](bool ok, const std::string& what) {
+      if (!ok)
+        throw std::invalid_argument("SphFluid::restore_state: " + what);
+    };
+    const std::size_t n = std::size_t(n_);
+    need(st.fluid == fluid_,
+         std::to_string(st.fluid) + " fluid particles for this fluid's " + std::to_string(fluid_));
+    need(st.wall_binding.size() == std::size_t(walls_), std::to_string(st.wall_binding.size()) +
+                                                            " wall particles for this fluid's " +
+                                                            std::to_string(walls_));
+    for (std::size_t size :
+         {st.position.size(), st.velocity.size(), st.viscous_velocity.size(),
+          st.acceleration.size(), st.coupling_acceleration.size(), st.density.size(),
+          st.pressure.size(), st.viscosity.size(), st.voidage.size()})
+      need(size == n, std::to_string(size) + " values of a particle array for " +
+                          std::to_string(n) + " particles");
+    need(st.id.size() == std::size_t(fluid_), "the fluid slots' ids do not fit");
+    need(st.wall_vertex.size() == setup_.wall_vertex.size() &&
+             st.wall_vertex_velocity.size() == setup_.wall_vertex.size(),
+         std::to_string(st.wall_vertex.size()) + " wall vertices for this fluid's " +
+             std::to_string(setup_.wall_vertex.size()));
+    need(st.wall_force.size() == std::size_t(walls_) &&
+             st.wall_impulse.size() == std::size_t(walls_),
+         "the wall particles' forces do not fit");
+    const std::size_t balls = st.ball_position.size();
+    need(st.ball_velocity.size() == balls && st.ball_force.size() == balls &&
+             st.ball_radius.size() == balls && st.ball_weight.size() == balls,
+         "the balls' arrays differ in length");
+    time_ = st.time;
+    steps_ = st.steps;
+    step_ = st.step;
+    position_.upload(st.position);
+    velocity_.upload(st.velocity);
+    viscous_velocity_.upload(st.viscous_velocity);
+    acceleration_.upload(st.acceleration);
+    coupling_acceleration_.upload(st.coupling_acceleration);
+    density_.upload(st.density);
+    pressure_.upload(st.pressure);
+    viscosity_.upload(st.viscosity);
+    voidage_.upload(st.voidage);
+    std::vector<int> id = st.id;  // the wall slots keep their own index, as at the start
+    for (std::size_t k = id.size(); k < n; ++k)
+      id.push_back(int(k));
+    id_.upload(id);
+    vertex_.upload(st.wall_vertex);
+    vertex_velocity_.upload(st.wall_vertex_velocity);
+    auto at_least_one = [](std::vector<Vec3> v) {
+      v.resize(std::max<std::size_t>(v.size(), 1), Vec3{0, 0, 0});
+      return v;
+    };
+    wall_force_.upload(at_least_one(st.wall_force));
+    wall_impulse_.upload(at_least_one(st.wall_impulse));
+    if (balls > 0) {
+      setup_ball_grid(st.ball_position, st.ball_radius);
+      ball_position_.upload(st.ball_position);
+      ball_velocity_.upload(st.ball_velocity);
+      ball_radius_.upload(st.ball_radius);
+      ball_force_.upload(st.ball_force);
+      ball_weight_.upload(st.ball_weight);
+    }
+    // The cells as the last step binned them: the particles have not moved since.
+    bin_cells();
+  }
+
   // ------------------------------------------------------------------ the step
   SphParticleView view() const {
     auto* self = const_cast<SphCore*>(this);
@@ -447,6 +553,10 @@ class SphCore final : public SphFluid {
   void bin() {
     if (steps_ % reorder_interval == 0)
       reorder_fluid();
+    bin_cells();
+  }
+  /// Each particle's cell (fluid and walls apart) and each cell's range of the sorted slots.
+  void bin_cells() {
     const SphParticleView p = view();
     const SphGridView g = grid_;
     int* keys = keys_.data();

@@ -382,6 +382,39 @@ std::unique_ptr<SphFluid> make_sph_fluid(const SphFluidSetup& setup, execution::
   return detail::make_cpu_sph_fluid(setup, step, std::move(walls));
 }
 
+std::unique_ptr<SphFluid> restore_sph_fluid(const SphFluidSetup& setup,
+                                            const SphFluidState& state,
+                                            execution::Backend backend) {
+  if (state.fluid < 1 || state.position.size() < std::size_t(state.fluid) ||
+      state.velocity.size() < std::size_t(state.fluid))
+    throw std::invalid_argument("restore_sph_fluid: the state holds " +
+                                std::to_string(state.position.size()) + " positions for " +
+                                std::to_string(state.fluid) + " fluid particles");
+  SphFluidSetup s = setup;
+  s.position.assign(state.position.begin(), state.position.begin() + state.fluid);
+  s.velocity.assign(state.velocity.begin(), state.velocity.begin() + state.fluid);
+  s.density.clear();
+  s.wall_vertex = state.wall_vertex;
+  check_setup(s);
+  for (const SphWallBinding& b : state.wall_binding)
+    if (b.triangle < 0 || 3 * std::size_t(b.triangle) + 2 >= s.wall_triangle.size())
+      throw std::invalid_argument("restore_sph_fluid: a wall particle on triangle " +
+                                  std::to_string(b.triangle) + " of " +
+                                  std::to_string(s.wall_triangle.size() / 3));
+  std::unique_ptr<SphFluid> fluid;
+  if (backend == execution::Backend::cuda) {
+#if defined(TUMBLER_HAVE_CUDA)
+    fluid = detail::make_cuda_sph_fluid(s, state.step, state.wall_binding);
+#else
+    throw std::invalid_argument("SphFluid: this build has no CUDA backend (allowed: cpu)");
+#endif
+  } else {
+    fluid = detail::make_cpu_sph_fluid(s, state.step, state.wall_binding);
+  }
+  fluid->restore_state(state);
+  return fluid;
+}
+
 std::vector<Vec3> sph_fill_box(Vec3 lo, Vec3 hi, double dp) {
   std::vector<Vec3> x;
   const int nx = int(std::floor((hi.x - lo.x) / dp + 1e-9)),

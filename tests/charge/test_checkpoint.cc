@@ -40,8 +40,9 @@ std::vector<Vec3> breathing_wall(const ChargeSetup& s, int exchange, std::vector
   return x;
 }
 
-/// Exchanges first .. last-1 of 60 steps each, as a coupler does them: the wall moved, the steps,
-/// the vertex impulses taken; the wear taken every 7 exchanges, the torque every 5. With
+/// Exchanges first .. last-1 of 60 steps each, as a coupler does them: the wall moved, forces
+/// from outside (a slurry's) set every third exchange and held between, the steps, the vertex
+/// impulses taken; the wear taken every 7 exchanges, the torque every 5. With
 /// `stop_at`, the state is saved after that exchange's steps, before its takes, and the run ends.
 void run_exchanges(ChargeSolver& solver,
                    const ChargeSetup& s,
@@ -54,6 +55,12 @@ void run_exchanges(ChargeSolver& solver,
     std::vector<Vec3> velocity;
     const std::vector<Vec3> x = breathing_wall(s, k, &velocity);
     solver.set_wall_vertices(x, velocity);
+    if (k % 3 == 0) {
+      std::vector<Vec3> pushed(s.position.size());
+      for (std::size_t id = 0; id < pushed.size(); ++id)
+        pushed[id] = Vec3{real(1e-3 * std::sin(0.7 * k + double(id))), 0, 0};
+      solver.set_external_forces(pushed);
+    }
     solver.advance(60);
     if (k == stop_at && saved) {
       *saved = solver.save_state();
@@ -119,6 +126,7 @@ TEST(ChargeCheckpoint, ARestoredRunIsTheUninterruptedOneBitForBit) {
   };
   ASSERT_GT(in_contact(saved.particle_list, saved.particle_list_entries), 0);
   ASSERT_GT(in_contact(saved.wall_list, saved.wall_list_entries), 0);
+  ASSERT_FALSE(saved.external_force.empty());  // set at exchange 60, held over 61 and 62
   RunRecord resumed = first_part;
   {
     auto solver = make_charge_solver(s, Backend::cpu);  // a fresh solver of the same setup

@@ -7,12 +7,15 @@
 # every numeric dataset of result.h5 that differs its largest difference relative to its largest
 # value (on the CPU only the atomic sums, spectra and wear, differ; on a GPU two runs of a case
 # differ as the charge is chaotic).
+# RESUMER: the tumbler that resumes (default TUMBLER): a full build's checkpoint resumed by a
+#   lean build, or the other way round.
 # PYTHON: an interpreter with h5py (default /usr/bin/python3).
 set -euo pipefail
 tumbler="${1:?TUMBLER}"
 case_file="${2:?CASE.prm}"
 out="${3:?OUT}"
 kill_after="${4:?KILL_AFTER_S}"
+resumer="${RESUMER:-$tumbler}"
 python="${PYTHON:-/usr/bin/python3}"
 mkdir -p "$out"
 for run in uninterrupted killed; do
@@ -36,7 +39,7 @@ done
 kill -9 $pid
 wait $pid 2> /dev/null || true
 echo "killed at its checkpoint of t = $(checkpoint_time) s"
-"$tumbler" resume "$out/killed/checkpoint.h5" --quiet > "$out/resumed.log" 2>&1
+"$resumer" resume "$out/killed/checkpoint.h5" --quiet > "$out/resumed.log" 2>&1
 "$python" - "$out/uninterrupted/result.h5" "$out/killed/result.h5" <<'PY'
 import sys, h5py, numpy as np
 a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")

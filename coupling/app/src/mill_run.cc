@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -178,6 +179,7 @@ class MillRun {
   };
   LoopPosition at_;
   Clock::time_point last_checkpoint_;
+  std::vector<io::CheckpointInputFile> input_files_;      ///< the case's files, for its checkpoints
   std::optional<io::RunFrames::Written> frames_written_;  ///< a checkpoint's, until the frames open
 };
 
@@ -197,12 +199,15 @@ MillRun::MillRun(const cases::Case& c, bool progress) : c_(c), progress_(progres
     throw case_input_error(c, e);
   }
   backend_ = cases::chosen_backend(c.run.backend, charge::cuda_device_available());
-  if (checkpoints() && c.slurry.enabled)
-    throw case_input_error(
-        c, cases::CaseError(c.run.checkpoint_interval > 0 ? "Output/Checkpoint interval"
-                                                          : "Output/Checkpoint wall interval",
-                            "a run with a slurry (Slurry/Model = sph) writes no checkpoints; "
-                            "allowed: 0, or Slurry/Model = none"));
+  if (checkpoints())  // as they are now, when the model is built from them
+    for (const cases::CaseInputFile& f : cases::case_input_files(c)) {
+      std::ifstream in(f.path, std::ios::binary);
+      if (!in)
+        throw cases::CaseInputError(c.source + ": " + f.parameter + ": cannot read '" + f.path +
+                                    "' for the run's checkpoints");
+      input_files_.push_back(
+          {f.parameter, f.path, std::vector<char>(std::istreambuf_iterator<char>(in), {})});
+    }
   if (c.slurry.enabled) {
     try {
       slurry_ = std::make_unique<exchange::SlurryCoupler>(c, m_, backend_, liner_.coupler.get());
@@ -336,6 +341,13 @@ RunSummary MillRun::resume(const io::RunCheckpoint& cp, const std::string& path)
     } else if (cp.coupler) {
       throw std::invalid_argument("it holds a deformable liner, the case has a rigid one");
     }
+    if (slurry_) {
+      if (!cp.slurry)
+        throw std::invalid_argument("it holds no slurry, the case has one");
+      slurry_->restore_state(*cp.slurry);
+    } else if (cp.slurry) {
+      throw std::invalid_argument("it holds a slurry, the case has none");
+    }
     io::read_run_state(path, [&](io::ArchiveIn& a) { archive(a); });
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(path + ": the checkpoint does not fit its case: " + e.what());
@@ -361,9 +373,12 @@ void MillRun::write_checkpoint() {
   io::RunCheckpoint cp;
   cp.case_source = c_.source;
   cp.case_text = c_.text;
+  cp.input_files = input_files_;
   cp.charge = solver_->save_state();
   if (liner_.coupler)
     cp.coupler = liner_.coupler->save_state();
+  if (slurry_)
+    cp.slurry = slurry_->save_state();
   io::write_checkpoint(checkpoint_path(), cp, [&](io::ArchiveOut& a) { archive(a); });
   last_checkpoint_ = Clock::now();
 }
@@ -424,6 +439,8 @@ void MillRun::archive(Archive& a) {
     });
   a.group("power", [&] { power_->archive(a); });
   a.group("field", [&] { field_->archive(a); });
+  if (slurry_field_)
+    a.group("slurry_field", [&] { slurry_field_->archive(a); });
   a.group("ledger", [&] { ledger_->archive(a); });
   if (exchange::LinerCoupler* coupler = liner_.coupler.get()) {
     a.group("sensors", [&] { sensors_->archive(a); });
@@ -914,7 +931,24 @@ RunSummary run_mill(const cases::Case& c, bool progress) {
 
 RunSummary resume_mill(const std::string& checkpoint, bool progress) {
   const io::RunCheckpoint cp = io::read_checkpoint(checkpoint);
-  const cases::Case c = cases::parse_case_text(cp.case_text, cp.case_source);
+  // The files the case names come from the checkpoint's copies, written beside it: the model is
+  // rebuilt from what the run was built from, on any machine, whatever became of the originals.
+  std::string text = cp.case_text;
+  const fs::path inputs = fs::absolute(fs::path(checkpoint)).parent_path() / "checkpoint_inputs";
+  for (std::size_t k = 0; k < cp.input_files.size(); ++k) {
+    const io::CheckpointInputFile& f = cp.input_files[k];
+    fs::create_directories(inputs);
+    const fs::path copy = inputs / (std::to_string(k) + "_" + fs::path(f.path).filename().string());
+    std::ofstream out(copy, std::ios::binary);
+    out.write(f.bytes.data(), std::streamsize(f.bytes.size()));
+    if (!out.flush())
+      throw std::runtime_error(checkpoint + ": cannot write its copy of " + f.parameter + " to " +
+                               copy.string());
+    std::printf("  %s: '%s' from the checkpoint's copy, %s\n", f.parameter.c_str(), f.path.c_str(),
+                copy.string().c_str());
+    text = cases::with_parameter(text, f.parameter, copy.string());
+  }
+  const cases::Case c = cases::parse_case_text(text, cp.case_source);
   return MillRun(c, progress).resume(cp, checkpoint);
 }
 

@@ -1,7 +1,9 @@
 #include "tumbler/coupling/case/case_parameters.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "tumbler/coupling/case/case_error.h"
@@ -123,16 +125,20 @@ end
 )";
 }
 
-int find_parameter_line(const std::string& text, const std::string& parameter_path) {
+namespace {
+
+/// The lines (from 1) of every `set Name` inside `subsection` path "A/B/Name" in a case text.
+std::vector<int> parameter_lines(const std::string& text, const std::string& parameter_path) {
   std::vector<std::string> want;
   std::stringstream sp(parameter_path);
   for (std::string part; std::getline(sp, part, '/');)
     want.push_back(part);
   if (want.empty())
-    return 0;
+    return {};
   const std::string name = want.back();
   want.pop_back();
   std::vector<std::string> at;
+  std::vector<int> lines;
   std::stringstream in(text);
   int line_no = 0;
   auto trim = [](std::string x) {
@@ -154,10 +160,44 @@ int find_parameter_line(const std::string& text, const std::string& parameter_pa
     } else if (t.rfind("set ", 0) == 0 && at == want) {
       const auto eq = t.find('=');
       if (eq != std::string::npos && trim(t.substr(4, eq - 4)) == name)
-        return line_no;
+        lines.push_back(line_no);
     }
   }
-  return 0;
+  return lines;
+}
+
+}  // namespace
+
+int find_parameter_line(const std::string& text, const std::string& parameter_path) {
+  const std::vector<int> lines = parameter_lines(text, parameter_path);
+  return lines.empty() ? 0 : lines.front();
+}
+
+std::string with_parameter(const std::string& text,
+                           const std::string& parameter_path,
+                           const std::string& value) {
+  const std::vector<int> lines = parameter_lines(text, parameter_path);
+  if (lines.empty())
+    throw std::invalid_argument("the case text sets no " + parameter_path);
+  std::stringstream in(text);
+  std::string out;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (std::find(lines.begin(), lines.end(), line_no) != lines.end())
+      line = line.substr(0, line.find('=') + 1) + " " + value;
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::vector<CaseInputFile> case_input_files(const Case& c) {
+  std::vector<CaseInputFile> files;
+  if (!c.structure.gmsh_file.empty())
+    files.push_back({"Liner mesh/Gmsh file", c.structure.gmsh_file});
+  if (!c.mill.extra_wall_stl.empty())
+    files.push_back({"Liner/Extra walls STL", c.mill.extra_wall_stl});
+  return files;
 }
 
 Case read_case(const std::string& path) {

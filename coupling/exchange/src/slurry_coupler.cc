@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 
 #include "tumbler/charge/sph_kernel.h"
 #include "tumbler/coupling/case/case_error.h"
@@ -204,9 +205,7 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
 
   std::vector<Vec3> wall_velocity;
   walls_at(theta, 0.0, f.wall_vertex, wall_velocity);
-  for (const auto& t : model_.walls.triangles)
-    for (int a = 0; a < 3; ++a)
-      f.wall_triangle.push_back(int(t[std::size_t(a)]));
+  f.wall_triangle = wall_triangles();
   const int quanta = fluid_step_quanta(charge::sph_time_step(f));
   const int quantum = liner_ ? liner_->plan().charge_steps_per_exchange : 1;
   steps_per_fluid_step_ = quanta * quantum;
@@ -218,6 +217,56 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
     throw cases::CaseError("Slurry/Model", e.what());
   }
   pending_ = 0;
+}
+
+std::vector<int> SlurryCoupler::wall_triangles() const {
+  std::vector<int> t;
+  for (const auto& tri : model_.walls.triangles)
+    for (int a = 0; a < 3; ++a)
+      t.push_back(int(tri[std::size_t(a)]));
+  return t;
+}
+
+SlurryCouplerState SlurryCoupler::save_state() const {
+  SlurryCouplerState st;
+  st.filled = filled();
+  if (fluid_)
+    st.fluid = fluid_->save_state();
+  st.steps_per_fluid_step = steps_per_fluid_step_;
+  st.exchanges_per_fluid_step = exchanges_per_fluid_step_;
+  st.pending = pending_;
+  st.torque_time = torque_time_;
+  st.torque_sum = torque_sum_;
+  st.record = record_;
+  return st;
+}
+
+void SlurryCoupler::restore_state(const SlurryCouplerState& st) {
+  fluid_.reset();
+  if (st.filled) {
+    // The fluid's step is a whole number of the charge's (and of the liner's exchanges): the
+    // state's must be this case's.
+    const int quantum = liner_ ? liner_->plan().charge_steps_per_exchange : 1;
+    const double dt_f = st.steps_per_fluid_step * model_.setup.time_step;
+    if (st.steps_per_fluid_step < 1 || st.steps_per_fluid_step % quantum != 0 ||
+        st.exchanges_per_fluid_step != (liner_ ? st.steps_per_fluid_step / quantum : 0) ||
+        std::abs(st.fluid.step.chosen - dt_f) > 1e-12 * dt_f || st.pending < 0 ||
+        st.pending >= st.steps_per_fluid_step)
+      throw std::invalid_argument(fmt::format(
+          "the slurry's step of {} charge steps ({:.4e} s, {} under way) is not this case's "
+          "(charge step {:.4e} s, {} per exchange)",
+          st.steps_per_fluid_step, st.fluid.step.chosen, st.pending, model_.setup.time_step,
+          quantum));
+    charge::SphFluidSetup f = fluid_parameters();
+    f.wall_triangle = wall_triangles();
+    fluid_ = charge::restore_sph_fluid(f, st.fluid, backend_);
+  }
+  steps_per_fluid_step_ = st.steps_per_fluid_step;
+  exchanges_per_fluid_step_ = st.exchanges_per_fluid_step;
+  pending_ = st.pending;
+  torque_time_ = st.torque_time;
+  torque_sum_ = st.torque_sum;
+  record_ = st.record;
 }
 
 void SlurryCoupler::walls_at(double theta,

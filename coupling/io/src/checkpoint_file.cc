@@ -12,7 +12,7 @@
 namespace tumbler::coupling::io {
 namespace {
 
-constexpr double kFormat = 1;  ///< the layout below; another is refused
+constexpr double kFormat = 2;  ///< the layout below; another is refused
 
 template <class A>
 void archive(A& a, charge::NeighbourListState& l) {
@@ -55,6 +55,7 @@ void archive(A& a, charge::ChargeState& s) {
   a.plain("wall_torque", s.wall_torque);
   a.plain("material", s.material);
   a.plain("id", s.id);
+  a.plain("external_force", s.external_force);
   a.group("particle_list", [&] { archive(a, s.particle_list); });
   a.group("wall_list", [&] { archive(a, s.wall_list); });
   a.numbers("wear", s.wear);
@@ -114,6 +115,80 @@ void archive(A& a, exchange::LinerCouplerState& s) {
   a.plain("last_charge_impulse", s.last_charge_impulse);
 }
 
+template <class A>
+void archive(A& a, charge::SphTimeStep& t) {
+  a.number("acoustic", t.acoustic);
+  a.number("force", t.force);
+  a.number("viscous", t.viscous);
+  a.number("chosen", t.chosen);
+  a.number("sound_speed", t.sound_speed);
+  a.number("depth", t.depth);
+}
+
+template <class A>
+void archive(A& a, charge::SphFluidState& s) {
+  a.number("time", s.time);
+  a.integer("steps", s.steps);
+  a.group("step", [&] { archive(a, s.step); });
+  a.integer("fluid", s.fluid);
+  a.plain("wall_binding", s.wall_binding);
+  for (auto [name, v] : {std::pair{"position", &s.position},
+                         {"velocity", &s.velocity},
+                         {"viscous_velocity", &s.viscous_velocity},
+                         {"acceleration", &s.acceleration},
+                         {"coupling_acceleration", &s.coupling_acceleration},
+                         {"wall_vertex", &s.wall_vertex},
+                         {"wall_vertex_velocity", &s.wall_vertex_velocity},
+                         {"wall_force", &s.wall_force},
+                         {"wall_impulse", &s.wall_impulse},
+                         {"ball_position", &s.ball_position},
+                         {"ball_velocity", &s.ball_velocity},
+                         {"ball_force", &s.ball_force}})
+    a.plain(name, *v);
+  for (auto [name, v] : {std::pair{"density", &s.density},
+                         {"pressure", &s.pressure},
+                         {"viscosity", &s.viscosity},
+                         {"voidage", &s.voidage},
+                         {"ball_radius", &s.ball_radius},
+                         {"ball_weight", &s.ball_weight}})
+    a.plain(name, *v);
+  a.plain("id", s.id);
+}
+
+template <class A>
+void archive(A& a, exchange::SlurryCouplerState& s) {
+  a.integer("filled", s.filled);
+  if (s.filled)
+    a.group("fluid", [&] { archive(a, s.fluid); });
+  a.integer("steps_per_fluid_step", s.steps_per_fluid_step);
+  a.integer("exchanges_per_fluid_step", s.exchanges_per_fluid_step);
+  a.integer("pending", s.pending);
+  a.number("torque_time", s.torque_time);
+  a.number("torque_sum", s.torque_sum);
+  a.numbers("record_time", s.record.time);
+  a.numbers("record_torque", s.record.torque);
+  a.numbers("record_power", s.record.power);
+  a.numbers("record_max_speed", s.record.max_speed);
+}
+
+template <class A>
+void archive_input_files(A& a, std::vector<CheckpointInputFile>& files) {
+  std::size_t count = files.size();
+  a.integer("input_files", count);
+  files.resize(count);
+  for (std::size_t k = 0; k < count; ++k)
+    a.group("input_file_" + std::to_string(k), [&] {
+      CheckpointInputFile& f = files[k];
+      std::vector<char> parameter(f.parameter.begin(), f.parameter.end()),
+          path(f.path.begin(), f.path.end());
+      a.plain("parameter", parameter);
+      a.plain("path", path);
+      a.plain("bytes", f.bytes);
+      f.parameter.assign(parameter.begin(), parameter.end());
+      f.path.assign(path.begin(), path.end());
+    });
+}
+
 std::vector<char> text_bytes(const std::string& s) {
   return std::vector<char>(s.begin(), s.end());
 }
@@ -131,10 +206,15 @@ void write_checkpoint(const std::string& path,
   f.set_attribute("/checkpoint", "case_source", c.case_source);
   ArchiveOut a(f);
   std::vector<char> text = text_bytes(c.case_text);
-  a.group("checkpoint", [&] { a.plain("case_text", text); });
+  a.group("checkpoint", [&] {
+    a.plain("case_text", text);
+    archive_input_files(a, c.input_files);
+  });
   a.group("charge", [&] { archive(a, c.charge); });
   if (c.coupler)
     a.group("coupler", [&] { archive(a, *c.coupler); });
+  if (c.slurry)
+    a.group("slurry", [&] { archive(a, *c.slurry); });
   if (run_state)
     a.group("run", [&] { run_state(a); });
   f.finalize();
@@ -160,12 +240,19 @@ RunCheckpoint read_checkpoint(const std::string& path) {
   c.case_source = r.text_attribute("/checkpoint", "case_source");
   ArchiveIn a(r);
   std::vector<char> text;
-  a.group("checkpoint", [&] { a.plain("case_text", text); });
+  a.group("checkpoint", [&] {
+    a.plain("case_text", text);
+    archive_input_files(a, c.input_files);
+  });
   c.case_text.assign(text.begin(), text.end());
   a.group("charge", [&] { archive(a, c.charge); });
   if (r.exists("/coupler")) {
     c.coupler.emplace();
     a.group("coupler", [&] { archive(a, *c.coupler); });
+  }
+  if (r.exists("/slurry")) {
+    c.slurry.emplace();
+    a.group("slurry", [&] { archive(a, *c.slurry); });
   }
   return c;
 }

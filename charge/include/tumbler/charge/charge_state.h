@@ -39,6 +39,10 @@ struct ChargeState {
   // Walls (shell frame): now, at the last list build, at the last bin build.
   std::vector<Vec3> wall_vertex, wall_vertex_velocity, wall_vertex_at_build, wall_vertex_at_bins;
 
+  /// The forces set from outside (set_external_forces, by persistent id), held over the steps
+  /// until set again; empty when none are set.
+  std::vector<Vec3> external_force;
+
   // Accumulators since their last take.
   std::vector<Vec3> corner_impulse, vertex_impulse;  ///< empty unless vertex impulses are recorded
   std::vector<double> wear;                          ///< empty unless wear is recorded

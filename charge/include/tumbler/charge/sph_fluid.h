@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tumbler/charge/sph_fluid_state.h"
 #include "tumbler/charge/sph_step.h"
 #include "tumbler/charge/vec3.h"
 #include "tumbler/execution/backend.h"
@@ -69,16 +70,6 @@ struct SphFluidSetup {
   std::optional<Vec3> wall_lattice_origin;
 };
 
-/// The stable step's limits and the step taken [s].
-struct SphTimeStep {
-  double acoustic;  ///< cfl h / (c0 (1 + 0.6 alpha)): sound crossing a smoothing length
-  double force;     ///< cfl sqrt(h / |g + body|)
-  double viscous;   ///< 0.125 h^2 rho0 / mu_max: the viscous term's diffusion
-  double chosen;    ///< the least of the three, or the setup's time_step
-  double sound_speed;
-  double depth;  ///< the fluid's extent along gravity at the start [m]
-};
-
 /// The fluid's state copied back to the host; wall particles after the fluid.
 struct SphSnapshot {
   std::vector<Vec3> position, velocity;
@@ -131,6 +122,11 @@ class SphFluid {
   virtual double max_speed() const = 0;
   /// Total momentum of the fluid [kg m/s].
   virtual Vec3 momentum() const = 0;
+  /// The whole state between two steps (sph_fluid_state.h).
+  virtual SphFluidState save_state() const = 0;
+  /// Continues from `state`; std::invalid_argument naming the first part of it that does not fit
+  /// this fluid (its particle, wall or ball counts).
+  virtual void restore_state(const SphFluidState& state) = 0;
 };
 
 /// The step limits of a setup (also what the fluid prints at its start).
@@ -139,6 +135,13 @@ SphTimeStep sph_time_step(const SphFluidSetup& setup);
 /// Builds the fluid after checking every parameter; a bad one is a std::invalid_argument that
 /// names it, its value and the allowed range. Backend::cuda needs a build with CUDA.
 std::unique_ptr<SphFluid> make_sph_fluid(const SphFluidSetup& setup, execution::Backend backend);
+
+/// A fluid continuing from a saved state: the setup gives its parameters and its walls' triangles
+/// (its particles, wall vertices and step come from the state); a bad parameter or a state that
+/// does not fit the walls is a std::invalid_argument naming it.
+std::unique_ptr<SphFluid> restore_sph_fluid(const SphFluidSetup& setup,
+                                            const SphFluidState& state,
+                                            execution::Backend backend);
 
 /// The wall particles of a setup: the points of the lattice within wall_layers * dp behind the
 /// walls (behind the nearest triangle), each bound to that triangle.

@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "tumbler/coupling/case/coupling_case.h"
 #include "tumbler/coupling/case/liner_case.h"
@@ -47,5 +48,18 @@ class CaseInputError : public std::runtime_error {
 
 /// Line of `set Name` inside `subsection` path "A/B/Name" in a case text, or 0.
 int find_parameter_line(const std::string& text, const std::string& parameter_path);
+/// The case text with every `set` of the parameter "A/B/Name" set to `value` instead (comments
+/// on those lines dropped); std::invalid_argument if the text sets it nowhere.
+std::string with_parameter(const std::string& text,
+                           const std::string& parameter_path,
+                           const std::string& value);
+
+/// A file a case names, read when the case is built (a checkpoint carries a copy).
+struct CaseInputFile {
+  std::string parameter;  ///< "Liner mesh/Gmsh file", "Liner/Extra walls STL"
+  std::string path;       ///< as the case names it
+};
+/// The files the case names, in the order above.
+std::vector<CaseInputFile> case_input_files(const Case& c);
 
 }  // namespace tumbler::coupling::cases

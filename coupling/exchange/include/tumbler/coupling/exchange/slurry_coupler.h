@@ -36,6 +36,16 @@ struct SlurryRecord {
   std::vector<double> time, torque, power, max_speed;
 };
 
+/// The slurry's whole state between two charge steps: what a checkpoint holds.
+struct SlurryCouplerState {
+  bool filled = false;
+  charge::SphFluidState fluid;  ///< once filled
+  int steps_per_fluid_step = 1, exchanges_per_fluid_step = 0;
+  int pending = 0;  ///< charge steps of the fluid step under way already taken
+  double torque_time = 0, torque_sum = 0;
+  SlurryRecord record;
+};
+
 class SlurryCoupler {
  public:
   /// Checks the slurry's parameters against the mill (CaseError naming Slurry/...: the porosity
@@ -60,6 +70,10 @@ class SlurryCoupler {
                long long steps,
                double omega,
                const std::function<void(long long)>& step_charge);
+  /// The state between two charge steps, and a run continued from it (std::invalid_argument
+  /// naming what does not fit this case's slurry).
+  SlurryCouplerState save_state() const;
+  void restore_state(const SlurryCouplerState& state);
   /// The mean torque of the pulp on the walls since the last take [N m] (0 before the fill), and
   /// its record at `time` with the shell at `omega`.
   double take_mean_torque(double time, double omega);
@@ -80,6 +94,8 @@ class SlurryCoupler {
   /// The fluid's setup without its particles and walls: the pulp's parameters, the sound speed,
   /// the domain.
   charge::SphFluidSetup fluid_parameters() const;
+  /// Its walls' triangles (the vertices are set at each exchange).
+  std::vector<int> wall_triangles() const;
   /// The fluid's step in whole charge steps (or exchanges): its stable step over one of them,
   /// rounded down; less than one is a CaseError naming Slurry/Particle spacing.
   int fluid_step_quanta(const charge::SphTimeStep& limits) const;
