@@ -29,7 +29,7 @@ struct SphFluidState {
   std::int64_t steps = 0;
   /// The step chosen at the start (its sound speed set by the depth then, not by the state's).
   SphTimeStep step{};
-  int fluid = 0;                            ///< fluid particles; the wall particles follow them
+  int fluid = 0;                             ///< fluid particles; the wall particles follow them
   std::vector<SphWallBinding> wall_binding;  ///< each wall particle's triangle and weights
 
   // Particles, by slot: fluid, then walls.
