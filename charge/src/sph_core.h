@@ -88,6 +88,8 @@ class SphCore final : public SphFluid {
   // ------------------------------------------------------------------ SphFluid
   void advance(int steps) override {
     for (int s = 0; s < steps; ++s) {
+      if (porous_.radial > 0)
+        update_porous_resistance();
       book_wall_impulse();
       kick(true);
       bin();
@@ -202,6 +204,10 @@ class SphCore final : public SphFluid {
                                   " radii (allowed: one of each per ball)");
     if (position.empty())
       return;
+    if (porous_.radial > 0)
+      throw std::invalid_argument(
+          "SphFluid::set_solid_phase: the fluid flows through a porous field (set_porous_field); "
+          "it takes the balls or the field, not both");
     const bool first = balls_ == 0;
     if (first || int(position.size()) != balls_)
       setup_ball_grid(position, radius);
@@ -209,6 +215,56 @@ class SphCore final : public SphFluid {
     ball_velocity_.upload(velocity);
     ball_radius_.upload(radius);
     couple_balls(first);
+  }
+
+  void set_porous_field(const SphPorousField& f) override {
+    const std::size_t cells =
+        std::size_t(std::max(f.radial, 0)) * std::size_t(std::max(f.angular, 0));
+    auto need = [](bool ok, const std::string& what) {
+      if (!ok)
+        throw std::invalid_argument("SphFluid::set_porous_field: " + what);
+    };
+    need(f.radial >= 1 && f.angular >= 1, std::to_string(f.radial) + " x " +
+                                              std::to_string(f.angular) +
+                                              " cells (allowed: at least 1 x 1)");
+    need(f.solid_fraction.size() == cells && f.solid_velocity.size() == cells,
+         std::to_string(f.solid_fraction.size()) + " solid fractions and " +
+             std::to_string(f.solid_velocity.size()) + " velocities for " + std::to_string(cells) +
+             " cells");
+    need(f.outer_radius > 0 && f.diameter > 0, "outer_radius and diameter must be above 0 m");
+    for (real phi : f.solid_fraction)
+      need(phi >= 0 && phi < 1,
+           "a solid fraction of " + std::to_string(phi) + " (allowed: [0, 1))");
+    need(balls_ == 0, "the fluid takes its balls (set_solid_phase); it takes the balls or a field");
+    const bool first = porous_.radial == 0;
+    upload_porous(f);
+    if (first) {  // as the balls' first set: the densities become superficial
+      update_porous_resistance();
+      const SphParticleView p = view();
+      Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { p.density[i] *= p.voidage[i]; });
+      update_pressures();
+    }
+  }
+  void upload_porous(const SphPorousField& f) {
+    porous_field_ = f;
+    porous_fraction_.upload(f.solid_fraction);
+    porous_velocity_.upload(f.solid_velocity);
+    porous_ = SphPorousView{porous_fraction_.data(),
+                            porous_velocity_.data(),
+                            f.radial,
+                            f.angular,
+                            real(f.outer_radius),
+                            real(f.diameter),
+                            real(setup_.min_voidage),
+                            setup_.drag_law,
+                            real(setup_.viscosity)};
+  }
+  /// Every fluid particle's voidage and resistance from the porous field where it is now.
+  void update_porous_resistance() {
+    const SphParticleView p = view();
+    const SphPorousView f = porous_;
+    const real rho0 = params_.eos.rest_density, dt = real(step_.chosen);
+    Exec::for_each(fluid_, [=] TUMBLER_LAMBDA(int i) { sph_porous_resistance(i, p, f, rho0, dt); });
   }
 
   std::vector<Vec3> solid_phase_forces() const override {
@@ -376,6 +432,7 @@ class SphCore final : public SphFluid {
       ball_radius_.download(st.ball_radius);
       ball_weight_.download(st.ball_weight);
     }
+    st.porous = porous_field_;
     // Buffers of a fluid without walls hold one unused slot.
     for (auto* v : {&st.position, &st.velocity, &st.viscous_velocity, &st.acceleration,
                     &st.coupling_acceleration})
@@ -417,6 +474,12 @@ class SphCore final : public SphFluid {
     need(st.ball_velocity.size() == balls && st.ball_force.size() == balls &&
              st.ball_radius.size() == balls && st.ball_weight.size() == balls,
          "the balls' arrays differ in length");
+    need(st.porous.radial == 0 ||
+             (st.porous.angular > 0 &&
+              st.porous.solid_fraction.size() ==
+                  std::size_t(st.porous.radial) * std::size_t(st.porous.angular) &&
+              st.porous.solid_velocity.size() == st.porous.solid_fraction.size() && balls == 0),
+         "the porous field's cells do not fit");
     time_ = st.time;
     steps_ = st.steps;
     step_ = st.step;
@@ -449,6 +512,8 @@ class SphCore final : public SphFluid {
       ball_force_.upload(st.ball_force);
       ball_weight_.upload(st.ball_weight);
     }
+    if (st.porous.radial > 0)
+      upload_porous(st.porous);
     // The cells as the last step binned them: the particles have not moved since.
     bin_cells();
   }
@@ -691,6 +756,11 @@ class SphCore final : public SphFluid {
   Buffer<Vec3> vertex_, vertex_velocity_;
   Buffer<SphWallBinding> binding_;
   std::vector<SphWallBinding> binding_host_;
+  // The charge as a porous medium (set_porous_field; radial 0: none).
+  SphPorousField porous_field_;
+  SphPorousView porous_{};
+  Buffer<real> porous_fraction_;
+  Buffer<Vec3> porous_velocity_;
 };
 
 }  // namespace tumbler::charge::detail

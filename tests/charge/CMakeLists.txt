@@ -16,6 +16,7 @@ add_executable(test_charge
   test_sph_dam_break.cc
   test_sph_ball_coupling.cc
   test_sph_checkpoint.cc
+  test_sph_porous.cc
 )
 target_link_libraries(test_charge PRIVATE tumbler_charge GTest::gtest_main)
 target_include_directories(test_charge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -116,6 +116,14 @@ class SphFluid {
   virtual void set_solid_phase(const std::vector<Vec3>& position,
                                const std::vector<Vec3>& velocity,
                                const std::vector<real>& radius) = 0;
+  /// The charge as a porous medium instead (one-way: no force goes back to the balls), for the
+  /// steps from now until it is set again: at every step each fluid particle takes the voidage
+  /// and the solids' velocity of the field at it and the drag law's resistance to its slip,
+  ///   a = -(1 - eps) F_d(u - v_s, eps, d) / (V_p rho_i),  V_p = pi d^3 / 6,
+  /// relaxing the slip in no less than one step (sph_porous_resistance). The first set turns
+  /// the densities superficial, as set_solid_phase's does. A field of other cell counts than its
+  /// arrays, or a fluid that has balls, is a std::invalid_argument.
+  virtual void set_porous_field(const SphPorousField& field) = 0;
   /// The fluid's force on each ball at the last set_solid_phase [N] (empty before it).
   virtual std::vector<Vec3> solid_phase_forces() const = 0;
   /// The largest fluid speed now [m/s] (its ratio to c0 is the Mach number, <= 0.1 by design).

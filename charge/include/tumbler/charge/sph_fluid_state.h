@@ -24,6 +24,18 @@ struct SphTimeStep {
   double depth;  ///< the fluid's extent along gravity at the start [m]
 };
 
+/// The charge as a porous medium the pulp flows through, one-way (SphFluid::set_porous_field):
+/// its solid fraction and velocity on a polar grid about the z axis, averaged along it, in the
+/// fluid's frame. Cell (i, j) spans radii [i, i + 1) R / radial and angles atan2(y, x) in
+/// [j, j + 1) 2 pi / angular (sph_porous_cell); values are taken bilinearly between cell centres.
+struct SphPorousField {
+  int radial = 0, angular = 0;       ///< cells; 0: no field
+  double outer_radius = 0;           ///< R [m]
+  double diameter = 0;               ///< the balls' diameter the drag law takes (Sauter's mean) [m]
+  std::vector<real> solid_fraction;  ///< radial * angular, by radius then angle
+  std::vector<Vec3> solid_velocity;  ///< [m/s]
+};
+
 struct SphFluidState {
   double time = 0;
   std::int64_t steps = 0;
@@ -44,6 +56,8 @@ struct SphFluidState {
   // each.
   std::vector<Vec3> ball_position, ball_velocity, ball_force;
   std::vector<real> ball_radius, ball_weight;
+
+  SphPorousField porous;  ///< the porous field last set (radial 0: none)
 };
 
 }  // namespace tumbler::charge

@@ -467,4 +467,99 @@ TUMBLER_HD_INLINE Vec3 sph_coupling_reaction(int i,
   return a;
 }
 
+// ---------------------------------------------------------------- the charge as a porous medium
+// The cheaper, one-way coupling of CSIRO's porous-media method (Cleary, Sinnott and Morrison
+// 2006): the pulp flows through the charge's averaged solid fraction and velocity on a polar
+// grid, resisted by the drag law the balls would feel, summed over the balls of each volume;
+// nothing goes back to the balls.
+
+/// The porous field as the fluid's steps read it (SphPorousField).
+struct SphPorousView {
+  const real* solid_fraction;
+  const Vec3* solid_velocity;
+  int radial, angular;
+  real outer_radius, diameter;
+  real min_voidage;
+  FluidDragLaw drag_law;
+  real viscosity;  ///< the drag law's mu [Pa s]
+};
+
+/// Where (x, y) lies on a polar grid of `radial` x `angular` cells out to R, in cells from the
+/// grid's edges: r / R radial and atan2(y, x) / (2 pi) angular in [0, angular). The one
+/// convention of the porous field's cells, for those who fill it and the fluid that reads it.
+TUMBLER_HD_INLINE void sph_porous_cell(
+    real x, real y, real outer_radius, int radial, int angular, real& at_radius, real& at_angle) {
+  const real two_pi = real(6.283185307179586);
+  real a = std::atan2(y, x);
+  if (a < 0)
+    a += two_pi;
+  at_radius = std::sqrt(x * x + y * y) / outer_radius * real(radial);
+  at_angle = a / two_pi * real(angular);
+  if (at_angle >= real(angular))  // a = 2 pi in rounding
+    at_angle -= real(angular);
+}
+
+/// The field's solid fraction and velocity at x, bilinear between the cell centres (constant
+/// beyond the first and last rings' centres, periodic in angle).
+TUMBLER_HD_INLINE void sph_porous_sample(const SphPorousView& f, Vec3 x, real& phi, Vec3& v) {
+  real fr, fa;
+  sph_porous_cell(x.x, x.y, f.outer_radius, f.radial, f.angular, fr, fa);
+  fr -= real(0.5);
+  fa -= real(0.5);
+  int i0 = int(std::floor(fr));
+  real wr = fr - real(i0);
+  if (i0 < 0) {
+    i0 = 0;
+    wr = 0;
+  } else if (i0 >= f.radial - 1) {
+    i0 = f.radial - 1;
+    wr = 0;
+  }
+  const int i1 = i0 + 1 < f.radial ? i0 + 1 : i0;
+  const real fa_floor = std::floor(fa);
+  const real wa = fa - fa_floor;
+  int j0 = int(fa_floor);
+  if (j0 < 0)
+    j0 += f.angular;
+  const int j1 = j0 + 1 < f.angular ? j0 + 1 : 0;
+  const int c00 = i0 * f.angular + j0, c01 = i0 * f.angular + j1, c10 = i1 * f.angular + j0,
+            c11 = i1 * f.angular + j1;
+  const real w00 = (1 - wr) * (1 - wa), w01 = (1 - wr) * wa, w10 = wr * (1 - wa), w11 = wr * wa;
+  phi = w00 * f.solid_fraction[c00] + w01 * f.solid_fraction[c01] + w10 * f.solid_fraction[c10] +
+        w11 * f.solid_fraction[c11];
+  v = w00 * f.solid_velocity[c00] + w01 * f.solid_velocity[c01] + w10 * f.solid_velocity[c10] +
+      w11 * f.solid_velocity[c11];
+}
+
+/// Fluid particle i's voidage from the field, and its acceleration from the medium's resistance
+/// to its slip over the step dt: with f = (1 - eps) F_d / V_p the drag of the balls of a unit
+/// volume and tau = rho_i |slip| / |f| the slip's relaxation time,
+///   a = -slip / max(tau, dt),
+/// the drag law's own acceleration while the step resolves tau, and no more than removes the
+/// slip in one step where it does not (a dense bed of fine balls in a thin pulp), so that the
+/// explicit step never reverses it.
+TUMBLER_HD_INLINE void sph_porous_resistance(
+    int i, const SphParticleView& p, const SphPorousView& f, real rest_density, real dt) {
+  real phi;
+  Vec3 vs;
+  sph_porous_sample(f, p.position[i], phi, vs);
+  real eps = 1 - phi;
+  eps = eps > f.min_voidage ? eps : f.min_voidage;
+  eps = eps < 1 ? eps : real(1);
+  p.voidage[i] = eps;
+  const Vec3 slip = p.velocity[i] - vs;
+  const real speed = norm(slip);
+  if (eps >= 1 || speed <= 0) {
+    p.coupling_acceleration[i] = Vec3{0, 0, 0};
+    return;
+  }
+  const real d = f.diameter;
+  const real volume = real(0.5235987755982988) * d * d * d;
+  const FluidParticleSlip s{slip, eps, rest_density, f.viscosity, d};
+  const Vec3 drag = ((1 - eps) / volume) * fluid_particle_drag(f.drag_law, s);
+  const real per_slip = norm(drag) / (p.density[i] * speed);  // 1 / tau
+  const real rate = per_slip * dt < 1 ? per_slip : 1 / dt;
+  p.coupling_acceleration[i] = -rate * slip;
+}
+
 }  // namespace tumbler::charge
