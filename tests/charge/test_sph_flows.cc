@@ -275,5 +275,43 @@ TEST(SphGpu, TheCudaBackendFollowsTheCpuBackend) {
               1e-8 * std::abs(cpu->wall_load().total_force.y));
 }
 
+// The porous field's passes and a fluid restored from its state on the device: the stirred column
+// through a field of varying solid fraction and velocity, 100 steps, then the device's state
+// restored into a fresh device fluid for 50 more, against the CPU's uninterrupted run.
+TEST(SphGpu, PorousFlowAndARestoredFluidFollowTheCpuBackend) {
+  if (!cuda_device_available())
+    GTEST_SKIP() << "no CUDA device";
+  const SphFluidSetup s = stirred_column(4);
+  SphPorousField f;
+  f.radial = 4;
+  f.angular = 8;
+  f.outer_radius = 0.2;
+  f.diameter = 0.01;
+  for (int i = 0; i < f.radial; ++i)
+    for (int j = 0; j < f.angular; ++j) {
+      f.solid_fraction.push_back(real(0.1 + 0.1 * i + 0.02 * j));
+      f.solid_velocity.push_back(Vec3{real(0.05 * j), real(-0.02 * i), 0});
+    }
+  const auto cpu = make_sph_fluid(s, execution::Backend::cpu);
+  const auto gpu = make_sph_fluid(s, execution::Backend::cuda);
+  cpu->set_porous_field(f);
+  gpu->set_porous_field(f);
+  cpu->advance(100);
+  gpu->advance(100);
+  SphFluidSetup parameters = s;
+  const auto restored = restore_sph_fluid(parameters, gpu->save_state(), execution::Backend::cuda);
+  cpu->advance(50);
+  restored->advance(50);
+  const SphSnapshot a = cpu->snapshot(), b = restored->snapshot();
+  ASSERT_EQ(a.position.size(), b.position.size());
+  double dx = 0, drho = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    dx = std::max(dx, double(norm(a.position[i] - b.position[i])));
+    drho = std::max(drho, std::abs(double(a.density[i] - b.density[i])));
+  }
+  EXPECT_LT(dx, 1e-8 * s.particle_spacing);
+  EXPECT_LT(drho, 1e-8 * s.rest_density);
+}
+
 }  // namespace
 }  // namespace tumbler::charge

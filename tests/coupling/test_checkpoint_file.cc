@@ -163,5 +163,90 @@ TEST(RunCheckpoint, ACheckpointThatDoesNotFitIsRefusedNamingWhy) {
   EXPECT_EQ(io::read_checkpoint(file).case_text, text);
 }
 
+// A slurry's state (the SPH fluid with its porous field, the coupler's running average and
+// record) and the files a case names go through the file unchanged, to the bit.
+TEST(RunCheckpoint, ASlurrysStateAndTheCasesFilesComeBackAsTheyWent) {
+  const TestWorkDir dir;
+  charge::SphFluidSetup s;
+  s.particle_spacing = 0.01;
+  s.domain_max = charge::Vec3{charge::real(0.1), charge::real(0.1), charge::real(0.1)};
+  s.periodic[0] = s.periodic[1] = s.periodic[2] = true;
+  s.gravity = charge::Vec3{0, 0, 0};
+  s.max_flow_speed = 0.5;
+  s.position = charge::sph_fill_box(charge::Vec3{0, 0, 0}, s.domain_max, 0.01);
+  s.velocity.assign(s.position.size(), charge::Vec3{charge::real(0.01), 0, 0});
+  auto fluid = charge::make_sph_fluid(s, charge::Backend::cpu);
+  charge::SphPorousField field;
+  field.radial = 2;
+  field.angular = 3;
+  field.outer_radius = 0.2;
+  field.diameter = 0.012;
+  field.solid_fraction = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  field.solid_velocity.assign(6, charge::Vec3{charge::real(0.1), charge::real(-0.2), 0});
+  fluid->set_porous_field(field);
+  fluid->advance(7);
+
+  io::RunCheckpoint cp;
+  cp.case_source = "case.prm";
+  cp.case_text = "subsection Slurry\n  set Model = sph\nend\n";
+  cp.input_files = {{"Liner/Extra walls STL", "/somewhere/walls.stl", {'s', 'o', 'l', 'i', 'd'}}};
+  exchange::SlurryCouplerState st;
+  st.filled = true;
+  st.fluid = fluid->save_state();
+  st.steps_per_fluid_step = 3;
+  st.pending = 2;
+  st.torque_time = 0.25;
+  st.torque_sum = -1.5;
+  st.record.time = {0.1, 0.2};
+  st.record.torque = {-3, -4};
+  st.record.power = {12, 16};
+  st.record.max_speed = {0.5, 0.6};
+  st.porous_fraction = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  st.porous_momentum.assign(18, 0.01);
+  st.porous_refreshed_at = 0.125;
+  cp.slurry = st;
+  const std::string file = dir.file("slurry.h5");
+  io::write_checkpoint(file, cp);
+  const io::RunCheckpoint back = io::read_checkpoint(file);
+
+  ASSERT_EQ(back.input_files.size(), 1u);
+  EXPECT_EQ(back.input_files[0].parameter, "Liner/Extra walls STL");
+  EXPECT_EQ(back.input_files[0].path, "/somewhere/walls.stl");
+  EXPECT_EQ(back.input_files[0].bytes, cp.input_files[0].bytes);
+  ASSERT_TRUE(back.slurry);
+  const exchange::SlurryCouplerState& b = *back.slurry;
+  EXPECT_TRUE(b.filled);
+  EXPECT_EQ(b.steps_per_fluid_step, 3);
+  EXPECT_EQ(b.pending, 2);
+  EXPECT_EQ(b.torque_sum, -1.5);
+  EXPECT_EQ(b.record.power, st.record.power);
+  EXPECT_EQ(b.record.max_speed, st.record.max_speed);
+  EXPECT_EQ(b.porous_momentum, st.porous_momentum);
+  EXPECT_EQ(b.porous_refreshed_at, 0.125);
+  const charge::SphFluidState &x = st.fluid, &y = b.fluid;
+  EXPECT_EQ(y.steps, 7);
+  EXPECT_EQ(y.time, x.time);
+  EXPECT_EQ(y.step.chosen, x.step.chosen);
+  EXPECT_EQ(y.step.sound_speed, x.step.sound_speed);
+  EXPECT_EQ(y.fluid, x.fluid);
+  EXPECT_TRUE(same_bits(y.position, x.position));
+  EXPECT_TRUE(same_bits(y.velocity, x.velocity));
+  EXPECT_TRUE(same_bits(y.acceleration, x.acceleration));
+  EXPECT_TRUE(same_bits(y.coupling_acceleration, x.coupling_acceleration));
+  EXPECT_TRUE(same_bits(y.density, x.density));
+  EXPECT_TRUE(same_bits(y.voidage, x.voidage));
+  EXPECT_TRUE(same_bits(y.id, x.id));
+  EXPECT_EQ(y.porous.radial, 2);
+  EXPECT_EQ(y.porous.angular, 3);
+  EXPECT_EQ(y.porous.diameter, 0.012);
+  EXPECT_TRUE(same_bits(y.porous.solid_fraction, x.porous.solid_fraction));
+  EXPECT_TRUE(same_bits(y.porous.solid_velocity, x.porous.solid_velocity));
+  // And the fluid goes on from it as it would have.
+  auto restored = charge::restore_sph_fluid(s, y, charge::Backend::cpu);
+  fluid->advance(5);
+  restored->advance(5);
+  EXPECT_TRUE(same_bits(restored->snapshot().velocity, fluid->snapshot().velocity));
+}
+
 }  // namespace
 }  // namespace tumbler::coupling

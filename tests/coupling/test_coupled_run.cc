@@ -344,6 +344,51 @@ TEST(CoupledExchange, PulpAndChargeAtRestOnTheRubberAreWeighedByTheRing) {
   EXPECT_LT(worst, 1e-12 * weight * window * n * dt);
 }
 
+TEST(SlurryInTheMill, OneWayPulpAtRestIsCarriedByTheWallsAndLeavesTheBallsAlone) {
+  // A bed of 16 mm balls at rest on the rigid liner, its voids filled with pulp that flows
+  // through the charge as a porous medium (Slurry/Coupling = one-way porous): the walls carry
+  // the pulp's weight alone (two-way, the balls' buoyancy would add half again as much as the
+  // bed's voids hold of it, and more), and no force reaches the balls. The pulp drains through
+  // the resisting bed into its hydrostatic state more slowly than it does two-way: 0.08 s after
+  // the fill the walls carry 9% less, 0.25 s after it 0.1% less.
+  const TestWorkDir dir;
+  std::string text = small_mill(dir.file("out"),
+                                "subsection Slurry\n  set Model = sph\n"
+                                "  set Particle spacing = 0.008\n"
+                                "  set Coupling = one-way porous\nend\n");
+  auto set = [&](const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+  };
+  set("set Liner = deformable", "set Liner = rigid");
+  set("set Length = 0.06", "set Length = 0.08");  // a porosity length over the balls' diameter
+  set("set Axial element size = 0.03", "set Axial element size = 0.04");
+  const Case c = read_text(dir, "one_way_at_rest", text);
+  const meshes::SurfaceMesh wall = rigid_liner_wall(c);
+  const MillModel model = build_mill_model(c.mill, &wall);
+  SlurryCoupler slurry(c, model, charge::Backend::cpu);
+  auto solver = charge::make_charge_solver(model.setup, charge::Backend::cpu);
+  const double dt = model.setup.time_step;
+  solver->advance((long long)(0.2 / dt));
+  slurry.fill(*solver);
+  ASSERT_TRUE(slurry.filled());
+  EXPECT_NE(slurry.description().find("one-way"), std::string::npos) << slurry.description();
+  const int n = slurry.charge_steps_per_fluid_step();
+  const long long settle = (long long)(0.25 / (n * dt)), window = (long long)(0.03 / (n * dt));
+  Vec3 load{0, 0, 0};
+  long long fluid_steps = 0;
+  slurry.advance(*solver, (settle + window) * n, 0.0, [&](long long steps) {
+    solver->advance(steps);
+    if (steps == n && ++fluid_steps > settle)
+      load += (charge::real(1) / charge::real(window)) * slurry.fluid()->wall_load().total_force;
+  });
+  EXPECT_TRUE(solver->save_state().external_force.empty());
+  const double pulp = slurry.volume() * c.slurry.pulp_density * 9.81;
+  std::printf("  the pulp weighs %.3f N; the walls carry %.3f N down, %.3g N sideways\n", pulp,
+              -double(load.y), double(load.x));
+  EXPECT_NEAR(-load.y, pulp, 0.01 * pulp);
+  EXPECT_NEAR(load.x, 0.0, 0.01 * pulp);
+}
+
 std::string run_error(const Case& c) {
   try {
     run_mill(c, false);

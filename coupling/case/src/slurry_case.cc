@@ -36,6 +36,16 @@ void declare_slurry(ParameterTree& prm) {
   prm.declare_entry("Drag law", d.drag_law, Selection("di felice|ergun wen-yu"),
                     "The drag of the pulp on a ball: Di Felice's, or Ergun's in a bed with Wen "
                     "and Yu's in dilute regions.");
+  prm.declare_entry("Coupling", d.coupling, Selection("two-way|one-way porous"),
+                    "two-way: each ball feels the pulp's drag and buoyancy and the pulp the "
+                    "opposite, the voidage from the balls themselves. one-way porous (CSIRO's "
+                    "porous-media method, cheaper): the pulp flows through the charge's solid "
+                    "fraction and velocity averaged on the polar grid of Output/Radial bins x "
+                    "Angular bins over Porous averaging time, resisted by the drag law summed over "
+                    "the balls there (Sauter's mean diameter); the balls feel nothing of it.");
+  prm.declare_entry("Porous averaging time", str(d.porous_averaging_time), Double(1e-4, 100),
+                    "[s] With Coupling = one-way porous: the time constant of the charge field's "
+                    "running average, refreshed every tenth of it.");
   prm.declare_entry("Porosity length", str(d.porosity_length), Double(0, 1),
                     "[m] h_c, the length over which the balls' volumes are smoothed into the "
                     "pulp's voidage (support 2 h_c); 0: two diameters of the largest ball, or the "
@@ -62,6 +72,8 @@ SlurryCase parse_slurry(ParameterTree& prm) {
   s.particle_spacing = prm.get_double("Particle spacing");
   s.smoothing_ratio = prm.get_double("Smoothing ratio");
   s.drag_law = prm.get("Drag law");
+  s.coupling = prm.get("Coupling");
+  s.porous_averaging_time = prm.get_double("Porous averaging time");
   s.porosity_length = prm.get_double("Porosity length");
   s.sound_speed = prm.get_double("Sound speed");
   s.artificial_viscosity = prm.get_double("Artificial viscosity");

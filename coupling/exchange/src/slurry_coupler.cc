@@ -59,6 +59,13 @@ SlurryCoupler::SlurryCoupler(const cases::Case& c,
                            fmt::format("{:.4g} m: its support spans more than half of the "
                                        "{:.4g} m slice; allowed: up to {:.4g} m",
                                        porosity_length_, L, L / 4));
+  one_way_ = s.coupling == "one-way porous";
+  double per_diameter = 0, fractions = 0;  // Sauter's mean: sum w / sum (w / d) by mass
+  for (const auto& k : c.mill.classes) {
+    per_diameter += k.mass_fraction / k.diameter;
+    fractions += k.mass_fraction;
+  }
+  sauter_diameter_ = per_diameter > 0 ? fractions / per_diameter : d;
   target_volume_ = s.void_filling * c.mill.filling * m.mill_volume * c.mill.bed_porosity;
   const double room = m.mill_volume * (1 - c.mill.filling * (1 - c.mill.bed_porosity));
   if (target_volume_ > 0.9 * room)
@@ -217,6 +224,70 @@ void SlurryCoupler::fill(const charge::ChargeSolver& charge) {
     throw cases::CaseError("Slurry/Model", e.what());
   }
   pending_ = 0;
+  if (one_way_)
+    refresh_porous_field(charge, true);
+}
+
+void SlurryCoupler::refresh_porous_field(const charge::ChargeSolver& charge, bool first) {
+  const int nr = case_.run.radial_bins, na = case_.run.angular_bins;
+  const double R = case_.mill.profile.liner_radius, L = case_.mill.slice_length;
+  const std::size_t cells = std::size_t(nr) * std::size_t(na);
+  std::vector<double> volume(cells, 0.0), momentum(3 * cells, 0.0);
+  const charge::ParticleSnapshot balls = charge.snapshot();
+  for (std::size_t b = 0; b < balls.position.size(); ++b) {
+    real at_r, at_a;
+    charge::sph_porous_cell(balls.position[b].x, balls.position[b].y, real(R), nr, na, at_r, at_a);
+    const int i = std::min(nr - 1, int(at_r)), j = std::min(na - 1, int(at_a));
+    const std::size_t c = std::size_t(i) * na + std::size_t(j);
+    const double rb = balls.radius[b], v = 4.18879020478639 * rb * rb * rb;
+    const Vec3 u = balls.velocity_now[b];
+    volume[c] += v;
+    momentum[3 * c] += v * u.x;
+    momentum[3 * c + 1] += v * u.y;
+    momentum[3 * c + 2] += v * u.z;
+  }
+  for (int i = 0; i < nr; ++i) {
+    const double r0 = R * i / nr, r1 = R * (i + 1) / nr;
+    const double cell_volume = M_PI * (r1 * r1 - r0 * r0) / na * L;
+    for (int j = 0; j < na; ++j) {
+      const std::size_t c = std::size_t(i) * na + std::size_t(j);
+      volume[c] /= cell_volume;
+      for (int a = 0; a < 3; ++a)
+        momentum[3 * c + a] /= cell_volume;
+    }
+  }
+  const double now = charge.time();
+  const double weight =
+      first ? 1.0
+            : std::min(1.0, (now - porous_refreshed_at_) / case_.slurry.porous_averaging_time);
+  if (first) {
+    porous_fraction_ = volume;
+    porous_momentum_ = momentum;
+  } else {
+    for (std::size_t c = 0; c < cells; ++c)
+      porous_fraction_[c] += weight * (volume[c] - porous_fraction_[c]);
+    for (std::size_t k = 0; k < 3 * cells; ++k)
+      porous_momentum_[k] += weight * (momentum[k] - porous_momentum_[k]);
+  }
+  porous_refreshed_at_ = now;
+  charge::SphPorousField f;
+  f.radial = nr;
+  f.angular = na;
+  f.outer_radius = R;
+  f.diameter = sauter_diameter_;
+  f.solid_fraction.resize(cells);
+  f.solid_velocity.resize(cells);
+  for (std::size_t c = 0; c < cells; ++c) {
+    const double phi = porous_fraction_[c];
+    // A cell's solid fraction from the balls' centres in it: a cell narrower than a ball can
+    // count more than it holds; the fluid floors the voidage at its packed bed's anyway.
+    f.solid_fraction[c] = real(std::min(phi, 0.99));
+    f.solid_velocity[c] =
+        phi > 0 ? Vec3{real(porous_momentum_[3 * c] / phi), real(porous_momentum_[3 * c + 1] / phi),
+                       real(porous_momentum_[3 * c + 2] / phi)}
+                : Vec3{0, 0, 0};
+  }
+  fluid_->set_porous_field(f);
 }
 
 std::vector<int> SlurryCoupler::wall_triangles() const {
@@ -238,6 +309,9 @@ SlurryCouplerState SlurryCoupler::save_state() const {
   st.torque_time = torque_time_;
   st.torque_sum = torque_sum_;
   st.record = record_;
+  st.porous_fraction = porous_fraction_;
+  st.porous_momentum = porous_momentum_;
+  st.porous_refreshed_at = porous_refreshed_at_;
   return st;
 }
 
@@ -257,6 +331,14 @@ void SlurryCoupler::restore_state(const SlurryCouplerState& st) {
           "(charge step {:.4e} s, {} per exchange)",
           st.steps_per_fluid_step, st.fluid.step.chosen, st.pending, model_.setup.time_step,
           quantum));
+    const std::size_t cells = std::size_t(case_.run.radial_bins) * case_.run.angular_bins;
+    if (one_way_ != (st.fluid.porous.radial > 0) ||
+        (one_way_ &&
+         (st.porous_fraction.size() != cells || st.porous_momentum.size() != 3 * cells)))
+      throw std::invalid_argument(
+          std::string("the slurry's coupling is not this case's (Slurry/Coupling = ") +
+          case_.slurry.coupling + " on " + std::to_string(case_.run.radial_bins) + " x " +
+          std::to_string(case_.run.angular_bins) + " cells)");
     charge::SphFluidSetup f = fluid_parameters();
     f.wall_triangle = wall_triangles();
     fluid_ = charge::restore_sph_fluid(f, st.fluid, backend_);
@@ -267,6 +349,9 @@ void SlurryCoupler::restore_state(const SlurryCouplerState& st) {
   torque_time_ = st.torque_time;
   torque_sum_ = st.torque_sum;
   record_ = st.record;
+  porous_fraction_ = st.porous_fraction;
+  porous_momentum_ = st.porous_momentum;
+  porous_refreshed_at_ = st.porous_refreshed_at;
 }
 
 void SlurryCoupler::walls_at(double theta,
@@ -296,9 +381,15 @@ void SlurryCoupler::exchange(charge::ChargeSolver& charge, double omega) {
   const double theta = charge.shell_angle() + 0.5 * omega * dt_f;
   walls_at(theta, omega, wall_x_, wall_v_);
   fluid_->set_wall_vertices(wall_x_, wall_v_);
-  const charge::ParticleSnapshot balls = charge.snapshot();
-  fluid_->set_solid_phase(balls.position, balls.velocity_now, balls.radius);
-  charge.set_external_forces(fluid_->solid_phase_forces());
+  if (one_way_) {
+    if (charge.time() - porous_refreshed_at_ >=
+        0.1 * case_.slurry.porous_averaging_time * (1 - 1e-9))
+      refresh_porous_field(charge, false);
+  } else {
+    const charge::ParticleSnapshot balls = charge.snapshot();
+    fluid_->set_solid_phase(balls.position, balls.velocity_now, balls.radius);
+    charge.set_external_forces(fluid_->solid_phase_forces());
+  }
   fluid_->advance(1);
   torque_sum_ += fluid_->wall_load().torque_z * dt_f;
   torque_time_ += dt_f;
@@ -347,11 +438,15 @@ std::string SlurryCoupler::description() const {
   return fmt::format(
       "slurry: {} SPH particles ({:.4g} m^3, {:.3g} of the bed's voids) and {} wall particles, "
       "dp {:.3g} m, h {:.3g} m, c0 {:.3g} m/s, step {:.3e} s = {} charge steps (stable {:.3e} s: "
-      "acoustic {:.3e}, force {:.3e}, viscous {:.3e}), porosity length {:.3g} m",
+      "acoustic {:.3e}, force {:.3e}, viscous {:.3e}), porosity length {:.3g} m, {}",
       fluid_->fluid_count(), volume(), case_.slurry.void_filling, fluid_->wall_particle_count(),
       case_.slurry.particle_spacing, case_.slurry.smoothing_ratio * case_.slurry.particle_spacing,
       t.sound_speed, t.chosen, steps_per_fluid_step_, std::min({t.acoustic, t.force, t.viscous}),
-      t.acoustic, t.force, t.viscous, porosity_length_);
+      t.acoustic, t.force, t.viscous, porosity_length_,
+      one_way_ ? fmt::format("one-way through the charge averaged over {:.3g} s (Sauter diameter "
+                             "{:.3g} m)",
+                             case_.slurry.porous_averaging_time, sauter_diameter_)
+               : std::string("two-way with the balls"));
 }
 
 }  // namespace tumbler::coupling::exchange

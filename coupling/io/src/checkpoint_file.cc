@@ -153,6 +153,15 @@ void archive(A& a, charge::SphFluidState& s) {
                          {"ball_weight", &s.ball_weight}})
     a.plain(name, *v);
   a.plain("id", s.id);
+  a.group("porous", [&] {
+    charge::SphPorousField& f = s.porous;
+    a.integer("radial", f.radial);
+    a.integer("angular", f.angular);
+    a.number("outer_radius", f.outer_radius);
+    a.number("diameter", f.diameter);
+    a.plain("solid_fraction", f.solid_fraction);
+    a.plain("solid_velocity", f.solid_velocity);
+  });
 }
 
 template <class A>
@@ -169,6 +178,9 @@ void archive(A& a, exchange::SlurryCouplerState& s) {
   a.numbers("record_torque", s.record.torque);
   a.numbers("record_power", s.record.power);
   a.numbers("record_max_speed", s.record.max_speed);
+  a.numbers("porous_fraction", s.porous_fraction);
+  a.numbers("porous_momentum", s.porous_momentum);
+  a.number("porous_refreshed_at", s.porous_refreshed_at);
 }
 
 template <class A>

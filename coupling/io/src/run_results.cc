@@ -299,6 +299,9 @@ void write_slurry(ResultFile& result, const exchange::SlurryCoupler& slurry) {
                        double(slurry.charge_steps_per_fluid_step()));
   result.set_attribute("/slurry", "sound_speed_m_per_s", t.sound_speed);
   result.set_attribute("/slurry", "porosity_length_m", slurry.porosity_length());
+  result.set_attribute("/slurry", "coupling", slurry.coupling());
+  if (slurry.coupling() == "one-way porous")
+    result.set_attribute("/slurry", "porous_diameter_m", slurry.sauter_diameter());
   result.set_attribute("/performance", "slurry_seconds", slurry.wall_seconds());
   const exchange::SlurryRecord& r = slurry.record();
   result.write_vector("/slurry/time", r.time, "s");

@@ -1,7 +1,7 @@
 #pragma once
 /// @file slurry_case.h
 /// The case-file subsection Slurry: the pulp as an SPH fluid in the mill, two-way with the balls
-/// (docs/physics_slurry.md).
+/// or one-way through the charge as a porous medium (docs/physics_slurry.md).
 
 #include <string>
 
@@ -21,6 +21,10 @@ struct SlurryCase {
   double particle_spacing = 0.01;  ///< dp [m]
   double smoothing_ratio = 1.5;    ///< h / dp
   std::string drag_law = "di felice";  ///< or "ergun wen-yu"
+  /// "two-way": each ball and the pulp exchange drag and buoyancy; "one-way porous": the pulp
+  /// flows through the charge's running-averaged solid fraction and velocity, nothing back.
+  std::string coupling = "two-way";
+  double porous_averaging_time = 0.05;  ///< [s] the one-way field's running average
   double porosity_length = 0;  ///< h_c [m]; 0: the largest the slice allows, at most 2 d_max
   /// c0 [m/s]; 0: ten times the larger of the charge's impact speed (the shell's speed and a
   /// free fall over D) and sqrt(g D)

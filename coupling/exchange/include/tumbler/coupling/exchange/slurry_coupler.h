@@ -1,14 +1,17 @@
 #pragma once
 /// @file slurry_coupler.h
 /// The pulp in the mill (Slurry/Model = sph): an SPH fluid filled into the settled charge's voids,
-/// walled by the liner's surface turning with the shell, two-way with the balls.
+/// walled by the liner's surface turning with the shell, two-way with the balls or one-way
+/// through the charge as a porous medium (Slurry/Coupling).
 ///
 /// Each fluid step of n charge steps (n dt_c at most the fluid's stable step; with a deformable
 /// liner n is a whole number of the liner's exchanges):
 ///  1. the walls go to the fluid at the shell's angle at the middle of the step, with the shell's
 ///     velocity (a deformable liner's surface as it is now, with its own velocity besides);
-///  2. the balls go to the fluid (their positions and velocities now), which returns its force on
-///     each (drag and the pressure gradient's); the charge holds those forces over its n steps;
+///  2. two-way, the balls go to the fluid (their positions and velocities now), which returns its
+///     force on each (drag and the pressure gradient's); the charge holds those forces over its n
+///     steps; one-way, the charge's averaged field goes to the fluid when it is refreshed (every
+///     tenth of Slurry/Porous averaging time), and nothing back;
 ///  3. the fluid advances one step, and its torque on the walls is booked; a deformable liner
 ///     takes the fluid's impulse on its surface over the step, shared among the step's exchanges;
 ///  4. the charge advances its n steps (with a deformable liner, through its exchanges).
@@ -44,6 +47,10 @@ struct SlurryCouplerState {
   int pending = 0;  ///< charge steps of the fluid step under way already taken
   double torque_time = 0, torque_sum = 0;
   SlurryRecord record;
+  /// With Coupling = one-way porous: the charge's running-averaged solid fraction and momentum
+  /// per cell (x, y, z interleaved) and when they were last refreshed [s].
+  std::vector<double> porous_fraction, porous_momentum;
+  double porous_refreshed_at = 0;
 };
 
 class SlurryCoupler {
@@ -82,6 +89,10 @@ class SlurryCoupler {
   const charge::SphFluid* fluid() const { return fluid_.get(); }
   const SlurryRecord& record() const { return record_; }
   double porosity_length() const { return porosity_length_; }
+  /// Slurry/Coupling: "two-way" or "one-way porous".
+  const std::string& coupling() const { return case_.slurry.coupling; }
+  /// The one-way field's balls' diameter, Sauter's mean of the size classes [m].
+  double sauter_diameter() const { return sauter_diameter_; }
   double volume() const;  ///< the pulp's volume in the slice [m^3]
   /// The volume of pulp each SPH particle carries at rest density, dp^3 [m^3].
   double particle_volume() const;
@@ -96,6 +107,9 @@ class SlurryCoupler {
   charge::SphFluidSetup fluid_parameters() const;
   /// Its walls' triangles (the vertices are set at each exchange).
   std::vector<int> wall_triangles() const;
+  /// One-way: the charge binned on the polar grid now, blended into the running average with
+  /// weight min(1, elapsed / averaging time) (the first time: taken whole), and given the fluid.
+  void refresh_porous_field(const charge::ChargeSolver& charge, bool first);
   /// The fluid's step in whole charge steps (or exchanges): its stable step over one of them,
   /// rounded down; less than one is a CaseError naming Slurry/Particle spacing.
   int fluid_step_quanta(const charge::SphTimeStep& limits) const;
@@ -116,6 +130,11 @@ class SlurryCoupler {
   std::vector<charge::Vec3> wall_x_, wall_v_;
   double torque_time_ = 0, torque_sum_ = 0, wall_seconds_ = 0;
   SlurryRecord record_;
+  // One-way porous coupling: the field's running average (SlurryCouplerState).
+  bool one_way_ = false;
+  double sauter_diameter_ = 0;
+  std::vector<double> porous_fraction_, porous_momentum_;
+  double porous_refreshed_at_ = 0;
 };
 
 }  // namespace tumbler::coupling::exchange
