@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "charge_test_support.h"
+#include "expect_same.h"
 
 namespace tumbler::charge::test {
 namespace {
@@ -82,15 +83,6 @@ ChargeSetup checkpoint_case() {
   s.record_vertex_impulse = true;
   s.record_wall_wear = true;
   return s;
-}
-
-void expect_same_vectors(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const char* what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].x, b[i].x) << what << " " << i;
-    ASSERT_EQ(a[i].y, b[i].y) << what << " " << i;
-    ASSERT_EQ(a[i].z, b[i].z) << what << " " << i;
-  }
 }
 
 // On one thread: the wear and the spectra sum by atomics, in an order that more threads change

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "expect_same.h"
 #include "sph_test_support.h"
 
 namespace tumbler::charge::test {
@@ -53,15 +54,6 @@ void run_exchanges(SphFluid& fluid, const SphFluidSetup& s, int first, int last,
   }
 }
 
-void expect_same(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::string& what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].x, b[i].x) << what << " " << i;
-    ASSERT_EQ(a[i].y, b[i].y) << what << " " << i;
-    ASSERT_EQ(a[i].z, b[i].z) << what << " " << i;
-  }
-}
-
 TEST(SphCheckpoint, ARestoredFluidIsTheUninterruptedOneBitForBit) {
   const SphFluidSetup s = sheared_layer();
   // Saved after 13 steps: the slots were last reordered at step 10 and are again at step 20.
@@ -90,17 +82,19 @@ TEST(SphCheckpoint, ARestoredFluidIsTheUninterruptedOneBitForBit) {
 
   ASSERT_EQ(resumed.impulses.size(), whole.impulses.size());
   for (std::size_t k = 0; k < whole.impulses.size(); ++k) {
-    expect_same(resumed.impulses[k], whole.impulses[k], "wall impulse " + std::to_string(k));
-    expect_same(resumed.ball_forces[k], whole.ball_forces[k], "ball forces " + std::to_string(k));
+    expect_same_vectors(resumed.impulses[k], whole.impulses[k],
+                        "wall impulse " + std::to_string(k));
+    expect_same_vectors(resumed.ball_forces[k], whole.ball_forces[k],
+                        "ball forces " + std::to_string(k));
   }
   const SphSnapshot a = uninterrupted->snapshot(), b = restored->snapshot();
-  expect_same(b.position, a.position, "position");
-  expect_same(b.velocity, a.velocity, "velocity");
-  expect_same(b.wall_position, a.wall_position, "wall particles");
+  expect_same_vectors(b.position, a.position, "position");
+  expect_same_vectors(b.velocity, a.velocity, "velocity");
+  expect_same_vectors(b.wall_position, a.wall_position, "wall particles");
   EXPECT_EQ(b.density, a.density);
   EXPECT_EQ(b.pressure, a.pressure);
-  expect_same(restored->wall_load().vertex_force, uninterrupted->wall_load().vertex_force,
-              "wall load");
+  expect_same_vectors(restored->wall_load().vertex_force, uninterrupted->wall_load().vertex_force,
+                      "wall load");
   double impulse = 0;
   for (const Vec3& j : whole.impulses.back())
     impulse += double(norm(j));

@@ -236,6 +236,19 @@ TEST(SphMomentum, FluidMomentumChangesByGravityAndTheWallForcesAlone) {
   }
 }
 
+/// The CPU's and the device's fluid: positions within 1e-8 dp, densities within 1e-8 rho0.
+void expect_backends_agree(const SphFluid& cpu, const SphFluid& gpu, const SphFluidSetup& s) {
+  const SphSnapshot a = cpu.snapshot(), b = gpu.snapshot();
+  ASSERT_EQ(a.position.size(), b.position.size());
+  double dx = 0, drho = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    dx = std::max(dx, double(norm(a.position[i] - b.position[i])));
+    drho = std::max(drho, std::abs(double(a.density[i] - b.density[i])));
+  }
+  EXPECT_LT(dx, 1e-8 * s.particle_spacing);
+  EXPECT_LT(drho, 1e-8 * s.rest_density);
+}
+
 TEST(SphGpu, TheCudaBackendFollowsTheCpuBackend) {
   if (!cuda_device_available())
     GTEST_SKIP() << "no CUDA device";
@@ -262,15 +275,7 @@ TEST(SphGpu, TheCudaBackendFollowsTheCpuBackend) {
     cpu->advance(1);
     gpu->advance(1);
   }
-  const SphSnapshot a = cpu->snapshot(), b = gpu->snapshot();
-  ASSERT_EQ(a.position.size(), b.position.size());
-  double dx = 0, drho = 0;
-  for (std::size_t i = 0; i < a.position.size(); ++i) {
-    dx = std::max(dx, double(norm(a.position[i] - b.position[i])));
-    drho = std::max(drho, std::abs(double(a.density[i] - b.density[i])));
-  }
-  EXPECT_LT(dx, 1e-8 * s.particle_spacing);
-  EXPECT_LT(drho, 1e-8 * s.rest_density);
+  expect_backends_agree(*cpu, *gpu, s);
   EXPECT_NEAR(cpu->wall_load().total_force.y, gpu->wall_load().total_force.y,
               1e-8 * std::abs(cpu->wall_load().total_force.y));
 }
@@ -302,15 +307,7 @@ TEST(SphGpu, PorousFlowAndARestoredFluidFollowTheCpuBackend) {
   const auto restored = restore_sph_fluid(parameters, gpu->save_state(), execution::Backend::cuda);
   cpu->advance(50);
   restored->advance(50);
-  const SphSnapshot a = cpu->snapshot(), b = restored->snapshot();
-  ASSERT_EQ(a.position.size(), b.position.size());
-  double dx = 0, drho = 0;
-  for (std::size_t i = 0; i < a.position.size(); ++i) {
-    dx = std::max(dx, double(norm(a.position[i] - b.position[i])));
-    drho = std::max(drho, std::abs(double(a.density[i] - b.density[i])));
-  }
-  EXPECT_LT(dx, 1e-8 * s.particle_spacing);
-  EXPECT_LT(drho, 1e-8 * s.rest_density);
+  expect_backends_agree(*cpu, *restored, s);
 }
 
 }  // namespace
