@@ -433,12 +433,8 @@ class SphCore final : public SphFluid {
       ball_weight_.download(st.ball_weight);
     }
     st.porous = porous_field_;
-    // Buffers of a fluid without walls hold one unused slot.
-    for (auto* v : {&st.position, &st.velocity, &st.viscous_velocity, &st.acceleration,
-                    &st.coupling_acceleration})
-      v->resize(std::size_t(n_));
-    for (auto* v : {&st.density, &st.pressure, &st.viscosity, &st.voidage})
-      v->resize(std::size_t(n_));
+    // The particle buffers hold the n_ slots exactly; the ids' buffer has an entry for the wall
+    // slots too, and the walls' buffers one unused slot when there are no walls.
     st.id.resize(std::size_t(fluid_));
     st.wall_force.resize(std::size_t(walls_));
     st.wall_impulse.resize(std::size_t(walls_));

@@ -349,8 +349,8 @@ TEST(SlurryInTheMill, OneWayPulpAtRestIsCarriedByTheWallsAndLeavesTheBallsAlone)
   // through the charge as a porous medium (Slurry/Coupling = one-way porous): the walls carry
   // the pulp's weight alone (two-way, the balls' buoyancy would add half again as much as the
   // bed's voids hold of it, and more), and no force reaches the balls. The pulp drains through
-  // the resisting bed into its hydrostatic state more slowly than it does two-way: 0.08 s after
-  // the fill the walls carry 9% less, 0.25 s after it 0.1% less.
+  // the resisting bed into its hydrostatic state more slowly than it does two-way: it is given
+  // 0.25 s after the fill before the walls' load is averaged.
   const TestWorkDir dir;
   std::string text = small_mill(dir.file("out"),
                                 "subsection Slurry\n  set Model = sph\n"
