@@ -38,8 +38,7 @@ struct ExplicitLiner::State {
   bool started = false;  ///< false until the first step (which advances v by half a step)
   FrameState frame;
   Vector3 frame_gravity{0.0, -9.81, 0.0};  ///< R(-theta) g
-  EnergyReport work;
-  double last_power[4] = {0, 0, 0, 0};  ///< external, damping, body, internal [W]
+  // The work counters and the last step's powers are the backend's (Core::work_counters).
   double added_mass = 0.0;
   /// The host's copy of the surface forces; stale after surface_forces_written until read.
   mutable std::vector<double> surface_forces;
@@ -302,15 +301,8 @@ void ExplicitLiner::step() {
   terms.started = s.started;
   if (s.shell)
     step_shell(terms);
-  const std::array<double, 4> powers = core_->advance(terms);
-  const double span = terms.h;
-  s.work.external_work += span * powers[0];
-  s.work.damping_dissipation += span * powers[1];
-  s.work.body_force_work += span * powers[2];
-  s.work.strain += span * powers[3];  // internal work, rubber's share
-  // The counters now run to t_n + dt/2; energies() reports t_n and takes the half step back.
-  for (int k = 0; k < 4; ++k)
-    s.last_power[k] = powers[std::size_t(k)];
+  // The work counters now run to t_n + dt/2; energies() reports t_n and takes the half step back.
+  core_->advance(terms);
   s.dt_previous = s.dt;
   ++s.steps_since_start;
   s.started = true;
@@ -367,9 +359,7 @@ void ExplicitLiner::set_displacement(const std::function<Vector3(const Vector3&)
   ++s.revision;
   // The state jumped: the work counters restart, from the strain energy of the new state (taken
   // when energies are next asked for, so that setting a bad state is not itself an error).
-  s.work = EnergyReport{};
-  for (double& p : s.last_power)
-    p = 0.0;
+  core_->set_work_counters(Core::WorkCounters{});
   s.strain_reset_pending = true;
 }
 
@@ -400,6 +390,19 @@ void ExplicitLiner::evaluate_internal_force(unsigned repetitions) {
 
 namespace {
 
+/// The work since the last reset (external, damping, body, internal: the rubber's share of the
+/// strain) and the last step's powers, from the backend's counters.
+void read_work(const ExplicitLiner::Core& core, EnergyReport& work, double last_power[4]) {
+  const ExplicitLiner::Core::WorkCounters c = core.work_counters();
+  work = EnergyReport{};
+  work.external_work = c[0];
+  work.damping_dissipation = c[1];
+  work.body_force_work = c[2];
+  work.strain = c[3];
+  for (int k = 0; k < 4; ++k)
+    last_power[k] = c[std::size_t(4 + k)];
+}
+
 /// The strain energy of u - back v; an InvertedElementError naming the cell where one inverts.
 double checked_strain_energy(const ExplicitLiner::Core& core,
                              const ExplicitLinerSetup& setup,
@@ -428,7 +431,10 @@ EnergyReport ExplicitLiner::energies() const {
   const double strain =
       checked_strain_energy(*core_, s.setup, s.started ? s.dt : 0.0, s.t, s.steps);
   const double kinetic = core_->kinetic_energy(!s.started ? 0 : s.steps_since_start == 1 ? 1 : 2);
-  EnergyReport e = energies_at_step(s.work, s.last_power, s.started ? 0.5 * s.dt : 0.0, strain,
+  EnergyReport work;
+  double last_power[4];
+  read_work(*core_, work, last_power);
+  EnergyReport e = energies_at_step(work, last_power, s.started ? 0.5 * s.dt : 0.0, strain,
                                     s.strain_at_reset, kinetic);
   if (s.shell) {
     const RingEnergies ring = s.shell->energies();
@@ -452,8 +458,7 @@ ExplicitLinerState ExplicitLiner::save_state() const {
   out.steps_since_start = s.steps_since_start;
   out.started = s.started;
   out.frame = s.frame;
-  out.work = s.work;
-  std::copy(std::begin(s.last_power), std::end(s.last_power), out.last_power.begin());
+  read_work(*core_, out.work, out.last_power.data());
   out.added_mass = s.added_mass;
   out.strain_at_reset = s.strain_at_reset;
   out.strain_reset_pending = s.strain_reset_pending;
@@ -502,8 +507,9 @@ void ExplicitLiner::restore_state(const ExplicitLinerState& in) {
   s.steps_since_start = in.steps_since_start;
   s.started = in.started;
   set_frame(in.frame);
-  s.work = in.work;
-  std::copy(in.last_power.begin(), in.last_power.end(), std::begin(s.last_power));
+  core_->set_work_counters({in.work.external_work, in.work.damping_dissipation,
+                            in.work.body_force_work, in.work.strain, in.last_power[0],
+                            in.last_power[1], in.last_power[2], in.last_power[3]});
   s.strain_at_reset = in.strain_at_reset;
   s.strain_reset_pending = in.strain_reset_pending;
   core_->upload(Core::Field::u, in.u);
@@ -518,11 +524,9 @@ void ExplicitLiner::restore_state(const ExplicitLinerState& in) {
 
 void ExplicitLiner::reset_work_counters() {
   State& s = *state_;
-  s.work = EnergyReport{};
+  core_->set_work_counters(Core::WorkCounters{});
   s.shell_work = EnergyReport{};
   s.shell_last_power = RingPowers{};
-  for (double& p : s.last_power)
-    p = 0.0;
   s.strain_reset_pending = false;
   s.strain_at_reset = checked_strain_energy(*core_, s.setup, s.started ? s.dt : 0.0, s.t, s.steps);
 }

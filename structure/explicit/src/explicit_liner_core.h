@@ -7,6 +7,7 @@
 /// the loops are Exec::for_each, sum_of and sums_of, so the sums have one order on every thread
 /// count.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -282,6 +283,16 @@ TUMBLER_HD_INLINE NodePowers follower_update(const NodeView& n, const StepTerms&
   return p;
 }
 
+/// The work counters after a step with velocity step h: work[0..3] += h times the step's powers
+/// (moved and followed, as node_update returns them), work[4..7] = the powers.
+TUMBLER_HD_INLINE void count_step_work(const NodePowers* powers, double h, double* work) {
+  const NodePowers p = powers[0] + powers[1];
+  for (int k = 0; k < 4; ++k) {
+    work[k] += h * p.v[k];
+    work[4 + k] = p.v[k];
+  }
+}
+
 /// The force on driven node k that would accelerate it, x and y (2 values from out): external,
 /// less internal, the body force m b, less the damping alpha m v^{n-1/2}.
 TUMBLER_HD_INLINE void driven_node_force(const NodeView& n,
@@ -312,8 +323,14 @@ class ExplicitLiner::Core {
   /// f_int(u) (+ beta K v) into f_int; returns -1 or the first cell (in mesh order) that inverts,
   /// and its Gauss point in *q.
   virtual long internal_force(double beta, int* q) = 0;
-  /// The nodes' update after internal_force; returns the four powers summed over the nodes.
-  virtual std::array<double, 4> advance(const explicit_detail::StepTerms& terms) = 0;
+  /// The nodes' update after internal_force, and the work counters' (count_step_work): on the
+  /// device the host does not wait for it.
+  virtual void advance(const explicit_detail::StepTerms& terms) = 0;
+  /// The work since the last reset, external, damping, body, internal [J], then the last step's
+  /// powers in the same order [W].
+  using WorkCounters = std::array<double, 8>;
+  virtual WorkCounters work_counters() const = 0;
+  virtual void set_work_counters(const WorkCounters& counters) = 0;
   /// After internal_force: the driven nodes' forces (driven_node_force, 2 per driven node).
   virtual void driven_forces(const explicit_detail::StepTerms& terms, std::vector<double>& out) = 0;
   /// The driven nodes' displacements at the coming step's end (3 each), which advance moves them to.
@@ -381,6 +398,8 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     const std::vector<double> zero(3 * s.node_count, 0.0);
     for (Buffer<double>* b : {&u_, &v_, &v_previous_, &f_int_, &f_ext_})
       b->upload(zero);
+    step_powers_.resize(2);
+    set_work_counters(WorkCounters{});
   }
 
   void set_masses(const std::vector<double>& mass) override { mass_.upload(mass); }
@@ -468,17 +487,35 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   }
   void set_driven_displacements(const std::vector<double>& u) override { driven_u_.upload(u); }
 
-  std::array<double, 4> advance(const explicit_detail::StepTerms& terms) override {
-    // The update runs inside the sums (sums_of calls its function once per node), so the powers
-    // are summed where they are made; the followers after every leader has moved.
+  void advance(const explicit_detail::StepTerms& terms) override {
+    // The update runs inside the sums (sums_into calls its function once per node), so the powers
+    // are summed where they are made; the followers after every leader has moved. The sums and
+    // the counters stay in the backend's memory: on the device the step never waits for the host.
     const explicit_detail::NodeView n = node_view();
-    const execution::Sums<4> moved = Exec::template sums_of<4>(
-        nodes_, [=] TUMBLER_LAMBDA(int k) { return explicit_detail::node_update(n, terms, k); });
-    const execution::Sums<4> followed = Exec::template sums_of<4>(
-        nodes_,
-        [=] TUMBLER_LAMBDA(int k) { return explicit_detail::follower_update(n, terms, k); });
-    const execution::Sums<4> sums = moved + followed;
-    return {sums.v[0], sums.v[1], sums.v[2], sums.v[3]};
+    explicit_detail::NodePowers* powers = step_powers_.data();
+    Exec::template sums_into<4>(
+        nodes_, [=] TUMBLER_LAMBDA(int k) { return explicit_detail::node_update(n, terms, k); },
+        powers);
+    Exec::template sums_into<4>(
+        nodes_, [=] TUMBLER_LAMBDA(int k) { return explicit_detail::follower_update(n, terms, k); },
+        powers + 1);
+    double* work = work_.data();
+    const double h = terms.h;
+    if constexpr (Exec::on_device)
+      Exec::for_each(
+          1, [=] TUMBLER_LAMBDA(int) { explicit_detail::count_step_work(powers, h, work); });
+    else
+      explicit_detail::count_step_work(powers, h, work);
+  }
+  WorkCounters work_counters() const override {
+    std::vector<double> w;
+    work_.download(w);
+    WorkCounters out{};
+    std::copy(w.begin(), w.end(), out.begin());
+    return out;
+  }
+  void set_work_counters(const WorkCounters& counters) override {
+    work_.upload(std::vector<double>(counters.begin(), counters.end()));
   }
 
   Buffer<double>& field(Field f) {
@@ -578,6 +615,8 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   Buffer<V> group_inverse_jacobians_, group_jxw_, group_force_;
   Buffer<int> cell_bad_;
   Buffer<double> X_, mass_, u_, v_, v_previous_, f_int_, f_ext_, surface_force_, driven_u_;
+  Buffer<explicit_detail::NodePowers> step_powers_;  ///< the last step's, moved and followed
+  Buffer<double> work_;                              ///< WorkCounters
   /// Scratch of the const measures: each cell's strain energy, the surface values.
   mutable Buffer<double> cell_energy_, surface_out_, driven_out_;
   Buffer<std::int32_t> leader_, follower_, surface_node_, driven_, driven_node_;

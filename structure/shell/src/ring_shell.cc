@@ -98,6 +98,19 @@ RingShell::RingShell(const ShellOptions& options, RingInterface interface)
                                 " (half the bolted face's " + std::to_string(groups) +
                                 " node angles), got " + std::to_string(harmonics_));
 
+  const std::size_t H = harmonics_ + 1;
+  cos_by_angle_.resize(groups * H);
+  sin_by_angle_.resize(groups * H);
+  cos_by_harmonic_.resize(groups * H);
+  sin_by_harmonic_.resize(groups * H);
+  for (std::size_t g = 0; g < groups; ++g)
+    for (std::size_t n = 0; n < H; ++n) {
+      const double c = std::cos(double(n) * group_angle_[g]),
+                   sn = std::sin(double(n) * group_angle_[g]);
+      cos_by_angle_[g * H + n] = cos_by_harmonic_[n * groups + g] = c;
+      sin_by_angle_[g * H + n] = sin_by_harmonic_[n * groups + g] = sn;
+    }
+
   const double E = options_.youngs_modulus, nu = options_.poisson_ratio;
   const double E_plane = E / (1.0 - nu * nu), G = E / (2.0 * (1.0 + nu));
   const double A = t * L, I = L * t * t * t / 12.0;
@@ -231,25 +244,26 @@ void RingShell::set_loads(const std::vector<double>& node_force_xy,
 /// The generalized forces (W, V, Psi) of every block: the groups' forces by virtual work on the
 /// inner surface's motion, and the steel's gravity (n = 1) and centrifugal load (n = 0).
 void RingShell::project(std::vector<std::array<double, 3>>& q, bool body_only) const {
-  const unsigned N = harmonics_;
-  std::vector<std::array<double, 4>> sums(N + 1, {0.0, 0.0, 0.0, 0.0});  // Fr c, Fr s, Ft s, Ft c
+  // Over the angles, each adding its share to every harmonic (a vector loop over n).
+  const std::size_t H = harmonics_ + 1;
+  std::vector<double> rc(H, 0.0), rs(H, 0.0), ts(H, 0.0), tc(H, 0.0);  // Fr c, Fr s, Ft s, Ft c
   for (std::size_t g = 0; g < (body_only ? 0 : group_angle_.size()); ++g) {
-    Harmonic h(group_angle_[g]);
     const double fr = group_force_[2 * g], ft = group_force_[2 * g + 1];
-    for (unsigned n = 0; n <= N; ++n, h.next()) {
-      sums[n][0] += fr * h.c;
-      sums[n][1] += fr * h.s;
-      sums[n][2] += ft * h.s;
-      sums[n][3] += ft * h.c;
+    const double* c = cos_by_angle_.data() + g * H;
+    const double* sn = sin_by_angle_.data() + g * H;
+    for (std::size_t n = 0; n < H; ++n) {
+      rc[n] += fr * c[n];
+      rs[n] += fr * sn[n];
+      ts[n] += ft * sn[n];
+      tc[n] += ft * c[n];
     }
   }
   q.assign(blocks_.size(), {0.0, 0.0, 0.0});
   const double zeta = zeta_interface_;
   for (std::size_t k = 0; k < blocks_.size(); ++k) {
     const Block& b = blocks_[k];
-    const auto& sn = sums[b.n];
-    double W = b.family == 0 ? sn[0] : sn[1];
-    double V = b.family == 0 ? sn[2] : -sn[3];
+    double W = b.family == 0 ? rc[b.n] : rs[b.n];
+    double V = b.family == 0 ? ts[b.n] : -tc[b.n];
     if (b.n == 1) {
       const double g = b.family == 0 ? gravity_[0] : gravity_[1];
       W += steel_rho_a_ * R_ * kPi * g;
@@ -359,32 +373,28 @@ RingPoint RingShell::point(double theta, double zeta) const {
 }
 
 std::vector<double> RingShell::node_displacements() const {
-  // The blocks' coordinates once, then each distinct angle's synthesis: O(angles x harmonics).
-  std::vector<std::array<double, 2>> q(blocks_.size());  // (W, V + zeta Psi)
-  for (std::size_t k = 0; k < blocks_.size(); ++k) {
-    const Block& b = blocks_[k];
+  // Each harmonic's coordinates (W, V + zeta Psi) of both families once, then the harmonics
+  // added up at every distinct angle, harmonic by harmonic (a vector loop over the angles):
+  // O(angles x harmonics). cos family: w ~ cos, v ~ sin; sin family: w ~ sin, v ~ -cos.
+  const std::size_t H = harmonics_ + 1, groups = group_angle_.size();
+  std::vector<double> w_cos(H, 0.0), w_sin(H, 0.0), v_cos(H, 0.0), v_sin(H, 0.0);
+  for (const Block& b : blocks_) {
     double c[3] = {};
     for (int j = 0; j < b.modes; ++j)
       for (int i = 0; i < 3; ++i)
         c[i] += b.shape[std::size_t(j)][std::size_t(i)] * b.eta[std::size_t(j)];
-    q[k] = {c[0], c[1] + zeta_interface_ * c[2]};
+    (b.family == 0 ? w_cos : w_sin)[b.n] = c[0];
+    (b.family == 0 ? v_cos : v_sin)[b.n] = c[1] + zeta_interface_ * c[2];
   }
-  const std::size_t groups = group_angle_.size();
   std::vector<double> ur(groups, 0.0), ut(groups, 0.0);
-  for (std::size_t g = 0; g < groups; ++g) {
-    Harmonic h(group_angle_[g]);
-    unsigned n_at = 0;
-    double r = 0.0, t = 0.0;
-    for (std::size_t k = 0; k < blocks_.size(); ++k) {
-      const Block& b = blocks_[k];
-      for (; n_at < b.n; ++n_at)
-        h.next();
-      const double fw = b.family == 0 ? h.c : h.s, fv = b.family == 0 ? h.s : -h.c;
-      r += q[k][0] * fw;
-      t += q[k][1] * fv;
+  for (std::size_t n = 0; n < H; ++n) {
+    const double* c = cos_by_harmonic_.data() + n * groups;
+    const double* sn = sin_by_harmonic_.data() + n * groups;
+    const double wc = w_cos[n], ws = w_sin[n], vc = v_cos[n], vs = v_sin[n];
+    for (std::size_t g = 0; g < groups; ++g) {
+      ur[g] += wc * c[g] + ws * sn[g];
+      ut[g] += vc * sn[g] - vs * c[g];
     }
-    ur[g] = r;
-    ut[g] = t;
   }
   std::vector<double> out(2 * interface_.angle.size());
   for (std::size_t i = 0; i < interface_.angle.size(); ++i) {

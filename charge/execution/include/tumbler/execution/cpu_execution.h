@@ -74,6 +74,13 @@ struct CpuExecution {
     return s;
   }
 
+  /// sums_of's sums written to *out (an element of a Buffer: host memory here, device memory on
+  /// the GPU, where the host does not wait for them).
+  template <int K, class F>
+  static void sums_into(int n, F f, Sums<K>* out) {
+    *out = sums_of<K>(n, f);
+  }
+
   /// The sum of f(0) .. f(n-1), in sums_of's order.
   template <class F>
   static double sum_of(int n, F f) {

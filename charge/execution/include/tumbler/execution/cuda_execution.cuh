@@ -1,20 +1,24 @@
 #pragma once
 /// @file cuda_execution.cuh
 /// Execution policy of the CUDA backend: plain device allocations (never managed
-/// memory), one thread per item, thrust for scans, sorts and reductions.
+/// memory), one thread per item, thrust and CUB for scans, sorts and reductions, their scratch
+/// memory kept between calls (cuda_temporary_storage.cuh).
 
 #include <cuda_runtime.h>
 #include <thrust/execution_policy.h>
 #include <thrust/iterator/counting_iterator.h>
+#include <thrust/iterator/transform_iterator.h>
 #include <thrust/scan.h>
 #include <thrust/sort.h>
 #include <thrust/transform_reduce.h>
 
+#include <cub/device/device_reduce.cuh>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tumbler/execution/cuda_temporary_storage.cuh"
 #include "tumbler/execution/host_device.h"
 #include "tumbler/execution/row_sink.h"
 #include "tumbler/execution/sums.h"
@@ -93,6 +97,18 @@ class DeviceBuffer {
   std::size_t size_ = 0, capacity_ = 0;
 };
 
+/// thrust's algorithms on the default stream, their scratch from temporary_storage().
+inline auto thrust_policy() {
+  return thrust::cuda::par(temporary_storage());
+}
+
+struct AddOp {
+  template <class T>
+  TUMBLER_HD_INLINE T operator()(const T& a, const T& b) const {
+    return a + b;
+  }
+};
+
 template <class F>
 __global__ void for_each_kernel(int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -118,7 +134,7 @@ struct CudaExecution {
   static double sum_of(int n, F f) {
     if (n <= 0)
       return 0.0;
-    return thrust::transform_reduce(thrust::device, thrust::counting_iterator<int>(0),
+    return thrust::transform_reduce(thrust_policy(), thrust::counting_iterator<int>(0),
                                     thrust::counting_iterator<int>(n), f, 0.0,
                                     thrust::plus<double>());
   }
@@ -129,21 +145,43 @@ struct CudaExecution {
   static Sums<K> sums_of(int n, F f) {
     if (n <= 0)
       return Sums<K>::zero();
-    return thrust::transform_reduce(thrust::device, thrust::counting_iterator<int>(0),
+    return thrust::transform_reduce(thrust_policy(), thrust::counting_iterator<int>(0),
                                     thrust::counting_iterator<int>(n), f, Sums<K>::zero(),
                                     thrust::plus<Sums<K>>());
+  }
+
+  /// sums_of's sums written to *out in device memory (an element of a Buffer), without waiting
+  /// for them: the host goes on queueing work, and whatever reads *out later on the device sees
+  /// them.
+  template <int K, class F>
+  static void sums_into(int n, F f, Sums<K>* out) {
+    if (n <= 0) {
+      for_each(1, [=] __device__(int) { *out = Sums<K>::zero(); });
+      return;
+    }
+    const thrust::transform_iterator<F, thrust::counting_iterator<int>, Sums<K>> items(
+        thrust::counting_iterator<int>(0), f);
+    std::size_t bytes = 0;
+    TUMBLER_CUDA_CHECK(
+        cub::DeviceReduce::Reduce(nullptr, bytes, items, out, n, AddOp{}, Sums<K>::zero()));
+    CudaTemporaryStorage& storage = temporary_storage();
+    char* scratch = storage.allocate(std::ptrdiff_t(bytes));
+    const cudaError_t launched =
+        cub::DeviceReduce::Reduce(scratch, bytes, items, out, n, AddOp{}, Sums<K>::zero());
+    storage.deallocate(scratch, bytes);  // the stream orders its next use after this reduction
+    TUMBLER_CUDA_CHECK(launched);
   }
 
   /// The largest of f(0) .. f(n-1) (-inf for none).
   template <class F>
   static double max_of(int n, F f) {
-    return thrust::transform_reduce(thrust::device, thrust::counting_iterator<int>(0),
+    return thrust::transform_reduce(thrust_policy(), thrust::counting_iterator<int>(0),
                                     thrust::counting_iterator<int>(n < 0 ? 0 : n), f,
                                     -std::numeric_limits<double>::infinity(),
                                     thrust::maximum<double>());
   }
   static int exclusive_scan(const int* counts, int* offsets, int n) {
-    thrust::exclusive_scan(thrust::device, counts, counts + n, offsets);
+    thrust::exclusive_scan(thrust_policy(), counts, counts + n, offsets);
     int last_offset = 0, last_count = 0;
     if (n > 0) {
       TUMBLER_CUDA_CHECK(
@@ -176,7 +214,7 @@ struct CudaExecution {
   }
 
   static void sort_by_key(int* keys, int* values, int n, int /*key_range*/) {
-    thrust::stable_sort_by_key(thrust::device, keys, keys + n, values);
+    thrust::stable_sort_by_key(thrust_policy(), keys, keys + n, values);
   }
 
   template <class T>

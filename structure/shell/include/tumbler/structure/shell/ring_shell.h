@@ -144,6 +144,10 @@ class RingShell {
   std::vector<std::uint32_t> group_of_node_;
   std::vector<double> node_cos_, node_sin_;  ///< of each node's angle
   std::vector<double> group_force_;          ///< (r, theta) per group
+  /// cos(n theta_g) and sin(n theta_g), n = 0 .. harmonics, by angle ([g][n], the projection's
+  /// inner loop runs over the harmonics) and by harmonic ([n][g], the synthesis's over the angles):
+  /// both are then plain vector loops, where the angle-addition recursion was a serial chain.
+  std::vector<double> cos_by_angle_, sin_by_angle_, cos_by_harmonic_, sin_by_harmonic_;
   Vector3 gravity_{};
   double omega_ = 0.0;
   double dt_previous_ = 0.0;
