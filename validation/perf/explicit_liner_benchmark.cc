@@ -5,7 +5,9 @@
 //
 //   explicit_liner_benchmark [--backend cpu|cuda] [--length 0.1] [--profile-size 0.015]
 //                            [--thickness-size 0.015] [--axial-size 0.0125] [--steps 200]
-//                            [--profile-steps K] [--machine NAME]
+//                            [--shell rigid|ring] [--profile-steps K] [--machine NAME]
+// --shell ring: the bolted face on the steel ring (Shell/Model = ring, its defaults); the steps'
+// line then gives the ring's part of a step (its host code and the copies to and from it).
 // --profile-steps K: after the measurements, K more steps with the CUDA profiler's capture on
 // (for `ncu --profile-from-start off`: the capture sees whole steps and nothing else).
 
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
   unsigned steps = 200, profile_steps = 0;
   execution::Backend backend = execution::Backend::cpu;
   std::string machine;
+  bool ring = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], value = argv[i + 1];
     const double v = std::atof(argv[i + 1]);
@@ -57,11 +60,13 @@ int main(int argc, char** argv) {
       profile_steps = unsigned(v);
     else if (a == "--machine")
       machine = value;
+    else if (a == "--shell" && (value == "rigid" || value == "ring"))
+      ring = value == "ring";
     else {
       std::fprintf(stderr,
                    "explicit_liner_benchmark: bad option %s %s (--backend cpu|cuda, --length, "
                    "--profile-size, --thickness-size, --axial-size [m] > 0, --steps >= 1, "
-                   "--profile-steps >= 0, --machine NAME)\n",
+                   "--profile-steps >= 0, --shell rigid|ring, --machine NAME)\n",
                    a.c_str(), value.c_str());
       return 2;
     }
@@ -71,21 +76,24 @@ int main(int argc, char** argv) {
     machine = gpu ? charge::cuda_device_name() : benchmark::host_processor();
   const meshes::HexMesh mesh = meshes::make_liner_hex_mesh(meshes::LinerProfile{}, c);
   structure::StructureOptions o;
+  if (ring)
+    o.shell.model = structure::ShellModel::ring;
   structure::ExplicitLiner liner(
       mesh, {structure::mat007_rubber(1.5e6), structure::mat007_rubber(1.5e6), structure::steel()},
       o, backend);
   const double dofs = double(liner.dof_count());
   const int threads = gpu ? 0 : omp_get_max_threads();
-  auto report = [&](const char* what, double seconds, unsigned reps) {
+  auto report = [&](const char* what, double seconds, unsigned reps, double shell_seconds) {
     const double rate = dofs * reps / seconds;
     std::printf(
         "{\"benchmark\": \"explicit_liner\", \"build\": \"%s\", \"machine\": \"%s\", "
-        "\"backend\": \"%s\", \"measure\": \"%s\", \"cells\": %llu, \"dofs\": %.0f, "
-        "\"length_m\": %g, \"threads\": %d, \"repetitions\": %u, \"seconds\": %.4f, "
-        "\"seconds_per_step\": %.4e, \"dof_steps_per_s\": %.4e}\n",
+        "\"backend\": \"%s\", \"measure\": \"%s\", \"shell\": \"%s\", \"cells\": %llu, "
+        "\"dofs\": %.0f, \"length_m\": %g, \"threads\": %d, \"repetitions\": %u, "
+        "\"seconds\": %.4f, \"seconds_per_step\": %.4e, \"dof_steps_per_s\": %.4e, "
+        "\"shell_seconds_per_step\": %.4e}\n",
         benchmark::build_label(), machine.c_str(), gpu ? "cuda" : "cpu", what,
-        static_cast<unsigned long long>(liner.cell_count()), dofs, c.z1, threads, reps, seconds,
-        seconds / reps, rate);
+        ring ? "ring" : "rigid", static_cast<unsigned long long>(liner.cell_count()), dofs, c.z1,
+        threads, reps, seconds, seconds / reps, rate, shell_seconds / reps);
     std::fflush(stdout);
   };
   // A smooth deformation of a few millimetres, so the law works on a general F.
@@ -96,7 +104,7 @@ int main(int argc, char** argv) {
   liner.evaluate_internal_force(3);  // warm up (and the device's first launches)
   auto t0 = std::chrono::steady_clock::now();
   liner.evaluate_internal_force(steps);
-  report("internal force", seconds_since(t0), steps);
+  report("internal force", seconds_since(t0), steps, 0.0);
   // The steps start from rest on the undeformed liner (the deformation above is no equilibrium)
   // and turn with gravity, with forces on the contact surface.
   liner.set_displacement([](const structure::Vector3&) { return structure::Vector3{0, 0, 0}; });
@@ -108,10 +116,11 @@ int main(int argc, char** argv) {
   liner.set_surface_forces(forces);
   liner.set_time_step(0.9 * liner.critical_time_step());
   liner.step();
+  const double shell_before = liner.shell_seconds();
   t0 = std::chrono::steady_clock::now();
   for (unsigned s = 0; s < steps; ++s)
     liner.step();
-  report("central-difference step", seconds_since(t0), steps);
+  report("central-difference step", seconds_since(t0), steps, liner.shell_seconds() - shell_before);
   if (profile_steps > 0) {
     charge::set_cuda_profiler_capture(true);
     for (unsigned s = 0; s < profile_steps; ++s)

@@ -13,6 +13,9 @@
 #                                                      the time, DRAM bandwidth, occupancy
 # JSON lines go to OUT/charge_benchmark.jsonl, the profiles' tables to OUT/profile_N.txt.
 set -uo pipefail
+# Tests side by side, each with all cores' OpenMP threads: spinning waiters starve the others
+# (scripts/test.sh). Passive waiting took three GPU tests from over 240 s to 3 s each.
+export OMP_WAIT_POLICY=passive
 out="${1:?OUT}"
 stage="${2:?build, bench or profile}"
 mkdir -p "$out"

@@ -4,8 +4,7 @@
 #   validation/perf/gpu_compare_batch.sh build OUT BASE_SOURCE
 #     the lean CUDA builds of this tree (build-gpu, every target) and of BASE_SOURCE (its
 #     build-gpu: tumbler and explicit_liner_benchmark) side by side; then this tree's GPU tests
-#     (ctest -L gpu) and a wet coupled run killed and resumed on the device
-#     (validation/tools/resume_wet_mill.prm: the pulp on the deformable rubber);
+#     (ctest -L gpu; gpu_tests_batch.sh adds a wet run killed and resumed, and a profile);
 #   validation/perf/gpu_compare_batch.sh bench OUT BASE_SOURCE [REVOLUTIONS]
 #     explicit_liner_benchmark of both builds on CUDA (the pilot slice, 0.1 m, and the full
 #     length, 1.22 m), then coupled_benchmark.sh with both programs in turn, twice (rigid,
@@ -13,7 +12,11 @@
 #     "base" or "this" in OUT/liner_benchmark.jsonl and OUT/coupled_benchmark.jsonl; last
 #     compute-sanitizer memcheck on the liner's and the exchange's GPU tests.
 # BASE_SOURCE is a source tree of the build to compare with (git archive REV | tar -x -C DIR).
+# On a lent machine carry it into the build call only: carried again, it replaces its build.
 set -uo pipefail
+# Tests side by side, each with all cores' OpenMP threads: spinning waiters starve the others
+# (scripts/test.sh). Passive waiting took three GPU tests from over 240 s to 3 s each.
+export OMP_WAIT_POLICY=passive
 mode="${1:?build|bench}"
 out="${2:?OUT}"
 base="${3:?BASE_SOURCE}"
@@ -39,9 +42,6 @@ case "$mode" in
     (cd build-gpu && ctest -L gpu -j 4 --output-on-failure --timeout 240) > "$out/tests_gpu.log" 2>&1
     echo "gpu tests rc $? after $((SECONDS - start)) s"
     grep -E "tests passed|Failed|FAILED|\*\*\*|Passed|Skipped" "$out/tests_gpu.log" | tail -30
-    PYTHON=python3 timeout 180 validation/tools/resume_check.sh build-gpu/tumbler \
-      validation/tools/resume_wet_mill.prm "$out/resume_wet" 0.3 > "$out/resume_wet.log" 2>&1
-    echo "wet resume rc $? after $((SECONDS - start)) s"; tail -12 "$out/resume_wet.log"
     ;;
   bench)
     for build in base this; do

@@ -6,6 +6,9 @@
 #   validation/perf/gpu_coupled_batch.sh OUT [REVOLUTIONS]   (default 0.1 at full speed)
 # JSON lines go to OUT/coupled_benchmark.jsonl.
 set -uo pipefail
+# Tests side by side, each with all cores' OpenMP threads: spinning waiters starve the others
+# (scripts/test.sh). Passive waiting took three GPU tests from over 240 s to 3 s each.
+export OMP_WAIT_POLICY=passive
 out="${1:?OUT}"
 revolutions="${2:-0.1}"
 mkdir -p "$out"

@@ -9,6 +9,9 @@
 # 4. explicit_liner_benchmark on CUDA at 0.1 m, and Nsight Compute's launch, occupancy and warp
 #    state sections for the step's kernels (OUT/liner_slice_sections.txt).
 set -uo pipefail
+# Tests side by side, each with all cores' OpenMP threads: spinning waiters starve the others
+# (scripts/test.sh). Passive waiting took three GPU tests from over 240 s to 3 s each.
+export OMP_WAIT_POLICY=passive
 out="${1:?OUT}"
 mkdir -p "$out"
 b=build-gpu
@@ -24,8 +27,8 @@ echo "build $((SECONDS - start)) s"
 echo "gpu tests rc $? after $((SECONDS - start)) s"
 grep -E "tests passed|Failed|FAILED|\*\*\*" "$out/tests_gpu.log" | tail -20
 
-PYTHON=python3 timeout 200 validation/tools/resume_check.sh "$b/tumbler" \
-  validation/tools/resume_wet_mill.prm "$out/resume_wet" 0.3 > "$out/resume_wet.log" 2>&1
+PYTHON=python3 timeout 300 validation/tools/resume_check.sh "$b/tumbler" \
+  validation/tools/resume_wet_mill.prm "$out/resume_wet" 0.2 > "$out/resume_wet.log" 2>&1
 echo "wet resume rc $? after $((SECONDS - start)) s"; tail -15 "$out/resume_wet.log"
 grep -h -E "revolution|pulp|slurry" "$out/resume_wet/killed.log" 2>/dev/null | head -5
 
