@@ -74,6 +74,55 @@ TEST(ExplicitLiner, AnInvertedCellIsNamedAndTheStateKept) {
   }
 }
 
+/// A block whose far half is driven together along x fast enough to invert a cell within some
+/// tens of steps; its time step and the steps until the step() that throws.
+struct Crush {
+  std::uint64_t steps = 0;
+  double time = 0;
+  Vector3 where{0, 0, 0};
+  std::vector<double> u;
+};
+Crush crush_until_inverted(ExplicitLiner& liner, double dt) {
+  liner.set_time_step(dt);
+  const double rate = 1.0 / (12 * dt);  // du/dX would reach -1 in 12 steps without the rubber
+  liner.set_velocity([rate](const Vector3& X) {
+    return Vector3{X[0] > 0.05 ? -rate * (X[0] - 0.05) : 0.0, 0, 0};
+  });
+  Crush c;
+  for (int s = 0; s < 400; ++s) {
+    try {
+      liner.step();
+    } catch (const InvertedElementError& e) {
+      c.where = e.where();
+      c.steps = liner.step_count();
+      c.time = liner.time();
+      c.u = liner.displacements();
+      return c;
+    }
+  }
+  ADD_FAILURE() << "no InvertedElementError in 400 steps";
+  return c;
+}
+
+TEST(ExplicitLiner, AVerdictReadEveryFewStepsStopsAtTheStepThatInverted) {
+  // The host's verdict read at once, and every 16 steps as a device reads it: the same step, time,
+  // cell and state, the steps after the inversion having changed nothing.
+  const meshes::HexMesh mesh = block_mesh(0.1, 0.06, 0.05, 5, 4, 3, 0.0);
+  ExplicitLiner at_once(mesh, pilot_materials(), StructureOptions{});
+  ExplicitLiner deferred(mesh, pilot_materials(), StructureOptions{});
+  deferred.set_inversion_check_steps(16);
+  const double dt = 0.5 * at_once.critical_time_step();
+  const Crush a = crush_until_inverted(at_once, dt), b = crush_until_inverted(deferred, dt);
+  ASSERT_GT(a.steps, 16u);      // the inversion comes after the first read
+  EXPECT_NE(a.steps % 16, 0u);  // and between two reads
+  EXPECT_EQ(b.steps, a.steps);
+  EXPECT_EQ(b.time, a.time);
+  EXPECT_EQ(b.where[0], a.where[0]);
+  EXPECT_EQ(b.where[1], a.where[1]);
+  EXPECT_EQ(b.u, a.u);
+  EXPECT_THROW(deferred.set_inversion_check_steps(0), std::invalid_argument);
+}
+
 TEST(ExplicitLiner, BadInputIsNamed) {
   meshes::HexMesh empty;
   EXPECT_THROW(ExplicitLiner(empty, pilot_materials(), StructureOptions{}), std::invalid_argument);
@@ -124,6 +173,21 @@ TEST(ExplicitLinerGpu, ForcesAndHundredStepsAreTheCpus) {
     EXPECT_NEAR(a.kinetic + a.strain, b.kinetic + b.strain, 1e-10 * (a.kinetic + a.strain));
     EXPECT_NEAR(a.external_work, b.external_work, 1e-10 * std::abs(a.external_work) + 1e-15);
   }
+}
+
+TEST(ExplicitLinerGpu, AnInversionStopsTheDeviceAtTheCpusStepWithItsState) {
+  if (!explicit_liner_cuda_available())
+    GTEST_SKIP() << "no CUDA device";
+  const meshes::HexMesh mesh = block_mesh(0.1, 0.06, 0.05, 5, 4, 3, 0.0);
+  ExplicitLiner cpu(mesh, pilot_materials(), StructureOptions{}, execution::Backend::cpu);
+  ExplicitLiner gpu(mesh, pilot_materials(), StructureOptions{}, execution::Backend::cuda);
+  const double dt = 0.5 * cpu.critical_time_step();
+  const Crush a = crush_until_inverted(cpu, dt), b = crush_until_inverted(gpu, dt);
+  ASSERT_GT(a.steps, 0u);
+  EXPECT_EQ(b.steps, a.steps);
+  EXPECT_EQ(b.time, a.time);
+  EXPECT_EQ(b.where[0], a.where[0]);
+  expect_close(a.u, b.u, 1e-12, 1e-5, "gpu_displacement_at_inversion");
 }
 
 }  // namespace

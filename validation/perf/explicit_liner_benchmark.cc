@@ -5,9 +5,12 @@
 //
 //   explicit_liner_benchmark [--backend cpu|cuda] [--length 0.1] [--profile-size 0.015]
 //                            [--thickness-size 0.015] [--axial-size 0.0125] [--steps 200]
-//                            [--shell rigid|ring] [--profile-steps K] [--machine NAME]
+//                            [--shell rigid|ring] [--inversion-check-steps K]
+//                            [--profile-steps K] [--machine NAME]
 // --shell ring: the bolted face on the steel ring (Shell/Model = ring, its defaults); the steps'
 // line then gives the ring's part of a step (its host code and the copies to and from it).
+// --inversion-check-steps K: steps between two reads of the inverted-cell verdict
+// (ExplicitLiner::set_inversion_check_steps; the backend's default otherwise).
 // --profile-steps K: after the measurements, K more steps with the CUDA profiler's capture on
 // (for `ncu --profile-from-start off`: the capture sees whole steps and nothing else).
 
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
   execution::Backend backend = execution::Backend::cpu;
   std::string machine;
   bool ring = false;
+  unsigned check_steps = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], value = argv[i + 1];
     const double v = std::atof(argv[i + 1]);
@@ -62,11 +66,14 @@ int main(int argc, char** argv) {
       machine = value;
     else if (a == "--shell" && (value == "rigid" || value == "ring"))
       ring = value == "ring";
+    else if (a == "--inversion-check-steps" && v >= 1)
+      check_steps = unsigned(v);
     else {
       std::fprintf(stderr,
                    "explicit_liner_benchmark: bad option %s %s (--backend cpu|cuda, --length, "
                    "--profile-size, --thickness-size, --axial-size [m] > 0, --steps >= 1, "
-                   "--profile-steps >= 0, --shell rigid|ring, --machine NAME)\n",
+                   "--profile-steps >= 0, --shell rigid|ring, --inversion-check-steps >= 1, "
+                   "--machine NAME)\n",
                    a.c_str(), value.c_str());
       return 2;
     }
@@ -81,6 +88,8 @@ int main(int argc, char** argv) {
   structure::ExplicitLiner liner(
       mesh, {structure::mat007_rubber(1.5e6), structure::mat007_rubber(1.5e6), structure::steel()},
       o, backend);
+  if (check_steps > 0)
+    liner.set_inversion_check_steps(check_steps);
   const double dofs = double(liner.dof_count());
   const int threads = gpu ? 0 : omp_get_max_threads();
   auto report = [&](const char* what, double seconds, unsigned reps, double shell_seconds) {
@@ -90,10 +99,10 @@ int main(int argc, char** argv) {
         "\"backend\": \"%s\", \"measure\": \"%s\", \"shell\": \"%s\", \"cells\": %llu, "
         "\"dofs\": %.0f, \"length_m\": %g, \"threads\": %d, \"repetitions\": %u, "
         "\"seconds\": %.4f, \"seconds_per_step\": %.4e, \"dof_steps_per_s\": %.4e, "
-        "\"shell_seconds_per_step\": %.4e}\n",
+        "\"shell_seconds_per_step\": %.4e, \"inversion_check_steps\": %u}\n",
         benchmark::build_label(), machine.c_str(), gpu ? "cuda" : "cpu", what,
         ring ? "ring" : "rigid", static_cast<unsigned long long>(liner.cell_count()), dofs, c.z1,
-        threads, reps, seconds, seconds / reps, rate, shell_seconds / reps);
+        threads, reps, seconds, seconds / reps, rate, shell_seconds / reps, check_steps);
     std::fflush(stdout);
   };
   // A smooth deformation of a few millimetres, so the law works on a general F.

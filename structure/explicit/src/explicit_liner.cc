@@ -28,6 +28,14 @@ bool explicit_liner_cuda_available() {
 #endif
 }
 
+namespace {
+
+/// Steps a device runs between two reads of its inverted-cell count by default: an inversion
+/// stops a run this many steps late at most, with the state of the step before it.
+constexpr std::uint64_t kDeviceInversionCheckSteps = 64;
+
+}  // namespace
+
 struct ExplicitLiner::State {
   ExplicitLinerSetup setup;
   execution::Backend backend;
@@ -48,6 +56,18 @@ struct ExplicitLiner::State {
 
   // The ring shell: the bolted face's forces on it, and the work of its steel's body force and of
   // its modal damping, counted as the liner's (to t_n + dt/2; energies() takes the half step back).
+  // On a device a step does not wait for its inverted-cell count: the count stays there and is
+  // read every kInversionCheckSteps steps and before anything reads or sets the state; a step
+  // after an inversion leaves the state as it was. `checked` is the host's clock at the last
+  // read, from which check_inversion puts it back to the step that inverted.
+  struct Clock {
+    double t = 0, dt_previous = 0;
+    std::uint64_t steps = 0, steps_since_start = 0;
+    bool started = false;
+  } checked;
+  std::uint64_t unchecked_steps = 0;
+  std::uint64_t inversion_check_steps = 1;
+
   std::unique_ptr<RingShell> shell;
   std::vector<double> shell_forces;
   EnergyReport shell_work;
@@ -86,6 +106,9 @@ ExplicitLiner::ExplicitLiner(ExplicitLinerSetup setup, execution::Backend backen
   state_->backend = backend;
   state_->surface_forces.assign(3 * state_->setup.surface.vertex_count(), 0.0);
   core_ = make_core(state_->setup, backend);
+  // The host reads the verdict at once, where it costs nothing.
+  state_->inversion_check_steps =
+      backend == execution::Backend::cuda ? kDeviceInversionCheckSteps : 1;
   const ExplicitLinerSetup& st = state_->setup;
   if (!st.driven_node.empty()) {
     RingInterface ring;
@@ -159,6 +182,7 @@ double ExplicitLiner::contact_surface_mass_needed(double dt,
 double ExplicitLiner::scale_contact_surface_mass(double dt,
                                                  double contact_stiffness,
                                                  double contact_damping) {
+  check_inversion();
   State& s = *state_;
   if (s.started)
     throw std::logic_error("ExplicitLiner::scale_contact_surface_mass: only before the first step");
@@ -183,6 +207,7 @@ double ExplicitLiner::added_mass() const {
 }
 
 void ExplicitLiner::set_time_step(double dt, double contact_stiffness, double contact_damping) {
+  check_inversion();
   State& s = *state_;
   const double stable =
       s.setup.options.time_step_safety * critical_time_step(contact_stiffness, contact_damping);
@@ -281,13 +306,37 @@ double ExplicitLiner::shell_seconds() const {
   return state_->shell_seconds;
 }
 
+void ExplicitLiner::check_inversion() const {
+  State& s = *state_;
+  if (s.unchecked_steps == 0)
+    return;
+  const Core::Inversion inv = core_->take_inversion();
+  s.unchecked_steps = 0;
+  if (inv.found) {
+    // The steps after it changed nothing: the clock goes back to the step that inverted.
+    const State::Clock& c = s.checked;
+    const std::uint64_t done = inv.step - c.steps;
+    s.steps = inv.step;
+    s.t = inv.t;
+    s.steps_since_start = c.steps_since_start + done;
+    s.started = c.started || done > 0;
+    s.dt_previous = done > 0 ? s.dt : c.dt_previous;
+    ++s.revision;
+    raise_if_inverted(s.setup, inv.cell >= 0 ? inv.cell : 0, inv.q, inv.t, inv.step);
+  }
+}
+
 void ExplicitLiner::step() {
   State& s = *state_;
   if (!(s.dt > 0.0))
     throw std::logic_error("ExplicitLiner::step: set_time_step first");
-  int q = -1;
-  raise_if_inverted(s.setup, core_->internal_force(s.setup.options.rayleigh_beta, &q), q, s.t,
-                    s.steps);
+  if (s.unchecked_steps == 0)
+    s.checked = {s.t, s.dt_previous, s.steps, s.steps_since_start, s.started};
+  core_->step_force(s.setup.options.rayleigh_beta, s.steps, s.t);
+  ++s.unchecked_steps;
+  // With a shell at once: its step reads the forces, which must not be an inverted state's.
+  if (s.shell || s.unchecked_steps >= s.inversion_check_steps)
+    check_inversion();
   explicit_detail::StepTerms terms;
   for (int d = 0; d < 3; ++d)
     terms.frame.gravity[d] = s.frame_gravity[std::size_t(d)];
@@ -311,6 +360,13 @@ void ExplicitLiner::step() {
   ++s.revision;
 }
 
+void ExplicitLiner::set_inversion_check_steps(std::uint64_t steps) {
+  if (steps < 1)
+    throw std::invalid_argument("ExplicitLiner::set_inversion_check_steps: at least 1 step");
+  check_inversion();
+  state_->inversion_check_steps = steps;
+}
+
 std::uint64_t ExplicitLiner::state_revision() const {
   return state_->revision;
 }
@@ -319,17 +375,21 @@ const ContactSurface& ExplicitLiner::contact_surface() const {
   return state_->setup.surface;
 }
 std::vector<double> ExplicitLiner::surface_positions() const {
+  check_inversion();
   return core_->surface_values(true);
 }
 std::vector<double> ExplicitLiner::surface_velocities() const {
+  check_inversion();
   return core_->surface_values(false);
 }
 std::vector<double> ExplicitLiner::displacements() const {
+  check_inversion();
   std::vector<double> u;
   core_->download(Core::Field::u, u);
   return u;
 }
 std::vector<double> ExplicitLiner::velocities() const {
+  check_inversion();
   std::vector<double> v;
   core_->download(Core::Field::v, v);
   return v;
@@ -354,6 +414,7 @@ std::vector<double> nodal_field(const ExplicitLinerSetup& s,
 }  // namespace
 
 void ExplicitLiner::set_displacement(const std::function<Vector3(const Vector3&)>& field) {
+  check_inversion();
   State& s = *state_;
   core_->upload(Core::Field::u, nodal_field(s.setup, field));
   ++s.revision;
@@ -364,6 +425,7 @@ void ExplicitLiner::set_displacement(const std::function<Vector3(const Vector3&)
 }
 
 void ExplicitLiner::set_velocity(const std::function<Vector3(const Vector3&)>& field) {
+  check_inversion();
   State& s = *state_;
   const std::vector<double> v = nodal_field(s.setup, field);
   core_->upload(Core::Field::v, v);
@@ -374,6 +436,7 @@ void ExplicitLiner::set_velocity(const std::function<Vector3(const Vector3&)>& f
 }
 
 std::vector<double> ExplicitLiner::internal_force() const {
+  check_inversion();
   int q = -1;
   raise_if_inverted(state_->setup, core_->internal_force(0.0, &q), q, state_->t, state_->steps);
   std::vector<double> f;
@@ -382,6 +445,7 @@ std::vector<double> ExplicitLiner::internal_force() const {
 }
 
 void ExplicitLiner::evaluate_internal_force(unsigned repetitions) {
+  check_inversion();
   for (unsigned r = 0; r < repetitions; ++r) {
     int q = -1;
     raise_if_inverted(state_->setup, core_->internal_force(0.0, &q), q, state_->t, state_->steps);
@@ -420,6 +484,7 @@ double checked_strain_energy(const ExplicitLiner::Core& core,
 }  // namespace
 
 EnergyReport ExplicitLiner::energies() const {
+  check_inversion();
   const State& s = *state_;
   if (s.strain_reset_pending) {
     s.strain_reset_pending = false;
@@ -448,6 +513,7 @@ EnergyReport ExplicitLiner::energies() const {
 }
 
 ExplicitLinerState ExplicitLiner::save_state() const {
+  check_inversion();
   const State& s = *state_;
   ExplicitLinerState out;
   out.dt = s.dt;
@@ -477,6 +543,9 @@ ExplicitLinerState ExplicitLiner::save_state() const {
 }
 
 void ExplicitLiner::restore_state(const ExplicitLinerState& in) {
+  // A verdict not yet read belongs to the state this one replaces.
+  core_->take_inversion();
+  state_->unchecked_steps = 0;
   State& s = *state_;
   auto refuse = [](const std::string& what) {
     throw std::invalid_argument("ExplicitLiner::restore_state: " + what);
@@ -523,6 +592,7 @@ void ExplicitLiner::restore_state(const ExplicitLinerState& in) {
 }
 
 void ExplicitLiner::reset_work_counters() {
+  check_inversion();
   State& s = *state_;
   core_->set_work_counters(Core::WorkCounters{});
   s.shell_work = EnergyReport{};

@@ -323,7 +323,21 @@ class ExplicitLiner::Core {
   /// f_int(u) (+ beta K v) into f_int; returns -1 or the first cell (in mesh order) that inverts,
   /// and its Gauss point in *q.
   virtual long internal_force(double beta, int* q) = 0;
-  /// The nodes' update after internal_force, and the work counters' (count_step_work): on the
+  /// A step's internal force without waiting for its verdict: the count of inverted cells stays
+  /// in the backend's memory, with the step and time of the first one since take_inversion.
+  /// While a cell is inverted, f_int and the state are left as they are (the gather and
+  /// advance do nothing), so the state stays that of the step before.
+  virtual void step_force(double beta, std::uint64_t step, double t) = 0;
+  /// The first inversion step_force met since the last call (found false if none), and forgets it.
+  struct Inversion {
+    bool found = false;
+    std::uint64_t step = 0;
+    double t = 0;
+    long cell = -1;  ///< the first inverted cell in mesh order, at the state now
+    int q = -1;      ///< and its Gauss point
+  };
+  virtual Inversion take_inversion() = 0;
+  /// The nodes' update after step_force, and the work counters' (count_step_work): on the
   /// device the host does not wait for it.
   virtual void advance(const explicit_detail::StepTerms& terms) = 0;
   /// The work since the last reset, external, damping, body, internal [J], then the last step's
@@ -400,6 +414,8 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
       b->upload(zero);
     step_powers_.resize(2);
     set_work_counters(WorkCounters{});
+    inverted_count_.upload({execution::Sums<1>::zero()});
+    first_inversion_.upload({-1.0, 0.0});
   }
 
   void set_masses(const std::vector<double>& mass) override { mass_.upload(mass); }
@@ -438,36 +454,90 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return c;
   }
 
-  long internal_force(double beta, int* q) override {
+  /// The cells' forces into group_force_ and their verdicts into cell_bad_.
+  void cell_forces(double beta) {
     const explicit_detail::CellView<V> c = cell_view();
     const double* u = u_.data();
     const double* v = v_.data();
     double* force = reinterpret_cast<double*>(group_force_.data());
     int* bad = cell_bad_.data();
-    // The groups' forces, then the count of inverted cells over the cells' verdicts. (Counting
-    // inside the force pass with sums_of would split the few thousand groups into its fixed
-    // blocks of 1024, which two threads share unevenly: 14% slower on two cores.)
     Exec::for_each(groups_, [=] TUMBLER_LAMBDA(int g) {
       explicit_detail::group_force(c, u, v, beta, g, force, bad);
     });
-    const double inverted =
-        Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return bad[k] >= 0 ? 1.0 : 0.0; });
-    if (inverted > 0.0) {
-      std::vector<int> verdict;
-      cell_bad_.download(verdict);
-      for (std::size_t k = 0; k < verdict.size(); ++k)
-        if (verdict[k] >= 0) {
-          *q = verdict[k];
-          return long(k);
-        }
-    }
+  }
+  /// Each DoF's gather of its cells' forces into f_int, unless *halt (a count of inverted
+  /// cells) is positive.
+  void gather_forces(const execution::Sums<1>* halt) {
+    const double* force = reinterpret_cast<const double*>(group_force_.data());
     const std::uint32_t* start = share_start_.data();
     const std::uint32_t* share = share_.data();
     double* f = f_int_.data();
     Exec::for_each(3 * nodes_, [=] TUMBLER_LAMBDA(int k) {
+      if (halt && halt->v[0] > 0.0)
+        return;
       f[k] = explicit_detail::gathered_force(start, share, force, k);
     });
+  }
+  /// The first inverted cell in mesh order and its Gauss point, from the verdicts.
+  long first_inverted_cell(int* q) const {
+    std::vector<int> verdict;
+    cell_bad_.download(verdict);
+    for (std::size_t k = 0; k < verdict.size(); ++k)
+      if (verdict[k] >= 0) {
+        *q = verdict[k];
+        return long(k);
+      }
     return -1;
+  }
+
+  long internal_force(double beta, int* q) override {
+    // The groups' forces, then the count of inverted cells over the cells' verdicts. (Counting
+    // inside the force pass with sums_of would split the few thousand groups into its fixed
+    // blocks of 1024, which two threads share unevenly: 14% slower on two cores.)
+    cell_forces(beta);
+    const int* bad = cell_bad_.data();
+    const double inverted =
+        Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return bad[k] >= 0 ? 1.0 : 0.0; });
+    if (inverted > 0.0)
+      return first_inverted_cell(q);
+    gather_forces(nullptr);
+    return -1;
+  }
+
+  void step_force(double beta, std::uint64_t step, double t) override {
+    cell_forces(beta);
+    const int* bad = cell_bad_.data();
+    execution::Sums<1>* count = inverted_count_.data();
+    Exec::template sums_into<1>(
+        cells_, [=] TUMBLER_LAMBDA(int k) { return execution::Sums<1>{{bad[k] >= 0 ? 1.0 : 0.0}}; },
+        count);
+    double* first = first_inversion_.data();
+    const double at_step = double(step);
+    const auto record = [=] TUMBLER_LAMBDA(int) {
+      if (count->v[0] > 0.0 && first[0] < 0.0) {
+        first[0] = at_step;
+        first[1] = t;
+      }
+    };
+    if constexpr (Exec::on_device)
+      Exec::for_each(1, record);
+    else
+      record(0);
+    gather_forces(count);
+  }
+
+  Inversion take_inversion() override {
+    std::vector<double> first;
+    first_inversion_.download(first);
+    Inversion out;
+    if (first[0] < 0.0)
+      return out;
+    out.found = true;
+    out.step = std::uint64_t(first[0]);
+    out.t = first[1];
+    out.cell = first_inverted_cell(&out.q);
+    first_inversion_.upload({-1.0, 0.0});
+    return out;
   }
 
   explicit_detail::NodeView node_view() {
@@ -491,21 +561,34 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     // The update runs inside the sums (sums_into calls its function once per node), so the powers
     // are summed where they are made; the followers after every leader has moved. The sums and
     // the counters stay in the backend's memory: on the device the step never waits for the host.
+    // While a cell is inverted (step_force's count) nothing moves and no work is counted.
     const explicit_detail::NodeView n = node_view();
+    const execution::Sums<1>* halt = inverted_count_.data();
     explicit_detail::NodePowers* powers = step_powers_.data();
     Exec::template sums_into<4>(
-        nodes_, [=] TUMBLER_LAMBDA(int k) { return explicit_detail::node_update(n, terms, k); },
+        nodes_,
+        [=] TUMBLER_LAMBDA(int k) {
+          return halt->v[0] > 0.0 ? explicit_detail::NodePowers::zero()
+                                  : explicit_detail::node_update(n, terms, k);
+        },
         powers);
     Exec::template sums_into<4>(
-        nodes_, [=] TUMBLER_LAMBDA(int k) { return explicit_detail::follower_update(n, terms, k); },
+        nodes_,
+        [=] TUMBLER_LAMBDA(int k) {
+          return halt->v[0] > 0.0 ? explicit_detail::NodePowers::zero()
+                                  : explicit_detail::follower_update(n, terms, k);
+        },
         powers + 1);
     double* work = work_.data();
     const double h = terms.h;
+    const auto count = [=] TUMBLER_LAMBDA(int) {
+      if (!(halt->v[0] > 0.0))
+        explicit_detail::count_step_work(powers, h, work);
+    };
     if constexpr (Exec::on_device)
-      Exec::for_each(
-          1, [=] TUMBLER_LAMBDA(int) { explicit_detail::count_step_work(powers, h, work); });
+      Exec::for_each(1, count);
     else
-      explicit_detail::count_step_work(powers, h, work);
+      count(0);
   }
   WorkCounters work_counters() const override {
     std::vector<double> w;
@@ -617,6 +700,8 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   Buffer<double> X_, mass_, u_, v_, v_previous_, f_int_, f_ext_, surface_force_, driven_u_;
   Buffer<explicit_detail::NodePowers> step_powers_;  ///< the last step's, moved and followed
   Buffer<double> work_;                              ///< WorkCounters
+  Buffer<execution::Sums<1>> inverted_count_;        ///< the last step_force's inverted cells
+  Buffer<double> first_inversion_;  ///< its step and time since take_inversion, or -1
   /// Scratch of the const measures: each cell's strain energy, the surface values.
   mutable Buffer<double> cell_energy_, surface_out_, driven_out_;
   Buffer<std::int32_t> leader_, follower_, surface_node_, driven_, driven_node_;

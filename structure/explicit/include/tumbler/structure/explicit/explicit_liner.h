@@ -119,8 +119,15 @@ class ExplicitLiner {
   void surface_forces_written();
 
   /// One central-difference step: u^{n+1}, v^{n+1/2}, t += dt. Throws InvertedElementError (the
-  /// state stays at step n) when a cell inverts.
+  /// state stays at step n) when a cell inverts: at that step, or, where the verdict is read every
+  /// k steps (set_inversion_check_steps), up to k steps later or at the next read or change of the
+  /// state, whichever comes first, with the state, the time and the step count of step n (the
+  /// steps between changed nothing).
   void step();
+  /// How many steps run between two reads of the steps' inverted-cell verdicts: 1 on the CPU
+  /// (the verdict costs nothing there), 64 on a CUDA device, where a read would make every step
+  /// wait for the device; always 1 with a ring shell. At least 1.
+  void set_inversion_check_steps(std::uint64_t steps);
 
   // ---- State ----------------------------------------------------------------------------------
   const ContactSurface& contact_surface() const;
@@ -168,6 +175,8 @@ class ExplicitLiner {
 
  private:
   void step_shell(const explicit_detail::StepTerms& terms);
+  /// Reads the steps' inverted-cell verdicts not yet read; throws InvertedElementError for one.
+  void check_inversion() const;
 
   std::unique_ptr<State> state_;
   std::unique_ptr<Core> core_;
