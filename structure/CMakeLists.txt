@@ -47,7 +47,8 @@ if(TUMBLER_HAVE_CUDA)
   target_compile_options(tumbler_structure_explicit PRIVATE
     $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --expt-relaxed-constexpr -Xcompiler=-fopenmp>)
   # A cap on the registers of the liner's kernels (0: none). The cell force takes 255 registers a
-  # thread, which allows 8 warps an SM: a benchmark knob (validation/perf/gpu_liner_registers.sh).
+  # thread, 8 warps an SM; capped at 128 or 64 it spills and runs 1.2-2.6 times slower on an H200
+  # (validation/perf/gpu_liner_step_batch.sh), so none is the default.
   set(TUMBLER_LINER_CUDA_REGISTERS 0 CACHE STRING "-maxrregcount of the explicit liner's CUDA file (0: none)")
   if(TUMBLER_LINER_CUDA_REGISTERS GREATER 0)
     set_source_files_properties(explicit/src/cuda/explicit_liner_cuda.cu PROPERTIES COMPILE_OPTIONS

@@ -176,18 +176,29 @@ TEST(ExplicitLinerGpu, ForcesAndHundredStepsAreTheCpus) {
 }
 
 TEST(ExplicitLinerGpu, AnInversionStopsTheDeviceAtTheCpusStepWithItsState) {
+  // The device reading its verdict every 64 steps (its default) against reading it every step, and
+  // against the CPU: the same step, time and cell. Against the device read every step the state is
+  // the same bit for bit; against the CPU it is close only: at the brink of inverting the rubber's
+  // stiffness grows without bound, and the backends' round-off with it (1.2e-4 of the largest
+  // displacement on an H200, against 1e-12 in ForcesAndHundredStepsAreTheCpus).
   if (!explicit_liner_cuda_available())
     GTEST_SKIP() << "no CUDA device";
   const meshes::HexMesh mesh = block_mesh(0.1, 0.06, 0.05, 5, 4, 3, 0.0);
   ExplicitLiner cpu(mesh, pilot_materials(), StructureOptions{}, execution::Backend::cpu);
   ExplicitLiner gpu(mesh, pilot_materials(), StructureOptions{}, execution::Backend::cuda);
+  ExplicitLiner gpu_at_once(mesh, pilot_materials(), StructureOptions{}, execution::Backend::cuda);
+  gpu_at_once.set_inversion_check_steps(1);
   const double dt = 0.5 * cpu.critical_time_step();
-  const Crush a = crush_until_inverted(cpu, dt), b = crush_until_inverted(gpu, dt);
+  const Crush a = crush_until_inverted(cpu, dt), b = crush_until_inverted(gpu, dt),
+              c = crush_until_inverted(gpu_at_once, dt);
   ASSERT_GT(a.steps, 0u);
+  EXPECT_EQ(b.steps, c.steps);
+  EXPECT_EQ(b.time, c.time);
+  EXPECT_EQ(b.u, c.u);
   EXPECT_EQ(b.steps, a.steps);
   EXPECT_EQ(b.time, a.time);
   EXPECT_EQ(b.where[0], a.where[0]);
-  expect_close(a.u, b.u, 1e-12, 1e-5, "gpu_displacement_at_inversion");
+  expect_close(a.u, b.u, 1e-3, 1e-5, "gpu_displacement_at_inversion");
 }
 
 }  // namespace

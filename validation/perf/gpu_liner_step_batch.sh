@@ -6,7 +6,7 @@
 # 3. explicit_liner_benchmark on CUDA at 0.1 and 1.22 m, the verdict read every step and every 64
 #    (the default); then the liner's CUDA file rebuilt with its registers capped at 128 and at 64
 #    (TUMBLER_LINER_CUDA_REGISTERS), and back to none: JSON lines in OUT/liner_step.jsonl;
-# 4. charge_benchmark at N = 3400 (about the default slice's ball count) on the hex-surface wall,
+# 4. charge_benchmark at N = 16 121 (its smallest, the pilot slice) on the hex-surface wall,
 #    then Nsight Compute's kernel times over 20 of its steps (what a small charge's step is);
 # 5. the wet coupled run killed and resumed on the device (resume_wet_mill.prm), in the time left.
 set -uo pipefail
@@ -54,12 +54,12 @@ PY
 echo "liner benchmarks done after $SECONDS s"
 
 charge="$b/validation/perf/charge_benchmark"
-timeout 90 "$charge" --backend cuda --particles 3400 --steps 3000 --liner hex-surface \
+timeout 90 "$charge" --backend cuda --particles 16121 --steps 3000 --liner hex-surface \
   >> "$out/charge_small.jsonl" 2> "$out/charge_small.log"
 echo "charge benchmark rc $?"; cut -c1-700 "$out/charge_small.jsonl"
 timeout 120 ncu --profile-from-start off --metrics gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum,dram__throughput.avg.pct_of_peak_sustained_elapsed,sm__warps_active.avg.pct_of_peak_sustained_active,launch__registers_per_thread,launch__grid_size \
   --csv --print-units base --page raw --log-file "$out/ncu_charge_small.csv" \
-  "$charge" --backend cuda --particles 3400 --steps 200 --liner hex-surface --profile-steps 20 \
+  "$charge" --backend cuda --particles 16121 --steps 200 --liner hex-surface --profile-steps 20 \
   > /dev/null 2> "$out/ncu_charge_small.log"
 echo "ncu rc $? after $SECONDS s"
 python3 validation/perf/kernel_profile_table.py "$out/ncu_charge_small.csv" | tee "$out/charge_small_profile.txt"
