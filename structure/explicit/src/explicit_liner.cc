@@ -54,12 +54,10 @@ struct ExplicitLiner::State {
   mutable double strain_at_reset = 0.0;
   mutable bool strain_reset_pending = false;
 
-  // The ring shell: the bolted face's forces on it, and the work of its steel's body force and of
-  // its modal damping, counted as the liner's (to t_n + dt/2; energies() takes the half step back).
-  // On a device a step does not wait for its inverted-cell count: the count stays there and is
-  // read every kInversionCheckSteps steps and before anything reads or sets the state; a step
-  // after an inversion leaves the state as it was. `checked` is the host's clock at the last
-  // read, from which check_inversion puts it back to the step that inverted.
+  // A step where the verdict is not read at once (a device: inversion_check_steps) leaves its
+  // inverted-cell count in the backend, and a step after an inversion leaves the state as it
+  // was. `checked` is the clock when the unread steps began, from which check_inversion puts it
+  // back to the step that inverted.
   struct Clock {
     double t = 0, dt_previous = 0;
     std::uint64_t steps = 0, steps_since_start = 0;
@@ -68,6 +66,8 @@ struct ExplicitLiner::State {
   std::uint64_t unchecked_steps = 0;
   std::uint64_t inversion_check_steps = 1;
 
+  // The ring shell: the bolted face's forces on it, and the work of its steel's body force and of
+  // its modal damping, counted as the liner's (to t_n + dt/2; energies() takes the half step back).
   std::unique_ptr<RingShell> shell;
   std::vector<double> shell_forces;
   EnergyReport shell_work;
@@ -322,7 +322,9 @@ void ExplicitLiner::check_inversion() const {
     s.started = c.started || done > 0;
     s.dt_previous = done > 0 ? s.dt : c.dt_previous;
     ++s.revision;
-    raise_if_inverted(s.setup, inv.cell >= 0 ? inv.cell : 0, inv.q, inv.t, inv.step);
+    throw inverted_cell_error(
+        inv.cell >= 0 ? s.setup.cell_center[std::size_t(inv.cell)] : Vector3{0, 0, 0}, inv.q, inv.t,
+        inv.step);
   }
 }
 
