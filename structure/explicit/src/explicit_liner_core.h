@@ -4,8 +4,8 @@
 /// cuda_execution.cuh), written once. A cell group holds `lanes` cells of one material, evaluated
 /// together in the scalar type V: detail::Lanes on the CPU (the SIMD lanes), double on the GPU (a
 /// thread per cell). The per-cell, per-DoF and per-node laws are the TUMBLER_HD functions below;
-/// the loops are Exec::for_each, sum_of and sums_of, so the sums have one order on every thread
-/// count.
+/// the loops are Exec::for_each, sum_of, sums_of and sums_into, so the sums have one order on
+/// every thread count.
 
 #include <algorithm>
 #include <array>
@@ -345,7 +345,7 @@ class ExplicitLiner::Core {
   using WorkCounters = std::array<double, 8>;
   virtual WorkCounters work_counters() const = 0;
   virtual void set_work_counters(const WorkCounters& counters) = 0;
-  /// After internal_force: the driven nodes' forces (driven_node_force, 2 per driven node).
+  /// After step_force: the driven nodes' forces (driven_node_force, 2 per driven node).
   virtual void driven_forces(const explicit_detail::StepTerms& terms, std::vector<double>& out) = 0;
   /// The driven nodes' displacements at the coming step's end (3 each), which advance moves them to.
   virtual void set_driven_displacements(const std::vector<double>& u) = 0;
