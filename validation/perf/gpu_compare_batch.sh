@@ -4,7 +4,7 @@
 #   validation/perf/gpu_compare_batch.sh build OUT BASE_SOURCE
 #     the lean CUDA builds of this tree (build-gpu, every target) and of BASE_SOURCE (its
 #     build-gpu: tumbler and explicit_liner_benchmark) side by side; then this tree's GPU tests
-#     (ctest -L gpu; gpu_tests_batch.sh adds a wet run killed and resumed, and a profile);
+#     (ctest -L gpu; gpu_liner_step_batch.sh adds a wet run killed and resumed);
 #   validation/perf/gpu_compare_batch.sh bench OUT BASE_SOURCE [REVOLUTIONS]
 #     explicit_liner_benchmark of both builds on CUDA (the pilot slice, 0.1 m, and the full
 #     length, 1.22 m), then coupled_benchmark.sh with both programs in turn, twice (rigid,

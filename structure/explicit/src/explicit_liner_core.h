@@ -490,15 +490,20 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return -1;
   }
 
-  long internal_force(double beta, int* q) override {
-    // The groups' forces, then the count of inverted cells over the cells' verdicts. (Counting
-    // inside the force pass with sums_of would split the few thousand groups into its fixed
-    // blocks of 1024, which two threads share unevenly: 14% slower on two cores.)
-    cell_forces(beta);
+  /// The count of inverted cells over the verdicts into inverted_count_, in sums_of's order.
+  /// (Counting inside the force pass would split the few thousand groups into sums_of's fixed
+  /// blocks of 1024, which two threads share unevenly: 14% slower on two cores.)
+  void count_inverted_cells() {
     const int* bad = cell_bad_.data();
-    const double inverted =
-        Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return bad[k] >= 0 ? 1.0 : 0.0; });
-    if (inverted > 0.0)
+    Exec::template sums_into<1>(
+        cells_, [=] TUMBLER_LAMBDA(int k) { return execution::Sums<1>{{bad[k] >= 0 ? 1.0 : 0.0}}; },
+        inverted_count_.data());
+  }
+
+  long internal_force(double beta, int* q) override {
+    cell_forces(beta);
+    count_inverted_cells();
+    if (Exec::read(inverted_count_.data()).v[0] > 0.0)
       return first_inverted_cell(q);
     gather_forces(nullptr);
     return -1;
@@ -506,23 +511,16 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
 
   void step_force(double beta, std::uint64_t step, double t) override {
     cell_forces(beta);
-    const int* bad = cell_bad_.data();
-    execution::Sums<1>* count = inverted_count_.data();
-    Exec::template sums_into<1>(
-        cells_, [=] TUMBLER_LAMBDA(int k) { return execution::Sums<1>{{bad[k] >= 0 ? 1.0 : 0.0}}; },
-        count);
+    count_inverted_cells();
+    const execution::Sums<1>* count = inverted_count_.data();
     double* first = first_inversion_.data();
     const double at_step = double(step);
-    const auto record = [=] TUMBLER_LAMBDA(int) {
+    Exec::run_once([=] TUMBLER_LAMBDA(int) {
       if (count->v[0] > 0.0 && first[0] < 0.0) {
         first[0] = at_step;
         first[1] = t;
       }
-    };
-    if constexpr (Exec::on_device)
-      Exec::for_each(1, record);
-    else
-      record(0);
+    });
     gather_forces(count);
   }
 
@@ -581,14 +579,10 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
         powers + 1);
     double* work = work_.data();
     const double h = terms.h;
-    const auto count = [=] TUMBLER_LAMBDA(int) {
+    Exec::run_once([=] TUMBLER_LAMBDA(int) {
       if (!(halt->v[0] > 0.0))
         explicit_detail::count_step_work(powers, h, work);
-    };
-    if constexpr (Exec::on_device)
-      Exec::for_each(1, count);
-    else
-      count(0);
+    });
   }
   WorkCounters work_counters() const override {
     std::vector<double> w;

@@ -74,6 +74,13 @@ struct CpuExecution {
     return s;
   }
 
+  /// f(0) once where the buffers are (here on the host; on the GPU a one-thread kernel, queued
+  /// after the work before it): an update of a few values in a Buffer without a copy.
+  template <class F>
+  static void run_once(F f) {
+    f(0);
+  }
+
   /// sums_of's sums written to *out (an element of a Buffer: host memory here, device memory on
   /// the GPU, where the host does not wait for them).
   template <int K, class F>

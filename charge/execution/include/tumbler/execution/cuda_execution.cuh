@@ -102,13 +102,6 @@ inline auto thrust_policy() {
   return thrust::cuda::par(temporary_storage());
 }
 
-struct AddOp {
-  template <class T>
-  TUMBLER_HD_INLINE T operator()(const T& a, const T& b) const {
-    return a + b;
-  }
-};
-
 template <class F>
 __global__ void for_each_kernel(int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -128,6 +121,12 @@ struct CudaExecution {
       return;
     for_each_kernel<<<(n + block - 1) / block, block>>>(n, f);
     TUMBLER_CUDA_CHECK(cudaGetLastError());
+  }
+
+  /// f(0) in a one-thread kernel, queued after the work before it (see CpuExecution::run_once).
+  template <class F>
+  static void run_once(F f) {
+    for_each(1, f);
   }
 
   template <class F>
@@ -156,18 +155,18 @@ struct CudaExecution {
   template <int K, class F>
   static void sums_into(int n, F f, Sums<K>* out) {
     if (n <= 0) {
-      for_each(1, [=] __device__(int) { *out = Sums<K>::zero(); });
+      run_once([=] __device__(int) { *out = Sums<K>::zero(); });
       return;
     }
     const thrust::transform_iterator<F, thrust::counting_iterator<int>, Sums<K>> items(
         thrust::counting_iterator<int>(0), f);
     std::size_t bytes = 0;
-    TUMBLER_CUDA_CHECK(
-        cub::DeviceReduce::Reduce(nullptr, bytes, items, out, n, AddOp{}, Sums<K>::zero()));
+    TUMBLER_CUDA_CHECK(cub::DeviceReduce::Reduce(nullptr, bytes, items, out, n,
+                                                 thrust::plus<Sums<K>>(), Sums<K>::zero()));
     CudaTemporaryStorage& storage = temporary_storage();
     char* scratch = storage.allocate(std::ptrdiff_t(bytes));
-    const cudaError_t launched =
-        cub::DeviceReduce::Reduce(scratch, bytes, items, out, n, AddOp{}, Sums<K>::zero());
+    const cudaError_t launched = cub::DeviceReduce::Reduce(
+        scratch, bytes, items, out, n, thrust::plus<Sums<K>>(), Sums<K>::zero());
     storage.deallocate(scratch, bytes);  // the stream orders its next use after this reduction
     TUMBLER_CUDA_CHECK(launched);
   }
