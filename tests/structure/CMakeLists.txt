@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(test_structure_material
   test_material.cc
   test_explicit_stability.cc
+  test_hex_point_kernel.cc
 )
 target_link_libraries(test_structure_material PRIVATE tumbler_structure_material GTest::gtest_main)
 gtest_discover_tests(test_structure_material PROPERTIES LABELS unit)

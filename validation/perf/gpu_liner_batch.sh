@@ -8,7 +8,8 @@
 #    full-length pilot mill (1.22 m), JSON lines to OUT/explicit_liner_benchmark.jsonl;
 # 4. Nsight Compute over 20 full-length steps: each part's share of the step, DRAM bandwidth,
 #    occupancy (OUT/liner_profile.txt);
-# 5. compute-sanitizer memcheck on the GPU test (last: the slowest and least likely to fail).
+# 5. one step's kernels in Nsight Compute's sections (stalls, local memory, occupancy);
+# 6. compute-sanitizer memcheck on the GPU test (last: the slowest and least likely to fail).
 set -uo pipefail
 out="${1:?OUT}"
 mkdir -p "$out"
@@ -44,6 +45,16 @@ timeout 300 ncu --profile-from-start off --metrics "$metrics" --csv --print-unit
   >> "$out/explicit_liner_benchmark_under_ncu.jsonl" 2> "$out/ncu_liner.log"
 echo "ncu rc $?"
 python3 validation/perf/kernel_profile_table.py "$out/ncu_liner.csv" | tee "$out/liner_profile.txt"
+
+# One step's kernels in Nsight Compute's sections: where the cell force's warps stall, its local
+# memory (spilled registers) and its occupancy limit.
+timeout 200 ncu --profile-from-start off --section LaunchStats --section Occupancy \
+  --section WarpStateStats --section MemoryWorkloadAnalysis --section ComputeWorkloadAnalysis \
+  "$bench" --backend cuda --length 1.22 --steps 5 --profile-steps 1 \
+  > "$out/ncu_liner_sections.txt" 2> "$out/ncu_liner_sections.log"
+echo "ncu sections rc $?"
+grep -E "^  [a-zA-Z_].*\(|Registers Per|Local|Stall|Achieved Occupancy|Theoretical Occupancy|Block Limit|Duration|Memory Throughput|DRAM Throughput|Warp Cycles Per Issued" \
+  "$out/ncu_liner_sections.txt" | cut -c1-160 | head -120
 
 timeout 200 compute-sanitizer --tool memcheck --error-exitcode 3 "$test" --gtest_filter='*Gpu*' \
   > "$out/liner_sanitizer_memcheck.log" 2>&1

@@ -135,6 +135,23 @@ TUMBLER_HD_INLINE void group_force(const CellView<V>& c,
     cell_bad[c.cells[std::size_t(g) * L + l]] = lane_force(c, u, v, beta, g, l, force);
 }
 
+/// The cells' force pass of a backend: each group's forces into `force` and each cell's verdict
+/// into cell_bad (group_force), a group per call of Exec::for_each. A backend may specialize it
+/// (the CUDA backend takes a thread per Gauss point: cell_forces_by_gauss_points.cuh).
+template <class Exec, class V>
+struct CellForcePass {
+  static void run(const CellView<V>& c,
+                  int groups,
+                  const double* u,
+                  const double* v,
+                  double beta,
+                  double* force,
+                  int* cell_bad) {
+    Exec::for_each(groups,
+                   [=] TUMBLER_LAMBDA(int g) { group_force(c, u, v, beta, g, force, cell_bad); });
+  }
+};
+
 /// DoF k's internal force: its cells' shares in cell order.
 TUMBLER_HD_INLINE double gathered_force(const std::uint32_t* share_start,
                                         const std::uint32_t* share,
@@ -460,10 +477,7 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     const double* u = u_.data();
     const double* v = v_.data();
     double* force = reinterpret_cast<double*>(group_force_.data());
-    int* bad = cell_bad_.data();
-    Exec::for_each(groups_, [=] TUMBLER_LAMBDA(int g) {
-      explicit_detail::group_force(c, u, v, beta, g, force, bad);
-    });
+    explicit_detail::CellForcePass<Exec, V>::run(c, groups_, u, v, beta, force, cell_bad_.data());
   }
   /// Each DoF's gather of its cells' forces into f_int, unless *halt (a count of inverted
   /// cells) is positive.

@@ -1,7 +1,9 @@
 /// @file explicit_liner_cuda.cu
-/// The explicit liner's CUDA backend: the core over kernel launches, a thread per cell.
+/// The explicit liner's CUDA backend: the core over kernel launches, a thread per Gauss point in
+/// the cells' force pass (cell_forces_by_gauss_points.cuh), a thread per DoF or node elsewhere.
 
 #include "../explicit_liner_core.h"
+#include "cell_forces_by_gauss_points.cuh"
 #include "tumbler/execution/cuda_execution.cuh"
 
 namespace tumbler::structure {

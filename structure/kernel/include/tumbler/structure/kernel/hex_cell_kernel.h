@@ -208,6 +208,35 @@ TUMBLER_HD inline void reference_gradients_at_gauss_points(const T* ue, Mat3T<T>
     }
 }
 
+/// The 1D weights of a Gauss point's coordinate bit on the two nodes of a direction: the node on
+/// the point's side (bit equal) weighs kGaussHigh, the other kGaussLow.
+TUMBLER_HD inline void gauss_weights(int bit, double* w0, double* w1) {
+  *w0 = bit ? kGaussLow : kGaussHigh;
+  *w1 = bit ? kGaussHigh : kGaussLow;
+}
+
+/// reference_gradients_at_gauss_points at Gauss point q alone, with the same arithmetic (so the
+/// same bits): the device's way, a thread per Gauss point.
+template <class T>
+TUMBLER_HD inline Mat3T<T> reference_gradient_at_gauss_point(const T* ue, int q) {
+  Mat3T<T> H;
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < 3; ++k) {
+      const int j = other_direction(k, 0), l = other_direction(k, 1);
+      double wj0, wj1, wl0, wl1;
+      gauss_weights((q >> j) & 1, &wj0, &wj1);
+      gauss_weights((q >> l) & 1, &wl0, &wl1);
+      T E[2];
+      for (int bl = 0; bl < 2; ++bl) {
+        const int a0 = bl << l, a1 = (1 << j) | (bl << l);
+        E[bl] = wj0 * (ue[3 * (a0 | (1 << k)) + c] - ue[3 * a0 + c]) +
+                wj1 * (ue[3 * (a1 | (1 << k)) + c] - ue[3 * a1 + c]);
+      }
+      H.m[3 * c + k] = wl0 * E[0] + wl1 * E[1];
+    }
+  return H;
+}
+
 /// The transpose of reference_gradients_at_gauss_points: fe[3 a + c] += sum_q sum_k
 /// Q[q].m[3 c + k] dN_a/dxi_k(xi_q), for any Q (here w_q P_q Jinv_q^T, the stress's virtual work
 /// on the shape gradients).
@@ -238,19 +267,62 @@ TUMBLER_HD inline void add_reference_gradient_work(const Mat3T<T>* Q, T* fe) {
     }
 }
 
+/// add_reference_gradient_work's sum into fe[3 a + c] alone (node a, component c), with the same
+/// arithmetic (so the same bits), from the 8 points' Q: a thread per node.
+template <class T>
+TUMBLER_HD inline T reference_gradient_work_at_node(const Mat3T<T>* Q, int a, int c) {
+  T f(0.0);
+  for (int k = 0; k < 3; ++k) {
+    const int j = other_direction(k, 0), l = other_direction(k, 1);
+    double wj0, wj1, wl0, wl1;
+    gauss_weights((a >> j) & 1, &wj0, &wj1);
+    gauss_weights((a >> l) & 1, &wl0, &wl1);
+    T S[2];
+    for (int ql = 0; ql < 2; ++ql) {
+      const int q0 = ql << l, q1 = (1 << j) | (ql << l);
+      S[ql] = wj0 * (Q[q0].m[3 * c + k] + Q[q0 | (1 << k)].m[3 * c + k]) +
+              wj1 * (Q[q1].m[3 * c + k] + Q[q1 | (1 << k)].m[3 * c + k]);
+    }
+    const T to = wl0 * S[0] + wl1 * S[1];
+    if ((a >> k) & 1)
+      f += to;
+    else
+      f -= to;
+  }
+  return f;
+}
+
+/// F_q = I + H_q Jinv_q at one Gauss point, from its reference gradient H_q and its inverse
+/// Jacobian g = Jinv + 9 q.
+template <class T, class R>
+TUMBLER_HD inline Mat3T<T> deformation_gradient_at(const Mat3T<T>& H, const R* g) {
+  Mat3T<T> F;
+  for (int c = 0; c < 3; ++c)
+    for (int d = 0; d < 3; ++d)
+      F.m[3 * c + d] = (c == d ? T(1.0) : T(0.0)) + H.m[3 * c] * g[d] + H.m[3 * c + 1] * g[3 + d] +
+                       H.m[3 * c + 2] * g[6 + d];
+  return F;
+}
+
 /// Deformation gradients F_q = I + H_q Jinv_q at the 8 Gauss points. R, the type of the reference
 /// geometry (Jinv, jxw), is double, or Lanes for a group of cells.
 template <class T, class R>
 TUMBLER_HD inline void deformation_gradients(const R* Jinv, const T* ue, Mat3T<T>* F) {
   Mat3T<T> H[kQuadPoints];
   reference_gradients_at_gauss_points(ue, H);
-  for (int q = 0; q < kQuadPoints; ++q) {
-    const R* g = Jinv + 9 * q;
-    for (int c = 0; c < 3; ++c)
-      for (int d = 0; d < 3; ++d)
-        F[q].m[3 * c + d] = (c == d ? T(1.0) : T(0.0)) + H[q].m[3 * c] * g[d] +
-                            H[q].m[3 * c + 1] * g[3 + d] + H[q].m[3 * c + 2] * g[6 + d];
-  }
+  for (int q = 0; q < kQuadPoints; ++q)
+    F[q] = deformation_gradient_at(H[q], Jinv + 9 * q);
+}
+
+/// Q_q = w_q P_q Jinv_q^T at one Gauss point (g = Jinv + 9 q, w = jxw[q]).
+template <class T, class R>
+TUMBLER_HD inline Mat3T<T> stress_work_at(const R* g, const R& w, const Mat3T<T>& P) {
+  Mat3T<T> Q;
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < 3; ++k)
+      Q.m[3 * c + k] = w * (P.m[3 * c] * g[3 * k] + P.m[3 * c + 1] * g[3 * k + 1] +
+                            P.m[3 * c + 2] * g[3 * k + 2]);
+  return Q;
 }
 
 /// fe += sum_q w_q P_q : grad N (overwrites nothing else): Q_q = w_q P_q Jinv_q^T, then the
@@ -258,13 +330,8 @@ TUMBLER_HD inline void deformation_gradients(const R* Jinv, const T* ue, Mat3T<T
 template <class T, class R>
 TUMBLER_HD inline void add_stress_work(const R* Jinv, const R* jxw, const Mat3T<T>* P, T* fe) {
   Mat3T<T> Q[kQuadPoints];
-  for (int q = 0; q < kQuadPoints; ++q) {
-    const R* g = Jinv + 9 * q;
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 3; ++k)
-        Q[q].m[3 * c + k] = jxw[q] * (P[q].m[3 * c] * g[3 * k] + P[q].m[3 * c + 1] * g[3 * k + 1] +
-                                      P[q].m[3 * c + 2] * g[3 * k + 2]);
-  }
+  for (int q = 0; q < kQuadPoints; ++q)
+    Q[q] = stress_work_at(Jinv + 9 * q, jxw[q], P[q]);
   add_reference_gradient_work(Q, fe);
 }
 
@@ -298,6 +365,38 @@ TUMBLER_HD inline int cell_volume_change(const Mat3T<T>* F, const R* jxw, T* J, 
   return -1;
 }
 
+/// Mean dilatation at one Gauss point, given the cell's Jbar and the law's volumetric factor
+/// there: cof = cof F_q, Peff = a_q Pbar_q - (s_q / J_q) cof F_q (the cell's pressure term still to
+/// add, add_dilatation_pressure); returns s_q = (Pbar_q : Fbar_q) / 3.
+template <class T>
+TUMBLER_HD inline T dilated_point_stress(const MaterialConstants& mat,
+                                         const Mat3T<T>& F,
+                                         const T& J,
+                                         const T& Jbar,
+                                         const VolumetricFactor<T>& volumetric,
+                                         Mat3T<T>* cof,
+                                         Mat3T<T>* Peff) {
+  const T a = ratio_cube_root(Jbar / J);
+  const Mat3T<T> Fbar = a * F;
+  *cof = cofactor(F);  // J F^-T
+  Mat3T<T> Pbar;
+  first_piola_from(mat, Fbar, (a * a) * *cof, volumetric, &Pbar);  // cof(a F) = a^2 cof F
+  const T s = double_contraction(Pbar, Fbar) * (1.0 / 3.0);
+  const T s_over_J = s / J;
+  for (int k = 0; k < 9; ++k)
+    Peff->m[k] = a * Pbar.m[k] - s_over_J * cof->m[k];
+  return s;
+}
+
+/// Peff_q += k_vol cof F_q with k_vol = S / (Jbar V0), S = sum_q w_q s_q: the cell's pressure.
+template <class T>
+TUMBLER_HD inline void add_dilatation_pressure(const T& k_vol,
+                                               const Mat3T<T>& cof,
+                                               Mat3T<T>* Peff) {
+  for (int k = 0; k < 9; ++k)
+    Peff->m[k] += k_vol * cof.m[k];
+}
+
 /// The stresses P_eff,q that do work on grad N at the Gauss points, from the deformation gradients
 /// F_q and weights jxw_q of one cell. Returns -1, or the first Gauss point where a Jacobian is not
 /// positive. Shared by the cell loop and the matrix-free operator.
@@ -324,22 +423,11 @@ TUMBLER_HD inline int effective_stress(const MaterialConstants& mat,
   // det Fbar_q = Jbar at every point: the law's J-dependent factor is taken once per cell.
   const VolumetricFactor<T> volumetric = volumetric_factor(mat, Jbar);
   T S(0.0);
-  for (int q = 0; q < kQuadPoints; ++q) {
-    const T a = ratio_cube_root(Jbar / J[q]);
-    const Mat3T<T> Fbar = a * F[q];
-    cof[q] = cofactor(F[q]);  // J F^-T
-    Mat3T<T> Pbar;
-    first_piola_from(mat, Fbar, (a * a) * cof[q], volumetric, &Pbar);  // cof(a F) = a^2 cof F
-    const T s = double_contraction(Pbar, Fbar) * (1.0 / 3.0);
-    const T s_over_J = s / J[q];
-    for (int k = 0; k < 9; ++k)
-      Peff[q].m[k] = a * Pbar.m[k] - s_over_J * cof[q].m[k];
-    S += jxw[q] * s;
-  }
+  for (int q = 0; q < kQuadPoints; ++q)
+    S += jxw[q] * dilated_point_stress(mat, F[q], J[q], Jbar, volumetric, &cof[q], &Peff[q]);
   const T k_vol = S / (Jbar * V0);
   for (int q = 0; q < kQuadPoints; ++q)
-    for (int k = 0; k < 9; ++k)
-      Peff[q].m[k] += k_vol * cof[q].m[k];
+    add_dilatation_pressure(k_vol, cof[q], &Peff[q]);
   return -1;
 }
 
