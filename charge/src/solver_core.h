@@ -9,6 +9,7 @@
 /// views (never `this`), and every member that defines one is public.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -53,6 +54,24 @@ struct ParticleBuffers {
                         shell_position_at_build.data(),
                         wall_torque.data(),
                         n};
+  }
+};
+
+/// The wall corners' impulses onto their vertices: vertex v sums corners items[start[v]] ..
+/// items[start[v + 1] - 1] (grouped by vertex, each vertex's in entry order) into j[v] and zeroes
+/// them. Here a thread per vertex, the sum in entry order; a backend may specialize it (the CUDA
+/// backend takes a warp per vertex: corner_flush_by_warps.cuh).
+template <class Exec>
+struct CornerFlush {
+  static void run(int vertices, const int* start, const int* items, Vec3* impulse, Vec3* j) {
+    Exec::for_each(vertices, [=] TUMBLER_LAMBDA(int v) {
+      Vec3 sum{0, 0, 0};
+      for (int k = start[v]; k < start[v + 1]; ++k) {
+        sum += impulse[items[k]];
+        impulse[items[k]] = Vec3{0, 0, 0};
+      }
+      j[v] += sum;
+    });
   }
 };
 
@@ -552,6 +571,13 @@ class SolverCore final : public ChargeSolver {
   /// Uniform bins over the triangles' bounding box (shell frame) as the walls are now; a triangle
   /// is listed in every bin its bounding box overlaps.
   void build_wall_bins() {
+    const auto started = std::chrono::steady_clock::now();
+    build_wall_bins_on_host();
+    ++stats_.wall_bin_builds;
+    stats_.wall_bin_build_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  }
+  void build_wall_bins_on_host() {
     TriangleWallView& w = walls_;
     std::vector<Vec3> x;
     vertex_.download(x);
@@ -845,18 +871,8 @@ class SolverCore final : public ChargeSolver {
   /// Adds the corner impulses onto their vertices, each vertex's in entry order, and zeroes them
   /// (every corner belongs to one vertex, so each vertex clears its own).
   void flush_corner_impulses() {
-    Vec3* impulse = corner_impulse_.data();
-    const int* items = vertex_corner_.data();
-    const int* start = vertex_corner_start_.data();
-    Vec3* j = vertex_impulse_.data();
-    Exec::for_each(wall_vertex_count_, [=] TUMBLER_LAMBDA(int v) {
-      Vec3 sum{0, 0, 0};
-      for (int k = start[v]; k < start[v + 1]; ++k) {
-        sum += impulse[items[k]];
-        impulse[items[k]] = Vec3{0, 0, 0};
-      }
-      j[v] += sum;
-    });
+    CornerFlush<Exec>::run(wall_vertex_count_, vertex_corner_start_.data(), vertex_corner_.data(),
+                           corner_impulse_.data(), vertex_impulse_.data());
   }
 
   /// One list in compressed rows: each slot's entries found (Exec::build_rows: once on the CPU,

@@ -51,11 +51,8 @@ void butterfly_sum(T* x) {
 
 /// cell_forces_by_gauss_points.cuh's sequence on the host, point by point; returns the verdict.
 template <class T>
-int force_by_gauss_points(const MaterialConstants& mat,
-                          bool mean_dilatation,
-                          const TestCell& c,
-                          const T* ue,
-                          T* fe) {
+int force_by_gauss_points(
+    const MaterialConstants& mat, bool mean_dilatation, const TestCell& c, const T* ue, T* fe) {
   Mat3T<T> F[kQuadPoints], P[kQuadPoints], cof[kQuadPoints], Q[kQuadPoints];
   T J[kQuadPoints], wJ[kQuadPoints], s[kQuadPoints];
   double w[kQuadPoints];
@@ -74,8 +71,8 @@ int force_by_gauss_points(const MaterialConstants& mat,
       if (!(J[q] > 0.0) && verdict < 0)
         verdict = q;
       const T Jbar = wJ[q] * (1.0 / w[q]);
-      s[q] = T(c.jxw[q]) * detail::dilated_point_stress(mat, F[q], J[q], Jbar,
-                                                        volumetric_factor(mat, Jbar), &cof[q], &P[q]);
+      s[q] = T(c.jxw[q]) * detail::dilated_point_stress(
+                               mat, F[q], J[q], Jbar, volumetric_factor(mat, Jbar), &cof[q], &P[q]);
     }
     butterfly_sum(s);
     for (int q = 0; q < kQuadPoints; ++q) {
@@ -122,10 +119,12 @@ TEST(HexPointKernel, PointByPointIsTheCellsForceToRoundOff) {
       for (double strain : {0.01, 0.1}) {
         const MaterialConstants mat = make_constants(law);
         const TestCell c = distorted_cell(strain);
-        const std::string what = std::string(to_string(law.model)) + (mean_dilatation ? " mean dilatation" : "") +
-                                 " strain " + std::to_string(strain);
+        const std::string what = std::string(to_string(law.model)) +
+                                 (mean_dilatation ? " mean dilatation" : "") + " strain " +
+                                 std::to_string(strain);
         double f_cell[kCellDofs], f_points[kCellDofs], scale = 0;
-        ASSERT_EQ(detail::cell_elastic_force(mat, mean_dilatation, c.Jinv, c.jxw, c.ue, f_cell), -1);
+        ASSERT_EQ(detail::cell_elastic_force(mat, mean_dilatation, c.Jinv, c.jxw, c.ue, f_cell),
+                  -1);
         ASSERT_EQ(force_by_gauss_points(mat, mean_dilatation, c, c.ue, f_points), -1) << what;
         for (double f : f_cell)
           scale = std::max(scale, std::abs(f));

@@ -1,8 +1,10 @@
 /// @file cuda_backend.cu
-/// The CUDA backend: the solver core over kernel launches.
+/// The CUDA backend: the solver core over kernel launches (the wall corners' flush a warp per
+/// vertex: corner_flush_by_warps.cuh).
 
 #include <cuda_profiler_api.h>
 
+#include "corner_flush_by_warps.cuh"
 #include "solver_core.h"
 #include "tumbler/execution/cuda_execution.cuh"
 

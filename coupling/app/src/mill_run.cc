@@ -792,6 +792,10 @@ void MillRun::write_results(RunSummary& s, double seconds, bool stopped) {
   result.set_attribute("/performance", "wall_seconds", seconds);
   result.set_attribute("/performance", "steady_wall_seconds",
                        steady_ ? seconds_since(steady_wall_start_) : 0.0);
+  const charge::ChargeStatistics counts = solver_->statistics();
+  result.set_attribute("/performance", "list_builds", double(counts.list_builds));
+  result.set_attribute("/performance", "wall_bin_builds", double(counts.wall_bin_builds));
+  result.set_attribute("/performance", "wall_bin_build_seconds", counts.wall_bin_build_seconds);
   io::write_energy_ledger(result, *ledger_);
   if (slurry_)
     io::write_slurry(result, *slurry_);

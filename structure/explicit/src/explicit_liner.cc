@@ -390,6 +390,12 @@ std::vector<double> ExplicitLiner::displacements() const {
   core_->download(Core::Field::u, u);
   return u;
 }
+std::vector<ExplicitLiner::CellStressValues> ExplicitLiner::cell_stresses() const {
+  check_inversion();
+  std::vector<CellStressValues> values;
+  core_->cell_stresses(values);
+  return values;
+}
 std::vector<double> ExplicitLiner::velocities() const {
   check_inversion();
   std::vector<double> v;

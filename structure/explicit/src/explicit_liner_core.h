@@ -375,6 +375,8 @@ class ExplicitLiner::Core {
   virtual double strain_energy(double back, long* inverted_cell) const = 0;
   /// (1/2) sum m v_n^2 with v_n = v (mode 0), v_previous (1) or their mean (2) [J].
   virtual double kinetic_energy(int mode) const = 0;
+  /// Every cell's stress at u, in mesh cell order, copied to the host (NaN for an inverted cell).
+  virtual void cell_stresses(std::vector<ExplicitLiner::CellStressValues>& out) const = 0;
 };
 
 /// The backend over execution policy Exec, cell groups in V.
@@ -402,6 +404,7 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     group_force_.resize(std::size_t(groups_) * explicit_detail::kCellDofs);
     cell_bad_.upload(std::vector<int>(s.cell_count, -1));
     cell_energy_.resize(s.cell_count);
+    cell_stress_.resize(s.cell_count);
     for (int m = 0; m < 3; ++m)
       materials_[m] = s.materials[std::size_t(m)];
     mean_dilatation_ = s.mean_dilatation;
@@ -678,6 +681,33 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return sum;
   }
 
+  void cell_stresses(std::vector<ExplicitLiner::CellStressValues>& out) const override {
+    const explicit_detail::CellView<V> c = cell_view();
+    const double* u = u_.data();
+    const std::uint32_t* slot_cells = group_cells_.data();
+    ExplicitLiner::CellStressValues* values = cell_stress_.data();
+    // Every lane of every group, its real cells only (a padding repeat is skipped).
+    Exec::for_each(groups_ * kLanes, [=] TUMBLER_LAMBDA(int at) {
+      const int g = at / kLanes, l = at % kLanes;
+      if (l >= c.size[g])
+        return;
+      double Jinv[explicit_detail::kInverseJacobianPerCell], jxw[explicit_detail::kQuadPoints],
+          ue[explicit_detail::kCellDofs];
+      explicit_detail::lane_geometry(c, g, l, Jinv, jxw);
+      const std::uint32_t* idx = c.dofs + std::size_t(g) * explicit_detail::kCellDofs * kLanes;
+      for (int i = 0; i < explicit_detail::kCellDofs; ++i)
+        ue[i] = u[idx[i * kLanes + l]];
+      detail::CellStress s;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      values[slot_cells[at]] =
+          detail::cell_stress(c.materials[c.material[g]], c.mean_dilatation, Jinv, jxw, ue, &s)
+              ? ExplicitLiner::CellStressValues{s.von_mises, s.pressure, s.energy_density, s.energy,
+                                                s.smallest_volume_ratio}
+              : ExplicitLiner::CellStressValues{nan, nan, nan, nan, nan};
+    });
+    cell_stress_.download(out);
+  }
+
   double kinetic_energy(int mode) const override {
     const double* v = v_.data();
     const double* vp = v_previous_.data();
@@ -712,6 +742,7 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   Buffer<double> first_inversion_;  ///< its step and time since take_inversion, or -1
   /// Scratch of the const measures: each cell's strain energy, the surface values.
   mutable Buffer<double> cell_energy_, surface_out_, driven_out_;
+  mutable Buffer<ExplicitLiner::CellStressValues> cell_stress_;
   Buffer<std::int32_t> leader_, follower_, surface_node_, driven_, driven_node_;
 };
 

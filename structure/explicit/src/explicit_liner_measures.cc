@@ -63,34 +63,19 @@ void ExplicitLinerMeasures::gather(std::size_t c, double* ue) const {
   }
 }
 
-const std::vector<ExplicitLinerMeasures::CellValues>& ExplicitLinerMeasures::cell_stresses() const {
+const std::vector<ExplicitLiner::CellStressValues>& ExplicitLinerMeasures::cell_stresses() const {
   if (stresses_revision_ == liner_.state_revision())
     return stresses_;
-  const long n = long(setup_.cell_count);
-  stresses_.resize(setup_.cell_count);
-  u();  // the copy, before the threads read it
-  long inverted = n;
-#pragma omp parallel for schedule(static) reduction(min : inverted)
-  for (long c = 0; c < n; ++c) {
-    const std::size_t k = std::size_t(c);
-    double ue[kCellDofs];
-    gather(k, ue);
-    detail::CellStress cs;
-    if (detail::cell_stress(setup_.materials[setup_.cell_material[k]], setup_.mean_dilatation,
-                            &setup_.cell_inverse_jacobians[k * kInverseJacobians],
-                            &setup_.cell_jxw[k * kQuadPoints], ue, &cs))
-      stresses_[k] = {cs.von_mises, cs.pressure, cs.energy_density, cs.energy,
-                      cs.smallest_volume_ratio};
-    else
-      inverted = std::min(inverted, c);
-  }
-  if (inverted < n) {
-    const Vector3& at = setup_.cell_center[std::size_t(inverted)];
-    std::ostringstream msg;
-    msg << "liner: the cell centred at " << point_text(at)
-        << " m is inverted (det F <= 0 at a Gauss point) at t = " << liner_.time() << " s";
-    throw InvertedElementError(msg.str(), at);
-  }
+  // Evaluated where the state lives: on a device only the values cross, not u.
+  stresses_ = liner_.cell_stresses();
+  for (std::size_t c = 0; c < stresses_.size(); ++c)
+    if (std::isnan(stresses_[c].von_mises)) {
+      const Vector3& at = setup_.cell_center[c];
+      std::ostringstream msg;
+      msg << "liner: the cell centred at " << point_text(at)
+          << " m is inverted (det F <= 0 at a Gauss point) at t = " << liner_.time() << " s";
+      throw InvertedElementError(msg.str(), at);
+    }
   stresses_revision_ = liner_.state_revision();
   return stresses_;
 }
@@ -216,7 +201,7 @@ PointProbeReading ExplicitLinerMeasures::read_point_probe(unsigned index) const 
 }
 
 StressSummary ExplicitLinerMeasures::stress_summary() const {
-  const std::vector<CellValues>& cells = cell_stresses();
+  const std::vector<ExplicitLiner::CellStressValues>& cells = cell_stresses();
   StressSummary s;
   double best = -1.0;
   s.smallest_volume_ratio = 2.0;
@@ -238,7 +223,7 @@ StressSummary ExplicitLinerMeasures::stress_summary() const {
 }
 
 void ExplicitLinerMeasures::update_stress_maxima() {
-  const std::vector<CellValues>& cells = cell_stresses();
+  const std::vector<ExplicitLiner::CellStressValues>& cells = cell_stresses();
   for (std::size_t c = 0; c < cells.size(); ++c) {
     cell_max_von_mises_[c] = std::max(cell_max_von_mises_[c], cells[c].von_mises);
     cell_max_abs_pressure_[c] = std::max(cell_max_abs_pressure_[c], std::abs(cells[c].pressure));

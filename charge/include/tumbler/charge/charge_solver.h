@@ -169,6 +169,10 @@ struct ChargeStatistics {
   std::int64_t list_builds = 0;
   std::int64_t particle_list_entries = 0;  ///< pairs within reach (each pair one entry)
   std::int64_t wall_list_entries = 0;
+  /// The walls' triangle bins rebuilt (on the host) since the start of this process's run, and
+  /// the wall time they took [s]: a deforming wall's cost beyond its lists.
+  std::int64_t wall_bin_builds = 0;
+  double wall_bin_build_seconds = 0;
 };
 
 /// Contacts now (after the last force computation): particle pairs that touch (2 x

@@ -76,16 +76,17 @@ __global__ void __launch_bounds__(8 * kPointCellsPerBlock)
                                 double beta,
                                 double* __restrict__ force,
                                 int* __restrict__ cell_bad) {
-  // Raw storage: a __shared__ array of a type with a constructor cannot be declared.
-  __shared__ alignas(16) unsigned char
-      shared[kPointCellsPerBlock * (kCellDofs + kQuadPoints * 9) * sizeof(T)];
+  // Raw storage in doubles (T is double or a pair of them): a __shared__ array of a type with a
+  // constructor cannot be declared.
+  constexpr int kDoublesPerT = int(sizeof(T) / sizeof(double));
+  __shared__ double shared[kPointCellsPerBlock * (kCellDofs + kQuadPoints * 9) * kDoublesPerT];
   const int slot = threadIdx.x >> 3, q = threadIdx.x & 7;
   const int g = blockIdx.x * kPointCellsPerBlock + slot;
   const bool real = g < cells;
   T* ue = reinterpret_cast<T*>(shared) + slot * kCellDofs;
-  Mat3T<T>* Q = reinterpret_cast<Mat3T<T>*>(reinterpret_cast<T*>(shared) +
-                                            kPointCellsPerBlock * kCellDofs) +
-                slot * kQuadPoints;
+  Mat3T<T>* Q =
+      reinterpret_cast<Mat3T<T>*>(reinterpret_cast<T*>(shared) + kPointCellsPerBlock * kCellDofs) +
+      slot * kQuadPoints;
 
   // Node q's displacements (and velocities for the Rayleigh pass); point q's geometry.
   double g_q[9], w_q = 0.0;

@@ -143,6 +143,16 @@ class ExplicitLiner {
   void set_displacement(const std::function<Vector3(const Vector3&)>& u);
   void set_velocity(const std::function<Vector3(const Vector3&)>& v);
 
+  /// A cell's stress at the state now (hex_cell_kernel.h's cell_stress): cell averages of the
+  /// Cauchy von Mises stress and the pressure [Pa], the strain energy density [J/m^3] and the
+  /// cell's strain energy [J], and its smallest Gauss-point volume ratio det F.
+  struct CellStressValues {
+    double von_mises, pressure, energy_density, energy, smallest_volume_ratio;
+  };
+  /// Every cell's stress, in mesh cell order, evaluated where the state lives (on the device for
+  /// CUDA: only the values come back); a cell inverted at this state has NaN values.
+  std::vector<CellStressValues> cell_stresses() const;
+
   /// f_int(u), 3 per mesh vertex [N] (for tests and benchmarks).
   std::vector<double> internal_force() const;
   /// Evaluates the internal force `repetitions` times (the step's hot part); for benchmarks.

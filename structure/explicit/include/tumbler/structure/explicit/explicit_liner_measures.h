@@ -10,11 +10,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "tumbler/structure/explicit/explicit_liner.h"
 #include "tumbler/structure/liner_measures.h"
 
 namespace tumbler::structure {
 
-class ExplicitLiner;
 struct ExplicitLinerSetup;
 
 class ExplicitLinerMeasures final : public LinerMeasures {
@@ -47,9 +47,6 @@ class ExplicitLinerMeasures final : public LinerMeasures {
     LifterSensorDefinition definition;
     LifterSensorNodes nodes;
   };
-  struct CellValues {
-    double von_mises, pressure, energy_density, energy, smallest_volume_ratio;
-  };
   struct Probe {
     Vector3 direction{};
     std::uint32_t cell = 0;
@@ -61,9 +58,9 @@ class ExplicitLinerMeasures final : public LinerMeasures {
   const std::vector<double>& u() const;
   /// The cell's nodal displacements (24).
   void gather(std::size_t cell, double* ue) const;
-  /// Every cell's stress at the current state, in cell order (computed once per state); throws
-  /// InvertedElementError naming the first inverted cell.
-  const std::vector<CellValues>& cell_stresses() const;
+  /// Every cell's stress at the current state, in cell order (computed once per state, in the
+  /// liner's backend); throws InvertedElementError naming the first inverted cell.
+  const std::vector<ExplicitLiner::CellStressValues>& cell_stresses() const;
 
   const ExplicitLiner& liner_;
   const ExplicitLinerSetup& setup_;
@@ -72,7 +69,7 @@ class ExplicitLinerMeasures final : public LinerMeasures {
   std::vector<double> cell_max_von_mises_, cell_max_abs_pressure_;
   mutable std::vector<double> u_;
   mutable std::uint64_t u_revision_ = ~std::uint64_t(0);
-  mutable std::vector<CellValues> stresses_;
+  mutable std::vector<ExplicitLiner::CellStressValues> stresses_;
   mutable std::uint64_t stresses_revision_ = ~std::uint64_t(0);
 };
 
