@@ -161,6 +161,22 @@ TEST(ExplicitLinerGpu, ForcesAndHundredStepsAreTheCpus) {
       l->set_surface_forces(test_surface_forces(l->contact_surface()));
     }
     expect_close(cpu.internal_force(), gpu.internal_force(), 1e-12, 1.0, "gpu_internal_force");
+    // The cells' stresses, evaluated on the device for the sensors' stress summary.
+    const std::vector<ExplicitLiner::CellStressValues> sc = cpu.cell_stresses(),
+                                                       sg = gpu.cell_stresses();
+    ASSERT_EQ(sc.size(), sg.size());
+    using Field = double ExplicitLiner::CellStressValues::*;
+    for (const Field f :
+         {&ExplicitLiner::CellStressValues::von_mises, &ExplicitLiner::CellStressValues::pressure,
+          &ExplicitLiner::CellStressValues::energy,
+          &ExplicitLiner::CellStressValues::smallest_volume_ratio}) {
+      std::vector<double> a, b;
+      for (std::size_t c = 0; c < sc.size(); ++c) {
+        a.push_back(sc[c].*f);
+        b.push_back(sg[c].*f);
+      }
+      expect_close(a, b, 1e-12, 0.0, "gpu_cell_stresses");
+    }
     const double dt = 0.8 * cpu.critical_time_step();
     cpu.set_time_step(dt);
     gpu.set_time_step(dt);

@@ -45,7 +45,7 @@ struct CornerFlush<execution::CudaExecution> {
     constexpr int block = 128;  // four vertices a block
     const long long threads = 32LL * vertices;
     flush_corners_by_warps<<<int((threads + block - 1) / block), block>>>(vertices, start, items,
-                                                                         impulse, j);
+                                                                          impulse, j);
     TUMBLER_CUDA_CHECK(cudaGetLastError());
   }
 };
