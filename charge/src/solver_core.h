@@ -115,6 +115,7 @@ class SolverCore final : public ChargeSolver {
     set_angle(0.0);
     step_.shell_omega = 0;
     flag_.upload(std::vector<int>{0});
+    wall_bins_flag_.upload(std::vector<int>{0});
     overflow_.upload(std::vector<int>{0});
     rebuild_lists();
     compute_forces();
@@ -268,22 +269,26 @@ class SolverCore final : public ChargeSolver {
   // lists. The bins (built on the host, they only serve list builds) pad every triangle by
   // bin_margin_, so they too last until the wall has moved that far.
   void wall_vertices_written() override {
-    // One pass, one number back: the count of vertices beyond the bins' margin plus (n + 1) times
-    // the count beyond half the skin, both exact in a double. (sqrt is monotonic and correctly
-    // rounded, so a vertex-wise test is the test of the largest shift.)
+    // The verdicts stay in the backend's memory, nothing comes back: a vertex beyond half the
+    // skin raises the slots' moved flag (the step reads it anyway), one beyond the bins' margin
+    // the bins' flag (read at the next list build). (sqrt is monotonic and correctly rounded, so
+    // a vertex-wise test is the test of the largest shift.)
     const Vec3* x = vertex_.data();
     const Vec3* at_bins = vertex_at_bins_.data();
     const Vec3* at_build = vertex_at_build_.data();
     const double bins_margin = bin_margin_, lists_margin = 0.5 * setup_.skin;
-    const double n = wall_vertex_count_;
-    const double counts = Exec::sum_of(wall_vertex_count_, [=] TUMBLER_LAMBDA(int i) {
-      return (shift(x[i], at_bins[i]) > bins_margin ? 1.0 : 0.0) +
-             (shift(x[i], at_build[i]) > lists_margin ? n + 1.0 : 0.0);
+    int* lists_flag = flag_.data();
+    int* bins_flag = wall_bins_flag_.data();
+    Exec::for_each(wall_vertex_count_, [=] TUMBLER_LAMBDA(int i) {
+      if (shift(x[i], at_bins[i]) > bins_margin)
+        *bins_flag = 1;
+      if (shift(x[i], at_build[i]) > lists_margin)
+        *lists_flag = 1;
     });
-    if (counts >= n + 1.0)
-      lists_stale_ = true;
-    if (std::fmod(counts, n + 1.0) > 0.0)
-      wall_bins_stale_ = true;
+  }
+  /// Whether the bins are stale: flagged on the host, or by wall_vertices_written.
+  bool wall_bins_stale() const {
+    return wall_bins_stale_ || Exec::read(wall_bins_flag_.data()) != 0;
   }
 
   /// How far a wall vertex moved from `then` to `now` [m].
@@ -331,7 +336,7 @@ class SolverCore final : public ChargeSolver {
     st.steps_since_torque = steps_since_torque_;
     st.moved_half_skin = Exec::read(flag_.data());
     st.walls_moved_half_skin = lists_stale_;
-    st.wall_bins_stale = wall_bins_stale_;
+    st.wall_bins_stale = wall_bins_stale();
     p_.position.download(st.position);
     p_.velocity.download(st.velocity);
     p_.spin.download(st.spin);
@@ -407,6 +412,7 @@ class SolverCore final : public ChargeSolver {
     walls_.vertex_velocity = vertex_velocity_.data();
     vertex_at_build_.upload(st.wall_vertex_at_build);
     wall_bins_stale_ = st.wall_bins_stale;
+    Exec::write(wall_bins_flag_.data(), 0);
     restore_list(particle_list_, st.particle_list);
     restore_list(wall_list_, st.wall_list);
     // What the lists imply (the partners' index, the corners' vertices), then the sums so far.
@@ -791,9 +797,10 @@ class SolverCore final : public ChargeSolver {
     // The corner impulses belong to the entries of the lists about to be replaced.
     if (setup_.record_vertex_impulse && !first)
       flush_corner_impulses();
-    if (wall_bins_stale_) {
+    if (wall_bins_stale()) {
       build_wall_bins();
       wall_bins_stale_ = false;
+      Exec::write(wall_bins_flag_.data(), 0);
     }
     copy_wall_vertices_to(vertex_at_build_);
     int* keys = keys_.data();
@@ -960,8 +967,9 @@ class SolverCore final : public ChargeSolver {
   /// partner (PairReactionView).
   Buffer<Vec3> pair_force_, pair_torque_;
   Buffer<int> incoming_, incoming_key_, incoming_start_;
-  Buffer<int> flag_;      ///< raised when a slot moved half the skin since the lists were built
-  Buffer<int> overflow_;  ///< raised when a wall list would overflow
+  Buffer<int> flag_;  ///< raised when a slot or a wall vertex moved half the skin since the lists
+  Buffer<int> wall_bins_flag_;  ///< raised when a wall vertex moved beyond bin_margin_
+  Buffer<int> overflow_;        ///< raised when a wall list would overflow
   int cell_count_ = 0;
   CellGridView grid_{};
   // walls
