@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Where a coupled run's step goes on one GPU, in one call: the lean CUDA build's tumbler (build-gpu,
-# incremental), then coupled_benchmark.sh's deformable run under Nsight Compute, which times
-# COUNT kernels after skipping SKIP launches (by default a window of about 8 steps in the spin-up),
-# and the same run without the profiler for its wall time per step:
+# Where a coupled run's step goes on one GPU, in one call: the lean CUDA build (build-gpu, every
+# target, incremental) and its GPU tests, then coupled_benchmark.sh's deformable run under Nsight
+# Compute, which times COUNT kernels after skipping SKIP launches (by default 400 kernels, about 20
+# steps, from about the 17 000th step of the full length's 22 000 at about 19 launches a step), and
+# the rigid and deformable runs without the profiler for the wall time per step:
 #   validation/perf/gpu_coupled_profile_batch.sh OUT [LENGTH] [SKIP] [COUNT]
 # LENGTH is slice (default) or full (coupled_benchmark.sh). The table (kernel_profile_table.py
 # --kernels) goes to OUT/profile.txt; its GPU time per step against the wall time per step tells
@@ -11,7 +12,7 @@ set -uo pipefail
 export OMP_WAIT_POLICY=passive
 out="${1:?OUT}"
 length="${2:-slice}"
-skip="${3:-500000}"
+skip="${3:-320000}"
 count="${4:-400}"
 mkdir -p "$out"
 b=build-gpu
@@ -23,9 +24,11 @@ fi
 {
   nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
   cmake -S . -B "$b" -DTUMBLER_LEAN=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 &&
-    cmake --build "$b" -j "$(nproc)" --target tumbler
+    cmake --build "$b" -j "$(nproc)"
 } > "$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
 echo "built after $SECONDS s"
+(cd "$b" && ctest -L gpu -j 4 --output-on-failure --timeout 240) > "$out/tests_gpu.log" 2>&1
+echo "gpu tests rc $? after $SECONDS s"; grep -E "tests passed|\*\*\*Failed|Failure" "$out/tests_gpu.log" | head
 metrics=gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum
 metrics+=,dram__throughput.avg.pct_of_peak_sustained_elapsed
 metrics+=,sm__warps_active.avg.pct_of_peak_sustained_active,launch__registers_per_thread

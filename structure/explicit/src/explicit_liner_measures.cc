@@ -104,28 +104,40 @@ LifterSensorReading ExplicitLinerMeasures::read_lifter_sensor(unsigned index) co
     r.base_displacement[d] = uu[3 * s.nodes.base_vertex + d];
     r.deflection += (r.tip_displacement[d] - r.base_displacement[d]) * s.definition.tangential[d];
   }
-  // The force the inside cells put on the section nodes: minus their internal forces there.
-  double force[3] = {0, 0, 0};
-  for (std::uint32_t c : s.nodes.inside_cells) {
-    double ue[kCellDofs], fe[kCellDofs];
+  // The force the inside cells put on the section nodes: minus their internal forces there. The
+  // cells' forces side by side (a full-length lifter has hundreds behind its section), then
+  // summed in cell order, so the reading is the same on any thread count.
+  u();  // the copy, before the threads read it
+  const std::vector<std::uint32_t>& cells = s.nodes.inside_cells;
+  const long n = long(cells.size());
+  std::vector<double> fe(cells.size() * kCellDofs);
+  long inverted = n;
+#pragma omp parallel for schedule(static) reduction(min : inverted)
+  for (long k = 0; k < n; ++k) {
+    const std::uint32_t c = cells[std::size_t(k)];
+    double ue[kCellDofs];
     gather(c, ue);
-    const int bad = detail::cell_damped_force(
-        setup_.materials[setup_.cell_material[c]], setup_.mean_dilatation,
-        &setup_.cell_inverse_jacobians[std::size_t(c) * kInverseJacobians],
-        &setup_.cell_jxw[std::size_t(c) * kQuadPoints], ue, nullptr, 0.0, fe);
-    if (bad >= 0) {
-      const Vector3& at = setup_.cell_center[c];
-      throw InvertedElementError("liner: the cell centred at " + point_text(at) +
-                                     " m, behind lifter sensor " +
-                                     std::to_string(s.definition.lifter) + ", is inverted",
-                                 at);
-    }
+    if (detail::cell_damped_force(
+            setup_.materials[setup_.cell_material[c]], setup_.mean_dilatation,
+            &setup_.cell_inverse_jacobians[std::size_t(c) * kInverseJacobians],
+            &setup_.cell_jxw[std::size_t(c) * kQuadPoints], ue, nullptr, 0.0,
+            &fe[std::size_t(k) * kCellDofs]) >= 0)
+      inverted = std::min(inverted, k);
+  }
+  if (inverted < n) {
+    const Vector3& at = setup_.cell_center[cells[std::size_t(inverted)]];
+    throw InvertedElementError("liner: the cell centred at " + point_text(at) +
+                                   " m, behind lifter sensor " +
+                                   std::to_string(s.definition.lifter) + ", is inverted",
+                               at);
+  }
+  double force[3] = {0, 0, 0};
+  for (std::size_t k = 0; k < cells.size(); ++k)
     for (int a = 0; a < kNodes; ++a)
       if (std::binary_search(s.nodes.section_vertices.begin(), s.nodes.section_vertices.end(),
-                             setup_.cell_nodes[std::size_t(c) * kNodes + std::size_t(a)]))
+                             setup_.cell_nodes[std::size_t(cells[k]) * kNodes + std::size_t(a)]))
         for (int d = 0; d < 3; ++d)
-          force[d] -= fe[3 * a + d];
-  }
+          force[d] -= fe[k * kCellDofs + std::size_t(3 * a + d)];
   set_section_force(s.definition, s.nodes, force, r);
   return r;
 }
