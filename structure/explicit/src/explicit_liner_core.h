@@ -403,7 +403,6 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     share_.upload(g.share);
     group_force_.resize(std::size_t(groups_) * explicit_detail::kCellDofs);
     cell_bad_.upload(std::vector<int>(s.cell_count, -1));
-    cell_energy_.resize(s.cell_count);
     cell_stress_.resize(s.cell_count);
     for (int m = 0; m < 3; ++m)
       materials_[m] = s.materials[std::size_t(m)];
@@ -645,45 +644,12 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
     return host;
   }
 
-  double strain_energy(double back, long* inverted_cell) const override {
+  /// Every cell's stress at u - back v into cell_stress_, in mesh cell order (NaN for a cell
+  /// inverted there).
+  void stress_pass(double back) const {
     const explicit_detail::CellView<V> c = cell_view();
     const double* u = u_.data();
     const double* v = v_.data();
-    const std::uint32_t* slot_cells = group_cells_.data();
-    double* energy = cell_energy_.data();
-    // Every lane of every group, its real cells only (a padding repeat is skipped).
-    Exec::for_each(groups_ * kLanes, [=] TUMBLER_LAMBDA(int at) {
-      const int g = at / kLanes, l = at % kLanes;
-      if (l >= c.size[g])
-        return;
-      double Jinv[explicit_detail::kInverseJacobianPerCell], jxw[explicit_detail::kQuadPoints],
-          ue[explicit_detail::kCellDofs];
-      explicit_detail::lane_geometry(c, g, l, Jinv, jxw);
-      const std::uint32_t* idx = c.dofs + std::size_t(g) * explicit_detail::kCellDofs * kLanes;
-      for (int i = 0; i < explicit_detail::kCellDofs; ++i)
-        ue[i] = u[idx[i * kLanes + l]] - back * v[idx[i * kLanes + l]];
-      detail::CellStress stress;
-      energy[slot_cells[at]] =
-          detail::cell_stress(c.materials[c.material[g]], c.mean_dilatation, Jinv, jxw, ue, &stress)
-              ? stress.energy
-              : std::numeric_limits<double>::quiet_NaN();
-    });
-    const double sum = Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return energy[k]; });
-    if (!std::isfinite(sum)) {
-      std::vector<double> each;
-      cell_energy_.download(each);
-      for (std::size_t k = 0; k < each.size(); ++k)
-        if (!std::isfinite(each[k])) {
-          *inverted_cell = long(k);
-          break;
-        }
-    }
-    return sum;
-  }
-
-  void cell_stresses(std::vector<ExplicitLiner::CellStressValues>& out) const override {
-    const explicit_detail::CellView<V> c = cell_view();
-    const double* u = u_.data();
     const std::uint32_t* slot_cells = group_cells_.data();
     ExplicitLiner::CellStressValues* values = cell_stress_.data();
     // Every lane of every group, its real cells only (a padding repeat is skipped).
@@ -696,7 +662,7 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
       explicit_detail::lane_geometry(c, g, l, Jinv, jxw);
       const std::uint32_t* idx = c.dofs + std::size_t(g) * explicit_detail::kCellDofs * kLanes;
       for (int i = 0; i < explicit_detail::kCellDofs; ++i)
-        ue[i] = u[idx[i * kLanes + l]];
+        ue[i] = u[idx[i * kLanes + l]] - back * v[idx[i * kLanes + l]];
       detail::CellStress s;
       const double nan = std::numeric_limits<double>::quiet_NaN();
       values[slot_cells[at]] =
@@ -705,6 +671,26 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
                                                 s.smallest_volume_ratio}
               : ExplicitLiner::CellStressValues{nan, nan, nan, nan, nan};
     });
+  }
+
+  double strain_energy(double back, long* inverted_cell) const override {
+    stress_pass(back);
+    const ExplicitLiner::CellStressValues* values = cell_stress_.data();
+    const double sum = Exec::sum_of(cells_, [=] TUMBLER_LAMBDA(int k) { return values[k].energy; });
+    if (!std::isfinite(sum)) {
+      std::vector<ExplicitLiner::CellStressValues> each;
+      cell_stress_.download(each);
+      for (std::size_t k = 0; k < each.size(); ++k)
+        if (!std::isfinite(each[k].energy)) {
+          *inverted_cell = long(k);
+          break;
+        }
+    }
+    return sum;
+  }
+
+  void cell_stresses(std::vector<ExplicitLiner::CellStressValues>& out) const override {
+    stress_pass(0.0);
     cell_stress_.download(out);
   }
 
@@ -740,8 +726,8 @@ class ExplicitLinerCore final : public ExplicitLiner::Core {
   Buffer<double> work_;                              ///< WorkCounters
   Buffer<execution::Sums<1>> inverted_count_;        ///< the last step_force's inverted cells
   Buffer<double> first_inversion_;  ///< its step and time since take_inversion, or -1
-  /// Scratch of the const measures: each cell's strain energy, the surface values.
-  mutable Buffer<double> cell_energy_, surface_out_, driven_out_;
+  /// Scratch of the const measures: each cell's stress, the surface values.
+  mutable Buffer<double> surface_out_, driven_out_;
   mutable Buffer<ExplicitLiner::CellStressValues> cell_stress_;
   Buffer<std::int32_t> leader_, follower_, surface_node_, driven_, driven_node_;
 };

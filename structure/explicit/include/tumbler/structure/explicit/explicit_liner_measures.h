@@ -4,7 +4,8 @@
 /// sensors, strain gauges, stress summary and maxima and step margin read the explicit liner's own
 /// state, so the run needs no deal.II model to measure. The state is copied to the host once per
 /// state (a step, or a set displacement): a sample of many sensors copies u once, and only when it
-/// is read. The cell laws are the kernel's (hex_cell_kernel.h), as in the steps and in LinerModel,
+/// is read; the stress summary's cells are evaluated in the liner's backend, and only their
+/// values come back. The cell laws are the kernel's (hex_cell_kernel.h), as in the steps and in LinerModel,
 /// which these readings are tested against.
 
 #include <cstdint>
