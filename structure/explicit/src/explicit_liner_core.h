@@ -3,7 +3,7 @@
 /// Internal: the explicit liner's arrays and loops over an execution policy (cpu_execution.h or
 /// cuda_execution.cuh), written once. A cell group holds `lanes` cells of one material, evaluated
 /// together in the scalar type V: detail::Lanes on the CPU (the SIMD lanes), double on the GPU (a
-/// thread per cell). The per-cell, per-DoF and per-node laws are the TUMBLER_HD functions below;
+/// cell a group; its force pass a thread per Gauss point, CellForcePass). The per-cell, per-DoF and per-node laws are the TUMBLER_HD functions below;
 /// the loops are Exec::for_each, sum_of, sums_of and sums_into, so the sums have one order on
 /// every thread count.
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file explicit_liner.h
 /// The liner's explicit time loop without deal.II, over the charge's execution policies: OpenMP
-/// on the host (the cells in SIMD lanes) or one CUDA device (a thread per cell). The same laws
+/// on the host (the cells in SIMD lanes) or one CUDA device (a thread per Gauss point in the cells' force pass). The same laws
 /// (hex_cell_kernel.h, hyperelastic_material.h), the same central differences in the turning frame
 /// with lumped mass, Rayleigh damping, periodic ties and the work counters as LinerModel's explicit
 /// step, which it is tested against; deal.II's LinerModel stays the home of static solves,
