@@ -162,6 +162,59 @@ TEST(SignalCommand, RealisationsGiveTheRunToRunSpread) {
   EXPECT_TRUE(toe);
 }
 
+/// The row of `feature` in a features.csv, its fields after the name.
+std::vector<double> feature_row(const std::string& csv_path, const std::string& feature) {
+  std::ifstream csv(csv_path);
+  for (std::string line; std::getline(csv, line);)
+    if (line.rfind(feature + ",", 0) == 0) {
+      std::vector<double> v;
+      std::stringstream in(line.substr(feature.size() + 1));
+      for (std::string field; std::getline(in, field, ',');)
+        v.push_back(std::strtod(field.c_str(), nullptr));
+      return v;
+    }
+  return {};
+}
+
+TEST(SignalCommand, FeaturesAloneOfRunsAndOfRunsNotFinished) {
+  // Runs 2 deg apart without a measured record: the simulated features alone, with the
+  // run-to-run spread, and no comparison written.
+  const std::string a = fake_result("fa.h5", 4, io::kRunComplete, -1.0);
+  const std::string b = fake_result("fb.h5", 4, io::kRunComplete, 1.0);
+  const std::string out = test::test_file("features");
+  const Ran c = tumbler("compare " + a + " " + b + " --pool-lifters --out " + out);
+  ASSERT_EQ(c.code, 0) << c.output;
+  std::printf("%s", c.output.c_str());
+  EXPECT_NE(c.output.find("features of simulated every lifter's deflection, 2 lifters"),
+            std::string::npos)
+      << c.output;
+  EXPECT_NE(c.output.find("2 realisations"), std::string::npos) << c.output;
+  EXPECT_FALSE(fs::exists(out + "/overlay.csv"));
+  const std::vector<double> toe = feature_row(out + "/features.csv", "toe");
+  ASSERT_EQ(toe.size(), 7u);
+  EXPECT_NEAR(toe[1], toe[0], 1.5);  // the passages' mean near the mean's feature
+  EXPECT_EQ(toe[3], 12.0);           // 2 runs x 2 lifters x 3 complete passages in 4 revolutions
+  EXPECT_NEAR(toe[5], std::sqrt(2.0), 0.3);  // over the realisations
+  EXPECT_EQ(toe[6], 2.0);
+
+  // A run that has not finished: refused, naming --partial; read with it, also under its
+  // .partial name (the default directory then beside it without .partial).
+  const std::string p = fake_result("running.h5", 4, io::kRunIncomplete);
+  Ran r = tumbler("compare " + p);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--partial reads the passages it recorded"), std::string::npos)
+      << r.output;
+  const std::string named = test::test_file("run.h5.partial");
+  fs::copy_file(p, named, fs::copy_options::overwrite_existing);
+  r = tumbler("compare " + named + " --partial");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("its complete passages so far"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(test::test_file("run_features") + "/features.csv"));
+  r = tumbler("signal " + named + " --partial --out " + test::test_file("partial_signals"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(test::test_file("partial_signals") + "/lifter_0_deflection.csv"));
+}
+
 TEST(SignalCommand, ShellSensorsKeepTheirOwnRateAndUnits) {
   const std::string result = fake_result("result_shell.h5", 3, io::kRunComplete, 0, true);
   const std::string out = test::test_file("shell_signals");

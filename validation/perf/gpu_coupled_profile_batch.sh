@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Where a coupled run's step goes on one GPU, in one call: the lean CUDA build (build-gpu, every
 # target, incremental) and its GPU tests, then coupled_benchmark.sh's deformable run under Nsight
-# Compute, which times COUNT kernels after skipping SKIP launches (by default 400 kernels, about 20
-# steps, from about the 17 000th step of the full length's 22 000 at about 19 launches a step), and
-# the rigid and deformable runs without the profiler for the wall time per step:
+# Compute with capture off until the run reaches full speed (`tumbler run` starts the capture
+# there: the turning mill, not the settling charge), which times COUNT kernels after skipping
+# SKIP more launches (by default 400 kernels, about 20 steps, after 2000), and the rigid and
+# deformable runs without the profiler for the wall time per step:
 #   validation/perf/gpu_coupled_profile_batch.sh OUT [LENGTH] [SKIP] [COUNT]
 # LENGTH is slice (default) or full (coupled_benchmark.sh). The table (kernel_profile_table.py
 # --kernels) goes to OUT/profile.txt; its GPU time per step against the wall time per step tells
@@ -12,7 +13,7 @@ set -uo pipefail
 export OMP_WAIT_POLICY=passive
 out="${1:?OUT}"
 length="${2:-slice}"
-skip="${3:-320000}"
+skip="${3:-2000}"
 count="${4:-400}"
 mkdir -p "$out"
 b=build-gpu
@@ -32,7 +33,7 @@ echo "gpu tests rc $? after $SECONDS s"; grep -E "tests passed|\*\*\*Failed|Fail
 metrics=gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum
 metrics+=,dram__throughput.avg.pct_of_peak_sustained_elapsed
 metrics+=,sm__warps_active.avg.pct_of_peak_sustained_active,launch__registers_per_thread
-LAUNCHER="ncu --launch-skip $skip --launch-count $count --metrics $metrics --csv --print-units base \
+LAUNCHER="ncu --profile-from-start off --launch-skip $skip --launch-count $count --metrics $metrics --csv --print-units base \
 --page raw --log-file $out/ncu_coupled.csv" LENGTH=$length RUNS=deformable PYTHON=python3 \
   validation/perf/coupled_benchmark.sh "$b/tumbler" "$classes" 0.01 $limit \
   > "$out/under_ncu.jsonl" 2> "$out/under_ncu.log"

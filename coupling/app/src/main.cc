@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
                          "ADC full scale +-this [record unit]");
   signal_cmd->add_option("--seed", signal.daq.seed, "Noise seed");
   signal_cmd->add_option("--out", signal.out_dir, "Directory (default: <result>_signals)");
+  signal_cmd->add_flag("--partial", signal.partial,
+                       "Also a run that has not finished (result.h5.partial): what it recorded");
 
   commands::CompareCommand compare;
   std::string calibration = "least-squares";
@@ -93,10 +95,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> compared;
   compare_cmd
       ->add_option("records", compared,
-                   "SIMULATED... MEASURED: one or more simulated realisations (result files .h5 "
-                   "or records .csv), then the measured record (.csv)")
+                   "SIMULATED... [MEASURED]: one or more simulated realisations (result files "
+                   ".h5 or records .csv), then the measured record (.csv); without a measured "
+                   "record (the last is a result file, or the only record), the simulated "
+                   "features alone")
       ->required()
-      ->expected(-2);
+      ->expected(-1);
   compare_cmd->add_option("--sensor", compare.sensor,
                           "In a result file: lifter_<k>[/<quantity>] (default: the measured "
                           "record's, else the first lifter)");
@@ -106,7 +110,14 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--calibration", calibration, "least-squares, baseline or none");
   compare_cmd->add_option("--max-shift", compare.options.max_shift_deg,
                           "Alignment searches +-this [deg] (default 30)");
-  compare_cmd->add_option("--out", compare.out_dir, "Directory (default: <measured>_compare)");
+  compare_cmd->add_option("--skip-revolutions", compare.skip_revolutions,
+                          "In result files: leave out the passages of the first this many "
+                          "revolutions at full speed (default 0)");
+  compare_cmd->add_flag("--partial", compare.partial,
+                        "Also runs that have not finished (result.h5.partial): their complete "
+                        "passages so far");
+  compare_cmd->add_option("--out", compare.out_dir,
+                          "Directory (default: <measured>_compare, or <first simulated>_features)");
   CLI11_PARSE(app, argc, argv);
   signal.daq.gain_given = signal_cmd->count("--gain") > 0;
 
@@ -118,8 +129,12 @@ int main(int argc, char** argv) {
           commands::run_signal_command(signal);
         } else {
           compare.options.calibration = tumbler::coupling::signal::calibration_named(calibration);
-          compare.measured = compared.back();
-          compare.simulated.assign(compared.begin(), compared.end() - 1);
+          // The last record is the measured one when it is a record (.csv) after another.
+          const std::string& last = compared.back();
+          const bool measured = compared.size() > 1 && last.size() > 4 &&
+                                last.compare(last.size() - 4, 4, ".csv") == 0;
+          compare.measured = measured ? last : std::string();
+          compare.simulated.assign(compared.begin(), compared.end() - (measured ? 1 : 0));
           commands::run_compare_command(compare);
         }
       } catch (const std::invalid_argument& e) {

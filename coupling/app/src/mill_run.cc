@@ -116,6 +116,9 @@ class MillRun {
   void print_setup() const;
   void start_state();
   void open_outputs();
+  io::SensorSetting sensor_setting() const {
+    return {2 * c_.mill.profile.liner_radius, m_.omega * 60 / (2 * kPi), schedule_->ramp_end()};
+  }
   // checkpoints
   bool checkpoints() const {
     return c_.run.checkpoint_interval > 0 || c_.run.checkpoint_wall_interval > 0;
@@ -488,6 +491,8 @@ void MillRun::open_outputs() {
       *result_, c_, TUMBLER_VERSION,
       {cuda ? "cuda" : "cpu", cuda ? charge::cuda_device_name() : "cpu", charge::precision_name},
       m_.setup.time_step, m_.setup.position.size(), bool(liner_.coupler));
+  if (sensors_)
+    io::write_sensor_setting(*result_, *sensors_, sensor_setting());
   if (c_.run.frame_interval > 0)
     frames_ = io::open_frames(dir.string());
 }
@@ -643,6 +648,10 @@ void MillRun::advance(long long steps, const RunSchedule::ShellSpeed& speed) {
 void MillRun::start_full_speed() {
   steady_ = true;
   steady_wall_start_ = Clock::now();
+  // A profiler started with capture off (`ncu --profile-from-start off`) sees the turning mill
+  // alone, not the settling charge (far more list builds); without a profiler, nothing.
+  if (backend_ == charge::Backend::cuda)
+    charge::set_cuda_profiler_capture(true);
   angle_at_ramp_end_ = solver_->shell_angle();
   ledger_start_pending_ = true;
   if (liner_.coupler) {
@@ -813,9 +822,7 @@ void MillRun::write_coupled_results(RunSummary& s, double steady_duration) {
   const exchange::LinerCoupler& coupler = *liner_.coupler;
   wear_->add(solver_->take_wall_wear());
   const double scale = c_.mill.full_length / c_.mill.slice_length;
-  io::write_sensors(
-      *result_, *sensors_, scale,
-      {2 * c_.mill.profile.liner_radius, m_.omega * 60 / (2 * kPi), schedule_->ramp_end()});
+  io::write_sensors(*result_, *sensors_, scale, sensor_setting());
   io::write_liner_stress(*result_, *sensors_);
   if (shell_sensors_)
     io::write_shell(*result_, *shell_sensors_, *coupler.liner().shell(), c_.structure);

@@ -22,6 +22,8 @@ using namespace tumbler::coupling::signal;
 
 std::string stem_beside(const std::string& file, const std::string& suffix) {
   fs::path p(file);
+  if (p.extension() == ".partial")
+    p.replace_extension();
   return (p.parent_path() / (p.stem().string() + suffix)).string();
 }
 
@@ -38,12 +40,28 @@ void require_file(const std::string& path) {
     throw std::invalid_argument(path + ": no such file");
 }
 
-/// A result file opened for its sensors, refused when the run did not finish.
-void require_complete(const io::ResultReader& result) {
+/// A result file opened for its sensors: refused when the run did not finish, unless `partial`
+/// (a running run's .partial file, or a stopped run's), which is then said.
+void require_complete(const io::ResultReader& result, bool partial) {
   const std::string status = result.run_status();
-  if (status != io::kRunComplete)
+  if (status == io::kRunComplete)
+    return;
+  if (!partial)
     throw std::invalid_argument(result.path() + ": the run's status is '" + status +
-                                "', not complete; its sensor records may be cut short");
+                                "', not complete; its sensor records may be cut short "
+                                "(--partial reads the passages it recorded)");
+  std::printf("  %s: the run's status is '%s': its complete passages so far\n",
+              result.path().c_str(), status.c_str());
+}
+
+/// A run's result file (result.h5, or result.h5.partial while it runs), not a record (.csv).
+bool is_result_file(const std::string& path) {
+  const std::string name = fs::path(path).filename().string();
+  auto ends_with = [&name](const std::string& tail) {
+    return name.size() >= tail.size() &&
+           name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return ends_with(".h5") || ends_with(".h5.partial");
 }
 
 void write_signals_h5(const std::string& path, const std::vector<SignalRecord>& records) {
@@ -79,13 +97,15 @@ struct SimulatedRecord {
   std::string unit, name;
 };
 
+/// `measured`: the record it is compared with (its sensor the default, its unit the one read
+/// in where the dimensions agree), or null for the features alone.
 SimulatedRecord read_simulated(const std::string& file,
                                const CompareCommand& command,
-                               const SignalRecord& measured,
-                               const Unit& measured_unit) {
+                               const SignalRecord* measured,
+                               const Unit* measured_unit) {
   require_file(file);
   SimulatedRecord out;
-  if (fs::path(file).extension() != ".h5") {
+  if (!is_result_file(file)) {
     const SignalRecord r = read_signal_csv(file);
     out.passages = passage_profiles({turning_samples(r)}, 0);
     out.load_sign = std::isfinite(r.number("load_sign")) ? r.number("load_sign") : 1.0;
@@ -95,9 +115,10 @@ SimulatedRecord read_simulated(const std::string& file,
     return out;
   }
   const io::ResultReader result(file);
-  require_complete(result);
+  require_complete(result, command.partial);
   const ResultSensorSetting setting = result_sensor_setting(result);
-  const std::string sensor = command.sensor.empty() ? measured.get("sensor") : command.sensor;
+  const std::string sensor =
+      command.sensor.empty() && measured ? measured->get("sensor") : command.sensor;
   std::vector<std::string> names =
       expand_sensor_names(result, {sensor.empty() ? std::string("all") : sensor});
   const std::string quantity = names.front().substr(names.front().find('/') + 1);
@@ -109,13 +130,16 @@ SimulatedRecord read_simulated(const std::string& file,
     names.resize(1);
   }
   const Dimension dimension = quantity_dimension(quantity, names.front());
-  out.unit = measured_unit.dimension == dimension ? measured_unit.name : default_unit(dimension);
+  out.unit = measured_unit && measured_unit->dimension == dimension ? measured_unit->name
+                                                                    : default_unit(dimension);
   out.si_per_unit = unit_named(out.unit, "units").si_per_unit;
   std::vector<TurningSamples> samples;
   for (const std::string& name : names) {
     const ResultSensor s = read_result_sensor(result, name);
     out.load_sign = s.load_sign;
-    samples.push_back(turning_samples(s, setting.full_speed_time_s, out.si_per_unit));
+    const double from =
+        setting.full_speed_time_s + command.skip_revolutions * 60 / setting.speed_rpm;
+    samples.push_back(turning_samples(s, from, out.si_per_unit));
   }
   out.passages = passage_profiles(samples, 0);
   out.name = names.size() == 1
@@ -129,7 +153,7 @@ SimulatedRecord read_simulated(const std::string& file,
 void run_signal_command(const SignalCommand& command) {
   require_file(command.result_file);
   const io::ResultReader result(command.result_file);
-  require_complete(result);
+  require_complete(result, command.partial);
   const ResultSensorSetting setting = result_sensor_setting(result);
   const std::vector<std::string> names = expand_sensor_names(result, command.sensors);
   if (names.empty())
@@ -167,32 +191,127 @@ void run_signal_command(const SignalCommand& command) {
     std::printf("  PNG: %s/<sensor>.png\n", out.c_str());
 }
 
-void run_compare_command(const CompareCommand& command) {
+namespace {
+
+/// The simulated side: each realisation's passages, in one unit, and their pool.
+struct SimulatedSide {
+  std::vector<SimulatedRecord> realisations;
+  PassageProfiles pooled;
+  std::string files;  ///< the files, comma-separated
+};
+
+SimulatedSide read_simulated_side(const CompareCommand& command,
+                                  const SignalRecord* measured,
+                                  const Unit* measured_unit) {
   if (command.simulated.empty())
     throw std::invalid_argument("compare: no simulated record");
+  if (!(command.skip_revolutions >= 0))
+    throw std::invalid_argument("compare: --skip-revolutions must be >= 0, got " +
+                                std::to_string(command.skip_revolutions));
+  SimulatedSide side;
+  for (const std::string& file : command.simulated)
+    side.realisations.push_back(read_simulated(file, command, measured, measured_unit));
+  std::vector<PassageProfiles> parts;
+  for (std::size_t k = 0; k < side.realisations.size(); ++k) {
+    if (side.realisations[k].unit != side.realisations.front().unit)
+      throw std::invalid_argument(command.simulated[k] + ": in " + side.realisations[k].unit +
+                                  ", the first simulated record in " +
+                                  side.realisations.front().unit);
+    parts.push_back(side.realisations[k].passages);
+  }
+  side.pooled = pool_passages(parts);
+  for (const std::string& f : command.simulated)
+    side.files += (side.files.empty() ? "" : ", ") + f;
+  return side;
+}
+
+/// A feature over each realisation's own mean: the run-to-run spread (passages of one run share
+/// its charge and are not independent of each other).
+FeatureSpread over_realisations(const std::vector<RecordFeatures>& each,
+                                double analysis::SignatureFeatures::*feature) {
+  std::vector<double> v;
+  for (const RecordFeatures& f : each)
+    if (f.of_mean.found && std::isfinite(f.of_mean.*feature))
+      v.push_back(f.of_mean.*feature);
+  return feature_spread(v);
+}
+
+std::vector<RecordFeatures> each_realisation(const SimulatedSide& side) {
+  std::vector<RecordFeatures> each;
+  for (const SimulatedRecord& r : side.realisations)
+    each.push_back(record_features(r.passages, r.load_sign));
+  return each;
+}
+
+/// The simulated side's features alone (no measured record): of the pooled mean, over the
+/// passages and over the realisations; <out>/features.csv with the comparison's first columns.
+void print_simulated_features(const CompareCommand& command) {
+  const SimulatedSide side = read_simulated_side(command, nullptr, nullptr);
+  const SimulatedRecord& first = side.realisations.front();
+  const RecordFeatures f = record_features(side.pooled, first.load_sign);
+  const std::vector<RecordFeatures> each = each_realisation(side);
+  const std::string out = command.out_dir.empty()
+                              ? stem_beside(command.simulated.front(), "_features")
+                              : command.out_dir;
+  fs::create_directories(out);
+  const std::size_t n = side.realisations.size();
+  std::printf("tumbler compare: features of simulated %s (%s: %zu realisation%s, %d passage%s)\n",
+              first.name.c_str(), side.files.c_str(), n, n == 1 ? "" : "s", f.passages,
+              f.passages == 1 ? "" : "s");
+  std::printf("  angles: sensor convention, 0 at 9 o'clock, growing with the rotation\n");
+  std::printf("  %-13s %-12s %-22s %s\n", "feature [deg]", "of the mean", "over passages",
+              "over realisations (each one's mean)");
+  std::ofstream csv((fs::path(out) / "features.csv").string());
+  csv << "# features of the per-angle mean of the pooled passages [deg, sensor convention]; over "
+         "passages and over realisations (each realisation's own mean): mean, standard "
+         "deviation, count\n";
+  csv << "feature,simulated,simulated_passage_mean,simulated_passage_spread,simulated_passages,"
+         "simulated_realisation_mean,simulated_realisation_spread,simulated_realisations\n";
+  using F = analysis::SignatureFeatures;
+  const struct {
+    const char* name;
+    double of_mean;
+    FeatureSpread passages, realisations;
+  } rows[] = {
+      {"toe", f.of_mean.toe_deg, f.toe, over_realisations(each, &F::toe_deg)},
+      {"shoulder", f.of_mean.shoulder_deg, f.shoulder, over_realisations(each, &F::shoulder_deg)},
+      {"largest peak", f.of_mean.largest_peak_deg, f.largest_peak,
+       over_realisations(each, &F::largest_peak_deg)},
+      {"peak spacing", f.of_mean.peak_spacing_deg, f.peak_spacing,
+       over_realisations(each, &F::peak_spacing_deg)}};
+  for (const auto& r : rows) {
+    char a[48], b[48];
+    std::printf("  %-13s %-12.1f %-22s %s\n", r.name, r.of_mean,
+                spread_text(r.passages, a, sizeof a),
+                n > 1 ? spread_text(r.realisations, b, sizeof b) : "-");
+    csv << r.name << "," << r.of_mean << "," << r.passages.mean << "," << r.passages.spread << ","
+        << r.passages.count << "," << r.realisations.mean << "," << r.realisations.spread << ","
+        << r.realisations.count << "\n";
+  }
+  if (!f.of_mean.found)
+    std::printf("  (the mean signature has no features: %s)\n", f.of_mean.message.c_str());
+  std::printf("  written: %s/features.csv\n", out.c_str());
+}
+
+}  // namespace
+
+void run_compare_command(const CompareCommand& command) {
+  if (command.measured.empty()) {
+    print_simulated_features(command);
+    return;
+  }
   require_file(command.measured);
   const SignalRecord measured = read_signal_csv(command.measured);
   const Unit measured_unit = unit_named(measured.get("units"), command.measured + ": units");
 
-  // The simulated side: each realisation's passages, pooled.
-  std::vector<SimulatedRecord> realisations;
-  for (const std::string& file : command.simulated)
-    realisations.push_back(read_simulated(file, command, measured, measured_unit));
-  std::vector<PassageProfiles> parts;
-  for (std::size_t k = 0; k < realisations.size(); ++k) {
-    if (realisations[k].unit != realisations.front().unit)
-      throw std::invalid_argument(command.simulated[k] + ": in " + realisations[k].unit +
-                                  ", the first simulated record in " + realisations.front().unit);
-    parts.push_back(realisations[k].passages);
-  }
-  const PassageProfiles simulated = pool_passages(parts);
+  const SimulatedSide side = read_simulated_side(command, &measured, &measured_unit);
+  const std::vector<SimulatedRecord>& realisations = side.realisations;
+  const PassageProfiles& simulated = side.pooled;
   const double simulated_load_sign = realisations.front().load_sign;
   const double simulated_si = realisations.front().si_per_unit;
   const std::string simulated_unit = realisations.front().unit;
   const std::string simulated_name = realisations.front().name;
-  std::string simulated_files;
-  for (const std::string& f : command.simulated)
-    simulated_files += (simulated_files.empty() ? "" : ", ") + f;
+  const std::string& simulated_files = side.files;
   const Unit sim_unit = unit_named(simulated_unit, "units");
   const bool same =
       sim_unit.dimension == measured_unit.dimension && sim_unit.dimension != Dimension::voltage;
@@ -237,17 +356,9 @@ void run_compare_command(const CompareCommand& command) {
   };
   const RecordFeatures& fs_ = c.simulated_features;
   const RecordFeatures& fm = c.measured_features;
-  // Each realisation's features of its own mean: their spread is the run-to-run one (passages of
-  // one run share its charge and are not independent of each other).
-  std::vector<RecordFeatures> each;
-  for (const SimulatedRecord& r : realisations)
-    each.push_back(record_features(r.passages, r.load_sign));
+  const std::vector<RecordFeatures> each = each_realisation(side);
   auto over = [&each](double analysis::SignatureFeatures::*feature) {
-    std::vector<double> v;
-    for (const RecordFeatures& f : each)
-      if (f.of_mean.found && std::isfinite(f.of_mean.*feature))
-        v.push_back(f.of_mean.*feature);
-    return feature_spread(v);
+    return over_realisations(each, feature);
   };
   using F = analysis::SignatureFeatures;
   const Row rows[] = {

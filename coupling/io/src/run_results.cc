@@ -333,10 +333,9 @@ void write_slurry_field(ResultFile& result,
       std::string("sensor: 0 deg at 9 o'clock, growing with the counterclockwise rotation"));
 }
 
-void write_sensors(ResultFile& result,
-                   const analysis::LinerSensors& sensors,
-                   double scale,
-                   const SensorSetting& setting) {
+void write_sensor_setting(ResultFile& result,
+                          const analysis::LinerSensors& sensors,
+                          const SensorSetting& setting) {
   result.set_attribute("/sensors", "mill_diameter_m", setting.mill_diameter_m);
   result.set_attribute("/sensors", "speed_rpm", setting.speed_rpm);
   result.set_attribute("/sensors", "full_speed_time_s", setting.full_speed_time_s);
@@ -352,6 +351,16 @@ void write_sensors(ResultFile& result,
     const std::string g = "/sensors/lifter_" + std::to_string(r.lifter);
     result.set_attribute(g, "lifter", double(r.lifter));
     result.set_attribute(g, "sensor_angle_deg", r.frame.sensor_angle_deg);
+  }
+}
+
+void write_sensors(ResultFile& result,
+                   const analysis::LinerSensors& sensors,
+                   double scale,
+                   const SensorSetting& setting) {
+  write_sensor_setting(result, sensors, setting);
+  for (const analysis::LifterRecord& r : sensors.lifters()) {
+    const std::string g = "/sensors/lifter_" + std::to_string(r.lifter);
     result.set_attribute(g, "scale_to_full_length", scale);
     result.set_attribute(g, "contact_force_lifter_vertices", double(r.vertices.size()));
     write_signature(result, g, r, sensors.signature(r));

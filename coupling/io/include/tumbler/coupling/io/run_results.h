@@ -87,8 +87,14 @@ void write_slurry_field(ResultFile& result,
 struct SensorSetting {
   double mill_diameter_m, speed_rpm, full_speed_time_s;
 };
-/// /sensors: the setting, every sensor lifter's angle at shell angle 0, by-angle statistics and
-/// signature features (the records: stream_liner_records).
+/// /sensors attributes: the setting and every sensor lifter's angle at shell angle 0 (and the
+/// conventions). Written when the result file opens too, so that a run's .partial file, or a
+/// stopped run's, is read as a result file is (`tumbler signal/compare --partial`).
+void write_sensor_setting(ResultFile& result,
+                          const analysis::LinerSensors& sensors,
+                          const SensorSetting& setting);
+/// /sensors: the setting (write_sensor_setting), by-angle statistics and signature features
+/// (the records: stream_liner_records).
 void write_sensors(ResultFile& result,
                    const analysis::LinerSensors& sensors,
                    double scale_to_full_length,
