@@ -197,5 +197,124 @@ TEST(SphBallCoupling, ABallSettlesAtTheDragLawsTerminalSpeed) {
   std::printf("settling speed %.4f m/s, Di Felice's terminal speed %.4f m/s\n", speed, terminal);
 }
 
+TEST(SphBallCoupling, ASuspensionSettlesAsRichardsonAndZakiSay) {
+  // 746 steel balls of 4 mm placed at random in a periodic box of fluid (0.05 m, rho 1000,
+  // mu 0.2 Pa s), solid fraction 0.2. In a closed vessel the suspension's weight sets the
+  // pressure gradient, the mixture's rho_m g, so each ball is driven by its weight less -V grad p,
+  // (rho_b - rho_m) V g = eps (rho_b - rho) V g, and the fluid by its weight less eps grad p, the
+  // opposite of the balls' total: the periodic box carries that gradient as these two forces (as
+  // the single ball's test carries the buoyancy), so the momentum of the whole stays still. The
+  // balls then settle through the fluid at Richardson and Zaki's hindered speed, the lone ball's
+  // terminal speed u_t times eps^(n - 1) (the slip; eps^n in the vessel's frame), n by Rowe's fit
+  // (4.65 in Stokes flow, 2.4 above Re 500): here Re_t = 3.9, n = 3.93.
+  const double d = 0.004, rho_b = 7800, rho = 1000, mu = 0.2, g = 9.81, solid = 0.2;
+  const double eps = 1 - solid, L = 0.05, volume = 3.14159265358979 * d * d * d / 6;
+  const int balls = int(std::lround(solid * L * L * L / volume));
+  // The fluid fills the voids: particles on a 5 mm lattice, each of the mass rho eps (5 mm)^3.
+  const int n = 10;
+  const double spacing = L / n;
+  SphFluidSetup s = periodic_box(spacing, n);
+  s.particle_spacing = std::cbrt(eps) * spacing;
+  s.viscosity = mu;
+  s.max_flow_speed = 0.25;
+  s.porosity_length = 2 * d;
+  s.density_diffusion = 0.1;
+  const double weight = eps * (rho_b - rho) * volume * g;  // on each ball, as the vessel has it
+  const double fluid_mass = double(s.position.size()) * rho * std::pow(s.particle_spacing, 3);
+  s.body_acceleration = Vec3{0, 0, real(balls * weight / fluid_mass)};
+  const auto fluid = make_sph_fluid(s, execution::Backend::cpu);
+
+  // The balls, at random without overlap (periodic along z, the charge's periodic axis, and
+  // across x and y as the fluid is).
+  // The balls seldom touch: a soft contact (1e7 Pa) keeps the contacts' step at 2e-5 s.
+  ChargeSetup c = test::two_material_setup(NormalContactModel::hertz_mindlin, 0.5, 0.3, 1e7);
+  c.gravity = Vec3{0, 0, 0};
+  const int substeps = int(std::ceil(fluid->time_step().chosen / 2e-5));
+  c.time_step = fluid->time_step().chosen / substeps;
+  c.skin = 0.0005;
+  c.domain_min = Vec3{0, 0, 0};
+  c.domain_max = Vec3{real(L), real(L), real(L)};
+  c.periodic_z = true;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> at(0, L);
+  std::vector<Vec3> placed;
+  auto gap = [L](double a, double b) { return a - b - L * std::round((a - b) / L); };
+  while (int(placed.size()) < balls) {
+    const Vec3 x{real(at(rng)), real(at(rng)), real(at(rng))};
+    bool free = true;
+    for (const Vec3& y : placed) {
+      const double dx = gap(x.x, y.x), dy = gap(x.y, y.y), dz = gap(x.z, y.z);
+      if (dx * dx + dy * dy + dz * dz < 1.05 * 1.05 * d * d) {
+        free = false;
+        break;
+      }
+    }
+    if (free)
+      placed.push_back(x);
+  }
+  for (const Vec3& x : placed)
+    test::add_particle(c, x, Vec3{0, 0, 0}, real(d / 2), real(rho_b));
+  const auto charge = make_charge_solver(c, Backend::cpu);
+
+  // Richardson and Zaki: the lone ball's terminal speed in Di Felice's law (the law of a lone
+  // sphere, tested above), Rowe's exponent at its Reynolds number.
+  const double lone_weight = (rho_b - rho) * volume * g;
+  double lo = 0, hi = 2;
+  for (int k = 0; k < 60; ++k) {
+    const double u = 0.5 * (lo + hi);
+    const double f =
+        di_felice_drag(FluidParticleSlip{Vec3{0, 0, real(u)}, 1, real(rho), real(mu), real(d)}).z;
+    (f > lone_weight ? hi : lo) = u;
+  }
+  const double terminal = 0.5 * (lo + hi), re = rho * d * terminal / mu;
+  const double exponent = (4.7 + 0.41 * std::pow(re, 0.75)) / (1 + 0.175 * std::pow(re, 0.75));
+  const double expected = terminal * std::pow(eps, exponent - 1);
+  // The same law's mean field: the slip at which Di Felice's drag at the mean voidage carries the
+  // driving force (1.04 times Richardson and Zaki's here).
+  lo = 0, hi = 2;
+  for (int k = 0; k < 60; ++k) {
+    const double u = 0.5 * (lo + hi);
+    const double f = di_felice_drag(FluidParticleSlip{Vec3{0, 0, real(u)}, real(eps), real(rho),
+                                                      real(mu), real(d)})
+                         .z;
+    (f > weight ? hi : lo) = u;
+  }
+  const double mean_field = 0.5 * (lo + hi);
+
+  // 0.15 s: four of a ball's relaxation times (0.035 s in Stokes flow), the last 0.03 s averaged.
+  const int steps = int(std::ceil(0.15 / fluid->time_step().chosen));
+  const int average_from = steps - steps / 5;
+  const std::vector<Vec3> driven(std::size_t(balls), Vec3{0, 0, real(-weight)});
+  double slip = 0;
+  int samples = 0;
+  for (int k = 0; k < steps; ++k) {
+    const ParticleSnapshot b = charge->snapshot();
+    fluid->set_solid_phase(b.position, b.velocity_now, b.radius);
+    std::vector<Vec3> f = fluid->solid_phase_forces();
+    for (int i = 0; i < balls; ++i)
+      f[i] = f[i] + driven[i];
+    charge->set_external_forces(f);
+    charge->advance(substeps);
+    fluid->advance(1);
+    if (k >= average_from) {
+      const ParticleSnapshot now = charge->snapshot();
+      double mean = 0;
+      for (const Vec3& v : now.velocity_now)
+        mean += double(v.z);
+      slip += -(mean / balls - fluid->momentum().z / fluid_mass);
+      ++samples;
+    }
+  }
+  slip /= samples;
+  std::printf(
+      "hindered settling: slip %.4f m/s, Richardson-Zaki %.4f m/s (u_t %.4f m/s, Re_t %.2f, "
+      "n %.2f, eps %.2f), Di Felice's mean field %.4f m/s\n",
+      slip, expected, terminal, re, exponent, eps, mean_field);
+  // The coupling's balls and voidage field against its law's mean field, and the law against
+  // Richardson and Zaki's correlation, whose data scatter by some 10% about it.
+  EXPECT_NEAR(slip, mean_field, 0.04 * mean_field);
+  EXPECT_NEAR(slip, expected, 0.08 * expected);
+}
+
 }  // namespace
 }  // namespace tumbler::charge
