@@ -9,6 +9,11 @@ gtest_discover_tests(test_surface_link TEST_FILTER "-*Gpu*" PROPERTIES LABELS un
                      DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_surface_link TEST_FILTER "*Gpu*" TEST_SUFFIX .gpu
                      PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+# A lifter's contact force split over its faces.
+add_executable(test_lifter_faces test_lifter_faces.cc)
+target_link_libraries(test_lifter_faces PRIVATE tumbler_analysis GTest::gtest_main)
+gtest_discover_tests(test_lifter_faces PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 if(TUMBLER_LEAN)
   return()  # the rest runs the program, which needs deal.II, HDF5 and VTK
 endif()

@@ -49,7 +49,82 @@ std::vector<std::uint32_t> lifter_vertices(const meshes::HexMesh& mesh,
   return vertices;
 }
 
+/// Which face a contact face of a lifter is part of; -1 the plate.
+int face_of_part(int part, bool leading_side_of_fillet) {
+  switch (meshes::SurfacePart(part)) {
+    case meshes::SurfacePart::leading_side:
+    case meshes::SurfacePart::leading_chamfer:
+      return int(LifterFace::leading);
+    case meshes::SurfacePart::top:
+      return int(LifterFace::top);
+    case meshes::SurfacePart::trailing_side:
+    case meshes::SurfacePart::trailing_chamfer:
+      return int(LifterFace::trailing);
+    case meshes::SurfacePart::fillet:
+      return int(leading_side_of_fillet ? LifterFace::leading : LifterFace::trailing);
+    case meshes::SurfacePart::plate:
+      break;
+  }
+  return -1;
+}
+
 }  // namespace
+
+const char* lifter_face_name(LifterFace face) {
+  switch (face) {
+    case LifterFace::leading:
+      return "contact_force_leading";
+    case LifterFace::top:
+      return "contact_force_top";
+    case LifterFace::trailing:
+      return "contact_force_trailing";
+  }
+  return "";
+}
+
+std::vector<std::array<double, kLifterFaces>> lifter_face_shares(
+    const meshes::HexMesh& mesh,
+    const structure::ContactSurface& s,
+    unsigned k,
+    const LifterFrame& frame,
+    const std::vector<std::uint32_t>& vertices) {
+  bool parts_known = false;
+  for (const auto& f : mesh.faces)
+    parts_known = parts_known || f.part >= 0;
+  if (!parts_known)
+    return {};
+  auto across = [&](std::uint32_t v) {
+    const structure::Vector3& x = s.reference_position[v];
+    return x[0] * frame.et[0] + x[1] * frame.et[1];
+  };
+  // The leading side's sign along e_t, for the fillets (which the mesh does not tell apart).
+  double leading_across = 0;
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    const meshes::BoundaryFace& f = mesh.faces[s.triangle_face[t]];
+    if (f.lifter == int(k) && f.part == int(meshes::SurfacePart::leading_side))
+      for (std::uint32_t v : s.triangles[t])
+        leading_across += across(v);
+  }
+  std::vector<std::array<bool, kLifterFaces>> on(s.vertex_count(), {false, false, false});
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    const meshes::BoundaryFace& f = mesh.faces[s.triangle_face[t]];
+    if (f.lifter != int(k))
+      continue;
+    for (std::uint32_t v : s.triangles[t]) {
+      const int face = face_of_part(f.part, across(v) * leading_across > 0);
+      if (face >= 0)
+        on[v][std::size_t(face)] = true;
+    }
+  }
+  std::vector<std::array<double, kLifterFaces>> share(vertices.size(), {0, 0, 0});
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const auto& faces = on[vertices[i]];
+    const int count = int(faces[0]) + int(faces[1]) + int(faces[2]);
+    for (int f = 0; f < kLifterFaces; ++f)
+      share[i][std::size_t(f)] = faces[std::size_t(f)] ? 1.0 / count : 0.0;
+  }
+  return share;
+}
 
 LifterFrame lifter_frame(const meshes::LinerProfile& p, unsigned k) {
   const double phi = meshes::lifter_centre_math_angle_rad(p, k);
@@ -97,6 +172,7 @@ LinerSensors::LinerSensors(const cases::Case& c,
                              fmt::format("lifter {}: {}", k, e.what()));
     }
     r.vertices = lifter_vertices(mesh, measures.contact_surface(), p, k, r.frame);
+    r.face_share = lifter_face_shares(mesh, measures.contact_surface(), k, r.frame, r.vertices);
     lifters_.push_back(std::move(r));
   }
   const LifterFrame first = lifter_frame(p, sc.sensor_lifter);
@@ -114,9 +190,15 @@ LinerSensors::LinerSensors(const cases::Case& c,
 
 void LinerSensors::record_impulse(const std::vector<double>& impulse, double duration) {
   for (LifterRecord& r : lifters_) {
-    for (std::uint32_t v : r.vertices)
+    for (std::size_t i = 0; i < r.vertices.size(); ++i) {
+      const double* j = &impulse[3 * std::size_t(r.vertices[i])];
       for (std::size_t d = 0; d < 3; ++d)
-        r.impulse[d] += impulse[3 * std::size_t(v) + d];
+        r.impulse[d] += j[d];
+      if (!r.face_share.empty())
+        for (std::size_t f = 0; f < kLifterFaces; ++f)
+          for (std::size_t d = 0; d < 3; ++d)
+            r.face_impulse[f][d] += r.face_share[i][f] * j[d];
+    }
     r.impulse_time += duration;
   }
 }
@@ -135,6 +217,12 @@ void LinerSensors::sample(double time, double shell_angle) {
     const structure::PointProbeReading g = measures_.read_point_probe(r.gauge);
     const double dt = std::max(r.impulse_time, 1e-300);
     const Point3 F{r.impulse[0] / dt, r.impulse[1] / dt, r.impulse[2] / dt};
+    if (!r.face_share.empty())
+      for (std::size_t f = 0; f < kLifterFaces; ++f) {
+        const Point3& j = r.face_impulse[f];
+        r.face_force[f].push_back(std::sqrt(j[0] * j[0] + j[1] * j[1] + j[2] * j[2]) / dt);
+        r.face_impulse[f] = {0, 0, 0};
+      }
     r.impulse = {0, 0, 0};
     r.impulse_time = 0;
     const double unwrapped = r.frame.sensor_angle_deg + shell_deg;

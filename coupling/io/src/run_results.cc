@@ -130,6 +130,10 @@ void stream_liner_records(SeriesStream& out, const analysis::LinerSensors& senso
     out.put(g + "/section_force_tangential", r.section_t, "N");
     out.put(g + "/section_force_radial", r.section_r, "N");
     out.put(g + "/strain", r.strain, "1");
+    if (!r.face_share.empty())
+      for (int f = 0; f < analysis::kLifterFaces; ++f)
+        out.put(g + "/" + analysis::lifter_face_name(analysis::LifterFace(f)),
+                r.face_force[std::size_t(f)], "N");
   }
   out.put("/sensors/shell_angle_deg", sensors.shell_angle_deg(), "deg");
   out.put("/liner_stress/time", sensors.stress_time(), "s");

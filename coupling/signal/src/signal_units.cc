@@ -34,7 +34,8 @@ Dimension quantity_dimension(const std::string& quantity, const std::string& whe
     return Dimension::length;
   if (quantity == "contact_force" || quantity == "section_force_tangential" ||
       quantity == "section_force_radial" || quantity == "contact_force_tangential" ||
-      quantity == "contact_force_radial")
+      quantity == "contact_force_radial" || quantity == "contact_force_leading" ||
+      quantity == "contact_force_top" || quantity == "contact_force_trailing")
     return Dimension::force;
   if (quantity == "strain" || quantity == "hoop_strain")
     return Dimension::strain;
@@ -44,7 +45,8 @@ Dimension quantity_dimension(const std::string& quantity, const std::string& whe
     return Dimension::acceleration;
   throw std::invalid_argument(where + ": unknown quantity '" + quantity +
                               "' (known: deflection, contact_force, contact_force_tangential, "
-                              "contact_force_radial, section_force_tangential, "
+                              "contact_force_radial, contact_force_leading, contact_force_top, "
+                              "contact_force_trailing, section_force_tangential, "
                               "section_force_radial, strain; on the shell acceleration_radial, "
                               "acceleration_tangential, hoop_strain, bolt_load)");
 }

@@ -38,16 +38,38 @@ Point3 lifter_point(const meshes::LinerProfile& profile,
                     std::array<double, 2> uv,
                     double z);
 
+/// The faces of a lifter that its contact force is split over: the leading face (side and
+/// chamfer, towards the rotation), the top, the trailing face.
+enum class LifterFace : int { leading = 0, top, trailing };
+inline constexpr int kLifterFaces = 3;
+/// Series names of the faces' forces: contact_force_leading, _top, _trailing.
+const char* lifter_face_name(LifterFace face);
+
+/// Each of lifter k's contact-surface `vertices`' share of each face: a vertex on an edge
+/// between two faces splits its impulse equally between them, so the faces' forces add up to
+/// the lifter's; a base fillet goes with the side it is on. Empty when the mesh names no parts
+/// (a .msh).
+std::vector<std::array<double, kLifterFaces>> lifter_face_shares(
+    const meshes::HexMesh& mesh,
+    const structure::ContactSurface& surface,
+    unsigned k,
+    const LifterFrame& frame,
+    const std::vector<std::uint32_t>& vertices);
+
 /// What one sensor lifter records.
 struct LifterRecord {
   unsigned lifter = 0;
   LifterFrame frame{};
   unsigned sensor = 0, gauge = 0;       ///< the model's lifter sensor and strain-gauge probe
   std::vector<std::uint32_t> vertices;  ///< contact-surface vertices of the lifter's faces
-  Point3 impulse{0, 0, 0};              ///< on the lifter since the last sample [N s]
+  /// Per vertex its share of each face (lifter_face_shares); empty: no split (a .msh).
+  std::vector<std::array<double, kLifterFaces>> face_share;
+  Point3 impulse{0, 0, 0};                          ///< on the lifter since the last sample [N s]
+  std::array<Point3, kLifterFaces> face_impulse{};  ///< on each face since the last sample
   double impulse_time = 0;
   std::vector<double> time, angle, revolution, deflection, force, force_t, force_r, section_t,
       section_r, strain;
+  std::array<std::vector<double>, kLifterFaces> face_force;  ///< magnitude on each face [N]
   AngleBinnedSignal deflection_bins, force_bins, section_bins, strain_bins;
 };
 
@@ -144,8 +166,12 @@ class LinerSensors {
                                {"force_r", &r.force_r},
                                {"section_t", &r.section_t},
                                {"section_r", &r.section_r},
-                               {"strain", &r.strain}})
+                               {"strain", &r.strain},
+                               {"force_leading", &r.face_force[0]},
+                               {"force_top", &r.face_force[1]},
+                               {"force_trailing", &r.face_force[2]}})
           a.numbers(name, *v);
+        a.plain("face_impulse", r.face_impulse);
         for (auto [name, bins] : {std::pair{"deflection_bins", &r.deflection_bins},
                                   {"force_bins", &r.force_bins},
                                   {"section_bins", &r.section_bins},

@@ -4,7 +4,8 @@
 /// for the sensor model, and records of either kind as the samples of a turning sensor.
 ///
 /// A sensor is named `lifter_<k>/<quantity>` (quantity: deflection, contact_force,
-/// contact_force_tangential, contact_force_radial, section_force_tangential,
+/// contact_force_tangential, contact_force_radial, contact_force_leading, contact_force_top,
+/// contact_force_trailing, section_force_tangential,
 /// section_force_radial, strain), or `shell_<k>/<quantity>` for a shell sensor (quantity:
 /// acceleration_radial, acceleration_tangential, hoop_strain, bolt_load); `lifter_<k>` alone is its
 /// deflection, `shell_<k>` alone its radial acceleration, and `all` (or no name) every lifter's
