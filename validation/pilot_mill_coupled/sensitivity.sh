@@ -60,7 +60,11 @@ while IFS= read -r line; do
   } > "$work/$name/case.prm"
   names+=("$name")
 done < "$here/sensitivity_variants.txt"
-[[ ${#names[@]} -gt 0 ]] || { echo "$(basename "$0"): no variant named $*" >&2; exit 2; }
+for asked in "$@"; do
+  [[ " ${names[*]} " =~ " $asked " ]] ||
+    { echo "$(basename "$0"): no variant '$asked' in sensitivity_variants.txt" >&2; exit 2; }
+done
+[[ ${#names[@]} -gt 0 ]] || { echo "$(basename "$0"): no variant in sensitivity_variants.txt" >&2; exit 2; }
 
 run_one() {
   local name="$1" dir="$work/$1"
@@ -87,4 +91,5 @@ results=()
 for name in "${names[@]}"; do
   grep -q "^complete" "$work/$name/status" && results+=("$name=$work/$name/out/result.h5")
 done
+[[ ${#results[@]} -gt 0 ]] || { echo "$(basename "$0"): no run completed (see WORK/NAME/log)" >&2; exit 1; }
 "$python" "$here/sensitivity_table.py" --tumbler "$tumbler" "${results[@]}"
