@@ -184,14 +184,38 @@ TEST(CaseInput, KilledRunLeavesAReadablePartialFile) {
                                                      out + "\n  set Plots = false\nend\n");
   const pid_t pid = tumbler::test::spawn_quietly(TUMBLER_EXECUTABLE, {"run", f, "--quiet"});
   ASSERT_GE(pid, 0);
-  // Until a few streams of the series have gone out (one each 2 s of wall time), however loaded
-  // the machine; the bound only keeps a hung run from hanging the suite.
+  // Until the series streamed out (one stream each 2 s of wall time) hold more than 10 samples,
+  // however loaded the machine: the file is read as the run writes it (without HDF5's file
+  // lock, which the writer holds; a read that catches a write half done is tried again). The
+  // bound only keeps a hung run from hanging the suite.
   const std::string partial = out + "/result.h5.partial";
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  auto streamed_samples = [&partial]() -> long {
+    if (!fs::exists(partial))
+      return 0;
+    H5E_auto2_t handler;
+    void* data;
+    H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    long n = 0;
+    const hid_t f = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+      const hid_t d = H5Dopen2(f, "/time_series/time", H5P_DEFAULT);
+      if (d >= 0) {
+        const hid_t space = H5Dget_space(d);
+        n = space >= 0 ? long(H5Sget_simple_extent_npoints(space)) : 0;
+        if (space >= 0)
+          H5Sclose(space);
+        H5Dclose(d);
+      }
+      H5Fclose(f);
+    }
+    H5Eset_auto2(H5E_DEFAULT, handler, data);
+    return n;
+  };
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::hours(1);
-  while (!(fs::exists(partial) && fs::file_size(partial) > 40000) &&
-         std::chrono::steady_clock::now() < give_up)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  std::this_thread::sleep_for(std::chrono::seconds(5));
+  while (streamed_samples() <= 10 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);

@@ -77,7 +77,8 @@ TEST(LifterFaces, EveryImpulseGoesToTheFacesItsVertexIsOn) {
       }
     }
     EXPECT_GT(inside_top, 0);
-    std::printf("lifter %u: %zu vertices, %d inside the top; faces %.1f %.1f %.1f\n", k, vertices.size(), inside_top, weight[0], weight[1], weight[2]);
+    std::printf("lifter %u: %zu vertices, %d inside the top; faces %.1f %.1f %.1f\n", k,
+                vertices.size(), inside_top, weight[0], weight[1], weight[2]);
     for (int f = 0; f < kLifterFaces; ++f)
       ASSERT_GT(weight[f], 0.0) << lifter_face_name(LifterFace(f));
     // e_t points along the rotation: the leading face is ahead of the lifter's centre line, the
