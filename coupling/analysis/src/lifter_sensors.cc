@@ -14,6 +14,15 @@ namespace {
 
 using meshes::kPi;
 
+/// Whether the mesh tags its contact faces with their parts (the project's mesher does, a .msh
+/// does not).
+bool names_parts(const meshes::HexMesh& mesh) {
+  for (const auto& f : mesh.faces)
+    if (f.part >= 0)
+      return true;
+  return false;
+}
+
 /// The contact-surface vertices of lifter k's faces: those of every part but the plate; from a
 /// .msh, which names no parts, those above the plate surface within the lifter's half pitch.
 std::vector<std::uint32_t> lifter_vertices(const meshes::HexMesh& mesh,
@@ -21,9 +30,7 @@ std::vector<std::uint32_t> lifter_vertices(const meshes::HexMesh& mesh,
                                            const meshes::LinerProfile& p,
                                            unsigned k,
                                            const LifterFrame& frame) {
-  bool parts_known = false;
-  for (const auto& f : mesh.faces)
-    parts_known = parts_known || f.part >= 0;
+  const bool parts_known = names_parts(mesh);
   std::vector<char> on(s.vertex_count(), 0);
   const double half_pitch = kPi / std::max(1u, p.lifter_count);
   for (std::size_t t = 0; t < s.triangles.size(); ++t) {
@@ -88,10 +95,7 @@ std::vector<std::array<double, kLifterFaces>> lifter_face_shares(
     unsigned k,
     const LifterFrame& frame,
     const std::vector<std::uint32_t>& vertices) {
-  bool parts_known = false;
-  for (const auto& f : mesh.faces)
-    parts_known = parts_known || f.part >= 0;
-  if (!parts_known)
+  if (!names_parts(mesh))
     return {};
   auto across = [&](std::uint32_t v) {
     const structure::Vector3& x = s.reference_position[v];
